@@ -1,0 +1,57 @@
+# SPDX-License-Identifier: Apache-2.0
+# duet_add_library / duet_add_test: one declaration per target, strict warnings on our code only.
+
+set(DUET_WARNINGS -Wall -Wextra -Wpedantic -Werror=conversion -Werror=shadow -Werror=return-type
+                  -Wno-sign-conversion)
+
+# Eigen's fixed-capacity matrices and our DQ algebra are all inline: optimise them even in RelWithDebInfo.
+function(duet_target_defaults target)
+  get_target_property(_type ${target} TYPE)
+  if(_type STREQUAL "INTERFACE_LIBRARY")
+    return()
+  endif()
+  target_compile_options(${target} PRIVATE ${DUET_WARNINGS})
+  target_compile_features(${target} PUBLIC cxx_std_20)
+endfunction()
+
+# duet_add_library(NAME name [INTERFACE] SRCS ... DEPS ... PRIVATE_DEPS ...)
+#   -> target duet_<name>, alias duet::<name>, headers in include/
+function(duet_add_library)
+  cmake_parse_arguments(A "INTERFACE" "NAME" "SRCS;DEPS;PRIVATE_DEPS" ${ARGN})
+  set(t duet_${A_NAME})
+  if(A_INTERFACE)
+    add_library(${t} INTERFACE)
+    target_include_directories(${t} INTERFACE
+      $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+    target_link_libraries(${t} INTERFACE ${A_DEPS})
+    target_compile_features(${t} INTERFACE cxx_std_20)
+  else()
+    add_library(${t} STATIC ${A_SRCS})
+    target_include_directories(${t} PUBLIC
+      $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+    target_link_libraries(${t} PUBLIC ${A_DEPS} PRIVATE ${A_PRIVATE_DEPS})
+    set_target_properties(${t} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    duet_target_defaults(${t})
+  endif()
+  add_library(duet::${A_NAME} ALIAS ${t})
+endfunction()
+
+# duet_add_test(NAME name SRCS ... DEPS ... [LABELS ...] [ENV ...])
+function(duet_add_test)
+  cmake_parse_arguments(A "" "NAME;TIMEOUT" "SRCS;DEPS;LABELS;ENV" ${ARGN})
+  if(NOT DUET_BUILD_TESTS)
+    return()
+  endif()
+  add_executable(${A_NAME} ${A_SRCS})
+  target_link_libraries(${A_NAME} PRIVATE ${A_DEPS} duet::testing GTest::gtest GTest::gtest_main)
+  duet_target_defaults(${A_NAME})
+  add_test(NAME ${A_NAME} COMMAND ${A_NAME} --gtest_color=no)
+  if(NOT A_TIMEOUT)
+    set(A_TIMEOUT 300)
+  endif()
+  set_tests_properties(${A_NAME} PROPERTIES TIMEOUT ${A_TIMEOUT}
+    ENVIRONMENT "DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR};DUET_BINARY_DIR=${PROJECT_BINARY_DIR};${A_ENV}")
+  if(A_LABELS)
+    set_tests_properties(${A_NAME} PROPERTIES LABELS "${A_LABELS}")
+  endif()
+endfunction()

@@ -1,0 +1,8 @@
+# SPDX-License-Identifier: Apache-2.0
+# Dependency order: core -> dq -> config -> kinematics -> control; testing is test-only support.
+add_subdirectory(core)
+add_subdirectory(dq)
+add_subdirectory(testing)
+add_subdirectory(config)
+add_subdirectory(kinematics)
+add_subdirectory(control)

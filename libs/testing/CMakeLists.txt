@@ -1,0 +1,9 @@
+# SPDX-License-Identifier: Apache-2.0
+# duet::testing — compare helpers, seeded RNG, finite differences (test-only).
+duet_add_library(NAME testing SRCS src/random.cpp DEPS duet::dq GTest::gtest)
+# The allocation counter replaces malloc/operator new process-wide: link it only into the test that
+# proves the hot paths allocate nothing.
+add_library(duet_alloc_counter STATIC src/alloc_counter.cpp)
+target_include_directories(duet_alloc_counter PUBLIC include)
+duet_target_defaults(duet_alloc_counter)
+add_library(duet::alloc_counter ALIAS duet_alloc_counter)
