@@ -44,7 +44,7 @@ inline ::testing::AssertionResult compare_dq(const dq::DualQuaternion& a, const 
       stmt;                                                                                        \
       ADD_FAILURE() << "expected " #ExType " from: " #stmt;                                        \
     } catch (const ExType& e__) {                                                                  \
-      for (const std::string& s__ : {__VA_ARGS__}) {                                               \
+      for (const std::string& s__ : std::initializer_list<std::string>{__VA_ARGS__}) {                                               \
         EXPECT_NE(std::string(e__.what()).find(s__), std::string::npos)                            \
             << "message \"" << e__.what() << "\" lacks \"" << s__ << "\"";                         \
       }                                                                                            \

@@ -1,0 +1,217 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "duet/cfg/yaml_proto.hpp"
+
+#include <google/protobuf/descriptor.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "duet/cfg/expression.hpp"
+#include "duet/error.hpp"
+
+namespace duet::cfg {
+namespace {
+
+namespace pb = google::protobuf;
+
+std::string where(const std::string& origin, const YAML::Node& node, const std::string& path) {
+  std::ostringstream s;
+  s << origin;
+  const YAML::Mark m = node.Mark();
+  if (m.line >= 0) s << ':' << (m.line + 1) << ':' << (m.column + 1);
+  s << ": " << (path.empty() ? "(top level)" : path);
+  return s.str();
+}
+
+[[noreturn]] void fail(const std::string& origin, const YAML::Node& node, const std::string& path,
+                       const std::string& what) {
+  throw ConfigError(where(origin, node, path) + ": " + what);
+}
+
+std::string shown(const YAML::Node& node) {
+  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  if (node.IsSequence()) return "a list";
+  if (node.IsMap()) return "a mapping";
+  return "nothing";
+}
+
+std::string type_name(const pb::FieldDescriptor* f) {
+  switch (f->cpp_type()) {
+    case pb::FieldDescriptor::CPPTYPE_DOUBLE:
+    case pb::FieldDescriptor::CPPTYPE_FLOAT: return "a finite number";
+    case pb::FieldDescriptor::CPPTYPE_INT32:
+    case pb::FieldDescriptor::CPPTYPE_INT64: return "an integer";
+    case pb::FieldDescriptor::CPPTYPE_UINT32:
+    case pb::FieldDescriptor::CPPTYPE_UINT64: return "a non-negative integer";
+    case pb::FieldDescriptor::CPPTYPE_BOOL: return "true or false";
+    case pb::FieldDescriptor::CPPTYPE_STRING: return "a string";
+    case pb::FieldDescriptor::CPPTYPE_ENUM: {
+      std::string names;
+      const pb::EnumDescriptor* e = f->enum_type();
+      for (int i = 0; i < e->value_count(); ++i) {
+        if (e->value(i)->number() == 0) continue;
+        std::string n = e->value(i)->name();
+        for (char& c : n) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+        names += (names.empty() ? "" : "|") + n;
+      }
+      return "one of " + names;
+    }
+    case pb::FieldDescriptor::CPPTYPE_MESSAGE: return "a mapping";
+  }
+  return "?";
+}
+
+template <typename Int>
+Int parse_int(const std::string& origin, const YAML::Node& node, const std::string& path,
+              const pb::FieldDescriptor* f) {
+  const std::string& s = node.Scalar();
+  errno = 0;
+  char* end = nullptr;
+  if constexpr (std::is_signed_v<Int>) {
+    const long long v = std::strtoll(s.c_str(), &end, 10);
+    if (s.empty() || *end != '\0' || errno != 0 || v < std::numeric_limits<Int>::min() ||
+        v > std::numeric_limits<Int>::max())
+      fail(origin, node, path, "expected " + type_name(f) + " in range, got " + shown(node));
+    return static_cast<Int>(v);
+  } else {
+    const unsigned long long v = std::strtoull(s.c_str(), &end, 10);
+    if (s.empty() || s[0] == '-' || *end != '\0' || errno != 0 || v > std::numeric_limits<Int>::max())
+      fail(origin, node, path, "expected " + type_name(f) + " in range, got " + shown(node));
+    return static_cast<Int>(v);
+  }
+}
+
+double parse_double(const std::string& origin, const YAML::Node& node, const std::string& path) {
+  std::string lower = node.Scalar();
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos)
+    fail(origin, node, path, "expected a finite number, got " + shown(node));
+  const std::optional<double> v = evaluate_number(node.Scalar());
+  if (!v) fail(origin, node, path, "expected a number (or an expression like -pi/2), got " + shown(node));
+  if (!std::isfinite(*v)) fail(origin, node, path, "expected a finite number, got " + shown(node));
+  return *v;
+}
+
+void set_scalar(const YAML::Node& node, pb::Message& msg, const pb::FieldDescriptor* f, const std::string& origin,
+                const std::string& path) {
+  const pb::Reflection* r = msg.GetReflection();
+  const bool rep = f->is_repeated();
+  if (f->cpp_type() == pb::FieldDescriptor::CPPTYPE_MESSAGE) {
+    pb::Message* sub = rep ? r->AddMessage(&msg, f) : r->MutableMessage(&msg, f);
+    yaml_to_message(node, *sub, origin, path);
+    return;
+  }
+  if (!node.IsScalar()) fail(origin, node, path, "expected " + type_name(f) + ", got " + shown(node));
+  switch (f->cpp_type()) {
+    case pb::FieldDescriptor::CPPTYPE_DOUBLE: {
+      const double v = parse_double(origin, node, path);
+      rep ? r->AddDouble(&msg, f, v) : r->SetDouble(&msg, f, v);
+      break;
+    }
+    case pb::FieldDescriptor::CPPTYPE_FLOAT: {
+      const float v = static_cast<float>(parse_double(origin, node, path));
+      rep ? r->AddFloat(&msg, f, v) : r->SetFloat(&msg, f, v);
+      break;
+    }
+    case pb::FieldDescriptor::CPPTYPE_INT32: {
+      const auto v = parse_int<std::int32_t>(origin, node, path, f);
+      rep ? r->AddInt32(&msg, f, v) : r->SetInt32(&msg, f, v);
+      break;
+    }
+    case pb::FieldDescriptor::CPPTYPE_INT64: {
+      const auto v = parse_int<std::int64_t>(origin, node, path, f);
+      rep ? r->AddInt64(&msg, f, v) : r->SetInt64(&msg, f, v);
+      break;
+    }
+    case pb::FieldDescriptor::CPPTYPE_UINT32: {
+      const auto v = parse_int<std::uint32_t>(origin, node, path, f);
+      rep ? r->AddUInt32(&msg, f, v) : r->SetUInt32(&msg, f, v);
+      break;
+    }
+    case pb::FieldDescriptor::CPPTYPE_UINT64: {
+      const auto v = parse_int<std::uint64_t>(origin, node, path, f);
+      rep ? r->AddUInt64(&msg, f, v) : r->SetUInt64(&msg, f, v);
+      break;
+    }
+    case pb::FieldDescriptor::CPPTYPE_BOOL: {
+      const std::string& s = node.Scalar();
+      bool v = false;
+      if (s == "true" || s == "True" || s == "yes") v = true;
+      else if (s == "false" || s == "False" || s == "no") v = false;
+      else fail(origin, node, path, "expected true or false, got " + shown(node));
+      rep ? r->AddBool(&msg, f, v) : r->SetBool(&msg, f, v);
+      break;
+    }
+    case pb::FieldDescriptor::CPPTYPE_STRING: {
+      const std::string& v = node.Scalar();
+      rep ? r->AddString(&msg, f, v) : r->SetString(&msg, f, v);
+      break;
+    }
+    case pb::FieldDescriptor::CPPTYPE_ENUM: {
+      const pb::EnumDescriptor* e = f->enum_type();
+      const pb::EnumValueDescriptor* found = nullptr;
+      std::string want = node.Scalar();
+      for (char& c : want) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+      for (int i = 0; i < e->value_count(); ++i)
+        if (e->value(i)->number() != 0 && e->value(i)->name() == want) found = e->value(i);
+      if (!found) fail(origin, node, path, "expected " + type_name(f) + ", got " + shown(node));
+      rep ? r->AddEnum(&msg, f, found) : r->SetEnum(&msg, f, found);
+      break;
+    }
+    case pb::FieldDescriptor::CPPTYPE_MESSAGE: break;  // handled above
+  }
+}
+
+}  // namespace
+
+void yaml_to_message(const YAML::Node& node, pb::Message& msg, const std::string& origin, const std::string& path) {
+  if (node.IsNull()) return;  // an empty mapping
+  if (!node.IsMap()) fail(origin, node, path, "expected a mapping, got " + shown(node));
+  const pb::Descriptor* d = msg.GetDescriptor();
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const std::string key = it->first.as<std::string>();
+    const std::string sub = path.empty() ? key : path + "." + key;
+    const pb::FieldDescriptor* f = d->FindFieldByName(key);
+    if (f == nullptr) {
+      std::string keys;
+      for (int i = 0; i < d->field_count(); ++i) keys += (i ? ", " : "") + d->field(i)->name();
+      fail(origin, it->first, sub, "unknown key '" + key + "' (expected one of: " + keys + ")");
+    }
+    if (const pb::OneofDescriptor* o = f->containing_oneof()) {
+      const pb::FieldDescriptor* set = msg.GetReflection()->GetOneofFieldDescriptor(msg, o);
+      if (set != nullptr && set != f)
+        fail(origin, it->first, sub, "'" + key + "' and '" + set->name() + "' are alternatives (" + o->name() +
+                                         "); give only one");
+    }
+    const YAML::Node& value = it->second;
+    if (f->is_repeated()) {
+      if (!value.IsSequence()) fail(origin, value, sub, "expected a list of " + type_name(f) + ", got " + shown(value));
+      for (std::size_t i = 0; i < value.size(); ++i)
+        set_scalar(value[i], msg, f, origin, sub + "[" + std::to_string(i) + "]");
+    } else {
+      set_scalar(value, msg, f, origin, sub);
+    }
+  }
+}
+
+void parse_yaml(const std::string& text, pb::Message& msg, const std::string& origin) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(detail::concat(origin, ":", e.mark.line + 1, ":", e.mark.column + 1, ": invalid YAML: ", e.msg));
+  }
+  yaml_to_message(root, msg, origin);
+}
+
+void load_yaml_file(const std::string& path, pb::Message& msg) {
+  std::ifstream in(path);
+  if (!in.good()) throw ConfigError(path + ": cannot open file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  parse_yaml(ss.str(), msg, path);
+}
+
+}  // namespace duet::cfg

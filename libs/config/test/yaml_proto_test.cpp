@@ -1,0 +1,73 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "duet/cfg/yaml_proto.hpp"
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "duet/cfg/expression.hpp"
+#include "duet/config/robot.pb.h"
+#include "duet/testing/compare.hpp"
+
+namespace duet::cfg {
+namespace {
+
+using config::RobotDescription;
+
+TEST(Expression, ReadsNumbersAndSimpleMultiplesOfPi) {
+  EXPECT_EQ(evaluate_number("0.31"), 0.31);
+  EXPECT_EQ(evaluate_number("-1e-3"), -1e-3);
+  EXPECT_EQ(evaluate_number("pi"), std::numbers::pi);
+  EXPECT_EQ(evaluate_number("-pi/2"), -std::numbers::pi / 2);
+  EXPECT_EQ(evaluate_number(" 3*pi/4 "), 3 * std::numbers::pi / 4);
+  EXPECT_FALSE(evaluate_number("pi/x"));
+  EXPECT_FALSE(evaluate_number("2+2"));
+  EXPECT_FALSE(evaluate_number(""));
+}
+
+TEST(YamlProto, FillsNestedFieldsEnumsAndLists) {
+  RobotDescription r;
+  parse_yaml("name: arm\ndh:\n  convention: modified\n  theta: [0, pi/2]\n  d: [0.1, 0]\n  a: [0, 0]\n"
+             "  alpha: [-pi/2, 0]\n  joint_types: [revolute, prismatic]\n",
+             r, "t.yaml");
+  EXPECT_EQ(r.name(), "arm");
+  EXPECT_EQ(r.dh().convention(), config::MODIFIED);
+  ASSERT_EQ(r.dh().theta_size(), 2);
+  EXPECT_EQ(r.dh().theta(1), std::numbers::pi / 2);
+  EXPECT_EQ(r.dh().joint_types(1), config::PRISMATIC);
+}
+
+TEST(YamlProto, UnknownKeyNamesFileLinePathAndTheValidKeys) {
+  RobotDescription r;
+  DUET_EXPECT_THROWS_MESSAGE(parse_yaml("name: a\ndh:\n  convnetion: standard\n", r, "robots/x.yaml"), ConfigError,
+                             "robots/x.yaml:3:3: dh.convnetion", "unknown key 'convnetion'", "convention");
+}
+
+TEST(YamlProto, BadNumberNamesTheListIndexAndValue) {
+  RobotDescription r;
+  DUET_EXPECT_THROWS_MESSAGE(parse_yaml("dh:\n  alpha: [0, 1, pi/x]\n", r, "f.yaml"), ConfigError, "f.yaml:2:",
+                             "dh.alpha[2]", "expected a number", "'pi/x'");
+  DUET_EXPECT_THROWS_MESSAGE(parse_yaml("dh:\n  d: [.nan]\n", r, "f.yaml"), ConfigError, "dh.d[0]",
+                             "finite number");
+}
+
+TEST(YamlProto, WrongShapesAndEnumsAreErrors) {
+  RobotDescription r;
+  DUET_EXPECT_THROWS_MESSAGE(parse_yaml("dh:\n  alpha: 3\n", r, "f.yaml"), ConfigError, "dh.alpha",
+                             "expected a list");
+  DUET_EXPECT_THROWS_MESSAGE(parse_yaml("dh: [1, 2]\n", r, "f.yaml"), ConfigError, "dh", "expected a mapping");
+  DUET_EXPECT_THROWS_MESSAGE(parse_yaml("dh:\n  convention: sideways\n", r, "f.yaml"), ConfigError,
+                             "dh.convention", "standard|modified", "'sideways'");
+  DUET_EXPECT_THROWS_MESSAGE(parse_yaml("dh: {}\nurdf: {file: a}\n", r, "f.yaml"), ConfigError, "urdf",
+                             "alternatives");
+  DUET_EXPECT_THROWS_MESSAGE(parse_yaml("name: [\n", r, "f.yaml"), ConfigError, "f.yaml:", "invalid YAML");
+}
+
+TEST(YamlProto, MissingFileIsAConfigError) {
+  RobotDescription r;
+  DUET_EXPECT_THROWS_MESSAGE(load_yaml_file("/nonexistent/robot.yaml", r), ConfigError, "/nonexistent/robot.yaml",
+                             "cannot open");
+}
+
+}  // namespace
+}  // namespace duet::cfg

@@ -1,0 +1,101 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "duet/kin/urdf_chain.hpp"
+
+#include <urdf_parser/urdf_parser.h>
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include "duet/error.hpp"
+
+namespace duet::kin {
+
+using dq::DualQuaternion;
+
+namespace {
+
+DualQuaternion to_dq(const urdf::Pose& pose) {
+  dq::Quaternion r{pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z};
+  r = (1.0 / dq::norm(r)) * r;
+  return dq::from_rotation_translation(r, {0.0, pose.position.x, pose.position.y, pose.position.z});
+}
+
+}  // namespace
+
+SerialChain urdf_chain_from_string(const std::string& xml, const std::string& origin, const std::string& base_link,
+                                   const std::string& tip_link, const DualQuaternion& reference_frame,
+                                   const DualQuaternion& effector) {
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
+  DUET_THROW_UNLESS(ModelError, model != nullptr, origin, ": not a valid URDF (urdfdom could not parse it)");
+  DUET_THROW_UNLESS(ModelError, model->getLink(base_link) != nullptr, origin, ": base_link '", base_link,
+                    "' is not a link of robot '", model->getName(), "'");
+  DUET_THROW_UNLESS(ModelError, model->getLink(tip_link) != nullptr, origin, ": tip_link '", tip_link,
+                    "' is not a link of robot '", model->getName(), "'");
+  // Walk from the tip up to the base.
+  std::vector<urdf::JointConstSharedPtr> path;
+  for (urdf::LinkConstSharedPtr link = model->getLink(tip_link); link->name != base_link;) {
+    const urdf::JointConstSharedPtr j = link->parent_joint;
+    DUET_THROW_UNLESS(ModelError, j != nullptr, origin, ": base_link '", base_link,
+                      "' is not an ancestor of tip_link '", tip_link, "'");
+    path.push_back(j);
+    link = model->getLink(j->parent_link_name);
+  }
+  std::reverse(path.begin(), path.end());
+
+  std::vector<Joint> joints;
+  DualQuaternion fixed = DualQuaternion::identity();  // fixed joints since the last moving one
+  for (const urdf::JointConstSharedPtr& uj : path) {
+    const DualQuaternion o = to_dq(uj->parent_to_joint_origin_transform);
+    if (uj->type == urdf::Joint::FIXED) {
+      fixed = fixed * o;
+      continue;
+    }
+    Joint j;
+    j.name = uj->name;
+    switch (uj->type) {
+      case urdf::Joint::REVOLUTE:
+      case urdf::Joint::CONTINUOUS:
+        j.type = JointType::kRevolute;
+        break;
+      case urdf::Joint::PRISMATIC:
+        j.type = JointType::kPrismatic;
+        break;
+      default:
+        throw ModelError(detail::concat(origin, ": joint '", uj->name,
+                                        "' is floating or planar; only fixed, revolute, continuous and "
+                                        "prismatic joints can be part of a serial chain"));
+    }
+    j.pre = fixed * o;
+    fixed = DualQuaternion::identity();
+    j.axis = Vector3d(uj->axis.x, uj->axis.y, uj->axis.z);
+    DUET_THROW_UNLESS(ModelError, j.axis.norm() > 1e-9, origin, ": joint '", uj->name, "' has a zero axis");
+    j.axis.normalize();
+    if (uj->limits) {
+      if (uj->type != urdf::Joint::CONTINUOUS) {
+        j.limits.lower = uj->limits->lower;
+        j.limits.upper = uj->limits->upper;
+      }
+      if (uj->limits->velocity > 0.0) j.limits.velocity = uj->limits->velocity;
+    }
+    joints.push_back(std::move(j));
+  }
+  DUET_THROW_UNLESS(ModelError, !joints.empty(), origin, ": no moving joint between '", base_link, "' and '",
+                    tip_link, "'");
+  try {
+    return SerialChain(origin, std::move(joints), reference_frame, fixed * effector);
+  } catch (const ArgumentError& e) {
+    throw ModelError(e.what());
+  }
+}
+
+SerialChain load_urdf_chain(const std::string& path, const std::string& base_link, const std::string& tip_link,
+                            const DualQuaternion& reference_frame, const DualQuaternion& effector) {
+  std::ifstream in(path);
+  DUET_THROW_UNLESS(ModelError, in.good(), path, ": cannot open URDF file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return urdf_chain_from_string(ss.str(), path, base_link, tip_link, reference_frame, effector);
+}
+
+}  // namespace duet::kin

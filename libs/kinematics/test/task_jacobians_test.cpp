@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "duet/kin/task_jacobians.hpp"
+
+#include <gtest/gtest.h>
+
+#include "duet/testing/compare.hpp"
+#include "duet/testing/finite_difference.hpp"
+#include "duet/testing/random.hpp"
+#include "test_robots.hpp"
+
+namespace duet::kin {
+namespace {
+
+using duet::testing::compare_matrices;
+using duet::testing::kFdTolerance;
+using duet::testing::numerical_jacobian;
+
+class TaskJacobians : public ::testing::TestWithParam<int> {
+ protected:
+  SerialChain chain = GetParam() == 0 ? test::lwr4() : test::mixed_chain(DhConvention::kModified);
+};
+
+TEST_P(TaskJacobians, TranslationJacobianMatchesFiniteDifferences_Eq3_14) {
+  duet::testing::Rng rng;
+  SCOPED_TRACE(rng.describe());
+  for (int s = 0; s < 50; ++s) {
+    const Eigen::VectorXd q = rng.vector(chain.dof(), -3, 3);
+    const auto f = [&](const Eigen::VectorXd& v) { return dq::translation(chain.fkm(v)).vec4(); };
+    EXPECT_TRUE(compare_matrices(translation_jacobian(chain.pose_jacobian(q), chain.fkm(q)),
+                                 numerical_jacobian<4>(f, q), kFdTolerance));
+  }
+}
+
+TEST_P(TaskJacobians, RotationJacobianMatchesFiniteDifferences_Remark3_3) {
+  duet::testing::Rng rng;
+  SCOPED_TRACE(rng.describe());
+  for (int s = 0; s < 50; ++s) {
+    const Eigen::VectorXd q = rng.vector(chain.dof(), -3, 3);
+    const auto f = [&](const Eigen::VectorXd& v) { return chain.fkm(v).p.vec4(); };
+    EXPECT_TRUE(compare_matrices(rotation_jacobian(chain.pose_jacobian(q)), numerical_jacobian<4>(f, q), kFdTolerance));
+  }
+}
+
+TEST_P(TaskJacobians, SquaredDistanceJacobianMatchesFiniteDifferences_Eq3_59) {
+  duet::testing::Rng rng;
+  SCOPED_TRACE(rng.describe());
+  for (int s = 0; s < 50; ++s) {
+    const Eigen::VectorXd q = rng.vector(chain.dof(), -3, 3);
+    const auto f = [&](const Eigen::VectorXd& v) {
+      Eigen::Matrix<double, 1, 1> d;
+      d << dq::squared_norm(dq::translation(chain.fkm(v)));
+      return d;
+    };
+    EXPECT_TRUE(compare_matrices(distance_jacobian(chain.pose_jacobian(q), chain.fkm(q)), numerical_jacobian<1>(f, q),
+                                 kFdTolerance));
+  }
+}
+
+TEST_P(TaskJacobians, ConjugateJacobianMatchesFiniteDifferences_Eq3_13) {
+  duet::testing::Rng rng;
+  const Eigen::VectorXd q = rng.vector(chain.dof(), -3, 3);
+  const auto f = [&](const Eigen::VectorXd& v) { return dq::conj(chain.fkm(v)).vec8(); };
+  EXPECT_TRUE(compare_matrices(conjugate_jacobian(chain.pose_jacobian(q)), numerical_jacobian<8>(f, q), kFdTolerance));
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, TaskJacobians, ::testing::Values(0, 1));
+
+}  // namespace
+}  // namespace duet::kin
