@@ -5,4 +5,3 @@ add_library(duet::ctrl ALIAS duet_control)
 duet_add_test(NAME control_test
   SRCS test/pseudo_inverse_test.cpp test/primitives_test.cpp test/task_solver_test.cpp
   DEPS duet::control)
-target_compile_definitions(control_test PRIVATE DUET_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")

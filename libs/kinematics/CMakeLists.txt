@@ -12,6 +12,3 @@ duet_add_test(NAME kinematics_test
        test/coupled_chain_test.cpp test/object_manipulation_test.cpp test/urdf_chain_test.cpp
        test/robot_description_test.cpp test/whole_body_test.cpp
   DEPS duet::kinematics)
-if(TARGET kinematics_test)
-  target_compile_definitions(kinematics_test PRIVATE DUET_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
-endif()

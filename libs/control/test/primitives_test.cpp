@@ -6,15 +6,13 @@
 #include "duet/kin/robot_description.hpp"
 #include "duet/testing/compare.hpp"
 #include "duet/testing/finite_difference.hpp"
+#include "duet/testing/paths.hpp"
 #include "duet/testing/random.hpp"
 
 namespace duet::ctrl {
 namespace {
 
-std::string lwr4_file() {
-  const char* s = std::getenv("DUET_SOURCE_DIR");
-  return std::string(s ? s : DUET_SOURCE_DIR_FALLBACK) + "/config/robots/kuka_lwr4.yaml";
-}
+std::string lwr4_file() { return duet::testing::source_path("config/robots/kuka_lwr4.yaml"); }
 
 class Primitive : public ::testing::TestWithParam<PrimitiveKind> {};
 

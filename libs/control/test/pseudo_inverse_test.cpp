@@ -5,6 +5,7 @@
 
 #include "duet/kin/robot_description.hpp"
 #include "duet/testing/compare.hpp"
+#include "duet/testing/paths.hpp"
 #include "duet/testing/random.hpp"
 
 namespace duet::ctrl {
@@ -51,9 +52,7 @@ TEST(DampedLeastSquares, IsTheClosedForm_Eq4_13) {
 TEST(DampedLeastSquares, StaysBoundedAtASingularity) {
   // LWR 4 at q = 0 is stretched straight up (singular). The pseudo-inverse of a slightly perturbed
   // configuration blows up; DLS does not.
-  const kin::SerialChain arm = kin::load_robot(std::string(std::getenv("DUET_SOURCE_DIR") ? std::getenv("DUET_SOURCE_DIR")
-                                                                                        : DUET_SOURCE_DIR_FALLBACK) +
-                                               "/config/robots/kuka_lwr4.yaml");
+  const kin::SerialChain arm = kin::load_robot(duet::testing::source_path("config/robots/kuka_lwr4.yaml"));
   Eigen::VectorXd q = Eigen::VectorXd::Zero(7);
   q[3] = 1e-7;
   const MatrixXt J = arm.pose_jacobian(q);

@@ -6,6 +6,7 @@
 #include "duet/kin/cdts.hpp"
 #include "duet/kin/robot_description.hpp"
 #include "duet/testing/compare.hpp"
+#include "duet/testing/paths.hpp"
 #include "duet/testing/random.hpp"
 
 namespace duet::ctrl {
@@ -13,10 +14,7 @@ namespace {
 
 using duet::testing::compare_matrices;
 
-kin::SerialChain lwr4() {
-  const char* s = std::getenv("DUET_SOURCE_DIR");
-  return kin::load_robot(std::string(s ? s : DUET_SOURCE_DIR_FALLBACK) + "/config/robots/kuka_lwr4.yaml");
-}
+kin::SerialChain lwr4() { return kin::load_robot(duet::testing::source_path("config/robots/kuka_lwr4.yaml")); }
 
 // Example 3.2: one LWR 4 to a dual-position set-point with the discrete law (3.55), K = λ I.
 double setpoint_error_after(double gain, int steps) {

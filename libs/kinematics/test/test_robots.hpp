@@ -6,14 +6,11 @@
 
 #include "duet/kin/robot_description.hpp"
 #include "duet/kin/serial_chain.hpp"
+#include "duet/testing/paths.hpp"
 
 namespace duet::kin::test {
 
-inline std::string source_dir() {
-  const char* s = std::getenv("DUET_SOURCE_DIR");
-  return s ? s : DUET_SOURCE_DIR_FALLBACK;
-}
-inline std::string robot_file(const std::string& name) { return source_dir() + "/config/robots/" + name; }
+inline std::string robot_file(const std::string& name) { return duet::testing::source_path("config/robots/" + name); }
 inline SerialChain lwr4() { return load_robot(robot_file("kuka_lwr4.yaml")); }
 inline SerialChain hoap3_left() { return load_robot(robot_file("hoap3_left_arm.yaml")); }
 
