@@ -1,1 +1,2 @@
-# filled later
+# SPDX-License-Identifier: Apache-2.0
+add_subdirectory(duet)

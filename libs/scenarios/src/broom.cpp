@@ -141,6 +141,7 @@ set xlabel 'step'; set ylabel 'deg'
 plot aug u 1:34 w l lw 2 lc rgb '#2ca02c' t 'augmented', pri u 1:34 w l lw 2 lc rgb 'black' t 'prioritized'
 set output dir.'/fig29_relative_translation.png'
 set terminal pngcairo size 1400,450 font 'sans,10'
+set ylabel 'mm'
 set multiplot layout 1,3 title 'Fig. 29 — deviation of the relative translation (mm)'
 do for [i=0:2] { set title sprintf('%s axis', i==0?'x':(i==1?'y':'z')); plot aug u 1:(column(30+i)) w l lw 2 lc rgb '#2ca02c' t 'augmented', pri u 1:(column(30+i)) w l lw 2 lc rgb 'black' t 'prioritized' }
 unset multiplot

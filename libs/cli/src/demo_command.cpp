@@ -1,0 +1,85 @@
+// SPDX-License-Identifier: Apache-2.0
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+#include <ostream>
+
+#include "duet/cli/commands.hpp"
+#include "duet/error.hpp"
+#include "duet/scenarios/broom.hpp"
+
+namespace duet::cli {
+namespace {
+
+std::string find_config(const std::string& rel) {
+  // Run from the source tree, or from anywhere with DUET_SOURCE_DIR set.
+  if (const char* s = std::getenv("DUET_SOURCE_DIR")) return std::string(s) + "/" + rel;
+  for (std::filesystem::path p = std::filesystem::current_path(); !p.empty(); p = p.parent_path()) {
+    if (std::filesystem::exists(p / rel)) return (p / rel).string();
+    if (p == p.parent_path()) break;
+  }
+  return DUET_SOURCE_DIR_FALLBACK "/" + rel;
+}
+
+int broom(const std::vector<std::string>& args, std::ostream& out) {
+  scen::BroomOptions o;
+  o.body_file = find_config("config/robots/broom_two_lwr4.yaml");
+  std::string dir = "out/broom";
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    DUET_THROW_UNLESS(ConfigError, i + 1 < args.size(), args[i], ": missing value");
+    if (args[i] == "--out") dir = args[++i];
+    else if (args[i] == "--gain") o.gain = std::stod(args[++i]);
+    else if (args[i] == "--steps") o.steps_per_phase = std::stoi(args[++i]);
+    else throw ConfigError("unknown argument '" + args[i] + "' (expected --out, --gain, --steps)");
+  }
+  DUET_THROW_UNLESS(ConfigError, o.gain > 0 && o.gain <= 1 && o.steps_per_phase > 0, "--gain must be in (0, 1] and --steps > 0");
+  const double deg = 180.0 / std::numbers::pi;
+  char line[256];
+  out << "Broom task (examples 3.4-3.5): two KUKA LWR 4, x_a,d = x_a0 (x) (cos(pi/16) + j sin(pi/16)) and back,\n"
+      << "relative pose held. Gain " << o.gain << ", " << o.steps_per_phase << " steps per phase, exact J_a.\n\n"
+      << "case                          law           peak |dp_r| [mm]  peak angle [deg]  final |e_a|\n";
+  for (const int joints : {7, 5}) {
+    o.active_joints_per_arm = joints;
+    const scen::BroomRun aug = scen::run_broom(o, scen::BroomLaw::kAugmented);
+    const scen::BroomRun pri = scen::run_broom(o, scen::BroomLaw::kPrioritized);
+    const std::string sub = dir + (joints == 7 ? "/seven_joints" : "/wrists_held");
+    const std::vector<std::string> files = scen::write_broom_report(aug, pri, sub);
+    for (const scen::BroomRun* r : {&aug, &pri}) {
+      std::snprintf(line, sizeof line, "%-29s %-13s %16.3f  %16.4f  %11.2e\n",
+                    joints == 7 ? "thesis set-up (7 joints/arm)" : "wrists held (5 joints/arm)",
+                    r->law == scen::BroomLaw::kAugmented ? "augmented" : "prioritized",
+                    1e3 * r->peak_translation_deviation, deg * r->peak_angle_deviation, r->final_absolute_error);
+      out << line;
+    }
+    std::snprintf(line, sizeof line, "%-29s ratio aug/pri %16.1f  %16.1f\n", "",
+                  aug.peak_translation_deviation / pri.peak_translation_deviation,
+                  aug.peak_angle_deviation / pri.peak_angle_deviation);
+    out << line;
+    out << "  wrote:";
+    for (const std::string& f : files) out << ' ' << f;
+    out << '\n';
+  }
+  out << "\nThesis (figs. 28-29): augmented 27 mm / 0.4 deg, prioritized about 1 mm / 0.025 deg.\n"
+      << "With 7 joints per arm the 12-dimensional task is feasible and both laws keep x_r alike (see README).\n";
+  return 0;
+}
+
+}  // namespace
+
+int demo_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  try {
+    if (args.empty() || args[0] != "broom") {
+      err << "duet demo: expected 'broom' (the only demo so far)\n";
+      return 2;
+    }
+    return broom(std::vector<std::string>(args.begin() + 1, args.end()), out);
+  } catch (const ConfigError& e) {
+    err << "duet demo: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    err << "duet demo: " << e.what() << '\n';
+    return 1;
+  }
+}
+
+}  // namespace duet::cli
