@@ -12,3 +12,8 @@ duet_add_test(NAME kinematics_test
        test/coupled_chain_test.cpp test/object_manipulation_test.cpp test/urdf_chain_test.cpp
        test/robot_description_test.cpp test/whole_body_test.cpp
   DEPS duet::kinematics)
+duet_add_test(NAME kinematics_kdl_test SRCS test/kdl_agreement_test.cpp DEPS duet::kinematics ${orocos_kdl_LIBRARIES})
+if(TARGET kinematics_kdl_test)
+  target_include_directories(kinematics_kdl_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+endif()
+duet_add_test(NAME kinematics_allocation_test SRCS test/allocation_test.cpp DEPS duet::kinematics duet::alloc_counter)

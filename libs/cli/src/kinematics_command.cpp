@@ -137,7 +137,10 @@ int kinematics_command(const std::vector<std::string>& args, std::istream& in, s
     }
     return 0;
   } catch (const Error& e) {
-    err << "duet kinematics: " << e.what() << '\n';
+    std::string msg = e.what();  // one line, whatever the parser put in its message
+    for (char& c : msg)
+      if (c == '\n' || c == '\r') c = ' ';
+    err << "duet kinematics: " << msg << '\n';
     return 2;
   }
 }
