@@ -1,1 +1,14 @@
-
+# SPDX-License-Identifier: Apache-2.0
+# Google Benchmark with KDL in the same binary (same LWR 4, same random configurations), printing ratios.
+find_package(benchmark REQUIRED)
+add_executable(duet_bench_kinematics kinematics_bench.cpp)
+target_link_libraries(duet_bench_kinematics PRIVATE duet::control duet::kinematics benchmark::benchmark
+                      ${orocos_kdl_LIBRARIES})
+target_include_directories(duet_bench_kinematics SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+target_compile_definitions(duet_bench_kinematics PRIVATE DUET_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
+duet_target_defaults(duet_bench_kinematics)
+if(DUET_BUILD_TESTS)
+  # Smoke run only (it must start and finish); timing is never asserted in tests.
+  add_test(NAME bench_kinematics_smoke COMMAND duet_bench_kinematics --benchmark_min_time=0.001 --no-summary)
+  set_tests_properties(bench_kinematics_smoke PROPERTIES LABELS bench ENVIRONMENT "DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()

@@ -1,77 +1,166 @@
 // SPDX-License-Identifier: Apache-2.0
+// The Jacobians are computed column by column with dual-quaternion products — H⁺(a) H⁻(b) vec c is a·c·b —
+// which avoids 8×8 matrix products on dynamically sized Jacobians (4× faster at 14 DOF, see bench/).
 #include "duet/kin/cdts.hpp"
 
-#include "duet/dq/hamilton.hpp"
 #include "duet/error.hpp"
-#include "duet/kin/task_jacobians.hpp"
 
 namespace duet::kin {
 
 using dq::DualQuaternion;
 using dq::Quaternion;
 
-Jacobian8 relative_pose_jacobian(const DualQuaternion& x1, const Jacobian8& J1, const DualQuaternion& x2,
-                                 const Jacobian8& J2) {
-  DUET_THROW_UNLESS(ArgumentError, J1.cols() == J2.cols(), "relative_pose_jacobian: J1 has ", J1.cols(),
-                    " columns, J2 has ", J2.cols(), "; expected the same joint vector");
-  return dq::hplus8(dq::conj(x2)) * J1 + dq::hminus8(x1) * dq::c8() * J2;
-}
-
 namespace {
 
-// Derivative of s = r^{1/2} given ṙ (columns of Jr, 4 × n): solve (H⁻(s) + H⁺(s)) ṡ = ṙ.
-// H⁻(s) + H⁺(s) = 2 [a −bᵀ; b a I] with s = a + b; for unit s its inverse applied to c = (c0, cv) is
-// ṡ0 = (a c0 + b·cv)/2, ṡv = (cv/2 − b ṡ0)/a.
-Jacobian4 half_rotation_jacobian(const Quaternion& s, const Jacobian4& Jr) {
-  const double a = s.w;
-  DUET_THROW_UNLESS(ArgumentError, std::abs(a) > 1e-12,
-                    "absolute_pose_jacobian: relative rotation of 2π (Re r_r^{1/2} = ", a,
-                    "): the thesis square-root branch has no derivative here; use SqrtBranch::kShort");
-  const Eigen::Vector3d b(s.x, s.y, s.z);
-  Jacobian4 Js(4, Jr.cols());
-  for (int i = 0; i < Jr.cols(); ++i) {
-    const double c0 = Jr(0, i);
-    const Eigen::Vector3d cv = Jr.col(i).tail<3>();
-    const double s0 = 0.5 * (a * c0 + b.dot(cv));
-    Js(0, i) = s0;
-    Js.col(i).tail<3>() = (0.5 * cv - b * s0) / a;
-  }
-  return Js;
+inline DualQuaternion col_dq(const Jacobian8& J, int i) {
+  const double* c = J.data() + 8 * i;  // column-major, 8 rows
+  return {{c[0], c[1], c[2], c[3]}, {c[4], c[5], c[6], c[7]}};
+}
+inline void set_col(Jacobian8& J, int i, const DualQuaternion& x) {
+  double* c = J.data() + 8 * i;
+  c[0] = x.p.w, c[1] = x.p.x, c[2] = x.p.y, c[3] = x.p.z;
+  c[4] = x.d.w, c[5] = x.d.x, c[6] = x.d.y, c[7] = x.d.z;
+}
+inline bool is_zero(const DualQuaternion& x) { return x == DualQuaternion{}; }
+
+void check_cols(const Jacobian8& J1, const Jacobian8& J2, const char* who) {
+  DUET_THROW_UNLESS(ArgumentError, J1.cols() == J2.cols(), who, ": J1 has ", J1.cols(), " columns, J2 has ",
+                    J2.cols(), "; expected the same joint vector");
 }
 
-Jacobian8 absolute_from_half(const DualQuaternion& x2, const Jacobian8& J2, const DualQuaternion& xr,
-                             const Jacobian8& Jr, const DualQuaternion& s, const Jacobian4& Js) {
-  // D(s) = ¼ p_r P(s)  =>  J_{D(s)} = ¼ (H⁻(P(s)) J_{p_r} + H⁺(p_r) J_{P(s)}).
-  const Jacobian4 Jpr = translation_jacobian(Jr, xr);
-  const Quaternion pr = dq::translation(xr);
-  Jacobian8 Jhalf(8, Jr.cols());
-  Jhalf.topRows<4>() = Js;
-  Jhalf.bottomRows<4>() = 0.25 * (dq::hminus4(s.p) * Jpr + dq::hplus4(pr) * Js);
-  return dq::hminus8(s) * J2 + dq::hplus8(x2) * Jhalf;
+// Column i of J_r: vec(x2* ẋ1 + ẋ2* x1) for the unit-rate motion of joint i (3.15).
+inline DualQuaternion relative_col(const DualQuaternion& x1, const DualQuaternion& x2c, const DualQuaternion& c1,
+                                   const DualQuaternion& c2) {
+  DualQuaternion r{};
+  if (!is_zero(c1)) r = x2c * c1;
+  if (!is_zero(c2)) r = r + dq::conj(c2) * x1;
+  return r;
+}
+
+// ṡ from ṙ_r: (H⁻(s) + H⁺(s)) ṡ = ṙ_r, closed form for unit s = a + b (see header).
+inline Quaternion half_rotation_rate(const Quaternion& s, const Quaternion& rdot) {
+  const double s0 = 0.5 * (s.w * rdot.w + s.x * rdot.x + s.y * rdot.y + s.z * rdot.z);
+  const double inv_a = 1.0 / s.w;
+  return {s0, (0.5 * rdot.x - s.x * s0) * inv_a, (0.5 * rdot.y - s.y * s0) * inv_a, (0.5 * rdot.z - s.z * s0) * inv_a};
+}
+
+enum class HalfRate { kExact, kThesis };
+
+// What every column of J_a needs: x_r (possibly flipped to −x_r for the short branch), its root s, p_r.
+struct HalfRoot {
+  DualQuaternion xr, s;
+  Quaternion pr, rr_conj, sc;
+  double sign;
+};
+
+HalfRoot half_root(const DualQuaternion& x1, const DualQuaternion& x2, bool short_branch, HalfRate mode) {
+  HalfRoot h;
+  h.xr = relative_pose(x1, x2);
+  h.sign = short_branch && h.xr.p.w < 0.0 ? -1.0 : 1.0;
+  if (h.sign < 0.0) h.xr = -h.xr;
+  h.s = dq::pow(h.xr, 0.5);
+  if (mode == HalfRate::kExact) {
+    DUET_THROW_UNLESS(ArgumentError, std::abs(h.s.p.w) > 1e-12,
+                      "absolute_pose_jacobian: relative rotation of 2π (Re r_r^{1/2} = ", h.s.p.w,
+                      "): the thesis square-root branch has no derivative here; use SqrtBranch::kShort");
+  }
+  h.pr = dq::translation(h.xr);
+  h.rr_conj = dq::conj(h.xr.p);
+  h.sc = dq::conj(h.s.p);
+  return h;
+}
+
+// Column of J_a from the column cr of J_r (unflipped) and the column c2 of J2.
+inline DualQuaternion absolute_col(const HalfRoot& h, const DualQuaternion& x2, const DualQuaternion& cr_raw,
+                                   const DualQuaternion& c2, HalfRate mode) {
+  const DualQuaternion cr = h.sign > 0.0 ? cr_raw : -cr_raw;  // ẋ of the root's argument
+  Quaternion pdot = 2.0 * (cr.d * h.rr_conj + h.xr.d * dq::conj(cr.p));  // ṗ_r = 2 (Ḋ P* + D Ṗ*) (3.14)
+  pdot.w = 0.0;
+  const Quaternion sdot = mode == HalfRate::kExact ? half_rotation_rate(h.s.p, cr.p) : 0.5 * (cr.p * h.sc);  // (3.20)
+  const DualQuaternion half{sdot, 0.25 * (pdot * h.s.p + h.pr * sdot)};  // D(s) = ¼ p_r P(s)
+  DualQuaternion col = x2 * half;
+  if (!is_zero(c2)) col = col + c2 * h.s;
+  return col;
+}
+
+Jacobian8 absolute_jacobian(const DualQuaternion& x1, const Jacobian8& J1, const DualQuaternion& x2,
+                            const Jacobian8& J2, bool short_branch, HalfRate mode) {
+  const HalfRoot h = half_root(x1, x2, short_branch, mode);
+  const DualQuaternion x2c = dq::conj(x2);
+  const int n = static_cast<int>(J1.cols());
+  Jacobian8 Ja(8, n);
+  for (int i = 0; i < n; ++i) {
+    const DualQuaternion c1 = col_dq(J1, i), c2 = col_dq(J2, i);
+    set_col(Ja, i, absolute_col(h, x2, relative_col(x1, x2c, c1, c2), c2, mode));
+  }
+  return Ja;
 }
 
 }  // namespace
 
+Jacobian8 relative_pose_jacobian(const DualQuaternion& x1, const Jacobian8& J1, const DualQuaternion& x2,
+                                 const Jacobian8& J2) {
+  check_cols(J1, J2, "relative_pose_jacobian");
+  const DualQuaternion x2c = dq::conj(x2);
+  const int n = static_cast<int>(J1.cols());
+  Jacobian8 Jr(8, n);
+  for (int i = 0; i < n; ++i) set_col(Jr, i, relative_col(x1, x2c, col_dq(J1, i), col_dq(J2, i)));
+  return Jr;
+}
+
 Jacobian8 absolute_pose_jacobian(const DualQuaternion& x1, const Jacobian8& J1, const DualQuaternion& x2,
                                  const Jacobian8& J2, dq::SqrtBranch branch) {
-  DualQuaternion xr = relative_pose(x1, x2);
-  Jacobian8 Jr = relative_pose_jacobian(x1, J1, x2, J2);
-  if (branch == dq::SqrtBranch::kShort && xr.p.w < 0.0) {
-    xr = -xr;  // the root is taken of −x_r, whose Jacobian is −J_r
-    Jr = -Jr;
-  }
-  const DualQuaternion s = dq::pow(xr, 0.5);
-  const Jacobian4 Js = half_rotation_jacobian(s.p, Jr.topRows<4>());
-  return absolute_from_half(x2, J2, xr, Jr, s, Js);
+  check_cols(J1, J2, "absolute_pose_jacobian");
+  return absolute_jacobian(x1, J1, x2, J2, branch == dq::SqrtBranch::kShort, HalfRate::kExact);
 }
 
 Jacobian8 absolute_pose_jacobian_thesis(const DualQuaternion& x1, const Jacobian8& J1, const DualQuaternion& x2,
                                         const Jacobian8& J2) {
-  const DualQuaternion xr = relative_pose(x1, x2);
-  const Jacobian8 Jr = relative_pose_jacobian(x1, J1, x2, J2);
-  const DualQuaternion s = dq::pow(xr, 0.5);
-  const Jacobian4 Js = 0.5 * dq::hminus4(dq::conj(s.p)) * Jr.topRows<4>();  // (3.20), approximate
-  return absolute_from_half(x2, J2, xr, Jr, s, Js);
+  check_cols(J1, J2, "absolute_pose_jacobian_thesis");
+  return absolute_jacobian(x1, J1, x2, J2, false, HalfRate::kThesis);
+}
+
+void cooperative_task_space(const DualQuaternion& x1, const Jacobian8& J1, const DualQuaternion& x2,
+                            const Jacobian8& J2, CdtsState& out, dq::SqrtBranch branch) {
+  check_cols(J1, J2, "cooperative_task_space");
+  const HalfRoot h = half_root(x1, x2, branch == dq::SqrtBranch::kShort, HalfRate::kExact);
+  const DualQuaternion x2c = dq::conj(x2);
+  out.x_r = relative_pose(x1, x2);
+  out.x_a = x2 * h.s;  // s is the root of the (possibly flipped) x_r, as absolute_pose() takes it
+  const int n = static_cast<int>(J1.cols());
+  out.J_r.resize(8, n);
+  out.J_a.resize(8, n);
+  for (int i = 0; i < n; ++i) {
+    const DualQuaternion c1 = col_dq(J1, i), c2 = col_dq(J2, i);
+    const DualQuaternion cr = relative_col(x1, x2c, c1, c2);
+    set_col(out.J_r, i, cr);
+    set_col(out.J_a, i, absolute_col(h, x2, cr, c2, HalfRate::kExact));
+  }
+}
+
+void two_arm_task_space(const DualQuaternion& x1, const Jacobian8& J1, const DualQuaternion& x2, const Jacobian8& J2,
+                        CdtsState& out, dq::SqrtBranch branch) {
+  const int n1 = static_cast<int>(J1.cols()), n2 = static_cast<int>(J2.cols());
+  DUET_THROW_UNLESS(ArgumentError, n1 + n2 <= kMaxBodyDof, "two_arm_task_space: ", n1 + n2, " joints exceed ",
+                    kMaxBodyDof);
+  const HalfRoot h = half_root(x1, x2, branch == dq::SqrtBranch::kShort, HalfRate::kExact);
+  const DualQuaternion x2c = dq::conj(x2);
+  out.x_r = relative_pose(x1, x2);
+  out.x_a = x2 * h.s;
+  out.J_r.resize(8, n1 + n2);
+  out.J_a.resize(8, n1 + n2);
+  const DualQuaternion zero{};
+  for (int i = 0; i < n1; ++i) {  // arm 1 moves: ẋ_r = x2* ẋ1
+    const DualQuaternion cr = x2c * col_dq(J1, i);
+    set_col(out.J_r, i, cr);
+    set_col(out.J_a, i, absolute_col(h, x2, cr, zero, HalfRate::kExact));
+  }
+  for (int i = 0; i < n2; ++i) {  // arm 2 moves: ẋ_r = ẋ2* x1
+    const DualQuaternion c2 = col_dq(J2, i);
+    const DualQuaternion cr = dq::conj(c2) * x1;
+    set_col(out.J_r, n1 + i, cr);
+    set_col(out.J_a, n1 + i, absolute_col(h, x2, cr, c2, HalfRate::kExact));
+  }
 }
 
 void embed_two_arms(const Jacobian8& J1, const Jacobian8& J2, Jacobian8& J1_ext, Jacobian8& J2_ext) {

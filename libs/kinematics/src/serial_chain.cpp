@@ -28,13 +28,44 @@ inline Quaternion rotate(const Quaternion& r, const Vector3d& v) {
           v.z() + r.w * tz + (r.x * ty - r.y * tx)};
 }
 
-// Motion of one joint at its (offset-corrected) variable.
-inline DualQuaternion motion(const Joint& j, double v) {
-  if (j.type == JointType::kRevolute) {
-    const double s = std::sin(0.5 * v);
-    return dq::dq_of({std::cos(0.5 * v), s * j.axis.x(), s * j.axis.y(), s * j.axis.z()});
+// x · motion(v) · post for one joint at its (offset-corrected) variable v. A revolute motion has no dual part
+// and, about z (every D-H joint), only two non-zero coefficients: x · r_z costs 16 multiplications instead of 48.
+// y · post with post = (1 + ε ½ t) r stored decomposed: y·t̂ is 12 multiplications, and · r_x(α) (every D-H
+// link ends with one) 16, instead of 48 for a general product.
+inline DualQuaternion times_post(const DualQuaternion& y, const Quaternion& t, const Quaternion& r, bool r_is_x) {
+  const Quaternion& a = y.p;
+  // y.d + ½ y.p t for a pure t
+  const Quaternion d{y.d.w - 0.5 * (a.x * t.x + a.y * t.y + a.z * t.z), y.d.x + 0.5 * (a.w * t.x + a.y * t.z - a.z * t.y),
+                     y.d.y + 0.5 * (a.w * t.y - a.x * t.z + a.z * t.x), y.d.z + 0.5 * (a.w * t.z + a.x * t.y - a.y * t.x)};
+  if (r_is_x) {
+    const double c = r.w, s = r.x;
+    const auto mx = [c, s](const Quaternion& q) {
+      return Quaternion{q.w * c - q.x * s, q.x * c + q.w * s, q.y * c + q.z * s, q.z * c - q.y * s};
+    };
+    return {mx(a), mx(d)};
   }
-  return {Quaternion::identity(), {0.0, 0.5 * v * j.axis.x(), 0.5 * v * j.axis.y(), 0.5 * v * j.axis.z()}};
+  return {a * r, d * r};
+}
+
+inline DualQuaternion advance(const DualQuaternion& x, const Joint& j, double v, bool axis_z, bool has_post,
+                              const Quaternion& post_t, const Quaternion& post_r, bool post_rx) {
+  DualQuaternion y;
+  if (j.type == JointType::kRevolute) {
+    double s, c;
+    ::sincos(0.5 * v, &s, &c);
+    if (axis_z) {
+      const auto mz = [c, s](const Quaternion& q) {
+        return Quaternion{q.w * c - q.z * s, q.x * c + q.y * s, q.y * c - q.x * s, q.z * c + q.w * s};
+      };
+      y = {mz(x.p), mz(x.d)};
+    } else {
+      const Quaternion r{c, s * j.axis.x(), s * j.axis.y(), s * j.axis.z()};
+      y = {x.p * r, x.d * r};
+    }
+  } else {
+    y = x * DualQuaternion{Quaternion::identity(), {0.0, 0.5 * v * j.axis.x(), 0.5 * v * j.axis.y(), 0.5 * v * j.axis.z()}};
+  }
+  return has_post ? times_post(y, post_t, post_r, post_rx) : y;
 }
 
 }  // namespace
@@ -61,6 +92,10 @@ SerialChain::SerialChain(std::string name, std::vector<Joint> joints, const dq::
     j.post = dq::normalize(j.post);
     has_pre_.push_back(is_identity(j.pre) ? 0 : 1);
     has_post_.push_back(is_identity(j.post) ? 0 : 1);
+    axis_z_.push_back(j.axis == Vector3d(0, 0, 1) ? 1 : 0);
+    post_t_.push_back(dq::translation(j.post));
+    post_r_.push_back(j.post.p);
+    post_rx_.push_back(j.post.p.y == 0.0 && j.post.p.z == 0.0 ? 1 : 0);
   }
   set_base(base);
   set_effector(effector);
@@ -102,6 +137,7 @@ void SerialChain::set_base(const dq::DualQuaternion& base) {
 void SerialChain::set_effector(const dq::DualQuaternion& effector) {
   dq::require_unit(effector, (name_ + ": effector").c_str(), dq::kConfigUnitTolerance);
   effector_ = dq::normalize(effector);
+  has_effector_ = !is_identity(effector_);
 }
 
 void SerialChain::check_q(const Eigen::Ref<const Eigen::VectorXd>& q) const {
@@ -119,35 +155,55 @@ dq::DualQuaternion SerialChain::forward(const Eigen::Ref<const Eigen::VectorXd>&
     const Joint& j = joints_[static_cast<std::size_t>(i)];
     if (has_pre_[static_cast<std::size_t>(i)]) x = x * j.pre;
     if (w != nullptr) {
-      w[i] = rotate(x.p, j.axis);
+      if (axis_z_[static_cast<std::size_t>(i)]) {  // r k r*: the third column of the rotation matrix
+        const Quaternion& r = x.p;
+        w[i] = {0.0, 2.0 * (r.x * r.z + r.w * r.y), 2.0 * (r.y * r.z - r.w * r.x), 1.0 - 2.0 * (r.x * r.x + r.y * r.y)};
+      } else {
+        w[i] = rotate(x.p, j.axis);
+      }
       p[i] = dq::translation(x);
     }
-    DualQuaternion m = motion(j, q[i] + j.offset);
-    if (has_post_[static_cast<std::size_t>(i)]) m = m * j.post;
-    x = x * m;
+    const std::size_t k = static_cast<std::size_t>(i);
+    x = advance(x, j, q[i] + j.offset, axis_z_[k] != 0, has_post_[k] != 0, post_t_[k], post_r_[k], post_rx_[k] != 0);
   }
   return x;
 }
 
+namespace {
+// a b for a pure quaternion a (12 multiplications instead of 16).
+inline Quaternion pure_mul(const Quaternion& a, const Quaternion& b) {
+  return {-a.x * b.x - a.y * b.y - a.z * b.z, a.x * b.w + a.y * b.z - a.z * b.y, -a.x * b.z + a.y * b.w + a.z * b.x,
+          a.x * b.y - a.y * b.x + a.z * b.w};
+}
+}  // namespace
+
 void SerialChain::columns(int links, const Quaternion* w, const Quaternion* p, const dq::DualQuaternion& x,
                           Jacobian8& J) const {
-  J.setZero(8, dof());
-  for (int i = 0; i < links; ++i) {
-    const Joint& j = joints_[static_cast<std::size_t>(i)];
-    DualQuaternion z;
-    if (j.type == JointType::kRevolute) {
-      z = {0.5 * w[i], 0.5 * dq::cross(p[i], w[i])};
+  if (links == dof()) {
+    J.resize(8, dof());
+  } else {
+    J.setZero(8, dof());
+  }
+  double* out = J.data();
+  for (int i = 0; i < links; ++i, out += 8) {
+    // column = vec8(z x): z = ½ (w + ε p × w) (revolute) or ½ ε w (prismatic); all parts pure.
+    Quaternion cp, cd;
+    if (joints_[static_cast<std::size_t>(i)].type == JointType::kRevolute) {
+      cp = pure_mul(w[i], x.p);
+      cd = pure_mul(w[i], x.d) + pure_mul(dq::cross(p[i], w[i]), x.p);
     } else {
-      z = {Quaternion{}, 0.5 * w[i]};
+      cp = Quaternion{};
+      cd = pure_mul(w[i], x.p);
     }
-    const DualQuaternion c = z * x;
-    J.col(i) << c.p.w, c.p.x, c.p.y, c.p.z, c.d.w, c.d.x, c.d.y, c.d.z;
+    out[0] = 0.5 * cp.w, out[1] = 0.5 * cp.x, out[2] = 0.5 * cp.y, out[3] = 0.5 * cp.z;
+    out[4] = 0.5 * cd.w, out[5] = 0.5 * cd.x, out[6] = 0.5 * cd.y, out[7] = 0.5 * cd.z;
   }
 }
 
 dq::DualQuaternion SerialChain::fkm(const Eigen::Ref<const Eigen::VectorXd>& q) const {
   check_q(q);
-  return forward(q, dof(), nullptr, nullptr) * effector_;
+  const DualQuaternion x = forward(q, dof(), nullptr, nullptr);
+  return has_effector_ ? x * effector_ : x;
 }
 
 dq::DualQuaternion SerialChain::fkm(const Eigen::Ref<const Eigen::VectorXd>& q, int to_link) const {
@@ -160,7 +216,8 @@ void SerialChain::fkm_and_jacobian(const Eigen::Ref<const Eigen::VectorXd>& q, d
                                    Jacobian8& J) const {
   check_q(q);
   std::array<Quaternion, kMaxChainDof> w, p;
-  x = forward(q, dof(), w.data(), p.data()) * effector_;
+  x = forward(q, dof(), w.data(), p.data());
+  if (has_effector_) x = x * effector_;
   columns(dof(), w.data(), p.data(), x, J);
 }
 

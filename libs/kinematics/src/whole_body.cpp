@@ -56,10 +56,12 @@ void WholeBody::evaluate(const BodyConfiguration& c, BodyKinematics& out, dq::Sq
   path[k] = {right_mount_, x_right, &J_right, base_dof_ + torso_dof_ + left_.dof()};
   compose_chain(std::span<const SubsystemBlock>(path.data(), k + 1), n, out.x2, out.J2);
 
-  out.x_r = relative_pose(out.x1, out.x2);
-  out.x_a = absolute_pose(out.x1, out.x2, branch);
-  out.J_r = relative_pose_jacobian(out.x1, out.J1, out.x2, out.J2);
-  out.J_a = absolute_pose_jacobian(out.x1, out.J1, out.x2, out.J2, branch);
+  CdtsState cdts;
+  cooperative_task_space(out.x1, out.J1, out.x2, out.J2, cdts, branch);
+  out.x_r = cdts.x_r;
+  out.x_a = cdts.x_a;
+  out.J_r = cdts.J_r;
+  out.J_a = cdts.J_a;
 }
 
 WholeBody load_body(const std::string& path) {

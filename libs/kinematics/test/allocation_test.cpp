@@ -47,6 +47,7 @@ TEST(Allocation, TwoArmCdtsAllocatesNothing) {
   const VectorXq q1 = rng.vector(7, -2, 2), q2 = rng.vector(7, -2, 2);
   dq::DualQuaternion x1, x2, xr, xa;
   Jacobian8 Ja, Jb, J1, J2, Jr, JA;
+  CdtsState state;
   duet::testing::AllocationScope scope;
   for (int i = 0; i < 100; ++i) {
     arm.fkm_and_jacobian(q1, x1, Ja);
@@ -56,6 +57,7 @@ TEST(Allocation, TwoArmCdtsAllocatesNothing) {
     xa = absolute_pose(x1, x2);
     Jr = relative_pose_jacobian(x1, J1, x2, J2);
     JA = absolute_pose_jacobian(x1, J1, x2, J2);
+    two_arm_task_space(x1, Ja, x2, Jb, state);
   }
   EXPECT_EQ(scope.allocations(), 0u);
 }

@@ -125,6 +125,29 @@ TEST(Cdts, ThesisBranchAtAFullRelativeTurnIsRejected) {
   EXPECT_TRUE(absolute_pose_jacobian(x1, J1, x2, J2, dq::SqrtBranch::kShort).allFinite());
 }
 
+TEST(Cdts, CombinedCallsEqualTheSeparateFunctions) {
+  const TwoArms arms;
+  duet::testing::Rng rng;
+  SCOPED_TRACE(rng.describe());
+  for (const dq::SqrtBranch branch : {dq::SqrtBranch::kThesis, dq::SqrtBranch::kShort}) {
+    for (int s = 0; s < 30; ++s) {
+      const Eigen::VectorXd q = rng.vector(14, -3, 3);
+      Jacobian8 J1, J2;
+      arms.jacobians(q, J1, J2);
+      const DualQuaternion x1 = arms.x1(q), x2 = arms.x2(q);
+      CdtsState a, b;
+      cooperative_task_space(x1, J1, x2, J2, a, branch);
+      two_arm_task_space(x1, arms.left.pose_jacobian(q.head(7)), x2, arms.right.pose_jacobian(q.tail(7)), b, branch);
+      for (const CdtsState* c : {&a, &b}) {
+        EXPECT_TRUE(duet::testing::compare_dq(c->x_r, relative_pose(x1, x2), 1e-15));
+        EXPECT_TRUE(duet::testing::compare_dq(c->x_a, absolute_pose(x1, x2, branch), 1e-14));
+        EXPECT_TRUE(compare_matrices(c->J_r, relative_pose_jacobian(x1, J1, x2, J2), 1e-14));
+        EXPECT_TRUE(compare_matrices(c->J_a, absolute_pose_jacobian(x1, J1, x2, J2, branch), 1e-13));
+      }
+    }
+  }
+}
+
 TEST(Cdts, MismatchedJacobiansAreErrors) {
   DUET_EXPECT_THROWS_MESSAGE(relative_pose_jacobian({}, Jacobian8::Zero(8, 3), {}, Jacobian8::Zero(8, 4)),
                              ArgumentError, "J1 has 3 columns, J2 has 4");

@@ -40,6 +40,22 @@ Jacobian8 absolute_pose_jacobian(const dq::DualQuaternion& x1, const Jacobian8& 
 Jacobian8 absolute_pose_jacobian_thesis(const dq::DualQuaternion& x1, const Jacobian8& J1,
                                         const dq::DualQuaternion& x2, const Jacobian8& J2);
 
+/// Everything of the cooperative dual task-space at once.
+struct CdtsState {
+  dq::DualQuaternion x_r, x_a;
+  Jacobian8 J_r, J_a;  ///< 8 × n, exact J_a
+};
+
+/// x_r, x_a, J_r and the exact J_a in one pass, sharing x_r^{1/2} and the columns of J_r (the hot call of the
+/// planner). J1 and J2 are over one common joint vector (8 × n each). No heap allocation.
+void cooperative_task_space(const dq::DualQuaternion& x1, const Jacobian8& J1, const dq::DualQuaternion& x2,
+                            const Jacobian8& J2, CdtsState& out, dq::SqrtBranch branch = dq::SqrtBranch::kThesis);
+
+/// Same for two independent arms, J1 (8 × n1) on q1 and J2 (8 × n2) on q2: the results are over [q1; q2]
+/// (3.15), without building the embedded 8 × (n1 + n2) matrices first.
+void two_arm_task_space(const dq::DualQuaternion& x1, const Jacobian8& J1, const dq::DualQuaternion& x2,
+                        const Jacobian8& J2, CdtsState& out, dq::SqrtBranch branch = dq::SqrtBranch::kThesis);
+
 /// Embeds two independent arms' Jacobians (8 × n1, 8 × n2) in the common joint vector [q1; q2]:
 /// returns [J1 0] and [0 J2] (8 × (n1 + n2)).
 void embed_two_arms(const Jacobian8& J1, const Jacobian8& J2, Jacobian8& J1_ext, Jacobian8& J2_ext);

@@ -95,7 +95,10 @@ class SerialChain {
 
   std::string name_;
   std::vector<Joint> joints_;
-  std::vector<unsigned char> has_pre_, has_post_;  // skip identity products in the hot loop
+  std::vector<unsigned char> has_pre_, has_post_, axis_z_;  // skip identity products / specialise z axes
+  std::vector<dq::Quaternion> post_t_, post_r_;  // post = (1 + ε ½ t) r, decomposed for a cheaper product
+  std::vector<unsigned char> post_rx_;            // r is a rotation about x (all D-H links)
+  bool has_effector_{false};
   dq::DualQuaternion base_;
   dq::DualQuaternion effector_;
 };
