@@ -5,3 +5,4 @@ add_library(duet::ctrl ALIAS duet_control)
 duet_add_test(NAME control_test
   SRCS test/pseudo_inverse_test.cpp test/primitives_test.cpp test/task_solver_test.cpp
   DEPS duet::control)
+duet_add_test(NAME control_allocation_test SRCS test/allocation_test.cpp DEPS duet::control duet::alloc_counter)
