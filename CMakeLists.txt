@@ -26,6 +26,7 @@ if(DUET_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()
 
+add_subdirectory(idl)
 add_subdirectory(proto)
 add_subdirectory(libs)
 add_subdirectory(tools)

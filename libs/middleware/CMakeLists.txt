@@ -1,0 +1,18 @@
+# SPDX-License-Identifier: Apache-2.0
+# duet::mw — vendor-neutral DDS. Vendor headers only in backends/* (each its own OBJECT library, so the two
+# generated duet_msgs.h never meet in one translation unit).
+add_library(duet_mw_fastdds OBJECT backends/fastdds/fastdds_backend.cpp)
+target_include_directories(duet_mw_fastdds PRIVATE include)
+target_link_libraries(duet_mw_fastdds PRIVATE duet::idl_fastdds duet::dq)
+duet_target_defaults(duet_mw_fastdds)
+set_target_properties(duet_mw_fastdds PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_library(duet_mw_cyclonedds OBJECT backends/cyclonedds/cyclone_backend.cpp)
+target_include_directories(duet_mw_cyclonedds PRIVATE include)
+target_link_libraries(duet_mw_cyclonedds PRIVATE duet::idl_cyclonedds duet::dq)
+duet_target_defaults(duet_mw_cyclonedds)
+set_target_properties(duet_mw_cyclonedds PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+duet_add_library(NAME middleware SRCS src/participant.cpp $<TARGET_OBJECTS:duet_mw_fastdds> $<TARGET_OBJECTS:duet_mw_cyclonedds>
+  DEPS duet::dq duet::core PRIVATE_DEPS duet::idl_fastdds duet::idl_cyclonedds)
+add_library(duet::mw ALIAS duet_middleware)

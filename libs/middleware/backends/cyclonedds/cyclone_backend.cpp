@@ -1,0 +1,285 @@
+// SPDX-License-Identifier: Apache-2.0
+// Cyclone DDS 0.10 backend (C API). The only file that includes Cyclone headers.
+#include <dds/dds.h>
+
+#include <atomic>
+#include <cstring>
+#include <mutex>
+
+#include "duet_msgs.h"  // idlc output (build/idl/cyclonedds)
+#include "duet/mw/participant.hpp"
+
+namespace duet::mw::backends {
+namespace {
+
+[[noreturn]] void fail(const std::string& call, dds_return_t rc) {
+  throw MiddlewareError(std::string("cyclonedds: ") + call + " failed: " + dds_strretcode(rc) + " (" +
+                        std::to_string(rc) + ")");
+}
+dds_entity_t check(dds_entity_t e, const std::string& call) {
+  if (e < 0) fail(call, e);
+  return e;
+}
+
+// ---- value → C (borrowing the value's memory; strings and double sequences are not copied) ----
+struct Scratch {
+  std::vector<char*> strings;
+  std::vector<duet_msg_PrimitiveError> errors;
+};
+
+inline void to_c(double v, double& c, Scratch&) { c = v; }
+inline void to_c(std::int64_t v, int64_t& c, Scratch&) { c = v; }
+inline void to_c(std::uint64_t v, uint64_t& c, Scratch&) { c = v; }
+inline void to_c(std::uint32_t v, uint32_t& c, Scratch&) { c = v; }
+inline void to_c(bool v, bool& c, Scratch&) { c = v; }
+inline void to_c(const std::string& v, char*& c, Scratch&) { c = const_cast<char*>(v.c_str()); }
+inline void to_c(const std::vector<double>& v, dds_sequence_double& c, Scratch&) {
+  c._buffer = const_cast<double*>(v.data());
+  c._length = c._maximum = static_cast<uint32_t>(v.size());
+  c._release = false;
+}
+inline void to_c(const std::vector<std::string>& v, dds_sequence_string& c, Scratch& s) {
+  if (s.strings.size() < v.size()) s.strings.resize(v.size());  // grows once per size increase
+  for (std::size_t i = 0; i < v.size(); ++i) s.strings[i] = const_cast<char*>(v[i].c_str());
+  c._buffer = s.strings.data();
+  c._length = c._maximum = static_cast<uint32_t>(v.size());
+  c._release = false;
+}
+
+inline void from_c(double c, double& v) { v = c; }
+inline void from_c(int64_t c, std::int64_t& v) { v = c; }
+inline void from_c(uint64_t c, std::uint64_t& v) { v = c; }
+inline void from_c(uint32_t c, std::uint32_t& v) { v = c; }
+inline void from_c(bool c, bool& v) { v = c; }
+inline void from_c(const char* c, std::string& v) { v.assign(c ? c : ""); }
+inline void from_c(const dds_sequence_double& c, std::vector<double>& v) { v.assign(c._buffer, c._buffer + c._length); }
+inline void from_c(const dds_sequence_string& c, std::vector<std::string>& v) {
+  v.resize(c._length);
+  for (uint32_t i = 0; i < c._length; ++i) v[i].assign(c._buffer[i] ? c._buffer[i] : "");
+}
+
+#define DUET_TO_C(f) to_c(v.f, c.f, s);
+#define DUET_FROM_C(f) from_c(c.f, v.f);
+#define DUET_CONVERT(T)                                                                    \
+  [[maybe_unused]] inline void to_c(const mw::T& v, duet_msg_##T& c, [[maybe_unused]] Scratch& s) { \
+    DUET_FIELDS_##T(DUET_TO_C)                                                             \
+  }                                                                                        \
+  [[maybe_unused]] inline void from_c(const duet_msg_##T& c, mw::T& v) { DUET_FIELDS_##T(DUET_FROM_C) }
+
+DUET_CONVERT(DualQuaternion)
+DUET_CONVERT(Header)
+DUET_CONVERT(PrimitiveError)
+
+inline void to_c(const std::vector<PrimitiveError>& v, dds_sequence_duet_msg_PrimitiveError& c, Scratch& s) {
+  if (s.errors.size() < v.size()) s.errors.resize(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) to_c(v[i], s.errors[i], s);
+  c._buffer = s.errors.data();
+  c._length = c._maximum = static_cast<uint32_t>(v.size());
+  c._release = false;
+}
+inline void from_c(const dds_sequence_duet_msg_PrimitiveError& c, std::vector<PrimitiveError>& v) {
+  v.resize(c._length);
+  for (uint32_t i = 0; i < c._length; ++i) from_c(c._buffer[i], v[i]);
+}
+
+DUET_CONVERT(KinematicState)
+DUET_CONVERT(JointVelocityCommand)
+DUET_CONVERT(BaseOdometry)
+DUET_CONVERT(HumanState)
+DUET_CONVERT(FesCommand)
+DUET_CONVERT(TaskStatus)
+
+// ---- per-type glue ----
+struct TypeOps {
+  const dds_topic_descriptor_t* desc;
+  std::size_t c_size;
+  void (*to)(const void* value, void* c, Scratch& s);
+  void (*from)(const void* c, void* value);
+};
+
+template <typename V, typename C>
+TypeOps ops(const dds_topic_descriptor_t* desc) {
+  return {desc, sizeof(C), [](const void* v, void* c, Scratch& s) { to_c(*static_cast<const V*>(v), *static_cast<C*>(c), s); },
+          [](const void* c, void* v) { from_c(*static_cast<const C*>(c), *static_cast<V*>(v)); }};
+}
+
+TypeOps type_ops(TypeId id) {
+  switch (id) {
+    case TypeId::kKinematicState: return ops<KinematicState, duet_msg_KinematicState>(&duet_msg_KinematicState_desc);
+    case TypeId::kJointVelocityCommand:
+      return ops<JointVelocityCommand, duet_msg_JointVelocityCommand>(&duet_msg_JointVelocityCommand_desc);
+    case TypeId::kBaseOdometry: return ops<BaseOdometry, duet_msg_BaseOdometry>(&duet_msg_BaseOdometry_desc);
+    case TypeId::kHumanState: return ops<HumanState, duet_msg_HumanState>(&duet_msg_HumanState_desc);
+    case TypeId::kFesCommand: return ops<FesCommand, duet_msg_FesCommand>(&duet_msg_FesCommand_desc);
+    case TypeId::kTaskStatus: return ops<TaskStatus, duet_msg_TaskStatus>(&duet_msg_TaskStatus_desc);
+  }
+  throw MiddlewareError("cyclonedds: unknown type id");
+}
+
+dds_qos_t* make_qos(const Qos& q) {
+  dds_qos_t* qos = dds_create_qos();
+  dds_qset_reliability(qos, q.reliability == Reliability::kReliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
+                       DDS_MSECS(100));
+  dds_qset_durability(qos, q.durability == Durability::kTransientLocal ? DDS_DURABILITY_TRANSIENT_LOCAL
+                                                                        : DDS_DURABILITY_VOLATILE);
+  dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, q.depth);
+  if (q.deadline_ns > 0) dds_qset_deadline(qos, q.deadline_ns);
+  if (q.liveliness_lease_ns > 0) dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC, q.liveliness_lease_ns);
+  // Pin XCDR1: what Fast DDS 2.9 speaks (DDS-NOTES.md §1); already the default for @final types.
+  dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
+  dds_qset_data_representation(qos, 1, &xcdr1);
+  return qos;
+}
+
+class CycloneWriter final : public detail::WriterImpl {
+ public:
+  CycloneWriter(dds_entity_t participant, TypeId id, const std::string& topic, const Qos& q)
+      : ops_(type_ops(id)), sample_(ops_.c_size, 0) {
+    topic_ = check(dds_create_topic(participant, ops_.desc, topic.c_str(), nullptr, nullptr), "dds_create_topic(" + topic + ")");
+    dds_qos_t* qos = make_qos(q);
+    writer_ = dds_create_writer(participant, topic_, qos, nullptr);
+    dds_delete_qos(qos);
+    check(writer_, "dds_create_writer(" + topic + ")");
+  }
+  ~CycloneWriter() override { dds_delete(writer_); }
+  bool write(const void* value) override {
+    ops_.to(value, sample_.data(), scratch_);
+    return dds_write(writer_, sample_.data()) == DDS_RETCODE_OK;
+  }
+  WriterStatus status() override {
+    WriterStatus s;
+    dds_publication_matched_status_t m;
+    if (dds_get_publication_matched_status(writer_, &m) == DDS_RETCODE_OK) s.matched_readers = static_cast<int>(m.current_count);
+    dds_offered_deadline_missed_status_t d;
+    if (dds_get_offered_deadline_missed_status(writer_, &d) == DDS_RETCODE_OK) s.deadline_missed = d.total_count;
+    dds_liveliness_lost_status_t l;
+    if (dds_get_liveliness_lost_status(writer_, &l) == DDS_RETCODE_OK) s.liveliness_lost = l.total_count;
+    return s;
+  }
+
+ private:
+  TypeOps ops_;
+  std::vector<unsigned char> sample_;  // the C struct, pointing into the value being written
+  Scratch scratch_;
+  dds_entity_t topic_{0}, writer_{0};
+};
+
+class CycloneReader final : public detail::ReaderImpl {
+ public:
+  CycloneReader(dds_entity_t participant, TypeId id, const std::string& topic, const Qos& q)
+      : ops_(type_ops(id)), sample_(ops_.c_size, 0) {
+    topic_ = check(dds_create_topic(participant, ops_.desc, topic.c_str(), nullptr, nullptr), "dds_create_topic(" + topic + ")");
+    dds_qos_t* qos = make_qos(q);
+    reader_ = dds_create_reader(participant, topic_, qos, nullptr);
+    dds_delete_qos(qos);
+    check(reader_, "dds_create_reader(" + topic + ")");
+    condition_ = check(dds_create_readcondition(reader_, DDS_ANY_STATE), "dds_create_readcondition");
+    waitset_ = check(dds_create_waitset(participant), "dds_create_waitset");
+    check(dds_waitset_attach(waitset_, condition_, 0), "dds_waitset_attach");
+  }
+  ~CycloneReader() override {
+    dds_delete(waitset_);
+    dds_delete(reader_);
+    // The deserializer allocated the sample's strings and sequences; free them, not the struct itself.
+    dds_sample_free(sample_.data(), ops_.desc, DDS_FREE_CONTENTS);
+  }
+  bool take(void* value, SampleInfo* info) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    void* samples[1] = {sample_.data()};
+    dds_sample_info_t si;
+    for (;;) {
+      const dds_return_t n = dds_take(reader_, samples, &si, 1, 1);
+      if (n <= 0) return false;
+      if (!si.valid_data) continue;  // instance state change only
+      ops_.from(sample_.data(), value);
+      if (info) info->source_timestamp_ns = si.source_timestamp;
+      return true;
+    }
+  }
+  bool wait(std::int64_t timeout_ns) override {
+    return dds_waitset_wait(waitset_, nullptr, 0, timeout_ns) > 0;
+  }
+  ReaderStatus status() override {
+    std::lock_guard<std::mutex> lock(status_mutex_);
+    ReaderStatus s;
+    dds_subscription_matched_status_t m;
+    if (dds_get_subscription_matched_status(reader_, &m) == DDS_RETCODE_OK) s.matched_writers = static_cast<int>(m.current_count);
+    dds_requested_deadline_missed_status_t d;
+    if (dds_get_requested_deadline_missed_status(reader_, &d) == DDS_RETCODE_OK) s.deadline_missed = d.total_count;
+    dds_liveliness_changed_status_t l;
+    if (dds_get_liveliness_changed_status(reader_, &l) == DDS_RETCODE_OK) {
+      s.alive_writers = static_cast<int>(l.alive_count);
+      if (l.not_alive_count_change > 0) liveliness_lost_ += static_cast<std::uint64_t>(l.not_alive_count_change);
+    }
+    s.liveliness_lost = liveliness_lost_;
+    return s;
+  }
+  void set_on_data(std::function<void()> cb) override {
+    on_data_ = std::move(cb);
+    dds_listener_t* l = dds_create_listener(this);
+    dds_lset_data_available(l, [](dds_entity_t, void* self) {
+      auto* r = static_cast<CycloneReader*>(self);
+      if (r->on_data_) r->on_data_();
+    });
+    dds_set_listener(reader_, l);
+    dds_delete_listener(l);
+  }
+
+ private:
+  TypeOps ops_;
+  std::vector<unsigned char> sample_;  // reused C sample: Cyclone keeps its buffers when large enough
+  std::mutex mutex_, status_mutex_;
+  std::uint64_t liveliness_lost_{0};
+  std::function<void()> on_data_;
+  dds_entity_t topic_{0}, reader_{0}, condition_{0}, waitset_{0};
+};
+
+std::string config_xml(const ParticipantOptions& o) {
+  std::string x = "<CycloneDDS><Domain id=\"any\"><General><Interfaces>";
+  if (o.interface.empty()) x += "<NetworkInterface autodetermine=\"true\"/>";
+  else x += "<NetworkInterface name=\"" + o.interface + "\" multicast=\"true\"/>";
+  x += "</Interfaces><AllowMulticast>true</AllowMulticast></General>";
+  // ParticipantIndex=auto gives well-known unicast ports, so Fast DDS peers find Cyclone at once
+  // (DDS-NOTES.md §2); the peer list adds unicast discovery where multicast is filtered.
+  x += "<Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>100</MaxAutoParticipantIndex><Peers>";
+  std::vector<std::string> peers = o.peers;
+  if (o.interface == "lo" && peers.empty()) peers.push_back("127.0.0.1");
+  for (const std::string& p : peers) x += "<Peer address=\"" + p + "\"/>";
+  x += "</Peers></Discovery></Domain></CycloneDDS>";
+  return x;
+}
+
+class CycloneParticipant final : public Participant {
+ public:
+  explicit CycloneParticipant(const ParticipantOptions& o) : domain_(o.domain) {
+    // One domain object per process and id: created by the first participant, shared by the others.
+    static std::mutex m;
+    std::lock_guard<std::mutex> lock(m);
+    const std::string xml = config_xml(o);
+    const dds_entity_t d = dds_create_domain(static_cast<dds_domainid_t>(o.domain), xml.c_str());
+    if (d < 0 && d != DDS_RETCODE_PRECONDITION_NOT_MET) fail("dds_create_domain(" + std::to_string(o.domain) + ")", d);
+    participant_ = check(dds_create_participant(static_cast<dds_domainid_t>(o.domain), nullptr, nullptr),
+                         "dds_create_participant(domain " + std::to_string(o.domain) + ")");
+  }
+  ~CycloneParticipant() override { dds_delete(participant_); }
+  Backend backend() const override { return Backend::kCycloneDds; }
+  int domain() const override { return domain_; }
+  std::unique_ptr<detail::WriterImpl> create_writer(TypeId t, const std::string& topic, const Qos& q) override {
+    return std::make_unique<CycloneWriter>(participant_, t, topic, q);
+  }
+  std::unique_ptr<detail::ReaderImpl> create_reader(TypeId t, const std::string& topic, const Qos& q) override {
+    return std::make_unique<CycloneReader>(participant_, t, topic, q);
+  }
+
+ private:
+  int domain_;
+  dds_entity_t participant_{0};
+};
+
+}  // namespace
+
+std::unique_ptr<Participant> create_cyclonedds(const ParticipantOptions& o) {
+  return std::make_unique<CycloneParticipant>(o);
+}
+
+}  // namespace duet::mw::backends

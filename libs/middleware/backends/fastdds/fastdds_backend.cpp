@@ -1,0 +1,301 @@
+// SPDX-License-Identifier: Apache-2.0
+// Fast DDS 2.9 backend (DDS-PSM C++ API). The only file that includes Fast DDS headers.
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include <mutex>
+
+#include "duet_msgs.h"  // fastddsgen output (build/idl/fastdds)
+#include "duet_msgsPubSubTypes.h"
+#include "duet/mw/participant.hpp"
+
+namespace duet::mw::backends {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::Duration_t;
+using RC = eprosima::fastrtps::types::ReturnCode_t;
+
+// ---- value ↔ generated type (fastddsgen accessors return references) ----
+inline void to_f(double v, double& f) { f = v; }
+inline void to_f(std::int64_t v, int64_t& f) { f = v; }
+inline void to_f(std::uint64_t v, uint64_t& f) { f = v; }
+inline void to_f(std::uint32_t v, uint32_t& f) { f = v; }
+inline void to_f(bool v, bool& f) { f = v; }
+inline void to_f(const std::string& v, std::string& f) { f.assign(v); }
+inline void to_f(const std::vector<double>& v, std::vector<double>& f) { f.assign(v.begin(), v.end()); }
+inline void to_f(const std::vector<std::string>& v, std::vector<std::string>& f) {
+  f.resize(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) f[i].assign(v[i]);
+}
+template <typename F>
+inline void from_f(const F& f, F& v) { v = f; }
+inline void from_f(const int64_t& f, std::int64_t& v) { v = f; }
+inline void from_f(const std::string& f, std::string& v) { v.assign(f); }
+inline void from_f(const std::vector<double>& f, std::vector<double>& v) { v.assign(f.begin(), f.end()); }
+inline void from_f(const std::vector<std::string>& f, std::vector<std::string>& v) {
+  v.resize(f.size());
+  for (std::size_t i = 0; i < f.size(); ++i) v[i].assign(f[i]);
+}
+
+#define DUET_TO_F(f) to_f(v.f, g.f());
+#define DUET_FROM_F(f) from_f(g.f(), v.f);
+#define DUET_CONVERT(T)                                                                                    \
+  [[maybe_unused]] inline void to_f(const mw::T& v, duet::msg::T& g) { DUET_FIELDS_##T(DUET_TO_F) }      \
+  [[maybe_unused]] inline void from_f(const duet::msg::T& g, mw::T& v) { DUET_FIELDS_##T(DUET_FROM_F) }
+
+DUET_CONVERT(DualQuaternion)
+DUET_CONVERT(Header)
+DUET_CONVERT(PrimitiveError)
+
+inline void to_f(const std::vector<PrimitiveError>& v, std::vector<duet::msg::PrimitiveError>& f) {
+  f.resize(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) to_f(v[i], f[i]);
+}
+inline void from_f(const std::vector<duet::msg::PrimitiveError>& f, std::vector<PrimitiveError>& v) {
+  v.resize(f.size());
+  for (std::size_t i = 0; i < f.size(); ++i) from_f(f[i], v[i]);
+}
+
+DUET_CONVERT(KinematicState)
+DUET_CONVERT(JointVelocityCommand)
+DUET_CONVERT(BaseOdometry)
+DUET_CONVERT(HumanState)
+DUET_CONVERT(FesCommand)
+DUET_CONVERT(TaskStatus)
+
+// A generated sample plus its converters, behind one small interface.
+struct SampleSlot {
+  virtual ~SampleSlot() = default;
+  virtual void* data() = 0;
+  virtual void from_value(const void* v) = 0;
+  virtual void to_value(void* v) const = 0;
+};
+template <typename V, typename G>
+struct Slot final : SampleSlot {
+  G g;
+  void* data() override { return &g; }
+  void from_value(const void* v) override { to_f(*static_cast<const V*>(v), g); }
+  void to_value(void* v) const override { from_f(g, *static_cast<V*>(v)); }
+};
+
+std::unique_ptr<SampleSlot> make_slot(TypeId id) {
+  switch (id) {
+    case TypeId::kKinematicState: return std::make_unique<Slot<KinematicState, duet::msg::KinematicState>>();
+    case TypeId::kJointVelocityCommand:
+      return std::make_unique<Slot<JointVelocityCommand, duet::msg::JointVelocityCommand>>();
+    case TypeId::kBaseOdometry: return std::make_unique<Slot<BaseOdometry, duet::msg::BaseOdometry>>();
+    case TypeId::kHumanState: return std::make_unique<Slot<HumanState, duet::msg::HumanState>>();
+    case TypeId::kFesCommand: return std::make_unique<Slot<FesCommand, duet::msg::FesCommand>>();
+    case TypeId::kTaskStatus: return std::make_unique<Slot<TaskStatus, duet::msg::TaskStatus>>();
+  }
+  throw MiddlewareError("fastdds: unknown type id");
+}
+
+fdds::TypeSupport make_type(TypeId id) {
+  switch (id) {
+    case TypeId::kKinematicState: return fdds::TypeSupport(new duet::msg::KinematicStatePubSubType());
+    case TypeId::kJointVelocityCommand: return fdds::TypeSupport(new duet::msg::JointVelocityCommandPubSubType());
+    case TypeId::kBaseOdometry: return fdds::TypeSupport(new duet::msg::BaseOdometryPubSubType());
+    case TypeId::kHumanState: return fdds::TypeSupport(new duet::msg::HumanStatePubSubType());
+    case TypeId::kFesCommand: return fdds::TypeSupport(new duet::msg::FesCommandPubSubType());
+    case TypeId::kTaskStatus: return fdds::TypeSupport(new duet::msg::TaskStatusPubSubType());
+  }
+  throw MiddlewareError("fastdds: unknown type id");
+}
+
+Duration_t duration(std::int64_t ns) {
+  return Duration_t(static_cast<int32_t>(ns / 1000000000), static_cast<uint32_t>(ns % 1000000000));
+}
+
+template <typename Q>
+void apply(const Qos& q, Q& out) {
+  out.reliability().kind = q.reliability == Reliability::kReliable ? fdds::RELIABLE_RELIABILITY_QOS
+                                                                    : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  out.durability().kind = q.durability == Durability::kTransientLocal ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
+                                                                       : fdds::VOLATILE_DURABILITY_QOS;
+  out.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  out.history().depth = q.depth;
+  if (q.deadline_ns > 0) out.deadline().period = duration(q.deadline_ns);
+  if (q.liveliness_lease_ns > 0) {
+    out.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+    out.liveliness().lease_duration = duration(q.liveliness_lease_ns);
+    out.liveliness().announcement_period = duration(q.liveliness_lease_ns / 3);
+  }
+}
+
+class FastParticipant;
+
+class FastWriter final : public detail::WriterImpl {
+ public:
+  FastWriter(fdds::DomainParticipant* p, fdds::Topic* topic, TypeId id, const Qos& q) : slot_(make_slot(id)) {
+    publisher_ = p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    if (!publisher_) throw MiddlewareError("fastdds: create_publisher failed");
+    fdds::DataWriterQos wq = fdds::DATAWRITER_QOS_DEFAULT;
+    apply(q, wq);
+    writer_ = publisher_->create_datawriter(topic, wq);
+    if (!writer_) throw MiddlewareError("fastdds: create_datawriter(" + topic->get_name() + ") failed");
+    participant_ = p;
+  }
+  ~FastWriter() override {
+    publisher_->delete_datawriter(writer_);
+    participant_->delete_publisher(publisher_);
+  }
+  bool write(const void* value) override {
+    slot_->from_value(value);
+    return writer_->write(slot_->data());
+  }
+  WriterStatus status() override {
+    WriterStatus s;
+    fdds::PublicationMatchedStatus m;
+    if (writer_->get_publication_matched_status(m) == RC::RETCODE_OK) s.matched_readers = m.current_count;
+    fdds::OfferedDeadlineMissedStatus d;
+    if (writer_->get_offered_deadline_missed_status(d) == RC::RETCODE_OK) s.deadline_missed = static_cast<std::uint64_t>(d.total_count);
+    fdds::LivelinessLostStatus l;
+    if (writer_->get_liveliness_lost_status(l) == RC::RETCODE_OK) s.liveliness_lost = static_cast<std::uint64_t>(l.total_count);
+    return s;
+  }
+
+ private:
+  std::unique_ptr<SampleSlot> slot_;
+  fdds::DomainParticipant* participant_{nullptr};
+  fdds::Publisher* publisher_{nullptr};
+  fdds::DataWriter* writer_{nullptr};
+};
+
+class FastReader final : public detail::ReaderImpl, public fdds::DataReaderListener {
+ public:
+  FastReader(fdds::DomainParticipant* p, fdds::Topic* topic, TypeId id, const Qos& q) : slot_(make_slot(id)) {
+    participant_ = p;
+    subscriber_ = p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+    if (!subscriber_) throw MiddlewareError("fastdds: create_subscriber failed");
+    fdds::DataReaderQos rq = fdds::DATAREADER_QOS_DEFAULT;
+    apply(q, rq);
+    reader_ = subscriber_->create_datareader(topic, rq);
+    if (!reader_) throw MiddlewareError("fastdds: create_datareader(" + topic->get_name() + ") failed");
+  }
+  ~FastReader() override {
+    reader_->set_listener(nullptr);
+    subscriber_->delete_datareader(reader_);
+    participant_->delete_subscriber(subscriber_);
+  }
+  bool take(void* value, SampleInfo* info) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    fdds::SampleInfo si;
+    while (reader_->take_next_sample(slot_->data(), &si) == RC::RETCODE_OK) {
+      if (!si.valid_data) continue;
+      slot_->to_value(value);
+      if (info) info->source_timestamp_ns = static_cast<std::int64_t>(si.source_timestamp.seconds()) * 1000000000 +
+                                            si.source_timestamp.nanosec();
+      return true;
+    }
+    return false;
+  }
+  bool wait(std::int64_t timeout_ns) override {
+    if (reader_->get_unread_count() > 0) return true;
+    return reader_->wait_for_unread_message(duration(timeout_ns));
+  }
+  ReaderStatus status() override {
+    std::lock_guard<std::mutex> lock(status_mutex_);
+    ReaderStatus s;
+    fdds::SubscriptionMatchedStatus m;
+    if (reader_->get_subscription_matched_status(m) == RC::RETCODE_OK) s.matched_writers = m.current_count;
+    fdds::RequestedDeadlineMissedStatus d;
+    if (reader_->get_requested_deadline_missed_status(d) == RC::RETCODE_OK) s.deadline_missed = static_cast<std::uint64_t>(d.total_count);
+    fdds::LivelinessChangedStatus l;
+    if (reader_->get_liveliness_changed_status(l) == RC::RETCODE_OK) {
+      s.alive_writers = l.alive_count;
+      if (l.not_alive_count_change > 0) liveliness_lost_ += static_cast<std::uint64_t>(l.not_alive_count_change);
+    }
+    s.liveliness_lost = liveliness_lost_;
+    return s;
+  }
+  void set_on_data(std::function<void()> cb) override {
+    on_data_ = std::move(cb);
+    reader_->set_listener(this, fdds::StatusMask::data_available());
+  }
+  void on_data_available(fdds::DataReader*) override {
+    if (on_data_) on_data_();
+  }
+
+ private:
+  std::unique_ptr<SampleSlot> slot_;
+  std::mutex mutex_, status_mutex_;
+  std::uint64_t liveliness_lost_{0};
+  std::function<void()> on_data_;
+  fdds::DomainParticipant* participant_{nullptr};
+  fdds::Subscriber* subscriber_{nullptr};
+  fdds::DataReader* reader_{nullptr};
+};
+
+class FastParticipant final : public Participant {
+ public:
+  explicit FastParticipant(const ParticipantOptions& o) : domain_(o.domain) {
+    fdds::DomainParticipantQos pq = fdds::PARTICIPANT_QOS_DEFAULT;
+    pq.name("duet");
+    if (!o.interface.empty()) {
+      // UDP only, restricted to the interface (SHM gives no gain at these sizes, DDS-NOTES.md §3).
+      pq.transport().use_builtin_transports = false;
+      auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+      udp->interfaceWhiteList.push_back(o.interface == "lo" ? "127.0.0.1" : o.interface);
+      pq.transport().user_transports.push_back(udp);
+    }
+    if (!o.peers.empty()) {
+      // Unicast peers, and keep the multicast locator: unicast-only SPDP slows Cyclone discovery (DDS-NOTES §2).
+      for (const std::string& ip : o.peers) {
+        eprosima::fastrtps::rtps::Locator_t loc;
+        eprosima::fastrtps::rtps::IPLocator::setIPv4(loc, ip);
+        pq.wire_protocol().builtin.initialPeersList.push_back(loc);
+      }
+      eprosima::fastrtps::rtps::Locator_t mc;
+      eprosima::fastrtps::rtps::IPLocator::setIPv4(mc, "239.255.0.1");
+      mc.port = static_cast<uint32_t>(7400 + 250 * o.domain);
+      pq.wire_protocol().builtin.initialPeersList.push_back(mc);
+    }
+    participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(static_cast<fdds::DomainId_t>(o.domain), pq);
+    if (!participant_) throw MiddlewareError("fastdds: create_participant(domain " + std::to_string(o.domain) + ") failed");
+  }
+  ~FastParticipant() override {
+    for (auto& [name, t] : topics_) participant_->delete_topic(t);
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+  Backend backend() const override { return Backend::kFastDds; }
+  int domain() const override { return domain_; }
+  std::unique_ptr<detail::WriterImpl> create_writer(TypeId t, const std::string& topic, const Qos& q) override {
+    return std::make_unique<FastWriter>(participant_, topic_for(t, topic), t, q);
+  }
+  std::unique_ptr<detail::ReaderImpl> create_reader(TypeId t, const std::string& topic, const Qos& q) override {
+    return std::make_unique<FastReader>(participant_, topic_for(t, topic), t, q);
+  }
+
+ private:
+  fdds::Topic* topic_for(TypeId t, const std::string& name) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (auto it = topics_.find(name); it != topics_.end()) return it->second;
+    fdds::TypeSupport ts = make_type(t);
+    if (participant_->find_type(ts.get_type_name()).empty()) ts.register_type(participant_);
+    fdds::Topic* topic = participant_->create_topic(name, ts.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    if (!topic) throw MiddlewareError("fastdds: create_topic(" + name + ", " + ts.get_type_name() + ") failed");
+    topics_[name] = topic;
+    return topic;
+  }
+  int domain_;
+  std::mutex mutex_;
+  std::map<std::string, fdds::Topic*> topics_;
+  fdds::DomainParticipant* participant_{nullptr};
+};
+
+}  // namespace
+
+std::unique_ptr<Participant> create_fastdds(const ParticipantOptions& o) { return std::make_unique<FastParticipant>(o); }
+
+}  // namespace duet::mw::backends

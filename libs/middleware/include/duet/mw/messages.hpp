@@ -1,0 +1,125 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// C++ value types of the wire types in idl/duet/msg/duet_msgs.idl (same fields, same order). Components use
+// these; only libs/middleware/backends/* see the vendors' generated types. Reusing one object per stream keeps
+// publish/take allocation-free once its vectors and strings have reached their size.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "duet/dq/dual_quaternion.hpp"
+
+namespace duet::mw {
+
+struct DualQuaternion {
+  double w{1}, x{0}, y{0}, z{0}, dw{0}, dx{0}, dy{0}, dz{0};
+  static DualQuaternion from(const dq::DualQuaternion& q) {
+    return {q.p.w, q.p.x, q.p.y, q.p.z, q.d.w, q.d.x, q.d.y, q.d.z};
+  }
+  dq::DualQuaternion to_dq() const { return {{w, x, y, z}, {dw, dx, dy, dz}}; }
+  bool operator==(const DualQuaternion&) const = default;
+};
+
+struct Header {
+  std::int64_t stamp_ns{0};
+  std::string frame_id;
+  std::uint64_t seq{0};
+  bool operator==(const Header&) const = default;
+};
+
+struct KinematicState {
+  Header header;
+  std::string subsystem;
+  DualQuaternion pose;
+  std::vector<double> jacobian;  ///< 8×n row-major
+  std::vector<double> q, qdot;
+  std::vector<std::string> joint_names;
+  std::vector<double> lower_limits, upper_limits, velocity_limits;
+  bool operator==(const KinematicState&) const = default;
+};
+
+struct JointVelocityCommand {
+  Header header;
+  std::string target;
+  std::vector<double> qdot;
+  std::int64_t valid_until_ns{0};
+  bool operator==(const JointVelocityCommand&) const = default;
+};
+
+struct BaseOdometry {
+  Header header;
+  double x{0}, y{0}, phi{0}, vx{0}, vy{0}, omega{0};
+  std::vector<double> wheel_rates;
+  bool operator==(const BaseOdometry&) const = default;
+};
+
+struct HumanState {
+  Header header;
+  DualQuaternion hand, wrist, elbow;
+  bool has_wrist{false}, has_elbow{false};
+  std::vector<double> arm_q, arm_jacobian;
+  bool operator==(const HumanState&) const = default;
+};
+
+struct FesCommand {
+  Header header;
+  double elbow_flexion_angle{0};
+  bool hand_open{false};
+  std::int64_t valid_until_ns{0};
+  bool operator==(const FesCommand&) const = default;
+};
+
+struct PrimitiveError {
+  std::string name;
+  double error_norm{0};
+  bool operator==(const PrimitiveError&) const = default;
+};
+
+struct TaskStatus {
+  Header header;
+  std::string task, phase;
+  std::uint32_t phase_index{0};
+  std::string state, reason;
+  std::vector<PrimitiveError> errors;
+  DualQuaternion x_a, x_r;
+  double compute_time_us{0};
+  bool operator==(const TaskStatus&) const = default;
+};
+
+/// Identifies a wire type across the backends.
+enum class TypeId { kKinematicState, kJointVelocityCommand, kBaseOdometry, kHumanState, kFesCommand, kTaskStatus };
+
+template <typename T>
+struct TypeTraits;
+#define DUET_MW_TYPE(T)                                            \
+  template <>                                                      \
+  struct TypeTraits<T> {                                           \
+    static constexpr TypeId id = TypeId::k##T;                     \
+    static constexpr const char* name = "duet::msg::" #T;          \
+  };
+DUET_MW_TYPE(KinematicState)
+DUET_MW_TYPE(JointVelocityCommand)
+DUET_MW_TYPE(BaseOdometry)
+DUET_MW_TYPE(HumanState)
+DUET_MW_TYPE(FesCommand)
+DUET_MW_TYPE(TaskStatus)
+#undef DUET_MW_TYPE
+
+/// "duet::msg::KinematicState" etc.
+const char* type_name(TypeId id);
+
+// Field lists shared by the backend converters (one X(field) per IDL member, in IDL order).
+#define DUET_FIELDS_DualQuaternion(X) X(w) X(x) X(y) X(z) X(dw) X(dx) X(dy) X(dz)
+#define DUET_FIELDS_Header(X) X(stamp_ns) X(frame_id) X(seq)
+#define DUET_FIELDS_KinematicState(X) \
+  X(header) X(subsystem) X(pose) X(jacobian) X(q) X(qdot) X(joint_names) X(lower_limits) X(upper_limits) X(velocity_limits)
+#define DUET_FIELDS_JointVelocityCommand(X) X(header) X(target) X(qdot) X(valid_until_ns)
+#define DUET_FIELDS_BaseOdometry(X) X(header) X(x) X(y) X(phi) X(vx) X(vy) X(omega) X(wheel_rates)
+#define DUET_FIELDS_HumanState(X) \
+  X(header) X(hand) X(wrist) X(elbow) X(has_wrist) X(has_elbow) X(arm_q) X(arm_jacobian)
+#define DUET_FIELDS_FesCommand(X) X(header) X(elbow_flexion_angle) X(hand_open) X(valid_until_ns)
+#define DUET_FIELDS_PrimitiveError(X) X(name) X(error_norm)
+#define DUET_FIELDS_TaskStatus(X) \
+  X(header) X(task) X(phase) X(phase_index) X(state) X(reason) X(errors) X(x_a) X(x_r) X(compute_time_us)
+
+}  // namespace duet::mw

@@ -1,0 +1,133 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// Vendor-neutral DDS: a participant on a domain with a backend chosen at run time (one binary holds both),
+// typed publishers and subscribers, QoS, and the events the planner needs (matched counts, deadline missed,
+// liveliness lost). No vendor header is visible here.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "duet/error.hpp"
+#include "duet/mw/messages.hpp"
+#include "duet/mw/qos.hpp"
+
+namespace duet::mw {
+
+enum class Backend { kFastDds, kCycloneDds };
+const char* backend_name(Backend b);
+/// Parses "fastdds" | "cyclonedds". Throws ConfigError naming the value.
+Backend parse_backend(const std::string& s);
+/// DUET_DDS if set (fastdds|cyclonedds), else `fallback`. Throws ConfigError on a bad value.
+Backend backend_from_env(Backend fallback = Backend::kCycloneDds);
+
+/// A backend call that failed: names the backend, the call and the vendor's code.
+class MiddlewareError : public Error {
+ public:
+  using Error::Error;
+};
+
+struct ParticipantOptions {
+  int domain{0};  ///< 0..230
+  Backend backend{Backend::kCycloneDds};
+  /// Network interface to use ("lo" for loopback-only; empty = the vendor picks, which suits a LAN).
+  std::string interface;
+  /// Unicast peers (IP addresses) in addition to multicast discovery.
+  std::vector<std::string> peers;
+};
+
+struct WriterStatus {
+  int matched_readers{0};
+  std::uint64_t deadline_missed{0};  ///< offered deadline missed, total
+  std::uint64_t liveliness_lost{0};  ///< total
+};
+struct ReaderStatus {
+  int matched_writers{0};
+  std::uint64_t deadline_missed{0};    ///< requested deadline missed, total
+  int alive_writers{0};                ///< writers currently alive (liveliness)
+  std::uint64_t liveliness_lost{0};    ///< times a matched writer went from alive to not alive
+};
+
+/// What a reader got besides the sample.
+struct SampleInfo {
+  std::int64_t source_timestamp_ns{0};
+};
+
+namespace detail {
+class WriterImpl {
+ public:
+  virtual ~WriterImpl() = default;
+  virtual bool write(const void* sample) = 0;  ///< false on a vendor error (counted)
+  virtual WriterStatus status() = 0;
+};
+class ReaderImpl {
+ public:
+  virtual ~ReaderImpl() = default;
+  virtual bool take(void* sample, SampleInfo* info) = 0;  ///< false when nothing was available
+  virtual bool wait(std::int64_t timeout_ns) = 0;         ///< true when data is available
+  virtual ReaderStatus status() = 0;
+  /// `cb` runs on a middleware thread whenever data arrives.
+  virtual void set_on_data(std::function<void()> cb) = 0;
+};
+}  // namespace detail
+
+class Participant {
+ public:
+  /// Creates a participant. Throws MiddlewareError (with the vendor's code) or ConfigError.
+  static std::unique_ptr<Participant> create(const ParticipantOptions& options);
+  virtual ~Participant() = default;
+  virtual Backend backend() const = 0;
+  virtual int domain() const = 0;
+
+  virtual std::unique_ptr<detail::WriterImpl> create_writer(TypeId type, const std::string& topic, const Qos& qos) = 0;
+  virtual std::unique_ptr<detail::ReaderImpl> create_reader(TypeId type, const std::string& topic, const Qos& qos) = 0;
+};
+
+/// Typed publisher. publish() is allocation-free once the vendor sample buffers have grown to the sample size.
+template <typename T>
+class Publisher {
+ public:
+  Publisher(Participant& p, const std::string& topic, const Qos& qos)
+      : impl_(p.create_writer(TypeTraits<T>::id, topic, qos)), topic_(topic) {}
+  bool publish(const T& sample) { return impl_->write(&sample); }
+  WriterStatus status() { return impl_->status(); }
+  const std::string& topic() const { return topic_; }
+
+ private:
+  std::unique_ptr<detail::WriterImpl> impl_;
+  std::string topic_;
+};
+
+/// Typed subscriber: take one, take the latest, wait with a timeout, or a callback per sample.
+template <typename T>
+class Subscriber {
+ public:
+  Subscriber(Participant& p, const std::string& topic, const Qos& qos)
+      : impl_(p.create_reader(TypeTraits<T>::id, topic, qos)), topic_(topic) {}
+  /// Takes the oldest available sample into `out`; false when none.
+  bool take(T& out, SampleInfo* info = nullptr) { return impl_->take(&out, info); }
+  /// Takes everything available and keeps the newest in `out`; false when none.
+  bool take_latest(T& out, SampleInfo* info = nullptr) {
+    bool any = false;
+    while (impl_->take(&out, info)) any = true;
+    return any;
+  }
+  /// Waits until data is available or the timeout passes.
+  bool wait_for_data(std::int64_t timeout_ns) { return impl_->wait(timeout_ns); }
+  ReaderStatus status() { return impl_->status(); }
+  /// Calls `cb` for every sample, on a middleware thread (keep it short; copy out what you need).
+  void on_sample(std::function<void(const T&)> cb) {
+    impl_->set_on_data([this, cb = std::move(cb)] {
+      while (impl_->take(&scratch_, nullptr)) cb(scratch_);
+    });
+  }
+  const std::string& topic() const { return topic_; }
+
+ private:
+  std::unique_ptr<detail::ReaderImpl> impl_;
+  std::string topic_;
+  T scratch_{};
+};
+
+}  // namespace duet::mw
