@@ -55,3 +55,25 @@ function(duet_add_test)
     set_tests_properties(${A_NAME} PROPERTIES LABELS "${A_LABELS}")
   endif()
 endfunction()
+
+# duet_for_each_backend_pair(NAME base TARGET exe [DOMAIN_BASE n]): one ctest per (publisher, subscriber)
+# vendor pair — fastdds→fastdds, cyclonedds→cyclonedds, fastdds→cyclonedds, cyclonedds→fastdds — each with its
+# own block of 10 DDS domain ids so the pairs can run concurrently (the form of rmw's
+# call_for_each_rmw_implementation).
+function(duet_for_each_backend_pair)
+  cmake_parse_arguments(A "" "NAME;TARGET;DOMAIN_BASE" "ARGS" ${ARGN})
+  if(NOT A_DOMAIN_BASE)
+    set(A_DOMAIN_BASE 100)
+  endif()
+  set(i 0)
+  foreach(pair "fastdds;fastdds" "cyclonedds;cyclonedds" "fastdds;cyclonedds" "cyclonedds;fastdds")
+    list(GET pair 0 pub)
+    list(GET pair 1 sub)
+    math(EXPR base "${A_DOMAIN_BASE} + 10 * ${i}")
+    set(test_name ${A_NAME}_${pub}_to_${sub})
+    add_test(NAME ${test_name} COMMAND ${A_TARGET} --gtest_color=no ${A_ARGS})
+    set_tests_properties(${test_name} PROPERTIES TIMEOUT 600 LABELS dds
+      ENVIRONMENT "DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR};DUET_BINARY_DIR=${PROJECT_BINARY_DIR};DUET_PUB_BACKEND=${pub};DUET_SUB_BACKEND=${sub};DUET_DOMAIN_BASE=${base}")
+    math(EXPR i "${i} + 1")
+  endforeach()
+endfunction()

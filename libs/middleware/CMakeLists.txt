@@ -16,3 +16,18 @@ set_target_properties(duet_mw_cyclonedds PROPERTIES POSITION_INDEPENDENT_CODE ON
 duet_add_library(NAME middleware SRCS src/participant.cpp $<TARGET_OBJECTS:duet_mw_fastdds> $<TARGET_OBJECTS:duet_mw_cyclonedds>
   DEPS duet::dq duet::core PRIVATE_DEPS duet::idl_fastdds duet::idl_cyclonedds)
 add_library(duet::mw ALIAS duet_middleware)
+
+if(DUET_BUILD_TESTS)
+  add_executable(duet_mw_peer test/mw_peer.cpp)
+  target_link_libraries(duet_mw_peer PRIVATE duet::mw)
+  duet_target_defaults(duet_mw_peer)
+endif()
+
+if(DUET_BUILD_TESTS)
+  add_executable(mw_conformance_test test/conformance_test.cpp)
+  target_link_libraries(mw_conformance_test PRIVATE duet::testing GTest::gtest GTest::gtest_main)
+  duet_target_defaults(mw_conformance_test)
+  add_dependencies(mw_conformance_test duet_mw_peer)
+  # Domains 100-139: one block of 10 per vendor pair.
+  duet_for_each_backend_pair(NAME mw_conformance TARGET mw_conformance_test DOMAIN_BASE 100)
+endif()

@@ -79,3 +79,86 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::strin
 }
 
 }  // namespace duet::testing
+
+namespace duet::testing {
+
+ChildProcess::ChildProcess(const std::vector<std::string>& argv) {
+  int out[2];
+  if (pipe(out)) throw std::runtime_error("pipe failed");
+  pid_ = fork();
+  if (pid_ < 0) throw std::runtime_error("fork failed");
+  if (pid_ == 0) {
+    dup2(out[1], 1);
+    dup2(out[1], 2);
+    close(out[0]);
+    close(out[1]);
+    std::vector<char*> args;
+    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execvp(args[0], args.data());
+    std::fprintf(stderr, "exec %s: %s\n", args[0], std::strerror(errno));
+    _exit(127);
+  }
+  close(out[1]);
+  out_fd_ = out[0];
+}
+
+ChildProcess::~ChildProcess() {
+  if (!exited_ && pid_ > 0) {
+    kill(pid_, SIGKILL);
+    waitpid(pid_, &status_, 0);
+  }
+  if (out_fd_ >= 0) close(out_fd_);
+}
+
+void ChildProcess::pump(int timeout_ms) {
+  if (out_fd_ < 0) return;
+  pollfd p{out_fd_, POLLIN, 0};
+  if (poll(&p, 1, timeout_ms) > 0) {
+    char buf[65536];
+    const ssize_t n = read(out_fd_, buf, sizeof buf);
+    if (n > 0) {
+      output_.append(buf, static_cast<std::size_t>(n));
+    } else {
+      close(out_fd_);
+      out_fd_ = -1;
+    }
+  }
+}
+
+bool ChildProcess::wait_for_output(const std::string& text, double timeout_s) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (output_.find(text) == std::string::npos) {
+    if (out_fd_ < 0 || std::chrono::steady_clock::now() > deadline) return false;
+    pump(50);
+  }
+  return true;
+}
+
+int ChildProcess::wait(double timeout_s) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!exited_) {
+    pump(20);
+    int st = 0;
+    const pid_t r = waitpid(pid_, &st, WNOHANG);
+    if (r == pid_) {
+      exited_ = true;
+      status_ = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+      break;
+    }
+    if (std::chrono::steady_clock::now() > deadline) return -1;
+  }
+  while (out_fd_ >= 0) pump(20);  // drain
+  return status_;
+}
+
+void ChildProcess::send_signal(int sig) {
+  if (!exited_) kill(pid_, sig);
+}
+
+const std::string& ChildProcess::output() {
+  pump(0);
+  return output_;
+}
+
+}  // namespace duet::testing

@@ -1,0 +1,96 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// Deterministic samples for the conformance suite: the subscriber rebuilds the expected sample from the
+// sequence number and compares bit-exact dumps. The content cycles through the hard cases: empty strings and
+// sequences, long UTF-8 strings, a 64-DOF Jacobian (512 doubles), ±0.0, denormals, ±inf, NaN payloads.
+#include <bit>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "duet/mw/messages.hpp"
+
+namespace duet::mw::test {
+
+inline double special(std::uint64_t seq, std::size_t i) {
+  switch ((seq + i) % 9) {
+    case 0: return 0.0;
+    case 1: return -0.0;
+    case 2: return 4.9406564584124654e-324;  // smallest denormal
+    case 3: return -2.2250738585072009e-308; // largest negative denormal
+    case 4: return std::bit_cast<double>(std::uint64_t{0x7ff4000000000123});  // signalling NaN with a payload
+    case 5: return std::bit_cast<double>(std::uint64_t{0xfff8000000000abc});  // negative quiet NaN, payload
+    case 6: return std::numeric_limits<double>::infinity();
+    case 7: return 1e300;
+    default: return -1.0 / 3.0;
+  }
+}
+
+inline std::vector<double> doubles(std::uint64_t seq, std::size_t n, double scale) {
+  std::vector<double> v(n);
+  for (std::size_t i = 0; i < n; ++i)
+    v[i] = seq % 4 == 3 ? special(seq, i) : scale * std::sin(static_cast<double>(seq * 31 + i));
+  return v;
+}
+
+inline Header header(std::uint64_t seq) {
+  Header h;
+  h.stamp_ns = 1700000000000000000LL + static_cast<std::int64_t>(seq) * 1000000;
+  h.frame_id = seq % 4 == 1 ? "" : (seq % 4 == 2 ? std::string(300, 'x') + "ü→ε" : "world");
+  h.seq = seq;
+  return h;
+}
+
+inline DualQuaternion dq(std::uint64_t seq) {
+  const double a = 0.01 * static_cast<double>(seq);
+  return {std::cos(a), 0.0, std::sin(a), 0.0, seq % 4 == 3 ? -0.0 : 0.1 * a, 0.2, -0.3, 0.0};
+}
+
+inline std::size_t dof(std::uint64_t seq) { return seq % 4 == 1 ? 0 : (seq % 4 == 2 ? 64 : 7); }
+
+inline KinematicState kinematic_state(std::uint64_t seq) {
+  KinematicState s;
+  s.header = header(seq);
+  s.subsystem = "arm_left";
+  s.pose = dq(seq);
+  const std::size_t n = dof(seq);
+  s.jacobian = doubles(seq, 8 * n, 1.0);
+  s.q = doubles(seq + 1, n, 3.0);
+  s.qdot = doubles(seq + 2, n, 1.0);
+  for (std::size_t i = 0; i < n; ++i) s.joint_names.push_back("joint_" + std::to_string(i) + (i % 3 ? "" : "_ß"));
+  s.lower_limits = doubles(seq + 3, n, -2.9);
+  s.upper_limits = doubles(seq + 4, n, 2.9);
+  s.velocity_limits = doubles(seq + 5, n, 1.9);
+  return s;
+}
+
+inline JointVelocityCommand joint_velocity_command(std::uint64_t seq) {
+  return {header(seq), "arm_right", doubles(seq, dof(seq), 0.5), 1700000000000000000LL + static_cast<std::int64_t>(seq)};
+}
+inline BaseOdometry base_odometry(std::uint64_t seq) {
+  const auto v = doubles(seq, 6, 2.0);
+  return {header(seq), v[0], v[1], v[2], v[3], v[4], v[5], doubles(seq, seq % 2 ? 2 : 0, 4.0)};
+}
+inline HumanState human_state(std::uint64_t seq) {
+  return {header(seq), dq(seq), dq(seq + 1), dq(seq + 2), seq % 2 == 0, seq % 3 == 0, doubles(seq, seq % 2, 1.0),
+          doubles(seq, 8 * (seq % 2), 1.0)};
+}
+inline FesCommand fes_command(std::uint64_t seq) {
+  return {header(seq), doubles(seq, 1, 1.5)[0], seq % 2 == 1, 1700000000000000000LL + static_cast<std::int64_t>(seq)};
+}
+inline TaskStatus task_status(std::uint64_t seq) {
+  TaskStatus t;
+  t.header = header(seq);
+  t.task = "mobile_pouring";
+  t.phase = seq % 2 ? "reaching" : "filling the glass";
+  t.phase_index = static_cast<std::uint32_t>(seq % 3);
+  t.state = "running";
+  t.reason = seq % 4 == 2 ? std::string(2000, 'r') : "";
+  for (std::size_t i = 0; i < seq % 4; ++i) t.errors.push_back({"primitive_" + std::to_string(i), doubles(seq, 4, 1.0)[i]});
+  t.x_a = dq(seq);
+  t.x_r = dq(seq + 7);
+  t.compute_time_us = 12.5;
+  return t;
+}
+
+}  // namespace duet::mw::test
