@@ -31,3 +31,8 @@ if(DUET_BUILD_TESTS)
   # Domains 100-139: one block of 10 per vendor pair.
   duet_for_each_backend_pair(NAME mw_conformance TARGET mw_conformance_test DOMAIN_BASE 100)
 endif()
+if(DUET_BUILD_TESTS)
+  # Domains 140-143.
+  duet_add_test(NAME mw_in_process_test SRCS test/in_process_test.cpp DEPS duet::mw duet::alloc_counter)
+  set_tests_properties(mw_in_process_test PROPERTIES LABELS dds)
+endif()

@@ -16,31 +16,39 @@ void __libc_free(void*);
 
 namespace {
 std::atomic<std::size_t> g_count{0};
+// Per-thread count: a scope must not charge the calling thread with allocations of the middleware's own
+// threads. Plain thread_local integers need no allocation (static TLS model in an executable).
+thread_local std::size_t t_count = 0;
+inline void count() {
+  g_count.fetch_add(1, std::memory_order_relaxed);
+  ++t_count;
 }
+}  // namespace
 
 namespace duet::testing {
 std::size_t allocation_count() { return g_count.load(std::memory_order_relaxed); }
+std::size_t thread_allocation_count() { return t_count; }
 }  // namespace duet::testing
 
 extern "C" {
 void* malloc(std::size_t n) {
-  g_count.fetch_add(1, std::memory_order_relaxed);
+  count();
   return __libc_malloc(n);
 }
 void* calloc(std::size_t a, std::size_t b) {
-  g_count.fetch_add(1, std::memory_order_relaxed);
+  count();
   return __libc_calloc(a, b);
 }
 void* realloc(void* p, std::size_t n) {
-  g_count.fetch_add(1, std::memory_order_relaxed);
+  count();
   return __libc_realloc(p, n);
 }
 void* aligned_alloc(std::size_t a, std::size_t n) {
-  g_count.fetch_add(1, std::memory_order_relaxed);
+  count();
   return __libc_memalign(a, n);
 }
 int posix_memalign(void** out, std::size_t a, std::size_t n) {
-  g_count.fetch_add(1, std::memory_order_relaxed);
+  count();
   *out = __libc_memalign(a, n);
   return *out ? 0 : 12;
 }

@@ -142,6 +142,9 @@ class FastWriter final : public detail::WriterImpl {
     if (!publisher_) throw MiddlewareError("fastdds: create_publisher failed");
     fdds::DataWriterQos wq = fdds::DATAWRITER_QOS_DEFAULT;
     apply(q, wq);
+    // Preallocated history and no data-sharing: the write path reuses its cache changes.
+    wq.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+    wq.data_sharing().off();
     writer_ = publisher_->create_datawriter(topic, wq);
     if (!writer_) throw MiddlewareError("fastdds: create_datawriter(" + topic->get_name() + ") failed");
     participant_ = p;
@@ -180,6 +183,8 @@ class FastReader final : public detail::ReaderImpl, public fdds::DataReaderListe
     if (!subscriber_) throw MiddlewareError("fastdds: create_subscriber failed");
     fdds::DataReaderQos rq = fdds::DATAREADER_QOS_DEFAULT;
     apply(q, rq);
+    rq.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+    rq.data_sharing().off();
     reader_ = subscriber_->create_datareader(topic, rq);
     if (!reader_) throw MiddlewareError("fastdds: create_datareader(" + topic->get_name() + ") failed");
   }

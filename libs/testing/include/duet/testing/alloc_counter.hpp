@@ -6,14 +6,17 @@
 
 namespace duet::testing {
 
-/// Number of heap allocations since the process started.
+/// Number of heap allocations since the process started, by any thread.
 std::size_t allocation_count();
+/// Number of heap allocations made by the calling thread.
+std::size_t thread_allocation_count();
 
-/// Counts the allocations made during its lifetime.
+/// Counts the allocations the calling thread makes during the scope's lifetime (other threads — e.g. a DDS
+/// vendor's receive threads — are not charged to it).
 class AllocationScope {
  public:
-  AllocationScope() : start_(allocation_count()) {}
-  std::size_t allocations() const { return allocation_count() - start_; }
+  AllocationScope() : start_(thread_allocation_count()) {}
+  std::size_t allocations() const { return thread_allocation_count() - start_; }
 
  private:
   std::size_t start_;

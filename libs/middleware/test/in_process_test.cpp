@@ -1,0 +1,158 @@
+// SPDX-License-Identifier: Apache-2.0
+// In-process middleware checks, for each backend pair inside one process (one binary holds both vendors):
+// keep-last-1 state semantics, configuration errors, and a zero-allocation publish/take path.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "canonical_samples.hpp"
+#include "duet/mw/introspection.hpp"
+#include "duet/mw/participant.hpp"
+#include "duet/testing/alloc_counter.hpp"
+#include "duet/testing/compare.hpp"
+
+namespace duet::mw {
+namespace {
+
+struct Pair {
+  Backend pub, sub;
+  int domain;
+};
+std::string name(const ::testing::TestParamInfo<Pair>& p) {
+  return std::string(backend_name(p.param.pub)) + "_to_" + backend_name(p.param.sub);
+}
+
+// Polls `cond` every millisecond for at most `timeout_s` (a condition, not a fixed sleep).
+template <typename F>
+bool eventually(F&& cond, double timeout_s = 20) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!cond()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return true;
+}
+
+class InProcess : public ::testing::TestWithParam<Pair> {
+ protected:
+  std::unique_ptr<Participant> make(Backend b) {
+    ParticipantOptions o;
+    o.domain = GetParam().domain;
+    o.backend = b;
+    o.interface = "lo";
+    return Participant::create(o);
+  }
+};
+
+TEST_P(InProcess, KeepLastOneStateHoldsOnlyTheNewestSample) {
+  auto pp = make(GetParam().pub), sp = make(GetParam().sub);
+  Qos reliable_last1 = command_qos();  // reliable, keep-last 1
+  Qos reliable_all = command_qos();
+  reliable_all.depth = 100;
+  Publisher<KinematicState> pub(*pp, "duet/test/keep_last", reliable_last1);
+  Subscriber<KinematicState> latest(*sp, "duet/test/keep_last", reliable_last1);
+  Subscriber<KinematicState> witness(*sp, "duet/test/keep_last", reliable_all);  // sees every sample
+  ASSERT_TRUE(eventually([&] {
+    return pub.status().matched_readers == 2 && latest.status().matched_writers == 1 && witness.status().matched_writers == 1;
+  }));
+  for (std::uint64_t s = 1; s <= 10; ++s) ASSERT_TRUE(pub.publish(test::kinematic_state(s)));
+  // Wait until the witness has all ten: by then the depth-1 reader has been offered all ten too.
+  KinematicState got;
+  std::uint64_t last = 0;
+  int count = 0;
+  ASSERT_TRUE(eventually([&] {
+    while (witness.take(got)) {
+      last = got.header.seq;
+      ++count;
+    }
+    return last == 10;
+  }));
+  EXPECT_EQ(count, 10);
+  ASSERT_TRUE(latest.take(got));
+  EXPECT_EQ(got.header.seq, 10u);  // only the newest is kept
+  EXPECT_EQ(dump(got), dump(test::kinematic_state(10)));
+  EXPECT_FALSE(latest.take(got));
+}
+
+TEST_P(InProcess, PublishAndTakeAllocateNothingInSteadyState) {
+  auto pp = make(GetParam().pub), sp = make(GetParam().sub);
+  const bool reliable = std::getenv("DUET_ALLOC_RELIABLE") != nullptr;
+  Qos q = state_qos(1000000);  // the 1 kHz state stream: best effort, keep-last 1
+  if (reliable) q.reliability = Reliability::kReliable;
+  Publisher<KinematicState> pub(*pp, "duet/test/alloc", q);
+  Subscriber<KinematicState> sub(*sp, "duet/test/alloc", q);
+  ASSERT_TRUE(eventually([&] { return pub.status().matched_readers == 1 && sub.status().matched_writers == 1; }));
+  KinematicState out = test::kinematic_state(4);  // 7 joints, the state of one LWR 4
+  KinematicState in;
+  // Warm up: vectors, strings and vendor buffers grow to the sample's size.
+  for (int i = 0; i < 50; ++i) {
+    out.header.seq = static_cast<std::uint64_t>(i);
+    ASSERT_TRUE(pub.publish(out));
+    ASSERT_TRUE(eventually([&] { return sub.take(in); }));
+  }
+  std::size_t pub_allocs = 0, take_allocs = 0;
+  for (int i = 50; i < 250; ++i) {
+    out.header.seq = static_cast<std::uint64_t>(i);
+    {
+      duet::testing::AllocationScope scope;
+      pub.publish(out);
+      pub_allocs += scope.allocations();
+    }
+    ASSERT_TRUE(sub.wait_for_data(5000000000));
+    duet::testing::AllocationScope scope;
+    const bool ok = sub.take(in);
+    take_allocs += scope.allocations();
+    ASSERT_TRUE(ok);
+  }
+  EXPECT_EQ(dump(in).size(), dump(out).size());
+  // Only the calling thread's allocations count: the vendors' receive threads are theirs to manage.
+  RecordProperty("publish_allocations_per_200", static_cast<int>(pub_allocs));
+  RecordProperty("take_allocations_per_200", static_cast<int>(take_allocs));
+  // Duet's conversions reuse the vendor samples' buffers: take allocates nothing on either vendor.
+  EXPECT_EQ(take_allocs, 0u) << "take path allocated";
+  // Publish: what remains is inside the vendors' write calls, measured and pinned here so that any
+  // allocation added by Duet's layer fails the test —
+  //  * Fast DDS writer, reader in another vendor (no intra-process shortcut), best effort: 0;
+  //  * Fast DDS writer, Fast DDS reader in the same process: 1 per sample (its intra-process delivery);
+  //  * Cyclone DDS writer: 2 per sample (dds_write builds a serdata per sample; 0.10 has no pool for it).
+  const std::size_t per_sample = GetParam().pub == Backend::kCycloneDds ? 2 : (GetParam().sub == Backend::kFastDds ? 1 : 0);
+  if (!reliable) {
+    EXPECT_LE(pub_allocs, 200 * per_sample) << "publish path allocated more than the vendor baseline";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Pairs, InProcess,
+                         ::testing::Values(Pair{Backend::kFastDds, Backend::kFastDds, 140},
+                                           Pair{Backend::kCycloneDds, Backend::kCycloneDds, 141},
+                                           Pair{Backend::kFastDds, Backend::kCycloneDds, 142},
+                                           Pair{Backend::kCycloneDds, Backend::kFastDds, 143}),
+                         name);
+
+TEST(Middleware, BadConfigurationIsAClearError) {
+  ParticipantOptions o;
+  o.domain = 999;
+  DUET_EXPECT_THROWS_MESSAGE(Participant::create(o), ConfigError, "DDS domain 999", "0..230");
+  DUET_EXPECT_THROWS_MESSAGE(parse_backend("opendds"), ConfigError, "'opendds'", "fastdds or cyclonedds");
+  setenv("DUET_DDS", "rti", 1);
+  DUET_EXPECT_THROWS_MESSAGE(backend_from_env(), ConfigError, "DUET_DDS", "'rti'");
+  setenv("DUET_DDS", "fastdds", 1);
+  EXPECT_EQ(backend_from_env(), Backend::kFastDds);
+  unsetenv("DUET_DDS");
+  EXPECT_EQ(backend_from_env(Backend::kCycloneDds), Backend::kCycloneDds);
+}
+
+TEST(Introspection, JsonUsesIdlFieldNamesAndQuotesNonFinite) {
+  JointVelocityCommand c;
+  c.header.frame_id = "a\"b";
+  c.header.seq = 3;
+  c.target = "arm_left";
+  c.qdot = {1.5, std::nan(""), -std::numeric_limits<double>::infinity()};
+  const std::string j = to_json(c);
+  EXPECT_NE(j.find("\"header\":{\"stamp_ns\":0,\"frame_id\":\"a\\\"b\",\"seq\":3}"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"qdot\":[1.5,\"NaN\",\"-Infinity\"]"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"valid_until_ns\":0"), std::string::npos) << j;
+}
+
+}  // namespace
+}  // namespace duet::mw
