@@ -237,7 +237,10 @@ class CycloneReader final : public detail::ReaderImpl {
 std::string config_xml(const ParticipantOptions& o) {
   std::string x = "<CycloneDDS><Domain id=\"any\"><General><Interfaces>";
   if (o.interface.empty()) x += "<NetworkInterface autodetermine=\"true\"/>";
-  else x += "<NetworkInterface name=\"" + o.interface + "\" multicast=\"true\"/>";
+  else if (o.interface.find('.') != std::string::npos)  // an IPv4 address
+    x += "<NetworkInterface address=\"" + o.interface + "\" multicast=\"true\"/>";
+  else
+    x += "<NetworkInterface name=\"" + o.interface + "\" multicast=\"true\"/>";
   x += "</Interfaces><AllowMulticast>true</AllowMulticast></General>";
   // ParticipantIndex=auto gives well-known unicast ports, so Fast DDS peers find Cyclone at once
   // (DDS-NOTES.md §2); the peer list adds unicast discovery where multicast is filtered.

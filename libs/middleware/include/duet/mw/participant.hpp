@@ -31,7 +31,8 @@ class MiddlewareError : public Error {
 struct ParticipantOptions {
   int domain{0};  ///< 0..230
   Backend backend{Backend::kCycloneDds};
-  /// Network interface to use ("lo" for loopback-only; empty = the vendor picks, which suits a LAN).
+  /// Network interface to use: a name ("lo" for loopback only, "eth0") or an IPv4 address of this host
+  /// (Fast DDS whitelists by address: give an address for it). Empty = the vendor picks, which suits a LAN.
   std::string interface;
   /// Unicast peers (IP addresses) in addition to multicast discovery.
   std::vector<std::string> peers;
