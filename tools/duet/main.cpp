@@ -11,7 +11,9 @@ constexpr const char* kUsage =
     "usage: duet <verb> [args]\n"
     "  kinematics --robot FILE [--robot FILE]     JSON lines {\"q\":[..]} -> fkm and Jacobians\n"
     "  kinematics --base holonomic|differential [--wheel-radius R --track-width L]\n"
-    "  demo broom [--out DIR] [--gain G] [--steps N]   example 3.4, augmented vs prioritized, with plots\n";
+    "  demo broom [--out DIR] [--gain G] [--steps N]   example 3.4, augmented vs prioritized, with plots\n"
+    "  topic list | echo T | hz T | bw T | info T  [--backend fastdds|cyclonedds] [--domain D] [--interface I]\n"
+    "        [--peer IP] [--wait S] [--count N] [--duration S] [--json]   (DUET_DDS, DUET_DOMAIN as defaults)\n";
 }
 
 int main(int argc, char** argv) {
@@ -24,6 +26,7 @@ int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 2, argv + argc);
   if (verb == "kinematics") return duet::cli::kinematics_command(args, std::cin, std::cout, std::cerr);
   if (verb == "demo") return duet::cli::demo_command(args, std::cout, std::cerr);
+  if (verb == "topic") return duet::cli::topic_command(args, std::cout, std::cerr);
   std::cerr << "duet: unknown verb '" << verb << "'\n" << kUsage;
   return 2;
 }

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "duet/mw/participant.hpp"
 
+#include <cstdint>
 #include <cstdlib>
 
 namespace duet::mw {
@@ -38,6 +39,30 @@ const char* type_name(TypeId id) {
     case TypeId::kTaskStatus: return TypeTraits<TaskStatus>::name;
   }
   return "?";
+}
+
+bool type_from_name(const std::string& name, TypeId& id) {
+  for (TypeId t : {TypeId::kKinematicState, TypeId::kJointVelocityCommand, TypeId::kBaseOdometry, TypeId::kHumanState,
+                   TypeId::kFesCommand, TypeId::kTaskStatus}) {
+    if (name == type_name(t)) {
+      id = t;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::string incompatibility(const Qos& w, const Qos& r) {
+  std::string why;
+  const auto add = [&](const std::string& s) { why += (why.empty() ? "" : "; ") + s; };
+  if (w.reliability == Reliability::kBestEffort && r.reliability == Reliability::kReliable)
+    add("reader wants reliable, writer offers best effort");
+  if (w.durability == Durability::kVolatile && r.durability == Durability::kTransientLocal)
+    add("reader wants transient-local, writer offers volatile");
+  const auto inf = [](std::int64_t ns) { return ns <= 0 ? INT64_MAX : ns; };
+  if (inf(w.deadline_ns) > inf(r.deadline_ns)) add("writer deadline longer than the reader's");
+  if (inf(w.liveliness_lease_ns) > inf(r.liveliness_lease_ns)) add("writer liveliness lease longer than the reader's");
+  return why;
 }
 
 std::unique_ptr<Participant> Participant::create(const ParticipantOptions& o) {

@@ -156,3 +156,18 @@ TEST(Introspection, JsonUsesIdlFieldNamesAndQuotesNonFinite) {
 
 }  // namespace
 }  // namespace duet::mw
+
+#include "duet/mw/cdr_size.hpp"
+namespace duet::mw {
+namespace {
+TEST(CdrSize, MatchesAHandComputedXcdr1Layout) {
+  JointVelocityCommand c;
+  c.header.frame_id = "w";  // stamp 8, frame (4 + 2 → 14, align 8) , seq 8
+  c.target = "a";
+  c.qdot = {1.0, 2.0};
+  // header: stamp [0,8) frame len [8,12) "w\0" [12,14) pad→16 seq [16,24); target len [24,28) "a\0" [28,30);
+  // qdot len align4 [32,36) align8 → 40 + 16 = 56; valid_until align8 56 + 8 = 64; + 4 encapsulation.
+  EXPECT_EQ(cdr_size(c), 68u);
+}
+}  // namespace
+}  // namespace duet::mw

@@ -263,6 +263,50 @@ class CycloneParticipant final : public Participant {
     if (d < 0 && d != DDS_RETCODE_PRECONDITION_NOT_MET) fail("dds_create_domain(" + std::to_string(o.domain) + ")", d);
     participant_ = check(dds_create_participant(static_cast<dds_domainid_t>(o.domain), nullptr, nullptr),
                          "dds_create_participant(domain " + std::to_string(o.domain) + ")");
+    // Built-in topic readers from the start, so that endpoints() sees everything discovered since.
+    publications_ = check(dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr),
+                          "dds_create_reader(DCPSPublication)");
+    subscriptions_ = check(dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr),
+                           "dds_create_reader(DCPSSubscription)");
+  }
+  std::vector<EndpointInfo> endpoints() override {
+    std::vector<EndpointInfo> out;
+    for (const dds_entity_t r : {publications_, subscriptions_}) {
+      constexpr int kMax = 256;
+      void* samples[kMax] = {nullptr};
+      dds_sample_info_t infos[kMax];
+      const dds_return_t n = dds_read(r, samples, infos, kMax, kMax);
+      for (dds_return_t i = 0; i < n; ++i) {
+        if (!infos[i].valid_data || infos[i].instance_state != DDS_IST_ALIVE) continue;
+        const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
+        EndpointInfo info;
+        info.topic = e->topic_name ? e->topic_name : "";
+        info.type = e->type_name ? e->type_name : "";
+        info.is_writer = r == publications_;
+        char guid[64];
+        std::snprintf(guid, sizeof guid, "%02x%02x%02x%02x.%02x%02x%02x%02x.%02x%02x%02x%02x.%02x%02x%02x%02x", e->key.v[0],
+                      e->key.v[1], e->key.v[2], e->key.v[3], e->key.v[4], e->key.v[5], e->key.v[6], e->key.v[7], e->key.v[8],
+                      e->key.v[9], e->key.v[10], e->key.v[11], e->key.v[12], e->key.v[13], e->key.v[14], e->key.v[15]);
+        info.guid = guid;
+        if (e->qos) {
+          dds_reliability_kind_t rk;
+          dds_duration_t blocking;
+          if (dds_qget_reliability(e->qos, &rk, &blocking))
+            info.qos.reliability = rk == DDS_RELIABILITY_RELIABLE ? Reliability::kReliable : Reliability::kBestEffort;
+          dds_durability_kind_t dk;
+          if (dds_qget_durability(e->qos, &dk))
+            info.qos.durability = dk == DDS_DURABILITY_VOLATILE ? Durability::kVolatile : Durability::kTransientLocal;
+          info.qos.depth = 0;
+          dds_duration_t d;
+          if (dds_qget_deadline(e->qos, &d) && d != DDS_INFINITY) info.qos.deadline_ns = d;
+          dds_liveliness_kind_t lk;
+          if (dds_qget_liveliness(e->qos, &lk, &d) && d != DDS_INFINITY) info.qos.liveliness_lease_ns = d;
+        }
+        out.push_back(std::move(info));
+      }
+      if (n > 0) dds_return_loan(r, samples, n);
+    }
+    return out;
   }
   ~CycloneParticipant() override { dds_delete(participant_); }
   Backend backend() const override { return Backend::kCycloneDds; }
@@ -276,7 +320,7 @@ class CycloneParticipant final : public Participant {
 
  private:
   int domain_;
-  dds_entity_t participant_{0};
+  dds_entity_t participant_{0}, publications_{0}, subscriptions_{0};
 };
 
 }  // namespace

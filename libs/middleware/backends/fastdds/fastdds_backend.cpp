@@ -12,7 +12,10 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <map>
 #include <mutex>
+#include <sstream>
 
 #include "duet_msgs.h"  // fastddsgen output (build/idl/fastdds)
 #include "duet_msgsPubSubTypes.h"
@@ -242,6 +245,58 @@ class FastReader final : public detail::ReaderImpl, public fdds::DataReaderListe
   fdds::DataReader* reader_{nullptr};
 };
 
+// Keeps what discovery reported, keyed by endpoint GUID.
+class DiscoveryListener final : public fdds::DomainParticipantListener {
+ public:
+  void on_publisher_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& i) override {
+    update(i.info, true, i.status == eprosima::fastrtps::rtps::WriterDiscoveryInfo::REMOVED_WRITER);
+  }
+  void on_subscriber_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& i) override {
+    update(i.info, false, i.status == eprosima::fastrtps::rtps::ReaderDiscoveryInfo::REMOVED_READER);
+  }
+  std::vector<EndpointInfo> snapshot() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<EndpointInfo> v;
+    for (const auto& [g, e] : endpoints_) v.push_back(e);
+    return v;
+  }
+
+ private:
+  // WriterProxyData and ReaderProxyData share these members.
+  template <typename ProxyData>
+  void update(const ProxyData& p, bool writer, bool removed) {
+    const std::string guid = to_string(p.guid());
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (removed) {
+      endpoints_.erase(guid);
+      return;
+    }
+    EndpointInfo e;
+    e.topic = p.topicName().to_string();
+    e.type = p.typeName().to_string();
+    e.is_writer = writer;
+    e.guid = guid;
+    const auto& q = p.m_qos;
+    e.qos.reliability = q.m_reliability.kind == fdds::RELIABLE_RELIABILITY_QOS ? Reliability::kReliable : Reliability::kBestEffort;
+    e.qos.durability = q.m_durability.kind == fdds::VOLATILE_DURABILITY_QOS ? Durability::kVolatile : Durability::kTransientLocal;
+    e.qos.depth = 0;  // not announced
+    e.qos.deadline_ns = to_ns(q.m_deadline.period);
+    e.qos.liveliness_lease_ns = to_ns(q.m_liveliness.lease_duration);
+    endpoints_[guid] = std::move(e);
+  }
+  static std::int64_t to_ns(const Duration_t& d) {
+    if (d == eprosima::fastrtps::c_TimeInfinite) return 0;
+    return static_cast<std::int64_t>(d.seconds) * 1000000000 + d.nanosec;
+  }
+  static std::string to_string(const eprosima::fastrtps::rtps::GUID_t& g) {
+    std::ostringstream s;
+    s << g;
+    return s.str();
+  }
+  std::mutex mutex_;
+  std::map<std::string, EndpointInfo> endpoints_;
+};
+
 class FastParticipant final : public Participant {
  public:
   explicit FastParticipant(const ParticipantOptions& o) : domain_(o.domain) {
@@ -266,15 +321,18 @@ class FastParticipant final : public Participant {
       mc.port = static_cast<uint32_t>(7400 + 250 * o.domain);
       pq.wire_protocol().builtin.initialPeersList.push_back(mc);
     }
-    participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(static_cast<fdds::DomainId_t>(o.domain), pq);
+    participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
+        static_cast<fdds::DomainId_t>(o.domain), pq, &discovery_, fdds::StatusMask::none());
     if (!participant_) throw MiddlewareError("fastdds: create_participant(domain " + std::to_string(o.domain) + ") failed");
   }
   ~FastParticipant() override {
+    participant_->set_listener(nullptr);
     for (auto& [name, t] : topics_) participant_->delete_topic(t);
     fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
   }
   Backend backend() const override { return Backend::kFastDds; }
   int domain() const override { return domain_; }
+  std::vector<EndpointInfo> endpoints() override { return discovery_.snapshot(); }
   std::unique_ptr<detail::WriterImpl> create_writer(TypeId t, const std::string& topic, const Qos& q) override {
     return std::make_unique<FastWriter>(participant_, topic_for(t, topic), t, q);
   }
@@ -294,6 +352,7 @@ class FastParticipant final : public Participant {
     return topic;
   }
   int domain_;
+  DiscoveryListener discovery_;
   std::mutex mutex_;
   std::map<std::string, fdds::Topic*> topics_;
   fdds::DomainParticipant* participant_{nullptr};

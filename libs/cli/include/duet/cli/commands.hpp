@@ -12,6 +12,10 @@ namespace duet::cli {
 /// --track-width L`: JSON lines in, JSON lines out (see README).
 int kinematics_command(const std::vector<std::string>& args, std::istream& in, std::ostream& out, std::ostream& err);
 
+/// `duet topic list | echo TOPIC | hz TOPIC | bw TOPIC | info TOPIC [--backend B] [--domain D] [--interface I]
+/// [--peer IP] [--wait S] [--count N] [--duration S] [--json]`.
+int topic_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
 /// `duet demo broom [--out DIR] [--gain G] [--steps N]`.
 int demo_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 

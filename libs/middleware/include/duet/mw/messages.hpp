@@ -107,6 +107,8 @@ DUET_MW_TYPE(TaskStatus)
 
 /// "duet::msg::KinematicState" etc.
 const char* type_name(TypeId id);
+/// The TypeId of a registered type name; false when the name is not one of Duet's types.
+bool type_from_name(const std::string& name, TypeId& id);
 
 // Field lists shared by the backend converters (one X(field) per IDL member, in IDL order).
 #define DUET_FIELDS_DualQuaternion(X) X(w) X(x) X(y) X(z) X(dw) X(dx) X(dy) X(dz)

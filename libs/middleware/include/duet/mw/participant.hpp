@@ -55,6 +55,18 @@ struct SampleInfo {
   std::int64_t source_timestamp_ns{0};
 };
 
+/// A writer or reader seen through discovery (remote or local).
+struct EndpointInfo {
+  std::string topic;
+  std::string type;   ///< registered type name, e.g. "duet::msg::KinematicState"
+  bool is_writer{false};
+  std::string guid;   ///< hex GUID of the endpoint
+  Qos qos;            ///< as announced; history depth is not announced by RTPS (reported as 0)
+};
+
+/// Why a writer and a reader with these QoS would not match (empty when compatible). RxO rules of DDS.
+std::string incompatibility(const Qos& writer, const Qos& reader);
+
 namespace detail {
 class WriterImpl {
  public:
@@ -80,6 +92,9 @@ class Participant {
   virtual ~Participant() = default;
   virtual Backend backend() const = 0;
   virtual int domain() const = 0;
+
+  /// Endpoints discovered so far on the domain (discovery runs in the background from creation on).
+  virtual std::vector<EndpointInfo> endpoints() = 0;
 
   virtual std::unique_ptr<detail::WriterImpl> create_writer(TypeId type, const std::string& topic, const Qos& qos) = 0;
   virtual std::unique_ptr<detail::ReaderImpl> create_reader(TypeId type, const std::string& topic, const Qos& qos) = 0;
