@@ -12,3 +12,18 @@ if(DUET_BUILD_TESTS)
   add_test(NAME bench_kinematics_smoke COMMAND duet_bench_kinematics --benchmark_min_time=0.001 --no-summary)
   set_tests_properties(bench_kinematics_smoke PROPERTIES LABELS bench ENVIRONMENT "DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
+
+# duet bench latency: Duet vs raw vendor ping-pongs vs ddsperf.
+add_library(duet_bench_raw_fastdds OBJECT latency/raw_fastdds.cpp)
+target_link_libraries(duet_bench_raw_fastdds PRIVATE duet::idl_fastdds duet::testing)
+add_library(duet_bench_raw_cyclonedds OBJECT latency/raw_cyclonedds.cpp)
+target_link_libraries(duet_bench_raw_cyclonedds PRIVATE duet::idl_cyclonedds duet::testing)
+add_executable(duet_bench_latency latency/main.cpp latency/duet_pingpong.cpp
+               $<TARGET_OBJECTS:duet_bench_raw_fastdds> $<TARGET_OBJECTS:duet_bench_raw_cyclonedds>)
+target_link_libraries(duet_bench_latency PRIVATE duet::mw duet::idl_fastdds duet::idl_cyclonedds duet::alloc_counter duet::testing)
+duet_target_defaults(duet_bench_latency)
+if(DUET_BUILD_TESTS)
+  add_test(NAME bench_latency_smoke COMMAND duet_bench_latency --seconds 1 --rate 200 --domain-base 220 --skip-ddsperf)
+  set_tests_properties(bench_latency_smoke PROPERTIES LABELS "bench;dds" TIMEOUT 300)
+endif()
+target_compile_options(duet_bench_latency PRIVATE -Wno-restrict)  # GCC 12 false positive in std::string

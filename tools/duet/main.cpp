@@ -1,5 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // `duet` — one command with verbs, like `git` or `ros2`. Only dispatch lives here; the verbs are in libs/cli.
+#include <unistd.h>
+
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -13,7 +16,9 @@ constexpr const char* kUsage =
     "  kinematics --base holonomic|differential [--wheel-radius R --track-width L]\n"
     "  demo broom [--out DIR] [--gain G] [--steps N]   example 3.4, augmented vs prioritized, with plots\n"
     "  topic list | echo T | hz T | bw T | info T  [--backend fastdds|cyclonedds] [--domain D] [--interface I]\n"
-    "        [--peer IP] [--wait S] [--count N] [--duration S] [--json]   (DUET_DDS, DUET_DOMAIN as defaults)\n";
+    "        [--peer IP] [--wait S] [--count N] [--duration S] [--json]   (DUET_DDS, DUET_DOMAIN as defaults)\n"
+    "  bench latency [--seconds S] [--rate HZ]     ping-pong through Duet vs raw vendor APIs vs ddsperf\n"
+    "  bench kinematics [google-benchmark flags]   fkm/Jacobians/CDTS/whole-body step vs KDL\n";
 }
 
 int main(int argc, char** argv) {
@@ -27,6 +32,7 @@ int main(int argc, char** argv) {
   if (verb == "kinematics") return duet::cli::kinematics_command(args, std::cin, std::cout, std::cerr);
   if (verb == "demo") return duet::cli::demo_command(args, std::cout, std::cerr);
   if (verb == "topic") return duet::cli::topic_command(args, std::cout, std::cerr);
+  if (verb == "bench") return run_bench(args);
   std::cerr << "duet: unknown verb '" << verb << "'\n" << kUsage;
   return 2;
 }
