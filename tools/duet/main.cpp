@@ -19,7 +19,31 @@ constexpr const char* kUsage =
     "        [--peer IP] [--wait S] [--count N] [--duration S] [--json]   (DUET_DDS, DUET_DOMAIN as defaults)\n"
     "  bench latency [--seconds S] [--rate HZ]     ping-pong through Duet vs raw vendor APIs vs ddsperf\n"
     "  bench kinematics [google-benchmark flags]   fkm/Jacobians/CDTS/whole-body step vs KDL\n";
+
+// `duet bench <what>` runs the benchmark binary duet_bench_<what>, found beside this binary (installed) or in
+// the build tree (bench/), else on the PATH. Benchmarks are separate binaries so that `duet` itself does not
+// link the raw vendor baselines.
+int run_bench(const std::vector<std::string>& args) {
+  if (args.empty() || (args[0] != "latency" && args[0] != "kinematics")) {
+    std::cerr << "duet bench: expected 'latency' or 'kinematics'\n";
+    return 2;
+  }
+  const std::string exe = "duet_bench_" + args[0];
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec).parent_path();
+  std::string path = exe;
+  for (const auto& p : {self / exe, self / ".." / ".." / "bench" / exe})
+    if (std::filesystem::exists(p)) path = p.string();
+  std::vector<char*> argv = {path.data()};
+  std::vector<std::string> rest(args.begin() + 1, args.end());
+  for (auto& a : rest) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  execvp(argv[0], argv.data());
+  std::cerr << "duet bench: cannot run " << exe << " (build with -DDUET_BUILD_BENCH=ON)\n";
+  return 1;
 }
+
+}  // namespace
 
 int main(int argc, char** argv) {
   std::ios::sync_with_stdio(false);
