@@ -120,7 +120,7 @@ Row run_ddsperf(int domain, int seconds, int rate) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int seconds = 10, rate = 1000, domain_base = 200;
+  int seconds = 10, rate = 1000, domain_base = 200, rounds = 5;
   bool ddsperf = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -128,9 +128,10 @@ int main(int argc, char** argv) {
     if (a == "--seconds" && i + 1 < argc) seconds = std::atoi(argv[++i]);
     else if (a == "--rate" && i + 1 < argc) rate = std::atoi(argv[++i]);
     else if (a == "--domain-base" && i + 1 < argc) domain_base = std::atoi(argv[++i]);
+    else if (a == "--rounds" && i + 1 < argc) rounds = std::max(1, std::atoi(argv[++i]));
     else if (a == "--skip-ddsperf") ddsperf = false;
     else {
-      std::fprintf(stderr, "usage: duet bench latency [--seconds S] [--rate HZ] [--domain-base D] [--skip-ddsperf]\n");
+      std::fprintf(stderr, "usage: duet bench latency [--seconds S] [--rate HZ] [--domain-base D] [--rounds R] [--skip-ddsperf]\n");
       return 2;
     }
   }
@@ -149,26 +150,39 @@ int main(int argc, char** argv) {
   char self[4096];
   const ssize_t len = readlink("/proc/self/exe", self, sizeof self - 1);
   self[len > 0 ? len : 0] = '\0';
+  // The cases run interleaved, `rounds` times each for seconds/rounds: drift in the machine's load then
+  // affects every case alike instead of whichever ran during a busy spell.
   duet::bench::PingOptions o;
-  o.count = seconds * rate;
+  o.count = std::max(1, seconds * rate / rounds);
   o.warmup = std::min(200, o.count / 5);
   o.period_us = 1000000 / rate;
+  std::vector<duet::bench::PingResult> total(cases.size());
+  for (int round = 0; round < rounds; ++round) {
+    for (std::size_t k = 0; k < cases.size(); ++k) {
+      const Case& c = cases[k];
+      const int domain = domain_base + static_cast<int>(k);
+      std::fprintf(stderr, "[bench] round %d/%d %s: %d pings at %d Hz on domain %d\n", round + 1, rounds, c.name.c_str(),
+                   o.count, rate, domain);
+      const pid_t pong = spawn({self, "--pong", c.pong, "--domain", std::to_string(domain)});
+      o.domain = domain;
+      duet::bench::PingResult res;
+      const std::string backend = c.ping.substr(c.ping.find(':') + 1);
+      if (c.ping.rfind("duet:", 0) == 0) res = duet::bench::duet_ping(backend, o);
+      else if (c.ping == "raw:fastdds") res = duet::bench::raw_fastdds_ping(o);
+      else res = duet::bench::raw_cyclonedds_ping(o);
+      kill(pong, SIGTERM);
+      int st = 0;
+      waitpid(pong, &st, 0);
+      total[k].rtt_us.insert(total[k].rtt_us.end(), res.rtt_us.begin(), res.rtt_us.end());
+      total[k].timeouts += res.timeouts;
+      total[k].ping_allocations += res.ping_allocations;
+    }
+  }
   std::vector<Row> rows;
-  int domain = domain_base;
-  for (const Case& c : cases) {
-    std::fprintf(stderr, "[bench] %s: %d pings at %d Hz on domain %d ...\n", c.name.c_str(), o.count, rate, domain);
-    const pid_t pong = spawn({self, "--pong", c.pong, "--domain", std::to_string(domain)});
-    o.domain = domain;
-    duet::bench::PingResult res;
-    const std::string backend = c.ping.substr(c.ping.find(':') + 1);
-    if (c.ping.rfind("duet:", 0) == 0) res = duet::bench::duet_ping(backend, o);
-    else if (c.ping == "raw:fastdds") res = duet::bench::raw_fastdds_ping(o);
-    else res = duet::bench::raw_cyclonedds_ping(o);
-    kill(pong, SIGTERM);
-    int st = 0;
-    waitpid(pong, &st, 0);
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const duet::bench::PingResult& res = total[k];
     Row r;
-    r.name = c.name;
+    r.name = cases[k].name;
     r.n = res.rtt_us.size();
     r.timeouts = res.timeouts;
     r.p50 = percentile(res.rtt_us, 0.5);
@@ -177,10 +191,11 @@ int main(int argc, char** argv) {
     r.allocs_per_ping = static_cast<double>(res.ping_allocations) /
                         static_cast<double>(std::max<std::size_t>(1, r.n + static_cast<std::size_t>(r.timeouts)));
     rows.push_back(r);
-    ++domain;
   }
+  const int domain = domain_base + static_cast<int>(cases.size());
   if (ddsperf && std::system("command -v ddsperf >/dev/null 2>&1") == 0) rows.push_back(run_ddsperf(domain, seconds, rate));
-  std::printf("\nRound trip of a 7-joint KinematicState (reliable, keep-last 1, loopback), %d Hz for %d s; µs\n", rate, seconds);
+  std::printf("\nRound trip of a 7-joint KinematicState (reliable, keep-last 1, loopback), %d Hz, %d s per case in %d "
+              "interleaved rounds; µs\n", rate, seconds, rounds);
   std::printf("%-36s %7s %8s %9s %9s %9s %12s %12s\n", "case", "pings", "timeouts", "p50", "p99", "max", "p50 vs raw",
               "allocs/ping");
   for (const Row& r : rows) {

@@ -55,11 +55,7 @@ TEST(SerialChain, FkmIsTheProductOfStandardDhLinks_Eq2_20_2_22) {
   const SerialChain chain = test::mixed_chain(DhConvention::kStandard);
   duet::testing::Rng rng;
   const Eigen::VectorXd q = rng.vector(chain.dof(), -2, 2);
-  const std::vector<DhRow> rows = {{0.3, 0.2, 0.1, 0.7, JointType::kRevolute},
-                                   {-0.4, 0.15, 0.05, -1.1, JointType::kPrismatic},
-                                   {0.2, -0.1, 0.3, 0.4, JointType::kRevolute},
-                                   {1.0, 0.25, -0.2, 1.5, JointType::kPrismatic},
-                                   {0.0, 0.0, 0.12, -0.6, JointType::kRevolute}};
+  const std::vector<DhRow>& rows = test::kMixedRows;
   DualQuaternion x = chain.base();
   for (int i = 0; i < 5; ++i) {
     const DhRow& r = rows[static_cast<std::size_t>(i)];
@@ -75,11 +71,7 @@ TEST(SerialChain, FkmIsTheProductOfModifiedDhLinks_Eq2_23) {
   const SerialChain chain = test::mixed_chain(DhConvention::kModified);
   duet::testing::Rng rng;
   const Eigen::VectorXd q = rng.vector(chain.dof(), -2, 2);
-  const std::vector<DhRow> rows = {{0.3, 0.2, 0.1, 0.7, JointType::kRevolute},
-                                   {-0.4, 0.15, 0.05, -1.1, JointType::kPrismatic},
-                                   {0.2, -0.1, 0.3, 0.4, JointType::kRevolute},
-                                   {1.0, 0.25, -0.2, 1.5, JointType::kPrismatic},
-                                   {0.0, 0.0, 0.12, -0.6, JointType::kRevolute}};
+  const std::vector<DhRow>& rows = test::kMixedRows;
   DualQuaternion x = chain.base();
   for (int i = 0; i < 5; ++i) {
     const DhRow& r = rows[static_cast<std::size_t>(i)];

@@ -13,6 +13,18 @@
 
 namespace duet::testing {
 
+namespace {
+// In the forked child: exec argv (PATH lookup) or report and exit 127.
+[[noreturn]] void exec_child(const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  execvp(args[0], args.data());
+  std::fprintf(stderr, "exec %s: %s\n", args[0], std::strerror(errno));
+  _exit(127);
+}
+}  // namespace
+
 ProcessResult run_process(const std::vector<std::string>& argv, const std::string& input, double timeout_s) {
   int in[2], out[2], err[2];
   if (pipe(in) || pipe(out) || pipe(err)) throw std::runtime_error("pipe failed");
@@ -23,12 +35,7 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::strin
     dup2(out[1], 1);
     dup2(err[1], 2);
     for (int fd : {in[0], in[1], out[0], out[1], err[0], err[1]}) close(fd);
-    std::vector<char*> args;
-    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    execvp(args[0], args.data());
-    std::fprintf(stderr, "exec %s: %s\n", args[0], std::strerror(errno));
-    _exit(127);
+    exec_child(argv);
   }
   close(in[0]);
   close(out[1]);
@@ -92,12 +99,7 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv) {
     dup2(out[1], 2);
     close(out[0]);
     close(out[1]);
-    std::vector<char*> args;
-    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    execvp(args[0], args.data());
-    std::fprintf(stderr, "exec %s: %s\n", args[0], std::strerror(errno));
-    _exit(127);
+    exec_child(argv);
   }
   close(out[1]);
   out_fd_ = out[0];
