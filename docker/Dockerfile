@@ -16,7 +16,8 @@ RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release -DDUET_BUILD_TESTS=OFF -DDUE
 
 FROM debian:12
 RUN apt-get update && apt-get install -y --no-install-recommends \
-      libprotobuf32 libyaml-cpp0.7 liburdfdom-model3.0 libfastrtps2.9 libddsc0debian gnuplot-nox \
+      libprotobuf32 libyaml-cpp0.7 liburdfdom-model3.0 libconsole-bridge1.0 libtinyxml2-9 \
+      libfastrtps2.9 libfastcdr1 libddsc0debian cyclonedds-tools gnuplot-nox \
  && rm -rf /var/lib/apt/lists/*
 COPY --from=build /build/tools/duet/duet /usr/local/bin/duet
 COPY config /usr/share/duet/config

@@ -96,7 +96,10 @@ TEST_P(InProcess, PublishAndTakeAllocateNothingInSteadyState) {
     out.header.seq = static_cast<std::uint64_t>(i);
     {
       duet::testing::AllocationScope scope;
+      const bool trace = i == 100 && std::getenv("DUET_TRACE_ALLOCATIONS") != nullptr;
+      if (trace) duet::testing::trace_allocations(true);
       pub.publish(out);
+      if (trace) duet::testing::trace_allocations(false);
       pub_allocs += scope.allocations();
     }
     ASSERT_TRUE(sub.wait_for_data(5000000000));

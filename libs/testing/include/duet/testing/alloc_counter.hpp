@@ -11,6 +11,9 @@ std::size_t allocation_count();
 /// Number of heap allocations made by the calling thread.
 std::size_t thread_allocation_count();
 
+/// Prints a backtrace to stderr for every allocation of the calling thread while on (diagnostics).
+void trace_allocations(bool on);
+
 /// Counts the allocations the calling thread makes during the scope's lifetime (other threads — e.g. a DDS
 /// vendor's receive threads — are not charged to it).
 class AllocationScope {
