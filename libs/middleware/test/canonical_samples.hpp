@@ -93,4 +93,17 @@ inline TaskStatus task_status(std::uint64_t seq) {
   return t;
 }
 
+inline ComponentHealth component_health(std::uint64_t seq) {
+  ComponentHealth h;
+  h.header = header(seq);
+  h.instance = "arm_left";
+  h.kind = "arm";
+  h.state = seq % 2 ? "active" : "configured";
+  const auto v = doubles(seq, 5, 1000.0);
+  h.rate_hz = v[0], h.measured_rate_hz = v[1], h.period_p50_us = v[2], h.period_p99_us = v[3], h.period_max_us = v[4];
+  h.overruns = seq, h.cycles = 1000 * seq, h.commands_accepted = 7 * seq, h.commands_rejected = seq % 3;
+  h.last_error = seq % 4 == 2 ? "arm_left: command rejected: qdot has 6 entries, expected 7" : "";
+  return h;
+}
+
 }  // namespace duet::mw::test

@@ -88,6 +88,7 @@ DUET_CONVERT(BaseOdometry)
 DUET_CONVERT(HumanState)
 DUET_CONVERT(FesCommand)
 DUET_CONVERT(TaskStatus)
+DUET_CONVERT(ComponentHealth)
 
 // ---- per-type glue ----
 struct TypeOps {
@@ -112,6 +113,7 @@ TypeOps type_ops(TypeId id) {
     case TypeId::kHumanState: return ops<HumanState, duet_msg_HumanState>(&duet_msg_HumanState_desc);
     case TypeId::kFesCommand: return ops<FesCommand, duet_msg_FesCommand>(&duet_msg_FesCommand_desc);
     case TypeId::kTaskStatus: return ops<TaskStatus, duet_msg_TaskStatus>(&duet_msg_TaskStatus_desc);
+    case TypeId::kComponentHealth: return ops<ComponentHealth, duet_msg_ComponentHealth>(&duet_msg_ComponentHealth_desc);
   }
   throw MiddlewareError("cyclonedds: unknown type id");
 }

@@ -75,6 +75,7 @@ DUET_CONVERT(BaseOdometry)
 DUET_CONVERT(HumanState)
 DUET_CONVERT(FesCommand)
 DUET_CONVERT(TaskStatus)
+DUET_CONVERT(ComponentHealth)
 
 // A generated sample plus its converters, behind one small interface.
 struct SampleSlot {
@@ -100,6 +101,7 @@ std::unique_ptr<SampleSlot> make_slot(TypeId id) {
     case TypeId::kHumanState: return std::make_unique<Slot<HumanState, duet::msg::HumanState>>();
     case TypeId::kFesCommand: return std::make_unique<Slot<FesCommand, duet::msg::FesCommand>>();
     case TypeId::kTaskStatus: return std::make_unique<Slot<TaskStatus, duet::msg::TaskStatus>>();
+    case TypeId::kComponentHealth: return std::make_unique<Slot<ComponentHealth, duet::msg::ComponentHealth>>();
   }
   throw MiddlewareError("fastdds: unknown type id");
 }
@@ -112,6 +114,7 @@ fdds::TypeSupport make_type(TypeId id) {
     case TypeId::kHumanState: return fdds::TypeSupport(new duet::msg::HumanStatePubSubType());
     case TypeId::kFesCommand: return fdds::TypeSupport(new duet::msg::FesCommandPubSubType());
     case TypeId::kTaskStatus: return fdds::TypeSupport(new duet::msg::TaskStatusPubSubType());
+    case TypeId::kComponentHealth: return fdds::TypeSupport(new duet::msg::ComponentHealthPubSubType());
   }
   throw MiddlewareError("fastdds: unknown type id");
 }

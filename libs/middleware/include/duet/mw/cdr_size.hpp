@@ -49,6 +49,7 @@ decltype(auto) with_type(TypeId id, F&& f) {
     case TypeId::kHumanState: return f.template operator()<HumanState>();
     case TypeId::kFesCommand: return f.template operator()<FesCommand>();
     case TypeId::kTaskStatus: return f.template operator()<TaskStatus>();
+    case TypeId::kComponentHealth: return f.template operator()<ComponentHealth>();
   }
   return f.template operator()<KinematicState>();
 }

@@ -28,6 +28,7 @@ DUET_DEFINE_VISIT(BaseOdometry)
 DUET_DEFINE_VISIT(HumanState)
 DUET_DEFINE_VISIT(FesCommand)
 DUET_DEFINE_VISIT(TaskStatus)
+DUET_DEFINE_VISIT(ComponentHealth)
 #undef DUET_DEFINE_VISIT
 
 template <typename T>

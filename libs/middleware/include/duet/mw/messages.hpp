@@ -86,8 +86,25 @@ struct TaskStatus {
   bool operator==(const TaskStatus&) const = default;
 };
 
+struct ComponentHealth {
+  Header header;
+  std::string instance, kind, state;
+  double rate_hz{0}, measured_rate_hz{0}, period_p50_us{0}, period_p99_us{0}, period_max_us{0};
+  std::uint64_t overruns{0}, cycles{0}, commands_accepted{0}, commands_rejected{0};
+  std::string last_error;
+  bool operator==(const ComponentHealth&) const = default;
+};
+
 /// Identifies a wire type across the backends.
-enum class TypeId { kKinematicState, kJointVelocityCommand, kBaseOdometry, kHumanState, kFesCommand, kTaskStatus };
+enum class TypeId {
+  kKinematicState,
+  kJointVelocityCommand,
+  kBaseOdometry,
+  kHumanState,
+  kFesCommand,
+  kTaskStatus,
+  kComponentHealth
+};
 
 template <typename T>
 struct TypeTraits;
@@ -103,6 +120,7 @@ DUET_MW_TYPE(BaseOdometry)
 DUET_MW_TYPE(HumanState)
 DUET_MW_TYPE(FesCommand)
 DUET_MW_TYPE(TaskStatus)
+DUET_MW_TYPE(ComponentHealth)
 #undef DUET_MW_TYPE
 
 /// "duet::msg::KinematicState" etc.
@@ -121,6 +139,9 @@ bool type_from_name(const std::string& name, TypeId& id);
   X(header) X(hand) X(wrist) X(elbow) X(has_wrist) X(has_elbow) X(arm_q) X(arm_jacobian)
 #define DUET_FIELDS_FesCommand(X) X(header) X(elbow_flexion_angle) X(hand_open) X(valid_until_ns)
 #define DUET_FIELDS_PrimitiveError(X) X(name) X(error_norm)
+#define DUET_FIELDS_ComponentHealth(X)                                                                            \
+  X(header) X(instance) X(kind) X(state) X(rate_hz) X(measured_rate_hz) X(period_p50_us) X(period_p99_us)        \
+      X(period_max_us) X(overruns) X(cycles) X(commands_accepted) X(commands_rejected) X(last_error)
 #define DUET_FIELDS_TaskStatus(X) \
   X(header) X(task) X(phase) X(phase_index) X(state) X(reason) X(errors) X(x_a) X(x_r) X(compute_time_us)
 

@@ -1,0 +1,3 @@
+# SPDX-License-Identifier: Apache-2.0
+# One process per subsystem. Drivers sit under their component.
+add_subdirectory(arm)

@@ -1,0 +1,72 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "sim_arm_driver.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "duet/error.hpp"
+
+namespace duet::components {
+
+SimArmDriver::SimArmDriver(const config::SimArmSettings& s) : s_(s), rng_(s.seed()) {
+  DUET_THROW_UNLESS(ConfigError, s.latency_s() >= 0 && s.latency_s() <= 1.0, "sim.latency_s: ", s.latency_s(),
+                    ", expected 0..1 s");
+  DUET_THROW_UNLESS(ConfigError, s.noise_std() >= 0, "sim.noise_std: ", s.noise_std(), ", expected >= 0");
+  DUET_THROW_UNLESS(ConfigError, s.drop_probability() >= 0 && s.drop_probability() <= 1, "sim.drop_probability: ",
+                    s.drop_probability(), ", expected 0..1");
+}
+
+void SimArmDriver::configure(const kin::SerialChain& chain, const VectorXq& q0) {
+  q_ = q0;
+  qdot_ = VectorXq::Zero(chain.dof());
+  lower_ = chain.lower_limits();
+  upper_ = chain.upper_limits();
+  vmax_ = chain.velocity_limits();
+  for (Pending& p : queue_) p.qdot = VectorXq::Zero(chain.dof());  // preallocate the ring (capacity is fixed anyway)
+}
+
+void SimArmDriver::integrate_to(std::int64_t now) noexcept {
+  // Apply commands whose latency has elapsed, integrating piecewise.
+  while (head_ != tail_ && queue_[head_].apply_at <= now) {
+    const std::int64_t at = std::max(queue_[head_].apply_at, t_);
+    if (t_ != 0) {
+      q_ += qdot_ * (static_cast<double>(at - t_) * 1e-9);
+      t_ = at;
+    }
+    qdot_ = queue_[head_].qdot.cwiseMax(-vmax_).cwiseMin(vmax_);
+    head_ = (head_ + 1) % kQueue;
+  }
+  if (t_ != 0) q_ += qdot_ * (static_cast<double>(now - t_) * 1e-9);
+  t_ = now;
+  // Position limits: stop at the limit.
+  for (Eigen::Index i = 0; i < q_.size(); ++i) {
+    if (q_[i] > upper_[i]) q_[i] = upper_[i], qdot_[i] = std::min(qdot_[i], 0.0);
+    if (q_[i] < lower_[i]) q_[i] = lower_[i], qdot_[i] = std::max(qdot_[i], 0.0);
+  }
+}
+
+void SimArmDriver::write(std::int64_t now, const VectorXq& qdot) noexcept {
+  integrate_to(now);
+  if (s_.drop_probability() > 0 && uniform_(rng_) < s_.drop_probability()) return;  // lost on the way
+  const std::size_t next = (tail_ + 1) % kQueue;
+  if (next == head_) head_ = (head_ + 1) % kQueue;  // full: drop the oldest
+  queue_[tail_].apply_at = now + static_cast<std::int64_t>(s_.latency_s() * 1e9);
+  queue_[tail_].qdot = qdot;
+  tail_ = next;
+  integrate_to(now);
+}
+
+void SimArmDriver::read(std::int64_t now, VectorXq& q, VectorXq& qdot) noexcept {
+  integrate_to(now);
+  q = q_;
+  if (s_.noise_std() > 0)
+    for (Eigen::Index i = 0; i < q.size(); ++i) q[i] += s_.noise_std() * noise_(rng_);
+  qdot = qdot_;
+}
+
+void SimArmDriver::deactivate() noexcept {
+  qdot_.setZero();
+  head_ = tail_;
+}
+
+}  // namespace duet::components

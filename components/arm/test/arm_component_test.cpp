@@ -1,0 +1,223 @@
+// SPDX-License-Identifier: Apache-2.0
+// The `duet_arm` executable as deployed: real process, real DDS, both vendors. The test plays the planner:
+// it subscribes to the state, checks x_i / J_i against libs/kinematics for the reported q, commands the arm,
+// and exercises the edge-safety cases. Domains 190-199.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "duet/kin/robot_description.hpp"
+#include "duet/mw/participant.hpp"
+#include "duet/testing/compare.hpp"
+#include "duet/testing/paths.hpp"
+#include "duet/testing/process.hpp"
+
+namespace duet {
+namespace {
+
+using duet::testing::ChildProcess;
+using duet::testing::compare_matrices;
+
+std::int64_t wall_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+struct ArmUnderTest {
+  std::string dir, config;
+  std::unique_ptr<ChildProcess> proc;
+  std::unique_ptr<mw::Participant> p;
+  std::unique_ptr<mw::Subscriber<mw::KinematicState>> state;
+  std::unique_ptr<mw::Subscriber<mw::ComponentHealth>> health;
+  std::unique_ptr<mw::Publisher<mw::JointVelocityCommand>> cmd;
+  std::string instance;
+
+  ArmUnderTest(const std::string& name, const std::string& robot_file, const std::string& component_backend,
+               const std::string& test_backend, int domain, const std::string& extra = "") {
+    instance = "arm_" + name;
+    dir = (std::filesystem::temp_directory_path() / ("duet_arm_" + std::to_string(getpid()) + "_" + name)).string();
+    std::filesystem::create_directories(dir);
+    config = dir + "/arm.yaml";
+    std::ofstream(config) << "instance: " << instance << "\nrobot_name: testbot\nrobot: "
+                          << duet::testing::source_path("config/robots/" + robot_file)
+                          << "\nrate_hz: 500\ncommand_timeout_s: 0.1\ndds: {backend: " << component_backend
+                          << ", domain: " << domain << ", interface: lo}\n"
+                          << extra;
+    mw::ParticipantOptions o;
+    o.backend = mw::parse_backend(test_backend);
+    o.domain = domain;
+    o.interface = "lo";
+    p = mw::Participant::create(o);
+    const std::string base = "duet/testbot/" + instance + "/";
+    state = std::make_unique<mw::Subscriber<mw::KinematicState>>(*p, base + "state", mw::state_qos(2000000));
+    health = std::make_unique<mw::Subscriber<mw::ComponentHealth>>(*p, base + "health", mw::command_qos());
+    cmd = std::make_unique<mw::Publisher<mw::JointVelocityCommand>>(*p, base + "command", mw::command_qos());
+    proc = std::make_unique<ChildProcess>(std::vector<std::string>{duet::testing::binary_path("components/arm/duet_arm"), config});
+  }
+  ~ArmUnderTest() {
+    proc->send_signal(SIGTERM);
+    proc->wait(10);
+    std::filesystem::remove_all(dir);
+  }
+  // The newest state, waiting up to 20 s for one.
+  mw::KinematicState latest() {
+    mw::KinematicState s;
+    for (int i = 0; i < 200; ++i) {
+      if (state->wait_for_data(100000000) && state->take_latest(s)) return s;
+    }
+    ADD_FAILURE() << "no state from " << instance << "\n" << proc->output();
+    return s;
+  }
+  mw::ComponentHealth latest_health() {
+    mw::ComponentHealth h;
+    for (int i = 0; i < 100; ++i)
+      if (health->wait_for_data(100000000) && health->take_latest(h)) return h;
+    ADD_FAILURE() << "no health";
+    return h;
+  }
+  void send(std::vector<double> qdot, std::int64_t valid_for_ns, std::uint64_t seq, const std::string& target = "") {
+    mw::JointVelocityCommand c;
+    c.header.seq = seq;
+    c.header.stamp_ns = wall_ns();
+    c.target = target.empty() ? instance : target;
+    c.qdot = std::move(qdot);
+    c.valid_until_ns = wall_ns() + valid_for_ns;
+    cmd->publish(c);
+  }
+  bool wait_command_match() {
+    for (int i = 0; i < 400 && cmd->status().matched_readers < 1; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    return cmd->status().matched_readers >= 1;
+  }
+};
+
+void expect_state_matches_library(const mw::KinematicState& s, const kin::SerialChain& chain) {
+  const int n = chain.dof();
+  ASSERT_EQ(static_cast<int>(s.q.size()), n);
+  Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(s.q.data(), n);
+  dq::DualQuaternion x;
+  Jacobian8 J;
+  chain.fkm_and_jacobian(q, x, J);
+  EXPECT_TRUE(duet::testing::compare_dq(s.pose.to_dq(), x, 1e-15));
+  ASSERT_EQ(s.jacobian.size(), static_cast<std::size_t>(8 * n));
+  Eigen::Matrix<double, 8, Eigen::Dynamic> Jw(8, n);
+  for (int r = 0; r < 8; ++r)
+    for (int c = 0; c < n; ++c) Jw(r, c) = s.jacobian[static_cast<std::size_t>(r * n + c)];
+  EXPECT_TRUE(compare_matrices(Jw, J, 0.0));
+  EXPECT_EQ(s.joint_names, chain.joint_names());
+}
+
+struct SwapCase {
+  std::string name, robot, component_backend, test_backend;
+  int domain;
+};
+
+class ArmSwap : public ::testing::TestWithParam<SwapCase> {};
+
+TEST_P(ArmSwap, SameExecutablePublishesTheConfiguredModelAndExecutesCommands) {
+  const SwapCase& c = GetParam();
+  const kin::SerialChain chain = kin::load_robot(duet::testing::source_path("config/robots/" + c.robot));
+  ArmUnderTest arm(c.name, c.robot, c.component_backend, c.test_backend, c.domain);
+  mw::KinematicState s0 = arm.latest();
+  expect_state_matches_library(s0, chain);
+  ASSERT_TRUE(arm.wait_command_match());
+  // Move joint 0 at 0.3 rad/s for ~0.5 s (commands at 50 Hz, each valid 100 ms).
+  std::vector<double> v(static_cast<std::size_t>(chain.dof()), 0.0);
+  v[0] = 0.3;
+  for (int i = 0; i < 25; ++i) {
+    arm.send(v, 100000000, static_cast<std::uint64_t>(i));
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the command rate itself
+  }
+  // No more commands: the arm stops by itself within the timeout.
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // > command_timeout_s: lets the timeout act
+  const mw::KinematicState s1 = arm.latest();
+  expect_state_matches_library(s1, chain);
+  const double moved = s1.q[0] - s0.q[0];
+  EXPECT_GT(moved, 0.3 * 0.5 * 0.6) << "moved " << moved;  // timing on a busy machine: generous band
+  EXPECT_LT(moved, 0.3 * 0.5 * 1.6 + 0.03) << "moved " << moved;
+  for (std::size_t i = 1; i < s1.q.size(); ++i) EXPECT_NEAR(s1.q[i], s0.q[i], 1e-12);
+  const mw::KinematicState s2 = arm.latest();
+  EXPECT_NEAR(s2.q[0], s1.q[0], 1e-12) << "kept moving without commands";
+  EXPECT_GT(s2.header.seq, s1.header.seq);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    DeployTimeSwap, ArmSwap,
+    ::testing::Values(SwapCase{"lwr4_fast_to_cyc", "kuka_lwr4.yaml", "fastdds", "cyclonedds", 190},
+                      SwapCase{"hoap3_cyc_to_fast", "hoap3_left_arm.yaml", "cyclonedds", "fastdds", 191},
+                      SwapCase{"lwr4urdf_cyc", "kuka_lwr4_urdf.yaml", "cyclonedds", "cyclonedds", 192},
+                      SwapCase{"torso_fast", "torso_2dof.yaml", "fastdds", "fastdds", 193}),
+    [](const auto& p) { return p.param.name; });
+
+TEST(ArmSafety, BadCommandsAreRejectedCountedAndTheArmHoldsStill) {
+  const kin::SerialChain chain = kin::load_robot(duet::testing::source_path("config/robots/kuka_lwr4.yaml"));
+  ArmUnderTest arm("safety", "kuka_lwr4.yaml", "cyclonedds", "fastdds", 194);
+  const mw::KinematicState s0 = arm.latest();
+  ASSERT_TRUE(arm.wait_command_match());
+  const std::vector<double> ok(7, 0.2);
+  std::vector<double> nan(7, 0.2), fast(7, 0.2);
+  nan[3] = std::nan("");
+  fast[1] = 5.0;  // limit 1.92 rad/s
+  struct Bad {
+    std::vector<double> v;
+    std::int64_t valid_for;
+    std::string target;
+    std::string reason;
+  };
+  const std::vector<Bad> bad = {{ok, -1000000, "", "past its validity deadline"},
+                                {std::vector<double>(6, 0.2), 100000000, "", "qdot has 6 entries, expected 7"},
+                                {nan, 100000000, "", "not finite"},
+                                {fast, 100000000, "", "beyond velocity limits"},
+                                {ok, 100000000, "arm_other", "for another subsystem"}};
+  std::uint64_t seq = 100;
+  std::uint64_t rejected = arm.latest_health().commands_rejected;
+  for (const Bad& b : bad) {
+    for (int i = 0; i < 10; ++i) {
+      arm.send(b.v, b.valid_for, seq++, b.target);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    // Health reports the rejections with the reason, and the arm did not move.
+    mw::ComponentHealth h;
+    for (int i = 0; i < 40; ++i) {
+      h = arm.latest_health();
+      if (h.commands_rejected >= rejected + 10 && h.last_error.find(b.reason) != std::string::npos) break;
+    }
+    EXPECT_GE(h.commands_rejected, rejected + 10) << b.reason;
+    EXPECT_NE(h.last_error.find(b.reason), std::string::npos) << h.last_error;
+    rejected = h.commands_rejected;
+    const mw::KinematicState s = arm.latest();
+    for (std::size_t i = 0; i < 7; ++i) EXPECT_NEAR(s.q[i], s0.q[i], 1e-12) << b.reason;
+  }
+  EXPECT_NE(arm.proc->output().find("holding still"), std::string::npos);
+}
+
+TEST(ArmConfig, BadConfigurationNamesTheFieldPath) {
+  const std::string dir = (std::filesystem::temp_directory_path() / ("duet_arm_cfg_" + std::to_string(getpid()))).string();
+  std::filesystem::create_directories(dir);
+  const std::string lwr = duet::testing::source_path("config/robots/kuka_lwr4.yaml");
+  struct Case {
+    std::string yaml, expected;
+  };
+  const std::vector<Case> cases = {
+      {"instance: a\nrobot_name: r\nrobot: " + lwr + "\nrate_hzz: 100\n", "arm.yaml:4:1: rate_hzz: unknown key"},
+      {"instance: a\nrobot_name: r\nrobot: " + lwr + "\ninitial_q: [0, 0]\n", "initial_q: has 2 entries, expected 7"},
+      {"instance: a\nrobot_name: r\nrobot: " + lwr + "\ninitial_q: [0, 9, 0, 0, 0, 0, 0]\n", "initial_q[1]: 9 is outside"},
+      {"instance: a\nrobot_name: r\nrobot: " + lwr + "\ndriver: kuka_fri\n", "driver: unknown driver 'kuka_fri' (known: sim)"},
+      {"instance: a\nrobot_name: r\nrobot: " + lwr + "\nsim: {latency_s: -1}\n", "sim.latency_s: -1"},
+      {"instance: a\nrobot_name: r\nrobot: " + lwr + "\ndds: {backend: opendds}\n", "'opendds'"},
+      {"instance: a\nrobot_name: r\nrobot: nothere.yaml\n", "nothere.yaml: cannot open"},
+      {"robot_name: r\nrobot: " + lwr + "\n", "instance: missing"},
+  };
+  for (const Case& c : cases) {
+    std::ofstream(dir + "/arm.yaml") << c.yaml;
+    const auto r = duet::testing::run_process({duet::testing::binary_path("components/arm/duet_arm"), dir + "/arm.yaml"});
+    EXPECT_EQ(r.exit_code, 2) << c.expected << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace duet

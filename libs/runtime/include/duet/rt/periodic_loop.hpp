@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// A periodic loop at a configured rate with timing statistics (period jitter, overruns). Sleeps to absolute
+// deadlines (clock_nanosleep TIMER_ABSTIME on CLOCK_MONOTONIC) so that the rate does not drift.
+#include <atomic>
+#include <cstdint>
+#include <vector>
+
+namespace duet::rt {
+
+struct LoopStats {
+  std::uint64_t cycles{0};
+  std::uint64_t overruns{0};  ///< cycles whose step ran past the next deadline
+  double measured_rate_hz{0};
+  double period_p50_us{0}, period_p99_us{0}, period_max_us{0};  ///< over the recent window
+};
+
+class PeriodicLoop {
+ public:
+  /// Throws ConfigError unless 0 < rate_hz ≤ 20 kHz.
+  explicit PeriodicLoop(double rate_hz, std::size_t window = 4096);
+  double rate_hz() const { return rate_hz_; }
+  std::int64_t period_ns() const { return period_ns_; }
+
+  /// Waits for the next deadline and records the period since the previous wake-up. Returns the wake-up time
+  /// (monotonic ns). Allocation-free.
+  std::int64_t wait_next();
+  /// Records that the work of this cycle ended at `end_ns` (to count overruns).
+  void end_cycle(std::int64_t end_ns);
+  /// Statistics over the recent window (sorts a copy: call at a low rate, e.g. for the health topic).
+  LoopStats stats() const;
+
+ private:
+  double rate_hz_;
+  std::int64_t period_ns_;
+  std::int64_t next_{0}, last_wake_{0};
+  std::vector<std::int64_t> periods_;  // ring buffer, ns
+  std::size_t head_{0}, filled_{0};
+  std::uint64_t cycles_{0}, overruns_{0};
+  std::int64_t first_wake_{0};
+};
+
+/// SIGINT/SIGTERM set the returned flag (the lifecycle's "shutdown on signals").
+std::atomic<bool>& install_stop_signals();
+
+}  // namespace duet::rt

@@ -1,0 +1,63 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "duet/rt/command_gate.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace duet::rt {
+
+const char* verdict_text(CommandVerdict v) {
+  switch (v) {
+    case CommandVerdict::kAccepted: return "accepted";
+    case CommandVerdict::kWrongTarget: return "for another subsystem";
+    case CommandVerdict::kWrongSize: return "wrong size";
+    case CommandVerdict::kNotFinite: return "not finite";
+    case CommandVerdict::kBeyondLimits: return "beyond velocity limits";
+    case CommandVerdict::kExpired: return "past its validity deadline";
+  }
+  return "?";
+}
+
+CommandGate::CommandGate(std::string target, VectorXq velocity_limits, std::int64_t timeout_ns)
+    : target_(std::move(target)), limits_(std::move(velocity_limits)), timeout_ns_(timeout_ns) {
+  active_ = VectorXq::Zero(limits_.size());
+  zero_ = VectorXq::Zero(limits_.size());
+  last_rejection_.reserve(256);
+}
+
+CommandVerdict CommandGate::offer(const mw::JointVelocityCommand& c, std::int64_t now) {
+  CommandVerdict v = CommandVerdict::kAccepted;
+  std::size_t bad = 0;
+  if (c.target != target_) {
+    v = CommandVerdict::kWrongTarget;
+  } else if (static_cast<Eigen::Index>(c.qdot.size()) != limits_.size()) {
+    v = CommandVerdict::kWrongSize;
+  } else if (c.valid_until_ns < now) {
+    v = CommandVerdict::kExpired;
+  } else {
+    for (std::size_t i = 0; i < c.qdot.size() && v == CommandVerdict::kAccepted; ++i) {
+      if (!std::isfinite(c.qdot[i])) v = CommandVerdict::kNotFinite, bad = i;
+      else if (std::abs(c.qdot[i]) > limits_[static_cast<Eigen::Index>(i)] * (1 + 1e-9)) v = CommandVerdict::kBeyondLimits, bad = i;
+    }
+  }
+  if (v != CommandVerdict::kAccepted) {
+    ++rejected_;
+    // Rejections are rare: building the message may allocate, acceptance never does.
+    last_rejection_ = std::string("command ") + std::to_string(c.header.seq) + " rejected: " + verdict_text(v);
+    if (v == CommandVerdict::kWrongSize)
+      last_rejection_ += " (qdot has " + std::to_string(c.qdot.size()) + " entries, expected " + std::to_string(limits_.size()) + ")";
+    if (v == CommandVerdict::kNotFinite || v == CommandVerdict::kBeyondLimits)
+      last_rejection_ += " (qdot[" + std::to_string(bad) + "] = " + std::to_string(c.qdot[bad]) + ")";
+    if (v == CommandVerdict::kWrongTarget) last_rejection_ += " ('" + c.target + "', this is '" + target_ + "')";
+    active_until_ = 0;  // hold still
+    return v;
+  }
+  ++accepted_;
+  for (std::size_t i = 0; i < c.qdot.size(); ++i) active_[static_cast<Eigen::Index>(i)] = c.qdot[i];
+  active_until_ = std::min(c.valid_until_ns, now + timeout_ns_);
+  return v;
+}
+
+const VectorXq& CommandGate::output(std::int64_t now) { return now <= active_until_ ? active_ : zero_; }
+
+}  // namespace duet::rt

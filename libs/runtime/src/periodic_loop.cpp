@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "duet/rt/periodic_loop.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <csignal>
+
+#include "duet/error.hpp"
+#include "duet/rt/clock.hpp"
+
+namespace duet::rt {
+
+PeriodicLoop::PeriodicLoop(double rate_hz, std::size_t window) : rate_hz_(rate_hz), periods_(window, 0) {
+  DUET_THROW_UNLESS(ConfigError, std::isfinite(rate_hz) && rate_hz > 0 && rate_hz <= 20000, "rate_hz ", rate_hz,
+                    ": expected 0 < rate_hz <= 20000");
+  period_ns_ = static_cast<std::int64_t>(std::llround(1e9 / rate_hz));
+}
+
+std::int64_t PeriodicLoop::wait_next() {
+  if (next_ == 0) {
+    next_ = mono_ns();
+  } else {
+    next_ += period_ns_;
+    const std::int64_t now = mono_ns();
+    if (next_ < now - 10 * period_ns_) next_ = now;  // after a long stall, do not try to catch up
+    timespec ts{static_cast<time_t>(next_ / 1000000000), static_cast<long>(next_ % 1000000000)};
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+    }
+  }
+  const std::int64_t wake = mono_ns();
+  if (last_wake_ != 0) {
+    periods_[head_] = wake - last_wake_;
+    head_ = (head_ + 1) % periods_.size();
+    filled_ = std::min(filled_ + 1, periods_.size());
+  } else {
+    first_wake_ = wake;
+  }
+  last_wake_ = wake;
+  ++cycles_;
+  return wake;
+}
+
+void PeriodicLoop::end_cycle(std::int64_t end_ns) {
+  if (end_ns > next_ + period_ns_) ++overruns_;
+}
+
+LoopStats PeriodicLoop::stats() const {
+  LoopStats s;
+  s.cycles = cycles_;
+  s.overruns = overruns_;
+  if (filled_ == 0) return s;
+  std::vector<std::int64_t> v(periods_.begin(), periods_.begin() + static_cast<std::ptrdiff_t>(filled_));
+  std::sort(v.begin(), v.end());
+  const auto pct = [&](double p) { return static_cast<double>(v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size() - 1)))]) / 1e3; };
+  s.period_p50_us = pct(0.5);
+  s.period_p99_us = pct(0.99);
+  s.period_max_us = static_cast<double>(v.back()) / 1e3;
+  double sum = 0;
+  for (std::int64_t p : v) sum += static_cast<double>(p);
+  s.measured_rate_hz = 1e9 / (sum / static_cast<double>(v.size()));
+  return s;
+}
+
+namespace {
+std::atomic<bool> g_stop{false};
+}
+
+std::atomic<bool>& install_stop_signals() {
+  std::signal(SIGINT, [](int) { g_stop = true; });
+  std::signal(SIGTERM, [](int) { g_stop = true; });
+  return g_stop;
+}
+
+}  // namespace duet::rt

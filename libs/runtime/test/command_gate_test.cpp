@@ -1,0 +1,73 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "duet/rt/command_gate.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "duet/testing/alloc_counter.hpp"
+
+namespace duet::rt {
+namespace {
+
+constexpr std::int64_t kMs = 1000000;
+
+mw::JointVelocityCommand cmd(std::vector<double> qdot, std::int64_t valid_until, std::string target = "arm_left") {
+  mw::JointVelocityCommand c;
+  c.target = std::move(target);
+  c.qdot = std::move(qdot);
+  c.valid_until_ns = valid_until;
+  return c;
+}
+
+TEST(CommandGate, AcceptsAValidCommandAndStopsAtItsDeadlineOrTheTimeout) {
+  CommandGate g("arm_left", VectorXq::Constant(3, 1.0), 50 * kMs);
+  const std::int64_t t = 1000 * kMs;
+  EXPECT_EQ(g.offer(cmd({0.1, -0.2, 0.3}, t + 20 * kMs), t), CommandVerdict::kAccepted);
+  EXPECT_DOUBLE_EQ(g.output(t + 10 * kMs)[1], -0.2);
+  EXPECT_TRUE(g.output(t + 21 * kMs).isZero());  // past its validity deadline
+  EXPECT_EQ(g.offer(cmd({0.1, 0.1, 0.1}, t + 10000 * kMs), t), CommandVerdict::kAccepted);
+  EXPECT_FALSE(g.output(t + 49 * kMs).isZero());
+  EXPECT_TRUE(g.output(t + 51 * kMs).isZero());  // no new command for the timeout: zero by itself
+  EXPECT_EQ(g.accepted(), 2u);
+}
+
+TEST(CommandGate, RejectsBadCommandsHoldsStillAndSaysWhy) {
+  CommandGate g("arm_left", VectorXq::Constant(3, 1.0), 50 * kMs);
+  const std::int64_t t = 1000 * kMs;
+  ASSERT_EQ(g.offer(cmd({0.1, 0.1, 0.1}, t + 40 * kMs), t), CommandVerdict::kAccepted);
+  struct Case {
+    mw::JointVelocityCommand c;
+    CommandVerdict v;
+    const char* text;
+  };
+  const Case cases[] = {
+      {cmd({0.1, 0.1}, t + 40 * kMs), CommandVerdict::kWrongSize, "qdot has 2 entries, expected 3"},
+      {cmd({0.1, std::nan(""), 0.1}, t + 40 * kMs), CommandVerdict::kNotFinite, "qdot[1] = nan"},
+      {cmd({0.1, 0.1, 1.5}, t + 40 * kMs), CommandVerdict::kBeyondLimits, "qdot[2] = 1.5"},
+      {cmd({0.1, 0.1, 0.1}, t - 1), CommandVerdict::kExpired, "past its validity deadline"},
+      {cmd({0.1, 0.1, 0.1}, t + 40 * kMs, "arm_right"), CommandVerdict::kWrongTarget, "'arm_right', this is 'arm_left'"},
+  };
+  std::uint64_t n = 0;
+  for (const Case& c : cases) {
+    ASSERT_EQ(g.offer(cmd({0.1, 0.1, 0.1}, t + 40 * kMs), t), CommandVerdict::kAccepted);
+    EXPECT_EQ(g.offer(c.c, t), c.v);
+    EXPECT_TRUE(g.output(t + kMs).isZero()) << "a rejected command must stop the previous one";
+    EXPECT_NE(g.last_rejection().find(c.text), std::string::npos) << g.last_rejection();
+    EXPECT_EQ(g.rejected(), ++n);
+  }
+}
+
+TEST(CommandGate, AcceptingAndOutputAllocateNothing) {
+  CommandGate g("arm_left", VectorXq::Constant(7, 1.0), 50 * kMs);
+  const auto c = cmd(std::vector<double>(7, 0.5), 2000 * kMs);
+  duet::testing::AllocationScope scope;
+  for (int i = 0; i < 1000; ++i) {
+    g.offer(c, 1000 * kMs);
+    (void)g.output(1001 * kMs);
+  }
+  EXPECT_EQ(scope.allocations(), 0u);
+}
+
+}  // namespace
+}  // namespace duet::rt
