@@ -1,3 +1,4 @@
 # SPDX-License-Identifier: Apache-2.0
 # One process per subsystem. Drivers sit under their component.
 add_subdirectory(arm)
+add_subdirectory(base_odometry)

@@ -1,0 +1,14 @@
+# SPDX-License-Identifier: Apache-2.0
+add_library(duet_base_component STATIC base_component.cpp drivers/sim/sim_base_driver.cpp)
+target_include_directories(duet_base_component PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(duet_base_component PUBLIC duet::rt duet::kinematics duet::config duet::proto)
+duet_target_defaults(duet_base_component)
+add_executable(duet_base_odometry main.cpp)
+target_link_libraries(duet_base_odometry PRIVATE duet_base_component)
+duet_target_defaults(duet_base_odometry)
+
+duet_add_test(NAME base_component_test SRCS test/base_component_test.cpp DEPS duet::mw duet::kinematics)
+if(TARGET base_component_test)
+  add_dependencies(base_component_test duet_base_odometry)
+  set_tests_properties(base_component_test PROPERTIES LABELS "dds;components")
+endif()
