@@ -27,3 +27,10 @@ if(DUET_BUILD_TESTS)
   set_tests_properties(bench_latency_smoke PROPERTIES LABELS "bench;dds" TIMEOUT 300)
 endif()
 target_compile_options(duet_bench_latency PRIVATE -Wno-restrict)  # GCC 12 false positive in std::string
+
+# duet bench components: loop rate and jitter of real component processes.
+add_executable(duet_bench_components components/main.cpp)
+target_link_libraries(duet_bench_components PRIVATE duet::mw)
+target_compile_definitions(duet_bench_components PRIVATE DUET_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}"
+                           DUET_BINARY_DIR_FALLBACK="${PROJECT_BINARY_DIR}")
+duet_target_defaults(duet_bench_components)

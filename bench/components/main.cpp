@@ -1,0 +1,102 @@
+// SPDX-License-Identifier: Apache-2.0
+// duet bench components — runs components as real processes and reports, from their health topics, the loop
+// rate and period jitter they achieve on this machine.
+//   duet_bench_components [--set arm|assist] [--seconds S] [--domain D] [--backend fastdds|cyclonedds]
+// arm: one LWR 4 arm at 1 kHz. assist: the ASSIST-like robot's base, torso and two arms, all at 1 kHz together.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "duet/mw/participant.hpp"
+
+namespace {
+
+pid_t spawn(const std::vector<std::string>& argv, const std::vector<std::string>& env) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    for (const std::string& e : env) putenv(const_cast<char*>(e.c_str()));
+    FILE* f = std::freopen("/dev/null", "w", stderr);
+    (void)f;
+    std::vector<char*> a;
+    for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
+    a.push_back(nullptr);
+    execv(a[0], a.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string set = "assist", backend = "cyclonedds";
+  int seconds = 10, domain = 230;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string k = argv[i], v = argv[i + 1];
+    if (k == "--set") set = v;
+    else if (k == "--seconds") seconds = std::atoi(v.c_str());
+    else if (k == "--domain") domain = std::atoi(v.c_str());
+    else if (k == "--backend") backend = v;
+  }
+  const std::string src = DUET_SOURCE_DIR_FALLBACK, bin = DUET_BINARY_DIR_FALLBACK;
+  struct Proc {
+    std::string instance, exe, config;
+  };
+  std::vector<Proc> procs = {{"arm_left", bin + "/components/arm/duet_arm", src + "/config/components/assist/arm_left.yaml"}};
+  if (set == "assist") {
+    procs.push_back({"arm_right", bin + "/components/arm/duet_arm", src + "/config/components/assist/arm_right.yaml"});
+    procs.push_back({"torso", bin + "/components/arm/duet_arm", src + "/config/components/assist/torso.yaml"});
+    procs.push_back({"base", bin + "/components/base_odometry/duet_base_odometry", src + "/config/components/assist/base.yaml"});
+  }
+  const std::vector<std::string> env = {"DUET_DOMAIN=" + std::to_string(domain), "DUET_DDS=" + backend};
+  duet::mw::ParticipantOptions o;
+  o.domain = domain;
+  o.backend = duet::mw::parse_backend(backend);
+  auto p = duet::mw::Participant::create(o);
+  std::vector<std::unique_ptr<duet::mw::Subscriber<duet::mw::ComponentHealth>>> health;
+  std::vector<std::unique_ptr<duet::mw::Subscriber<duet::mw::KinematicState>>> states;
+  for (const Proc& pr : procs) {
+    health.push_back(std::make_unique<duet::mw::Subscriber<duet::mw::ComponentHealth>>(
+        *p, "duet/assist/" + pr.instance + "/health", duet::mw::command_qos()));
+    states.push_back(std::make_unique<duet::mw::Subscriber<duet::mw::KinematicState>>(
+        *p, "duet/assist/" + pr.instance + "/state", duet::mw::Qos{duet::mw::Reliability::kBestEffort, duet::mw::Durability::kVolatile, 64, 0, 0}));
+  }
+  std::vector<pid_t> pids;
+  for (const Proc& pr : procs) pids.push_back(spawn({pr.exe, pr.config}, env));
+  std::fprintf(stderr, "[bench] %zu component(s) at 1 kHz on %s domain %d for %d s ...\n", procs.size(), backend.c_str(), domain, seconds);
+  std::vector<std::size_t> received(procs.size(), 0);
+  std::vector<duet::mw::ComponentHealth> last(procs.size());
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
+  duet::mw::KinematicState s;
+  // Count state samples only over the last (seconds - 2) s, after start-up.
+  const auto count_from = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  while (std::chrono::steady_clock::now() < end) {
+    for (std::size_t i = 0; i < procs.size(); ++i) {
+      while (states[i]->take(s))
+        if (std::chrono::steady_clock::now() > count_from) ++received[i];
+      while (health[i]->take(last[i])) {
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  for (pid_t pid : pids) kill(pid, SIGTERM);
+  for (pid_t pid : pids) waitpid(pid, nullptr, 0);
+  std::printf("\nComponents at 1 kHz (%s, %s), loop statistics over each component's last 4096 periods; µs\n", set.c_str(), backend.c_str());
+  std::printf("%-10s %10s %10s %10s %10s %10s %10s %14s\n", "instance", "rate Hz", "p50", "p99", "max", "overruns", "cycles",
+              "states rx/s");
+  for (std::size_t i = 0; i < procs.size(); ++i) {
+    const auto& h = last[i];
+    std::printf("%-10s %10.1f %10.1f %10.1f %10.1f %10llu %10llu %14.1f\n", procs[i].instance.c_str(), h.measured_rate_hz,
+                h.period_p50_us, h.period_p99_us, h.period_max_us, static_cast<unsigned long long>(h.overruns),
+                static_cast<unsigned long long>(h.cycles), static_cast<double>(received[i]) / (seconds - 2));
+  }
+  return 0;
+}

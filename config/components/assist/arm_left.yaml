@@ -1,0 +1,8 @@
+# ASSIST-like robot: left KUKA LWR 4.
+instance: arm_left
+robot_name: assist
+robot: ../../robots/kuka_lwr4.yaml
+mount_frame: torso
+rate_hz: 1000
+initial_q: [0.46, 1.08, 0.0, -1.01, 0.26, 0.78, 0.27]
+driver: sim
