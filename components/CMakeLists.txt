@@ -2,3 +2,4 @@
 # One process per subsystem. Drivers sit under their component.
 add_subdirectory(arm)
 add_subdirectory(base_odometry)
+add_subdirectory(human_perception)

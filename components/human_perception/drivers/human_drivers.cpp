@@ -1,0 +1,209 @@
+// SPDX-License-Identifier: Apache-2.0
+// The three human drivers: sim (scripted person and hand), replay (tracker CSV), fes_arm (chapter 5 arm model).
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "../human_driver.hpp"
+#include "duet/error.hpp"
+#include "duet/kin/robot_description.hpp"
+#include "duet/kin/serial_chain.hpp"
+
+namespace duet::components {
+namespace {
+
+using dq::DualQuaternion;
+
+DualQuaternion frame_or(const google::protobuf::RepeatedField<double>& v, const std::string& origin, const std::string& field,
+                        const DualQuaternion& fallback) {
+  return v.empty() ? fallback : kin::frame_from_config(v, origin, field);
+}
+
+class SimHuman final : public HumanDriver {
+ public:
+  SimHuman(const config::SimHumanSettings& s, const std::string& origin) : s_(s), rng_(s.seed()) {
+    DUET_THROW_UNLESS(ConfigError, s.start_size() == 0 || s.start_size() == 3, origin, ": sim.start: has ", s.start_size(),
+                      " entries, expected 3 [x, y, phi]");
+    DUET_THROW_UNLESS(ConfigError, s.goal_size() == 0 || s.goal_size() == 2, origin, ": sim.goal: has ", s.goal_size(),
+                      " entries, expected 2 [x, y]");
+    DUET_THROW_UNLESS(ConfigError, s.walk_speed() >= 0, origin, ": sim.walk_speed: ", s.walk_speed(), ", expected >= 0");
+    DUET_THROW_UNLESS(ConfigError, s.noise_std() >= 0, origin, ": sim.noise_std: ", s.noise_std(), ", expected >= 0");
+    DUET_THROW_UNLESS(ConfigError, s.hand_circle_radius() == 0 || s.hand_circle_period_s() > 0, origin,
+                      ": sim.hand_circle_period_s: ", s.hand_circle_period_s(), ", expected > 0 with a hand circle");
+    start_ = s.start_size() ? Vector3d(s.start(0), s.start(1), s.start(2)) : Vector3d(2.0, 0.0, M_PI);
+    goal_ = s.goal_size() ? Eigen::Vector2d(s.goal(0), s.goal(1)) : start_.head<2>();
+    speed_ = s.walk_speed() > 0 ? s.walk_speed() : 0.5;
+    hand_ = frame_or(s.hand_offset(), origin, "sim.hand_offset", dq::from_translation(Vector3d(0.3, 0.0, 1.0)));
+    elbow_ = frame_or(s.elbow_offset(), origin, "sim.elbow_offset", dq::from_translation(Vector3d(0.1, 0.0, 1.1)));
+  }
+  bool read(double t, mw::HumanState& out) noexcept override {
+    // Walk in a straight line to the goal, then stand.
+    const Eigen::Vector2d d = goal_ - start_.head<2>();
+    const double len = d.norm(), travelled = std::min(len, speed_ * t);
+    const Eigen::Vector2d p = len > 0 ? Eigen::Vector2d(start_.head<2>() + d * (travelled / len)) : Eigen::Vector2d(start_.head<2>());
+    const DualQuaternion person = dq::from_rotation_translation(dq::rotation(start_[2], Vector3d::UnitZ()), {0, p.x(), p.y(), 0});
+    DualQuaternion hand = person * hand_;
+    if (s_.hand_circle_radius() > 0) {
+      const double a = 2 * M_PI * t / s_.hand_circle_period_s();
+      const Vector3d c(0, s_.hand_circle_radius() * std::cos(a), s_.hand_circle_radius() * std::sin(a));
+      hand = person * dq::from_translation(c) * hand_;
+    }
+    if (s_.noise_std() > 0) {
+      const Vector3d n(noise_(rng_), noise_(rng_), noise_(rng_));
+      hand = dq::from_translation(s_.noise_std() * n) * hand;
+    }
+    out.hand = mw::DualQuaternion::from(hand);
+    out.wrist = out.hand;
+    out.elbow = mw::DualQuaternion::from(person * elbow_);
+    out.has_wrist = true;
+    out.has_elbow = true;
+    out.arm_q.clear();
+    out.arm_jacobian.clear();
+    return true;
+  }
+
+ private:
+  config::SimHumanSettings s_;
+  Vector3d start_;
+  Eigen::Vector2d goal_;
+  double speed_;
+  DualQuaternion hand_, elbow_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> noise_{0.0, 1.0};
+};
+
+class ReplayHuman final : public HumanDriver {
+ public:
+  ReplayHuman(const config::ReplayHumanSettings& s, const std::string& origin, const std::string& dir) : loop_(s.loop()) {
+    DUET_THROW_UNLESS(ConfigError, !s.file().empty(), origin, ": replay.file: missing (a CSV tracker log)");
+    const std::string path = std::filesystem::path(s.file()).is_absolute() ? s.file() : (std::filesystem::path(dir) / s.file()).string();
+    std::ifstream in(path);
+    DUET_THROW_UNLESS(ConfigError, in.good(), origin, ": replay.file: ", path, ": cannot open");
+    std::string line;
+    int line_no = 0;
+    while (std::getline(in, line)) {
+      ++line_no;
+      if (line.empty() || line[0] == '#' || std::isalpha(static_cast<unsigned char>(line[0]))) continue;  // comments, header
+      std::stringstream ss(line);
+      std::string cell;
+      std::vector<double> v;
+      while (std::getline(ss, cell, ',')) {
+        char* end = nullptr;
+        const double x = std::strtod(cell.c_str(), &end);
+        DUET_THROW_UNLESS(ConfigError, end != cell.c_str() && std::isfinite(x), path, ":", line_no, ": '", cell,
+                          "' is not a finite number");
+        v.push_back(x);
+      }
+      DUET_THROW_UNLESS(ConfigError, v.size() == 9, path, ":", line_no, ": has ", v.size(),
+                        " values, expected 9 (t, w, x, y, z, dw, dx, dy, dz)");
+      DUET_THROW_UNLESS(ConfigError, samples_.empty() || v[0] > samples_.back().first, path, ":", line_no, ": time ", v[0],
+                        " does not increase");
+      Vector8d q;
+      q << v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8];
+      const DualQuaternion x = DualQuaternion::from_vec8(q);
+      DUET_THROW_UNLESS(ConfigError, dq::is_unit(x, 1e-6), path, ":", line_no, ": the pose is not a unit dual quaternion");
+      samples_.emplace_back(v[0], dq::normalize(x));
+    }
+    DUET_THROW_UNLESS(ConfigError, !samples_.empty(), path, ": no samples");
+  }
+  bool read(double t, mw::HumanState& out) noexcept override {
+    if (i_ >= samples_.size()) {
+      if (!loop_) return false;  // the log is over: publish nothing more (the planner sees the data go stale)
+      cycle_start_ = t;
+      i_ = 0;
+    }
+    const double tl = samples_.front().first + (t - cycle_start_);
+    if (samples_[i_].first > tl) return false;  // between two samples of the log: its own rate
+    while (i_ + 1 < samples_.size() && samples_[i_ + 1].first <= tl) ++i_;  // skip what we were too late for
+    out.hand = mw::DualQuaternion::from(samples_[i_].second);
+    out.has_wrist = out.has_elbow = false;
+    out.arm_q.clear();
+    out.arm_jacobian.clear();
+    ++i_;
+    return true;
+  }
+
+ private:
+  std::vector<std::pair<double, DualQuaternion>> samples_;
+  bool loop_;
+  std::size_t i_{0};
+  double cycle_start_{0};
+};
+
+class FesArm final : public HumanDriver {
+ public:
+  FesArm(const config::FesArmSettings& s, const std::string& origin)
+      : s_(s),
+        forearm_(kin::SerialChain::from_dh("fes_forearm", {kin::DhRow{0.0, 0.0, 0.3, 0.0, kin::JointType::kRevolute}},
+                                           kin::DhConvention::kStandard,
+                                           frame_or(s.elbow_pose(), origin, "fes_arm.elbow_pose",
+                                                    dq::from_translation(Vector3d(0.5, 0.3, 1.0))))) {
+    lo_ = s.min_angle();
+    hi_ = s.max_angle() != 0 ? s.max_angle() : 2.4;
+    DUET_THROW_UNLESS(ConfigError, lo_ < hi_, origin, ": fes_arm.max_angle: ", hi_, " must exceed min_angle ", lo_);
+    theta_ = std::clamp(s.initial_angle(), lo_, hi_);
+    kp_ = s.kp() != 0 ? s.kp() : 4.0;
+    ki_ = s.ki() != 0 ? s.ki() : 2.0;
+    umax_ = s.max_stimulation() != 0 ? s.max_stimulation() : 1.0;
+    gain_ = s.flexion_gain() != 0 ? s.flexion_gain() : 2.0;
+    relax_ = s.relaxation_rate() != 0 ? s.relaxation_rate() : 0.5;
+    DUET_THROW_UNLESS(ConfigError, kp_ > 0 && ki_ >= 0 && umax_ > 0 && gain_ > 0 && relax_ >= 0, origin,
+                      ": fes_arm: gains, max_stimulation and flexion_gain must be positive");
+  }
+  void command(double, const mw::FesCommand& c, bool valid) noexcept override {
+    active_ = valid;
+    target_ = std::clamp(c.elbow_flexion_angle, lo_, hi_);
+  }
+  bool read(double t, mw::HumanState& out) noexcept override {
+    const double dt = last_ < 0 ? 0.0 : t - last_;
+    last_ = t;
+    // PI on the angle error with anti-windup (the integrator holds while the output saturates); the biceps can
+    // only flex: u ∈ [0, umax]. Extension is passive: relaxation towards min_angle.
+    double u = 0.0;
+    if (active_) {
+      const double e = target_ - theta_;
+      const double unsat = kp_ * e + ki_ * integral_;
+      u = std::clamp(unsat, 0.0, umax_);
+      if (u == unsat || (unsat > umax_ && e < 0) || (unsat < 0 && e > 0)) integral_ += e * dt;
+    } else {
+      integral_ = 0.0;
+    }
+    stimulation_ = u;
+    theta_ = std::clamp(theta_ + dt * (gain_ * u - relax_ * (theta_ - lo_)), lo_, hi_);
+    const Eigen::Matrix<double, 1, 1> q(theta_);
+    dq::DualQuaternion x;
+    Jacobian8 J;
+    forearm_.fkm_and_jacobian(q, x, J);
+    out.hand = mw::DualQuaternion::from(x);
+    out.wrist = out.hand;
+    out.elbow = mw::DualQuaternion::from(forearm_.base());
+    out.has_wrist = out.has_elbow = true;
+    out.arm_q.assign(1, theta_);
+    out.arm_jacobian.resize(8);
+    for (int r = 0; r < 8; ++r) out.arm_jacobian[static_cast<std::size_t>(r)] = J(r, 0);
+    return true;
+  }
+
+ private:
+  config::FesArmSettings s_;
+  kin::SerialChain forearm_;
+  double lo_, hi_, theta_, kp_, ki_, umax_, gain_, relax_;
+  double target_{0}, integral_{0}, stimulation_{0}, last_{-1};
+  bool active_{false};
+};
+
+}  // namespace
+
+std::unique_ptr<HumanDriver> make_human_driver(const config::HumanComponentConfig& c, const std::string& origin,
+                                               const std::string& dir) {
+  const std::string d = c.driver().empty() ? "sim" : c.driver();
+  if (d == "sim") return std::make_unique<SimHuman>(c.sim(), origin);
+  if (d == "replay") return std::make_unique<ReplayHuman>(c.replay(), origin, dir);
+  if (d == "fes_arm") return std::make_unique<FesArm>(c.fes_arm(), origin);
+  throw ConfigError(origin + ": driver: unknown driver '" + d + "' (known: sim, replay, fes_arm)");
+}
+
+}  // namespace duet::components

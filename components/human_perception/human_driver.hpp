@@ -1,0 +1,28 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// Drivers of the human_perception component: a tracker (or a model) that yields the human's hand, wrist and
+// elbow poses; a driver that models an actuated arm (fes_arm) also takes FesCommands and reports its joint
+// state and 8×n Jacobian so the planner can control it like any other subsystem.
+#include <memory>
+#include <string>
+
+#include "duet/config/components.pb.h"
+#include "duet/mw/messages.hpp"
+
+namespace duet::components {
+
+class HumanDriver {
+ public:
+  virtual ~HumanDriver() = default;
+  /// Fills hand/wrist/elbow (and arm_q/arm_jacobian when modelled) at time t (s since activation). Returns
+  /// false when there is nothing to publish at this cycle (a replayed log between its samples).
+  virtual bool read(double t, mw::HumanState& out) noexcept = 0;
+  /// FES stimulation target (fes_arm only); `valid` false = stimulation off.
+  virtual void command(double /*t*/, const mw::FesCommand& /*c*/, bool /*valid*/) noexcept {}
+};
+
+/// Builds the configured driver. Throws ConfigError naming `origin` and the field.
+std::unique_ptr<HumanDriver> make_human_driver(const config::HumanComponentConfig& c, const std::string& origin,
+                                               const std::string& dir);
+
+}  // namespace duet::components
