@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "drivers/sim/sim_base_driver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "duet/testing/alloc_counter.hpp"
+#include "duet/testing/compare.hpp"
+
+namespace duet::components {
+namespace {
+
+constexpr std::int64_t kMs = 1000000;
+
+TEST(SimBaseDriver, DifferentialBaseFollowsAnArcAndNeverSlides) {
+  const kin::DifferentialDriveBase model(0.1, 0.2);
+  SimBaseDriver d(config::SimBaseSettings{}, Vector3d::Zero(), &model, VectorXq(Eigen::Vector2d(10, 10)));
+  Vector3d pose;
+  VectorXq u;
+  d.read(1000 * kMs, pose, u);
+  d.write(1000 * kMs, VectorXq(Eigen::Vector2d(6.0, 2.0)));  // v = 0.4 m/s, φ̇ = 1 rad/s: a circle of radius 0.4
+  d.read(1000 * kMs + static_cast<std::int64_t>(M_PI * 1e9), pose, u);  // half a turn
+  EXPECT_NEAR(pose[0], 0.0, 1e-6);
+  EXPECT_NEAR(pose[1], 0.8, 1e-6);
+  EXPECT_NEAR(pose[2], M_PI, 1e-6);
+}
+
+TEST(SimBaseDriver, LimitsLatencyAndDropsAct) {
+  config::SimBaseSettings s;
+  s.set_latency_s(0.1);
+  SimBaseDriver d(s, Vector3d::Zero(), nullptr, VectorXq(Vector3d(1, 1, 1)));
+  Vector3d pose;
+  VectorXq u;
+  d.read(1000 * kMs, pose, u);
+  d.write(1000 * kMs, VectorXq(Vector3d(5.0, 0, 0)));  // clamped to 1 m/s, applied after 100 ms
+  d.read(1050 * kMs, pose, u);
+  EXPECT_EQ(pose[0], 0.0);
+  d.read(1600 * kMs, pose, u);
+  EXPECT_NEAR(pose[0], 0.5, 1e-3);
+  config::SimBaseSettings lossy;
+  lossy.set_drop_probability(1.0);
+  SimBaseDriver l(lossy, Vector3d::Zero(), nullptr, VectorXq(Vector3d(1, 1, 1)));
+  l.read(0, pose, u);
+  l.write(0, VectorXq(Vector3d(1, 0, 0)));
+  l.read(1000 * kMs, pose, u);
+  EXPECT_EQ(pose[0], 0.0);
+  config::SimBaseSettings bad;
+  bad.set_noise_std(-1);
+  DUET_EXPECT_THROWS_MESSAGE(SimBaseDriver(bad, Vector3d::Zero(), nullptr, VectorXq(Vector3d(1, 1, 1))), ConfigError,
+                             "sim.noise_std: -1");
+}
+
+TEST(SimBaseDriver, TheLoopAllocatesNothing) {
+  const kin::DifferentialDriveBase model(0.1, 0.2);
+  config::SimBaseSettings s;
+  s.set_noise_std(1e-3);
+  SimBaseDriver d(s, Vector3d::Zero(), &model, VectorXq(Eigen::Vector2d(10, 10)));
+  Vector3d pose;
+  VectorXq u(2), cmd(Eigen::Vector2d(1, 2));
+  duet::testing::AllocationScope scope;
+  for (int i = 0; i < 5000; ++i) {
+    d.write(i * kMs, cmd);
+    d.read(i * kMs, pose, u);
+  }
+  EXPECT_EQ(scope.allocations(), 0u);
+}
+
+}  // namespace
+}  // namespace duet::components
