@@ -26,7 +26,6 @@ if(DUET_BUILD_TESTS)
   add_test(NAME bench_latency_smoke COMMAND duet_bench_latency --seconds 1 --rate 200 --rounds 1 --domain-base 220 --skip-ddsperf)
   set_tests_properties(bench_latency_smoke PROPERTIES LABELS "bench;dds" TIMEOUT 300)
 endif()
-target_compile_options(duet_bench_latency PRIVATE -Wno-restrict)  # GCC 12 false positive in std::string
 
 # duet bench components: loop rate and jitter of real component processes.
 add_executable(duet_bench_components components/main.cpp)

@@ -2,7 +2,8 @@
 # duet_add_library / duet_add_test: one declaration per target, strict warnings on our code only.
 
 set(DUET_WARNINGS -Wall -Wextra -Wpedantic -Werror=conversion -Werror=shadow -Werror=return-type
-                  -Wno-sign-conversion)
+                  -Wno-sign-conversion
+                  -Wno-restrict)  # GCC 12 reports false -Wrestrict positives inside std::string concatenation
 
 # Eigen's fixed-capacity matrices and our DQ algebra are all inline: optimise them even in RelWithDebInfo.
 function(duet_target_defaults target)

@@ -17,6 +17,9 @@ constexpr const char* kUsage =
     "  demo broom [--out DIR] [--gain G] [--steps N]   example 3.4, augmented vs prioritized, with plots\n"
     "  topic list | echo T | hz T | bw T | info T  [--backend fastdds|cyclonedds] [--domain D] [--interface I]\n"
     "        [--peer IP] [--wait S] [--count N] [--duration S] [--json]   (DUET_DDS, DUET_DOMAIN as defaults)\n"
+    "  launch FILE --all-hosts | --host NAME [--duration S]   supervise a deployment's components\n"
+    "  deploy render FILE --out DIR [--bin-dir D] [--root R]   systemd units + compose files per host\n"
+    "  deploy status FILE [--wait S]                  every component's health, over DDS\n"
     "  bench latency [--seconds S] [--rate HZ]     ping-pong through Duet vs raw vendor APIs vs ddsperf\n"
     "  bench kinematics [google-benchmark flags]   fkm/Jacobians/CDTS/whole-body step vs KDL\n";
 
@@ -57,6 +60,8 @@ int main(int argc, char** argv) {
   if (verb == "demo") return duet::cli::demo_command(args, std::cout, std::cerr);
   if (verb == "topic") return duet::cli::topic_command(args, std::cout, std::cerr);
   if (verb == "bench") return run_bench(args);
+  if (verb == "launch") return duet::cli::launch_command(args, std::cout, std::cerr);
+  if (verb == "deploy") return duet::cli::deploy_command(args, std::cout, std::cerr);
   std::cerr << "duet: unknown verb '" << verb << "'\n" << kUsage;
   return 2;
 }

@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// A deployment, loaded and checked before anything starts: every component's configuration is parsed with its
+// own schema (so a typo fails the launch, not a running robot), instances are unique, dependencies exist and
+// have no cycle, and the start order follows them.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "duet/config/deployment.pb.h"
+
+namespace duet::launch {
+
+struct ResolvedComponent {
+  std::string host, kind, instance, robot_name;
+  std::string executable;   ///< file name, e.g. duet_arm
+  std::string config_path;  ///< absolute
+  std::string backend;
+  int domain{0};
+  std::string restart;      ///< no | on-failure | always
+  bool optional{false};
+  std::vector<std::string> after;
+  std::vector<std::pair<std::string, std::string>> env;  ///< DUET_DDS, DUET_DOMAIN, then the spec's env
+  std::string health_topic;
+};
+
+struct ResolvedDeployment {
+  std::string name, path;
+  std::vector<std::string> hosts;
+  std::vector<ResolvedComponent> components;  ///< in a valid start order (dependencies first)
+};
+
+/// Loads FILE. Throws ConfigError naming the deployment file (and the component file) and the field path.
+ResolvedDeployment load_deployment(const std::string& path);
+
+/// The components of one host (or all with host empty), in start order.
+std::vector<ResolvedComponent> components_of(const ResolvedDeployment& d, const std::string& host);
+
+}  // namespace duet::launch

@@ -1,0 +1,134 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "duet/launch/deployment.hpp"
+
+#include <filesystem>
+#include <set>
+
+#include "duet/cfg/yaml_proto.hpp"
+#include "duet/config/components.pb.h"
+#include "duet/error.hpp"
+
+namespace duet::launch {
+namespace {
+
+struct KindInfo {
+  const char* executable;
+};
+const std::map<std::string, KindInfo>& kinds() {
+  static const std::map<std::string, KindInfo> k = {{"arm", {"duet_arm"}},
+                                                    {"torso", {"duet_arm"}},
+                                                    {"base_odometry", {"duet_base_odometry"}},
+                                                    {"human_perception", {"duet_human_perception"}}};
+  return k;
+}
+
+// Reads the component file with its own schema and returns (instance, robot_name).
+std::pair<std::string, std::string> identify(const std::string& kind, const std::string& file) {
+  if (kind == "arm" || kind == "torso") {
+    config::ArmComponentConfig c;
+    cfg::load_yaml_file(file, c);
+    return {c.instance(), c.robot_name()};
+  }
+  if (kind == "base_odometry") {
+    config::BaseComponentConfig c;
+    cfg::load_yaml_file(file, c);
+    return {c.instance().empty() ? "base" : c.instance(), c.robot_name()};
+  }
+  config::HumanComponentConfig c;
+  cfg::load_yaml_file(file, c);
+  return {c.instance().empty() ? "human" : c.instance(), c.robot_name()};
+}
+
+}  // namespace
+
+ResolvedDeployment load_deployment(const std::string& path) {
+  config::Deployment d;
+  cfg::load_yaml_file(path, d);
+  const std::filesystem::path dir = std::filesystem::absolute(path).parent_path();
+  ResolvedDeployment r;
+  r.path = std::filesystem::absolute(path).string();
+  r.name = d.name().empty() ? std::filesystem::path(path).stem().string() : d.name();
+  const std::string default_backend = d.dds().backend().empty() ? "cyclonedds" : d.dds().backend();
+  DUET_THROW_UNLESS(ConfigError, default_backend == "fastdds" || default_backend == "cyclonedds", path, ": dds.backend: '",
+                    default_backend, "', expected fastdds or cyclonedds");
+  DUET_THROW_UNLESS(ConfigError, d.dds().domain() >= 0 && d.dds().domain() <= 230, path, ": dds.domain: ", d.dds().domain(),
+                    ", expected 0..230");
+  const std::string discovery = d.dds().discovery().empty() ? "multicast" : d.dds().discovery();
+  DUET_THROW_UNLESS(ConfigError, discovery == "multicast" || discovery == "peers", path, ": dds.discovery: '", discovery,
+                    "', expected multicast or peers");
+  DUET_THROW_UNLESS(ConfigError, d.hosts_size() > 0, path, ": hosts: expected at least one host");
+  std::vector<ResolvedComponent> all;
+  std::set<std::string> host_names;
+  for (int h = 0; h < d.hosts_size(); ++h) {
+    const config::Host& host = d.hosts(h);
+    const std::string hp = "hosts[" + std::to_string(h) + "]";
+    DUET_THROW_UNLESS(ConfigError, !host.name().empty(), path, ": ", hp, ".name: missing");
+    DUET_THROW_UNLESS(ConfigError, host_names.insert(host.name()).second, path, ": ", hp, ".name: '", host.name(),
+                      "' is used twice");
+    r.hosts.push_back(host.name());
+    for (int c = 0; c < host.components_size(); ++c) {
+      const config::ComponentSpec& s = host.components(c);
+      const std::string cp = hp + ".components[" + std::to_string(c) + "]";
+      const auto k = kinds().find(s.kind());
+      if (k == kinds().end()) {
+        std::string known;
+        for (const auto& [name, info] : kinds()) known += (known.empty() ? "" : ", ") + name;
+        throw ConfigError(path + ": " + cp + ".kind: '" + s.kind() + "', expected one of: " + known);
+      }
+      DUET_THROW_UNLESS(ConfigError, !s.config().empty(), path, ": ", cp, ".config: missing");
+      ResolvedComponent rc;
+      rc.host = host.name();
+      rc.kind = s.kind();
+      rc.executable = k->second.executable;
+      rc.config_path = (std::filesystem::path(s.config()).is_absolute() ? std::filesystem::path(s.config()) : dir / s.config())
+                           .lexically_normal()
+                           .string();
+      const auto [instance, robot] = identify(s.kind(), rc.config_path);
+      rc.instance = s.instance().empty() ? instance : s.instance();
+      DUET_THROW_UNLESS(ConfigError, rc.instance == instance, path, ": ", cp, ".instance: '", s.instance(), "' but ",
+                        rc.config_path, " says instance '", instance, "'");
+      rc.robot_name = robot;
+      rc.backend = s.backend().empty() ? default_backend : s.backend();
+      DUET_THROW_UNLESS(ConfigError, rc.backend == "fastdds" || rc.backend == "cyclonedds", path, ": ", cp, ".backend: '",
+                        rc.backend, "', expected fastdds or cyclonedds");
+      rc.domain = s.domain() != 0 ? s.domain() : d.dds().domain();
+      rc.restart = s.restart().empty() ? "on-failure" : s.restart();
+      DUET_THROW_UNLESS(ConfigError, rc.restart == "no" || rc.restart == "on-failure" || rc.restart == "always", path, ": ",
+                        cp, ".restart: '", rc.restart, "', expected no, on-failure or always");
+      rc.optional = s.optional();
+      for (const auto& a : s.after()) rc.after.push_back(a);
+      rc.env = {{"DUET_DDS", rc.backend}, {"DUET_DOMAIN", std::to_string(rc.domain)}};
+      for (const auto& e : s.env()) rc.env.emplace_back(e.name(), e.value());
+      rc.health_topic = "duet/" + robot + "/" + rc.instance + "/health";
+      all.push_back(std::move(rc));
+    }
+  }
+  // Unique instances, existing dependencies, start order by depth-first topological sort (cycles rejected).
+  std::map<std::string, std::size_t> index;
+  for (std::size_t i = 0; i < all.size(); ++i)
+    DUET_THROW_UNLESS(ConfigError, index.emplace(all[i].instance, i).second, path, ": instance '", all[i].instance,
+                      "' appears twice");
+  for (const auto& c : all)
+    for (const auto& a : c.after)
+      DUET_THROW_UNLESS(ConfigError, index.count(a), path, ": ", c.instance, ".after: unknown instance '", a, "'");
+  std::vector<int> state(all.size(), 0);  // 0 new, 1 visiting, 2 done
+  std::function<void(std::size_t)> visit = [&](std::size_t i) {
+    DUET_THROW_UNLESS(ConfigError, state[i] != 1, path, ": dependency cycle through '", all[i].instance, "'");
+    if (state[i] == 2) return;
+    state[i] = 1;
+    for (const auto& a : all[i].after) visit(index[a]);
+    state[i] = 2;
+    r.components.push_back(all[i]);
+  };
+  for (std::size_t i = 0; i < all.size(); ++i) visit(i);
+  return r;
+}
+
+std::vector<ResolvedComponent> components_of(const ResolvedDeployment& d, const std::string& host) {
+  std::vector<ResolvedComponent> v;
+  for (const auto& c : d.components)
+    if (host.empty() || c.host == host) v.push_back(c);
+  return v;
+}
+
+}  // namespace duet::launch

@@ -1,0 +1,221 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "duet/launch/supervisor.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <ostream>
+#include <thread>
+
+#include "duet/error.hpp"
+#include "duet/mw/participant.hpp"
+
+namespace duet::launch {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+const std::map<std::string, std::string> kBuildDirs = {{"duet_arm", "components/arm"},
+                                                       {"duet_base_odometry", "components/base_odometry"},
+                                                       {"duet_human_perception", "components/human_perception"}};
+
+struct Child {
+  const ResolvedComponent* spec{nullptr};
+  pid_t pid{-1};
+  int fd{-1};
+  std::string partial;  // output not yet ended by a newline
+  int restarts{0};
+  bool up{false};
+  bool failed{false};
+  Clock::time_point restart_at{};
+  std::unique_ptr<mw::Subscriber<mw::ComponentHealth>> health;
+};
+
+pid_t start(const ResolvedComponent& c, const std::string& exe, int& fd) {
+  int p[2];
+  if (pipe(p) != 0) throw Error("pipe failed");
+  const pid_t pid = fork();
+  if (pid < 0) throw Error("fork failed");
+  if (pid == 0) {
+    setpgid(0, 0);
+    dup2(p[1], 1);
+    dup2(p[1], 2);
+    close(p[0]);
+    close(p[1]);
+    for (const auto& [k, v] : c.env) setenv(k.c_str(), v.c_str(), 1);
+    execl(exe.c_str(), exe.c_str(), c.config_path.c_str(), static_cast<char*>(nullptr));
+    execlp(exe.c_str(), exe.c_str(), c.config_path.c_str(), static_cast<char*>(nullptr));
+    std::fprintf(stderr, "cannot run %s\n", exe.c_str());
+    _exit(127);
+  }
+  close(p[1]);
+  fcntl(p[0], F_SETFL, O_NONBLOCK);
+  fd = p[0];
+  return pid;
+}
+
+void pump(Child& c, std::ostream& out) {
+  if (c.fd < 0) return;
+  char buf[8192];
+  for (;;) {
+    const ssize_t n = read(c.fd, buf, sizeof buf);
+    if (n <= 0) {
+      if (n == 0) {
+        close(c.fd);
+        c.fd = -1;
+      }
+      break;
+    }
+    c.partial.append(buf, static_cast<std::size_t>(n));
+    std::size_t nl;
+    while ((nl = c.partial.find('\n')) != std::string::npos) {
+      out << '[' << c.spec->instance << "] " << c.partial.substr(0, nl) << '\n';
+      c.partial.erase(0, nl + 1);
+    }
+  }
+  out.flush();
+}
+
+}  // namespace
+
+std::string find_executable(const std::string& exe, const std::string& bin_dir) {
+  namespace fs = std::filesystem;
+  if (!bin_dir.empty()) return (fs::path(bin_dir) / exe).string();
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec).parent_path();
+  if (fs::exists(self / exe)) return (self / exe).string();
+  if (const auto it = kBuildDirs.find(exe); it != kBuildDirs.end()) {
+    const fs::path p = self / ".." / ".." / it->second / exe;
+    if (fs::exists(p)) return fs::weakly_canonical(p).string();
+  }
+  return exe;
+}
+
+int supervise(const ResolvedDeployment& d, const SupervisorOptions& o, const std::atomic<bool>& stop, std::ostream& out) {
+  DUET_THROW_UNLESS(ConfigError, o.all_hosts || !o.host.empty(), "duet launch: give --host NAME or --all-hosts");
+  if (!o.all_hosts)
+    DUET_THROW_UNLESS(ConfigError, std::find(d.hosts.begin(), d.hosts.end(), o.host) != d.hosts.end(), d.path, ": no host '",
+                      o.host, "'");
+  const std::vector<ResolvedComponent> specs = components_of(d, o.all_hosts ? "" : o.host);
+  // One participant per (backend, domain) to watch the health topics: that is how "up" is decided.
+  std::map<std::pair<std::string, int>, std::unique_ptr<mw::Participant>> watchers;
+  std::vector<Child> children(specs.size());
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    Child& c = children[i];
+    c.spec = &specs[i];
+    auto& w = watchers[{specs[i].backend, specs[i].domain}];
+    if (!w) {
+      mw::ParticipantOptions po;
+      po.backend = mw::parse_backend(specs[i].backend);
+      po.domain = specs[i].domain;
+      w = mw::Participant::create(po);
+    }
+    c.health = std::make_unique<mw::Subscriber<mw::ComponentHealth>>(*w, specs[i].health_topic, mw::command_qos());
+  }
+  const auto t_start = Clock::now();
+  const auto log = [&](const std::string& s) { out << "[launch] " << s << '\n' << std::flush; };
+  const auto launch = [&](Child& c) {
+    c.pid = start(*c.spec, find_executable(c.spec->executable, o.bin_dir), c.fd);
+    c.up = false;
+    log("started " + c.spec->instance + " (" + c.spec->kind + ", " + c.spec->backend + " domain " + std::to_string(c.spec->domain) +
+        ") pid " + std::to_string(c.pid));
+  };
+  const auto stop_all = [&] {
+    for (auto it = children.rbegin(); it != children.rend(); ++it) {  // reverse start order
+      if (it->pid <= 0) continue;
+      kill(it->pid, SIGTERM);
+      const auto deadline = Clock::now() + std::chrono::seconds(5);
+      int st = 0;
+      while (waitpid(it->pid, &st, WNOHANG) == 0) {
+        pump(*it, out);
+        if (Clock::now() > deadline) {
+          kill(it->pid, SIGKILL);
+          waitpid(it->pid, &st, 0);
+          break;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+      pump(*it, out);
+      log("stopped " + it->spec->instance);
+      it->pid = -1;
+    }
+  };
+  std::string failure;
+  // Start in dependency order: each waits for the components it comes after to be up.
+  for (Child& c : children) {
+    for (const std::string& dep : c.spec->after) {
+      for (Child& other : children) {
+        if (other.spec->instance != dep) continue;
+        const auto deadline = Clock::now() + std::chrono::duration<double>(o.up_timeout_s);
+        mw::ComponentHealth h;
+        while (!other.up && !stop && Clock::now() < deadline) {
+          for (Child& p : children) pump(p, out);
+          if (other.health->wait_for_data(20000000) && other.health->take(h)) {
+            other.up = true;
+            log(dep + " is up");
+          }
+        }
+        if (!other.up && !stop) failure = dep + " did not publish its health within " + std::to_string(o.up_timeout_s) + " s";
+      }
+    }
+    if (!failure.empty() || stop) break;
+    launch(c);
+  }
+  // Supervise.
+  while (failure.empty() && !stop) {
+    if (o.duration_s >= 0 && std::chrono::duration<double>(Clock::now() - t_start).count() >= o.duration_s) break;
+    for (Child& c : children) {
+      pump(c, out);
+      mw::ComponentHealth h;
+      while (c.health->take(h))
+        if (!c.up) {
+          c.up = true;
+          log(c.spec->instance + " is up");
+        }
+      if (c.pid > 0) {
+        int st = 0;
+        if (waitpid(c.pid, &st, WNOHANG) == c.pid) {
+          pump(c, out);
+          const bool clean = WIFEXITED(st) && WEXITSTATUS(st) == 0;
+          const std::string how = WIFEXITED(st) ? "exited with status " + std::to_string(WEXITSTATUS(st))
+                                                : "was killed by signal " + std::to_string(WTERMSIG(st));
+          c.pid = -1;
+          const bool again = c.spec->restart == "always" || (c.spec->restart == "on-failure" && !clean);
+          if (again && c.restarts < o.max_restarts) {
+            const double backoff = std::min(8.0, 0.5 * static_cast<double>(1 << c.restarts));
+            c.restart_at = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(backoff));
+            ++c.restarts;
+            log(c.spec->instance + " " + how + "; restart " + std::to_string(c.restarts) + "/" + std::to_string(o.max_restarts) +
+                " in " + std::to_string(backoff) + " s");
+          } else if (!clean || again) {
+            c.failed = true;
+            log(c.spec->instance + " " + how + " and has failed for good");
+            if (!c.spec->optional) failure = c.spec->instance + " " + how + (again ? " after " + std::to_string(c.restarts) + " restarts" : "");
+          } else {
+            log(c.spec->instance + " " + how);
+          }
+        }
+      } else if (!c.failed && c.restart_at != Clock::time_point{} && Clock::now() >= c.restart_at) {
+        c.restart_at = {};
+        launch(c);
+        log("restarted " + c.spec->instance);
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  stop_all();
+  if (!failure.empty()) {
+    log("FAILED: " + failure);
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace duet::launch

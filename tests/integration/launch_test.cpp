@@ -1,0 +1,173 @@
+// SPDX-License-Identifier: Apache-2.0
+// `duet launch` and `duet deploy` on real component processes (domains 210-214).
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <thread>
+
+#include "duet/testing/paths.hpp"
+#include "duet/testing/process.hpp"
+
+namespace {
+
+using duet::testing::binary_path;
+using duet::testing::ChildProcess;
+using duet::testing::run_process;
+using duet::testing::source_path;
+
+std::string duet() { return binary_path("tools/duet/duet"); }
+
+struct TempDir {
+  std::string path;
+  explicit TempDir(const std::string& name)
+      : path((std::filesystem::temp_directory_path() / ("duet_launch_" + std::to_string(getpid()) + "_" + name)).string()) {
+    std::filesystem::create_directories(path + "/deployments");
+  }
+  ~TempDir() { std::filesystem::remove_all(path); }
+  std::string write(const std::string& rel, const std::string& text) const {
+    const std::string p = path + "/" + rel;
+    std::filesystem::create_directories(std::filesystem::path(p).parent_path());
+    std::ofstream(p) << text;
+    return p;
+  }
+};
+
+std::string assist_deployment(int domain, const std::string& extra_arm = "") {
+  const std::string c = source_path("config/components/assist/");
+  return "name: assist_test\ndds: {domain: " + std::to_string(domain) + ", backend: cyclonedds}\nhosts:\n"
+         "  - name: trunk\n    components:\n"
+         "      - {kind: base_odometry, config: " + c + "base.yaml}\n"
+         "      - {kind: torso, config: " + c + "torso.yaml, after: [base]}\n"
+         "  - name: arms\n    components:\n"
+         "      - {kind: arm, config: " + c + "arm_left.yaml, backend: fastdds, after: [torso]" + extra_arm + "}\n"
+         "      - {kind: arm, config: " + c + "arm_right.yaml, backend: fastdds, after: [torso]}\n"
+         "  - name: perception\n    components:\n"
+         "      - {kind: human_perception, config: " + c + "human.yaml}\n";
+}
+
+int count(const std::string& s, const std::string& what) {
+  int n = 0;
+  for (std::size_t p = s.find(what); p != std::string::npos; p = s.find(what, p + 1)) ++n;
+  return n;
+}
+
+TEST(Launch, StartsInDependencyOrderRestartsACrashedComponentAndStopsInReverse) {
+  TempDir t("restart");
+  const std::string file = t.write("deployments/assist.yaml", assist_deployment(210));
+  ChildProcess launch({duet(), "launch", file, "--all-hosts"});
+  ASSERT_TRUE(launch.wait_for_output("arm_left is up", 60)) << launch.output();
+  const std::string out = launch.output();
+  // Dependency order: base before torso before the arms.
+  EXPECT_LT(out.find("started base"), out.find("started torso"));
+  EXPECT_LT(out.find("torso is up"), out.find("started arm_left"));
+  // Every line of a component is prefixed with its instance.
+  EXPECT_NE(out.find("[arm_left] "), std::string::npos);
+  // Kill the left arm: it is restarted per its policy (on-failure) and comes back up.
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(out, m, std::regex("started arm_left \\([^)]*\\) pid ([0-9]+)")));
+  kill(std::stoi(m[1]), SIGKILL);
+  ASSERT_TRUE(launch.wait_for_output("restarted arm_left", 30)) << launch.output();
+  ASSERT_TRUE(launch.wait_for_output("killed by signal 9; restart 1/5", 1)) << launch.output();
+  for (int i = 0; i < 600 && count(launch.output(), "arm_left is up") < 2; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // polling the condition
+  EXPECT_EQ(count(launch.output(), "arm_left is up"), 2) << launch.output();
+  // deploy status sees every component, from another process, over DDS.
+  const auto st = run_process({duet(), "deploy", "status", file, "--wait", "2"});
+  EXPECT_EQ(st.exit_code, 0) << st.out << st.err;
+  EXPECT_EQ(count(st.out, " active "), 5) << st.out;
+  launch.send_signal(SIGTERM);
+  EXPECT_EQ(launch.wait(30), 0) << launch.output();
+  const std::string end = launch.output();
+  EXPECT_LT(end.find("stopped human"), end.find("stopped torso"));
+  EXPECT_LT(end.find("stopped torso"), end.find("stopped base"));
+}
+
+TEST(Launch, ARequiredComponentThatKeepsFailingStopsTheDeploymentWithTheReason) {
+  TempDir t("fail");
+  const std::string bad_arm = t.write("config/bad_arm.yaml",
+                                      "instance: arm_bad\nrobot_name: assist\nrobot: " + source_path("config/robots/kuka_lwr4.yaml") +
+                                          "\ninitial_q: [0, 0, 0, 0, 0, 0, 0]\ndds: {backend: cyclonedds, domain: 211, interface: nolink}\n");
+  const std::string file = t.write("deployments/fail.yaml",
+                                   "name: fail\ndds: {domain: 211}\nhosts:\n  - name: h\n    components:\n"
+                                   "      - {kind: arm, config: ../config/bad_arm.yaml}\n");
+  const auto r = run_process({duet(), "launch", file, "--all-hosts", "--max-restarts", "1"}, "", 60);
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("restart 1/1"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("has failed for good"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("FAILED: arm_bad exited with status"), std::string::npos) << r.out;
+}
+
+TEST(Launch, BadDeploymentsAreRejectedBeforeAnythingStarts) {
+  TempDir t("bad");
+  const std::string c = source_path("config/components/assist/");
+  struct Case {
+    std::string yaml, expected;
+  };
+  const std::vector<Case> cases = {
+      {"hosts:\n  - name: h\n    components:\n      - {kind: gripper, config: x.yaml}\n",
+       "hosts[0].components[0].kind: 'gripper', expected one of"},
+      {"hosts:\n  - name: h\n    components:\n      - {kind: arm, config: " + c + "arm_left.yaml, after: [nobody]}\n",
+       "arm_left.after: unknown instance 'nobody'"},
+      {"hosts:\n  - name: h\n    components:\n      - {kind: arm, config: " + c + "arm_left.yaml, restart: sometimes}\n",
+       "hosts[0].components[0].restart: 'sometimes'"},
+      {"hosts:\n  - name: h\n    components:\n      - {kind: arm, config: " + c + "arm_left.yaml, after: [arm_right]}\n"
+       "      - {kind: arm, config: " + c + "arm_right.yaml, after: [arm_left]}\n",
+       "dependency cycle"},
+      {"hots: []\n", "fail.yaml:1:1: hots: unknown key"},
+      {"hosts:\n  - name: h\n    components:\n      - {kind: arm, config: " + c + "arm_left.yaml, instance: arm_x}\n",
+       "instance: 'arm_x' but"},
+  };
+  for (const Case& k : cases) {
+    const std::string file = t.write("deployments/fail.yaml", k.yaml);
+    const auto r = run_process({duet(), "launch", file, "--all-hosts"});
+    EXPECT_EQ(r.exit_code, 2) << k.expected << "\n" << r.out << r.err;
+    EXPECT_NE(r.err.find(k.expected), std::string::npos) << r.err;
+    EXPECT_EQ(r.out.find("started"), std::string::npos) << "nothing may start";
+  }
+}
+
+TEST(Deploy, RenderedSystemdUnitsVerifyAndComposeFilesUseHostNetworking) {
+  if (std::system("command -v systemd-analyze >/dev/null 2>&1") != 0) GTEST_SKIP() << "systemd-analyze not installed";
+  TempDir t("render");
+  const std::string file = t.write("deployments/assist.yaml", assist_deployment(212));
+  // systemd-analyze verify checks that ExecStart's binary exists: point --bin-dir at the built executables.
+  const std::string bin = t.path + "/bin";
+  std::filesystem::create_directories(bin);
+  for (const auto& [exe, dir] : std::vector<std::pair<std::string, std::string>>{
+           {"duet_arm", "components/arm"}, {"duet_base_odometry", "components/base_odometry"},
+           {"duet_human_perception", "components/human_perception"}})
+    std::filesystem::create_symlink(binary_path(dir + "/" + exe), bin + "/" + exe);
+  const std::string out = t.path + "/rendered";
+  const auto r = run_process({duet(), "deploy", "render", file, "--out", out, "--bin-dir", bin, "--root", t.path});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const std::string host : {"trunk", "arms", "perception"}) {
+    std::string units;
+    for (const auto& e : std::filesystem::directory_iterator(out + "/" + host))
+      if (e.path().extension() == ".service" || e.path().extension() == ".target") units += " " + e.path().string();
+    ASSERT_FALSE(units.empty()) << host;
+    const auto v = run_process({"sh", "-c", "systemd-analyze verify" + units + " 2>&1"});
+    EXPECT_EQ(v.exit_code, 0) << host << "\n" << v.out;
+    std::ifstream compose(out + "/" + host + "/compose.yaml");
+    const std::string text((std::istreambuf_iterator<char>(compose)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("network_mode: host"), std::string::npos) << text;
+  }
+  std::ifstream unit(out + "/arms/duet-assist_test-arm_left.service");
+  const std::string u((std::istreambuf_iterator<char>(unit)), std::istreambuf_iterator<char>());
+  EXPECT_NE(u.find("Restart=on-failure"), std::string::npos) << u;
+  // torso runs on another host: noted, not a unit dependency; torso after base (same host) is one.
+  EXPECT_NE(u.find("not enforced here): torso"), std::string::npos) << u;
+  std::ifstream torso(out + "/trunk/duet-assist_test-torso.service");
+  const std::string tu((std::istreambuf_iterator<char>(torso)), std::istreambuf_iterator<char>());
+  EXPECT_NE(tu.find("After=network-online.target duet-assist_test-base.service"), std::string::npos) << tu;
+  EXPECT_NE(tu.find("Requires=duet-assist_test-base.service"), std::string::npos) << tu;
+  EXPECT_NE(u.find("PartOf=duet-assist_test.target"), std::string::npos) << u;
+  std::ifstream env(out + "/arms/env/arm_left.env");
+  const std::string e((std::istreambuf_iterator<char>(env)), std::istreambuf_iterator<char>());
+  EXPECT_NE(e.find("DUET_DDS=fastdds"), std::string::npos) << e;
+  EXPECT_NE(e.find("DUET_DOMAIN=212"), std::string::npos) << e;
+}
+
+}  // namespace
