@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <map>
@@ -107,17 +108,20 @@ int supervise(const ResolvedDeployment& d, const SupervisorOptions& o, const std
   // One participant per (backend, domain) to watch the health topics: that is how "up" is decided.
   std::map<std::pair<std::string, int>, std::unique_ptr<mw::Participant>> watchers;
   std::vector<Child> children(specs.size());
-  for (std::size_t i = 0; i < specs.size(); ++i) {
-    Child& c = children[i];
-    c.spec = &specs[i];
-    auto& w = watchers[{specs[i].backend, specs[i].domain}];
+  const auto watcher = [&](const ResolvedComponent& spec) -> mw::Participant& {
+    auto& w = watchers[{spec.backend, spec.domain}];
     if (!w) {
       mw::ParticipantOptions po;
-      po.backend = mw::parse_backend(specs[i].backend);
-      po.domain = specs[i].domain;
+      po.backend = mw::parse_backend(spec.backend);
+      po.domain = spec.domain;
       w = mw::Participant::create(po);
     }
-    c.health = std::make_unique<mw::Subscriber<mw::ComponentHealth>>(*w, specs[i].health_topic, mw::command_qos());
+    return *w;
+  };
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    children[i].spec = &specs[i];
+    children[i].health = std::make_unique<mw::Subscriber<mw::ComponentHealth>>(watcher(specs[i]), specs[i].health_topic,
+                                                                                mw::command_qos());
   }
   const auto t_start = Clock::now();
   const auto log = [&](const std::string& s) { out << "[launch] " << s << '\n' << std::flush; };
@@ -148,22 +152,37 @@ int supervise(const ResolvedDeployment& d, const SupervisorOptions& o, const std
     }
   };
   std::string failure;
-  // Start in dependency order: each waits for the components it comes after to be up.
+  // Start in dependency order: each waits for the components it comes after to be up — on this host, or on
+  // another host of the deployment (seen through its health topic over the network).
+  std::map<std::string, std::unique_ptr<mw::Subscriber<mw::ComponentHealth>>> remote;
   for (Child& c : children) {
     for (const std::string& dep : c.spec->after) {
-      for (Child& other : children) {
-        if (other.spec->instance != dep) continue;
-        const auto deadline = Clock::now() + std::chrono::duration<double>(o.up_timeout_s);
-        mw::ComponentHealth h;
-        while (!other.up && !stop && Clock::now() < deadline) {
-          for (Child& p : children) pump(p, out);
-          if (other.health->wait_for_data(20000000) && other.health->take(h)) {
-            other.up = true;
-            log(dep + " is up");
-          }
-        }
-        if (!other.up && !stop) failure = dep + " did not publish its health within " + std::to_string(o.up_timeout_s) + " s";
+      Child* local = nullptr;
+      for (Child& other : children)
+        if (other.spec->instance == dep) local = &other;
+      mw::Subscriber<mw::ComponentHealth>* sub = local ? local->health.get() : nullptr;
+      bool* up = local ? &local->up : nullptr;
+      bool remote_up = false;
+      std::string where;
+      if (!local) {
+        const auto it = std::find_if(d.components.begin(), d.components.end(), [&](const auto& x) { return x.instance == dep; });
+        if (it == d.components.end()) continue;  // validated at load time
+        auto& r = remote[dep];
+        if (!r) r = std::make_unique<mw::Subscriber<mw::ComponentHealth>>(watcher(*it), it->health_topic, mw::command_qos());
+        sub = r.get();
+        up = &remote_up;
+        where = " (on host " + it->host + ")";
       }
+      const auto deadline = Clock::now() + std::chrono::duration<double>(o.up_timeout_s);
+      mw::ComponentHealth h;
+      while (!*up && !stop && Clock::now() < deadline) {
+        for (Child& p : children) pump(p, out);
+        if (sub->wait_for_data(20000000) && sub->take(h)) {
+          *up = true;
+          log(dep + " is up" + where);
+        }
+      }
+      if (!*up && !stop) failure = dep + where + " did not publish its health within " + std::to_string(o.up_timeout_s) + " s";
     }
     if (!failure.empty() || stop) break;
     launch(c);
