@@ -1,7 +1,9 @@
 # SPDX-License-Identifier: Apache-2.0
-# Builds Duet on Debian 12 and runs any `duet` verb (later: any component).
-#   docker build -f docker/Dockerfile -t duet:dev .
-#   docker run --rm --network host duet:dev demo broom --out /tmp/broom
+# Builds Duet on Debian 12 and runs any `duet` verb or component (the compose files of `duet deploy render` use it
+# with host networking).
+#   docker build -f docker/Dockerfile -t duet:latest .
+#   docker run --rm --network host duet:latest demo broom --out /tmp/broom
+#   docker run --rm --network host --entrypoint duet_arm -v /opt/duet:/opt/duet:ro duet:latest /opt/duet/config/components/assist/arm_left.yaml
 # NOTE: not built on the development machine (it has no Docker engine); the same steps run there through
 # scripts/bootstrap, which installs the packages listed in scripts/packages.txt.
 FROM debian:12 AS build
@@ -19,7 +21,10 @@ RUN apt-get update && apt-get install -y --no-install-recommends \
       libprotobuf32 libyaml-cpp0.7 liburdfdom-model3.0 libconsole-bridge1.0 libtinyxml2-9 \
       libfastrtps2.9 libfastcdr1 libddsc0debian cyclonedds-tools gnuplot-nox \
  && rm -rf /var/lib/apt/lists/*
-COPY --from=build /build/tools/duet/duet /usr/local/bin/duet
+COPY --from=build /build/tools/duet/duet /build/components/arm/duet_arm \
+     /build/components/base_odometry/duet_base_odometry \
+     /build/components/human_perception/duet_human_perception /usr/local/bin/
 COPY config /usr/share/duet/config
+COPY deployments /usr/share/duet/deployments
 ENV DUET_SOURCE_DIR=/usr/share/duet
 ENTRYPOINT ["duet"]
