@@ -3,3 +3,4 @@
 add_subdirectory(arm)
 add_subdirectory(base_odometry)
 add_subdirectory(human_perception)
+add_subdirectory(planner)

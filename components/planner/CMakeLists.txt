@@ -1,0 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
+add_executable(duet_planner main.cpp planner_component.cpp)
+target_link_libraries(duet_planner PRIVATE duet::rt duet::control duet::kinematics duet::config duet::proto)
+duet_target_defaults(duet_planner)

@@ -1,0 +1,336 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "planner_component.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+
+#include "duet/cfg/yaml_proto.hpp"
+#include "duet/ctrl/task_solver.hpp"
+#include "duet/dq/decompositional.hpp"
+#include "duet/error.hpp"
+#include "duet/kin/cdts.hpp"
+#include "duet/kin/coupled_chain.hpp"
+#include "duet/kin/robot_description.hpp"
+#include "duet/mw/participant.hpp"
+#include "duet/rt/clock.hpp"
+#include "duet/rt/log.hpp"
+#include "duet/rt/periodic_loop.hpp"
+
+namespace duet::components {
+namespace {
+
+ctrl::PrimitiveKind kind_of(const std::string& k, const std::string& where) {
+  if (k == "dual_position" || k.empty()) return ctrl::PrimitiveKind::kDualPosition;
+  if (k == "orientation") return ctrl::PrimitiveKind::kOrientation;
+  if (k == "position") return ctrl::PrimitiveKind::kPosition;
+  if (k == "distance") return ctrl::PrimitiveKind::kDistance;
+  throw ConfigError(where + ".kind: '" + k + "', expected dual_position, orientation, position or distance");
+}
+
+struct Slot {
+  std::string instance;
+  int parent{-1};
+  dq::DualQuaternion mount{dq::DualQuaternion::identity()};
+  std::unique_ptr<mw::Subscriber<mw::KinematicState>> state;
+  std::unique_ptr<mw::Publisher<mw::JointVelocityCommand>> command;
+  mw::KinematicState msg;
+  bool have{false};
+  std::int64_t received_mono{0};
+  int dof{0}, column{0};
+  dq::DualQuaternion x;
+  Jacobian8 J;
+  VectorXq vmax;
+};
+
+}  // namespace
+
+PlannerSetup load_planner(const std::string& path) {
+  PlannerSetup s;
+  s.origin = path;
+  cfg::load_yaml_file(path, s.planner);
+  config::PlannerConfig& p = s.planner;
+  if (p.instance().empty()) p.set_instance("planner");
+  DUET_THROW_UNLESS(ConfigError, !p.robot_name().empty(), path, ": robot_name: missing");
+  DUET_THROW_UNLESS(ConfigError, p.subsystems_size() > 0, path, ": subsystems: expected at least one");
+  if (p.rate_hz() == 0) p.set_rate_hz(1000);
+  DUET_THROW_UNLESS(ConfigError, p.rate_hz() > 0 && p.rate_hz() <= 10000, path, ": rate_hz: ", p.rate_hz(), ", expected 0..10000");
+  if (p.stale_after_periods() == 0) p.set_stale_after_periods(3);
+  std::map<std::string, int> index;
+  for (int i = 0; i < p.subsystems_size(); ++i) {
+    const auto& sub = p.subsystems(i);
+    const std::string where = "subsystems[" + std::to_string(i) + "]";
+    DUET_THROW_UNLESS(ConfigError, !sub.instance().empty(), path, ": ", where, ".instance: missing");
+    DUET_THROW_UNLESS(ConfigError, sub.parent().empty() || index.count(sub.parent()), path, ": ", where, ".parent: '",
+                      sub.parent(), "' is not an earlier subsystem");
+    DUET_THROW_UNLESS(ConfigError, index.emplace(sub.instance(), i).second, path, ": ", where, ".instance: '", sub.instance(),
+                      "' appears twice");
+    kin::frame_from_config(sub.mount(), path, where + ".mount");
+  }
+  for (const auto& arm : {p.left_arm(), p.right_arm()})
+    DUET_THROW_UNLESS(ConfigError, arm.empty() || index.count(arm), path, ": left_arm/right_arm: '", arm, "' is not a subsystem");
+  DUET_THROW_UNLESS(ConfigError, p.left_arm().empty() == p.right_arm().empty(), path,
+                    ": left_arm and right_arm: give both (cooperative variables) or neither");
+  DUET_THROW_UNLESS(ConfigError, !p.task().empty(), path, ": task: missing (a file in config/tasks/)");
+  const std::string task_path = std::filesystem::path(p.task()).is_absolute()
+                                    ? p.task()
+                                    : (std::filesystem::path(path).parent_path() / p.task()).string();
+  cfg::load_yaml_file(task_path, s.task);
+  DUET_THROW_UNLESS(ConfigError, s.task.phases_size() > 0, task_path, ": phases: expected at least one");
+  for (int ph = 0; ph < s.task.phases_size(); ++ph) {
+    const auto& phase = s.task.phases(ph);
+    const std::string pw = task_path + ": phases[" + std::to_string(ph) + "]";
+    DUET_THROW_UNLESS(ConfigError, phase.levels_size() > 0, pw, ".levels: expected at least one");
+    DUET_THROW_UNLESS(ConfigError, phase.inverse().empty() || phase.inverse() == "pinv" || phase.inverse() == "dls", pw,
+                      ".inverse: '", phase.inverse(), "', expected pinv or dls");
+    for (const auto& m : phase.move()) DUET_THROW_UNLESS(ConfigError, index.count(m), pw, ".move: '", m, "' is not a subsystem");
+    for (int l = 0; l < phase.levels_size(); ++l)
+      for (int k = 0; k < phase.levels(l).primitives_size(); ++k) {
+        const auto& prim = phase.levels(l).primitives(k);
+        const std::string w = pw + ".levels[" + std::to_string(l) + "].primitives[" + std::to_string(k) + "]";
+        kind_of(prim.kind(), w);
+        const bool coop = prim.variable() == "relative" || prim.variable() == "absolute";
+        DUET_THROW_UNLESS(ConfigError, coop ? !p.left_arm().empty() : index.count(prim.variable()) > 0, w, ".variable: '",
+                          prim.variable(), "', expected a subsystem or relative/absolute (with left_arm and right_arm)");
+        const int refs = (prim.target_size() ? 1 : 0) + (prim.motion_size() ? 1 : 0) + (prim.hold() ? 1 : 0);
+        DUET_THROW_UNLESS(ConfigError, refs == 1, w, ": give exactly one of target, motion, hold");
+        kin::frame_from_config(prim.target(), w, "target");
+        kin::frame_from_config(prim.motion(), w, "motion");
+      }
+  }
+  return s;
+}
+
+int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
+  const config::PlannerConfig& pc = setup.planner;
+  const std::string& me = pc.instance();
+  mw::ParticipantOptions o;
+  o.backend = pc.dds().backend().empty() ? mw::backend_from_env() : mw::parse_backend(pc.dds().backend());
+  o.domain = pc.dds().domain();
+  if (const char* env = std::getenv("DUET_DOMAIN"); env && o.domain == 0) o.domain = std::atoi(env);
+  o.interface = pc.dds().interface();
+  auto participant = mw::Participant::create(o);
+  rt::PeriodicLoop loop(pc.rate_hz());
+  const double period = 1.0 / pc.rate_hz();
+  std::vector<Slot> slots(static_cast<std::size_t>(pc.subsystems_size()));
+  std::map<std::string, int> index;
+  for (int i = 0; i < pc.subsystems_size(); ++i) {
+    Slot& s = slots[static_cast<std::size_t>(i)];
+    const auto& ref = pc.subsystems(i);
+    s.instance = ref.instance();
+    s.parent = ref.parent().empty() ? -1 : index.at(ref.parent());
+    s.mount = kin::frame_from_config(ref.mount(), setup.origin, "mount");
+    const std::string base = "duet/" + pc.robot_name() + "/" + s.instance + "/";
+    s.state = std::make_unique<mw::Subscriber<mw::KinematicState>>(*participant, base + "state", mw::state_qos(loop.period_ns()));
+    s.command = std::make_unique<mw::Publisher<mw::JointVelocityCommand>>(*participant, base + "command", mw::command_qos());
+    index[s.instance] = i;
+  }
+  mw::Publisher<mw::TaskStatus> status_pub(*participant, "duet/" + pc.robot_name() + "/" + me + "/status", mw::command_qos());
+  const auto path_of = [&](int i) {  // indices from the world to subsystem i
+    std::vector<int> p;
+    for (int k = i; k >= 0; k = slots[static_cast<std::size_t>(k)].parent) p.push_back(k);
+    std::reverse(p.begin(), p.end());
+    return p;
+  };
+  int total = 0;
+  std::size_t phase = 0;
+  std::int64_t phase_start = 0, within_since = 0;
+  std::vector<dq::DualQuaternion> x0;  // per primitive, captured at phase start
+  mw::TaskStatus st;
+  st.task = setup.task.name();
+  std::string last_reason;
+  int verdict = -1;
+  rt::log_info(me, "waiting for " + std::to_string(slots.size()) + " subsystem(s); task '" + setup.task.name() + "' with " +
+                       std::to_string(setup.task.phases_size()) + " phase(s)");
+  while (!stop && verdict < 0) {
+    const std::int64_t wake = loop.wait_next();
+    const std::int64_t now = rt::wall_ns();
+    const auto t0 = rt::mono_ns();
+    // 1. Latest states; freshness.
+    std::string stale;
+    for (Slot& s : slots) {
+      if (s.state->take_latest(s.msg)) {
+        s.have = true;
+        s.received_mono = wake;
+      }
+      if (!s.have || static_cast<double>(wake - s.received_mono) * 1e-9 > pc.stale_after_periods() * period + 0.002) {
+        if (stale.empty()) stale = s.instance;
+      }
+    }
+    const auto publish_zero = [&] {
+      for (Slot& s : slots) {
+        mw::JointVelocityCommand c;
+        c.header.stamp_ns = now;
+        c.target = s.instance;
+        c.qdot.assign(static_cast<std::size_t>(std::max(s.dof, 0)), 0.0);
+        c.valid_until_ns = now + 50000000;
+        if (s.dof > 0) s.command->publish(c);
+      }
+    };
+    const auto status = [&](const std::string& state, const std::string& reason) {
+      st.header.stamp_ns = now;
+      ++st.header.seq;
+      st.state = state;
+      st.reason = reason;
+      st.phase_index = static_cast<std::uint32_t>(phase);
+      st.phase = phase < static_cast<std::size_t>(setup.task.phases_size()) ? setup.task.phases(static_cast<int>(phase)).name() : "";
+      status_pub.publish(st);
+      if (reason != last_reason && !reason.empty()) rt::log_info(me, state + ": " + reason);
+      last_reason = reason;
+    };
+    if (!stale.empty()) {
+      publish_zero();
+      status("stale", "state of '" + stale + "' is missing or older than " + std::to_string(pc.stale_after_periods()) +
+                          " periods: all commands zero");
+      phase_start = 0;  // the phase clock restarts when the states are fresh again
+      continue;
+    }
+    // 2. Subsystem blocks from the published x_i, J_i.
+    total = 0;
+    for (Slot& s : slots) {
+      s.dof = static_cast<int>(s.msg.qdot.size());
+      s.column = total;
+      total += s.dof;
+      s.x = s.msg.pose.to_dq();
+      s.J.resize(8, s.dof);
+      for (int r = 0; r < 8; ++r)
+        for (int c = 0; c < s.dof; ++c) s.J(r, c) = s.msg.jacobian[static_cast<std::size_t>(r * s.dof + c)];
+      s.vmax = VectorXq::Map(s.msg.velocity_limits.data(), s.dof);
+    }
+    const auto pose_of = [&](int i, dq::DualQuaternion& x, Jacobian8& J) {
+      std::vector<kin::SubsystemBlock> blocks;
+      for (int k : path_of(i)) {
+        const Slot& s = slots[static_cast<std::size_t>(k)];
+        blocks.push_back({s.mount, s.x, &s.J, s.column});
+      }
+      kin::compose_chain(blocks, total, x, J);
+    };
+    kin::CdtsState cdts;
+    dq::DualQuaternion x1, x2;
+    Jacobian8 J1, J2;
+    if (!pc.left_arm().empty()) {
+      pose_of(index.at(pc.left_arm()), x1, J1);
+      pose_of(index.at(pc.right_arm()), x2, J2);
+      kin::cooperative_task_space(x1, J1, x2, J2, cdts);
+      st.x_r = mw::DualQuaternion::from(cdts.x_r);
+      st.x_a = mw::DualQuaternion::from(cdts.x_a);
+    }
+    const config::Phase& ph = setup.task.phases(static_cast<int>(phase));
+    const auto variable = [&](const std::string& v, dq::DualQuaternion& x, Jacobian8& J) {
+      if (v == "relative") x = cdts.x_r, J = cdts.J_r;
+      else if (v == "absolute") x = cdts.x_a, J = cdts.J_a;
+      else pose_of(index.at(v), x, J);
+    };
+    // 3. Phase start: capture x_0 of every primitive.
+    if (phase_start == 0) {
+      phase_start = wake;
+      within_since = 0;
+      x0.clear();
+      for (const auto& l : ph.levels())
+        for (const auto& p : l.primitives()) {
+          dq::DualQuaternion x;
+          Jacobian8 J;
+          variable(p.variable(), x, J);
+          x0.push_back(x);
+        }
+      rt::log_info(me, "phase " + std::to_string(phase + 1) + "/" + std::to_string(setup.task.phases_size()) + " '" + ph.name() + "'");
+    }
+    // 4. Tasks per level; columns of subsystems not allowed to move are removed.
+    VectorXq mask = VectorXq::Ones(total);
+    if (ph.move_size() > 0) {
+      mask.setZero();
+      for (const auto& m : ph.move()) {
+        const Slot& s = slots[static_cast<std::size_t>(index.at(m))];
+        mask.segment(s.column, s.dof).setOnes();
+      }
+    }
+    std::vector<ctrl::Task> levels;
+    st.errors.clear();
+    double worst = 0;
+    std::size_t k = 0;
+    for (const auto& l : ph.levels()) {
+      std::vector<ctrl::Task> prims;
+      for (const auto& p : l.primitives()) {
+        dq::DualQuaternion x;
+        Jacobian8 J;
+        variable(p.variable(), x, J);
+        dq::DualQuaternion xd;
+        if (p.target_size()) xd = kin::frame_from_config(p.target(), setup.origin, "target");
+        else if (p.motion_size()) xd = dq::dec_mul(x0[k], kin::frame_from_config(p.motion(), setup.origin, "motion"));
+        else xd = x0[k];
+        ++k;
+        ctrl::Task t = ctrl::make_task(kind_of(p.kind(), "primitive"), x, J, xd, p.gain() > 0 ? p.gain() : 1.0);
+        t.J = t.J * mask.asDiagonal();
+        const double e = t.error.norm();
+        worst = std::max(worst, e);
+        st.errors.push_back({p.variable() + ":" + (p.kind().empty() ? "dual_position" : p.kind()), e});
+        prims.push_back(std::move(t));
+      }
+      if (prims.size() == 1) levels.push_back(prims[0]);
+      else {
+        ctrl::Task s = prims[0];
+        for (std::size_t i = 1; i < prims.size(); ++i) s = ctrl::stack_tasks({&s, &prims[i]});
+        levels.push_back(s);
+      }
+    }
+    ctrl::SolverOptions so;
+    so.inverse.kind = ph.inverse() == "pinv" ? ctrl::InverseKind::kPseudoInverse : ctrl::InverseKind::kDampedLeastSquares;
+    so.inverse.damping = ph.damping() > 0 ? ph.damping() : 0.01;
+    ctrl::StepLimits lim;
+    lim.max_step.resize(total);
+    for (const Slot& s : slots) lim.max_step.segment(s.column, s.dof) = s.vmax;
+    // The solution is a joint velocity: the gains are in 1/s (continuous law 3.53 with ẋ_d = 0).
+    const ctrl::SolveResult r = ctrl::solve(levels, so, lim);
+    // 5. Commands.
+    for (Slot& s : slots) {
+      mw::JointVelocityCommand c;
+      c.header.stamp_ns = now;
+      c.header.seq = st.header.seq;
+      c.target = s.instance;
+      c.qdot.assign(r.dq.data() + s.column, r.dq.data() + s.column + s.dof);
+      c.valid_until_ns = now + 50000000;
+      s.command->publish(c);
+    }
+    st.compute_time_us = static_cast<double>(rt::mono_ns() - t0) / 1e3;
+    // 6. Completion, timeout.
+    const double tol = ph.tolerance() > 0 ? ph.tolerance() : 1e-3;
+    const double dwell = ph.dwell_s() > 0 ? ph.dwell_s() : 0.2;
+    const double timeout = ph.timeout_s() > 0 ? ph.timeout_s() : 60;
+    const double t_phase = static_cast<double>(wake - phase_start) * 1e-9;
+    if (worst < tol) {
+      if (within_since == 0) within_since = wake;
+      if (static_cast<double>(wake - within_since) * 1e-9 >= dwell) {
+        rt::log_info(me, "phase '" + ph.name() + "' done in " + std::to_string(t_phase) + " s, error " + std::to_string(worst));
+        ++phase;
+        phase_start = 0;
+        if (phase == static_cast<std::size_t>(setup.task.phases_size())) {
+          publish_zero();
+          status("done", "all phases complete");
+          verdict = 0;
+        }
+        continue;
+      }
+    } else {
+      within_since = 0;
+    }
+    if (t_phase > timeout) {
+      publish_zero();
+      status("failed", "phase '" + ph.name() + "' timed out after " + std::to_string(timeout) + " s, error " + std::to_string(worst));
+      verdict = 1;
+      break;
+    }
+    if (st.header.seq % 20 == 0) status("running", "");
+    else ++st.header.seq;
+    loop.end_cycle(rt::mono_ns());
+  }
+  for (Slot& s : slots) {
+    mw::JointVelocityCommand c;
+    c.target = s.instance;
+    c.qdot.assign(static_cast<std::size_t>(std::max(s.dof, 0)), 0.0);
+    c.valid_until_ns = rt::wall_ns() + 50000000;
+    if (s.dof > 0) s.command->publish(c);
+  }
+  return verdict < 0 ? 0 : verdict;
+}
+
+}  // namespace duet::components

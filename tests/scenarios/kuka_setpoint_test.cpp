@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: Apache-2.0
+// Scenario kuka_setpoint (example 3.2) end to end over DDS: the arm component (sim driver) and the planner as
+// separate processes, the planner on the other vendor than the arm. Then the fault case: the arm is killed
+// mid-task — the planner reports it stale and sends zero commands — and restarted; the task resumes and
+// completes. Domains 215-216.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <cstdlib>
+
+#include "duet/kin/robot_description.hpp"
+#include "duet/mw/participant.hpp"
+#include "duet/testing/compare.hpp"
+#include "duet/testing/paths.hpp"
+#include "duet/testing/process.hpp"
+
+namespace {
+
+using duet::testing::binary_path;
+using duet::testing::ChildProcess;
+using duet::testing::source_path;
+
+struct Env {
+  explicit Env(int domain, const std::string& planner_backend) {
+    setenv("DUET_DOMAIN", std::to_string(domain).c_str(), 1);
+    planner_ = planner_backend;
+  }
+  ~Env() {
+    unsetenv("DUET_DOMAIN");
+    unsetenv("DUET_DDS");
+  }
+  std::unique_ptr<ChildProcess> arm() {
+    setenv("DUET_DDS", "cyclonedds", 1);
+    return std::make_unique<ChildProcess>(
+        std::vector<std::string>{binary_path("components/arm/duet_arm"), source_path("config/components/kuka_arm.yaml")});
+  }
+  std::unique_ptr<ChildProcess> planner() {
+    setenv("DUET_DDS", planner_.c_str(), 1);
+    return std::make_unique<ChildProcess>(
+        std::vector<std::string>{binary_path("components/planner/duet_planner"), source_path("config/planner/kuka_setpoint.yaml")});
+  }
+  std::string planner_;
+};
+
+duet::mw::KinematicState final_state(int domain) {
+  duet::mw::ParticipantOptions o;
+  o.domain = domain;
+  auto p = duet::mw::Participant::create(o);
+  duet::mw::Subscriber<duet::mw::KinematicState> s(*p, "duet/kuka/arm/state", duet::mw::state_qos(1000000));
+  duet::mw::KinematicState k;
+  for (int i = 0; i < 100 && !(s.wait_for_data(100000000) && s.take_latest(k)); ++i) {
+  }
+  return k;
+}
+
+void expect_at_target(const duet::mw::KinematicState& k) {
+  Eigen::VectorXd q(7);
+  q << -0.6, 0.9, 0.4, -0.6, -0.5, 1.1, -0.7;
+  const auto arm = duet::kin::load_robot(source_path("config/robots/kuka_lwr4.yaml"));
+  EXPECT_LT((k.pose.to_dq().vec8() - arm.fkm(q).vec8()).norm(), 5e-3);  // the task's tolerance, with margin
+}
+
+TEST(KukaSetpoint, ConvergesOverDdsWithThePlannerOnTheOtherVendor_Example3_2) {
+  Env env(215, "fastdds");
+  auto arm = env.arm();
+  auto planner = env.planner();
+  const int rc = planner->wait(90);
+  EXPECT_EQ(rc, 0) << planner->output();
+  EXPECT_NE(planner->output().find("done in"), std::string::npos) << planner->output();
+  expect_at_target(final_state(215));
+}
+
+TEST(KukaSetpoint, KilledArmStopsTheTaskAndItResumesAfterRestart) {
+  Env env(216, "cyclonedds");
+  auto arm = env.arm();
+  auto planner = env.planner();
+  ASSERT_TRUE(planner->wait_for_output("phase 1/1", 60)) << planner->output();
+  arm->send_signal(SIGKILL);
+  ASSERT_TRUE(planner->wait_for_output("stale: state of 'arm' is missing or older than", 30)) << planner->output();
+  arm = env.arm();  // restarted (the sim starts again from q0)
+  const int rc = planner->wait(90);
+  EXPECT_EQ(rc, 0) << planner->output();
+  expect_at_target(final_state(216));
+}
+
+}  // namespace
