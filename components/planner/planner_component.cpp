@@ -14,6 +14,7 @@
 #include "duet/kin/robot_description.hpp"
 #include "duet/mw/participant.hpp"
 #include "duet/rt/clock.hpp"
+#include "duet/rt/health_reporter.hpp"
 #include "duet/rt/log.hpp"
 #include "duet/rt/periodic_loop.hpp"
 
@@ -126,6 +127,7 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
     index[s.instance] = i;
   }
   mw::Publisher<mw::TaskStatus> status_pub(*participant, "duet/" + pc.robot_name() + "/" + me + "/status", mw::command_qos());
+  rt::HealthReporter health(*participant, "duet/" + pc.robot_name() + "/" + me + "/health", me, "planner", pc.rate_hz());
   const auto path_of = [&](int i) {  // indices from the world to subsystem i
     std::vector<int> p;
     for (int k = i; k >= 0; k = slots[static_cast<std::size_t>(k)].parent) p.push_back(k);
@@ -146,6 +148,7 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
     const std::int64_t wake = loop.wait_next();
     const std::int64_t now = rt::wall_ns();
     const auto t0 = rt::mono_ns();
+    health.maybe_publish(wake, loop, 0, 0, verdict < 0 ? "active" : "stopped", last_reason);
     // 1. Latest states; freshness.
     std::string stale;
     for (Slot& s : slots) {

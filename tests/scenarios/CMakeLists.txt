@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
 # Thesis scenarios end to end: real component processes over DDS with sim drivers.
 duet_add_test(NAME kuka_setpoint_test SRCS kuka_setpoint_test.cpp DEPS duet::mw duet::kinematics TIMEOUT 600)
-add_dependencies(kuka_setpoint_test duet_arm duet_planner)
+add_dependencies(kuka_setpoint_test duet duet_arm duet_planner)
 set_tests_properties(kuka_setpoint_test PROPERTIES LABELS "dds;scenarios")

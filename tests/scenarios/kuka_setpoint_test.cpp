@@ -7,6 +7,8 @@
 
 #include <csignal>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 
 #include "duet/kin/robot_description.hpp"
 #include "duet/mw/participant.hpp"
@@ -81,6 +83,41 @@ TEST(KukaSetpoint, KilledArmStopsTheTaskAndItResumesAfterRestart) {
   const int rc = planner->wait(90);
   EXPECT_EQ(rc, 0) << planner->output();
   expect_at_target(final_state(216));
+}
+
+}  // namespace
+
+namespace {
+
+TEST(KukaSetpoint, OneCommandRunsTheScenarioAndReturnsTheVerdict) {
+  // The deployment's own domain (43) is replaced so that concurrent tests do not meet.
+  const std::string dir = (std::filesystem::temp_directory_path() / ("duet_scen_" + std::to_string(getpid()))).string();
+  std::filesystem::create_directories(dir + "/deployments");
+  const auto write_deployment = [&](const std::string& planner_cfg, int domain) {
+    const std::string f = dir + "/deployments/kuka.yaml";
+    std::ofstream(f) << "name: kuka\ndds: {domain: " << domain << ", backend: cyclonedds}\nhosts:\n  - name: robot\n    components:\n"
+                     << "      - {kind: arm, config: " << source_path("config/components/kuka_arm.yaml") << "}\n"
+                     << "      - {kind: planner, config: " << planner_cfg << ", backend: fastdds, after: [arm], restart: \"no\"}\n";
+    return f;
+  };
+  auto r = duet::testing::run_process({binary_path("tools/duet/duet"), "launch",
+                                       write_deployment(source_path("config/planner/kuka_setpoint.yaml"), 217), "--all-hosts",
+                                       "--until-task-done"},
+                                      "", 120);
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("task done"), std::string::npos) << r.out;
+  // An unreachable set-point (2 m away from an arm of 1.1 m) times out: non-zero, with the reason.
+  std::ofstream(dir + "/far.yaml") << "name: far\nphases:\n  - name: too far\n    levels:\n      - primitives:\n"
+                                      "          - {variable: arm, kind: position, target: [1, 0, 0, 0, 0, 1.0, 0, 0], gain: 3}\n"
+                                      "    timeout_s: 2\n";
+  std::ofstream(dir + "/planner.yaml") << "robot_name: kuka\nsubsystems: [{instance: arm}]\nrate_hz: 200\ntask: far.yaml\n";
+  r = duet::testing::run_process(
+      {binary_path("tools/duet/duet"), "launch", write_deployment(dir + "/planner.yaml", 218), "--all-hosts", "--until-task-done"}, "",
+      120);
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("timed out after"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("FAILED: the task failed"), std::string::npos) << r.out;
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

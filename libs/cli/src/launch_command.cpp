@@ -36,6 +36,10 @@ int launch_command(const std::vector<std::string>& args, std::ostream& out, std:
         o.all_hosts = true;
         continue;
       }
+      if (a == "--until-task-done") {
+        o.until_task_done = true;
+        continue;
+      }
       DUET_THROW_UNLESS(ConfigError, i + 1 < args.size(), a, ": missing value");
       const std::string& v = args[++i];
       if (a == "--host") o.host = v;

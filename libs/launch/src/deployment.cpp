@@ -6,6 +6,7 @@
 
 #include "duet/cfg/yaml_proto.hpp"
 #include "duet/config/components.pb.h"
+#include "duet/config/planner.pb.h"
 #include "duet/error.hpp"
 
 namespace duet::launch {
@@ -18,7 +19,8 @@ const std::map<std::string, KindInfo>& kinds() {
   static const std::map<std::string, KindInfo> k = {{"arm", {"duet_arm"}},
                                                     {"torso", {"duet_arm"}},
                                                     {"base_odometry", {"duet_base_odometry"}},
-                                                    {"human_perception", {"duet_human_perception"}}};
+                                                    {"human_perception", {"duet_human_perception"}},
+                                                    {"planner", {"duet_planner"}}};
   return k;
 }
 
@@ -33,6 +35,11 @@ std::pair<std::string, std::string> identify(const std::string& kind, const std:
     config::BaseComponentConfig c;
     cfg::load_yaml_file(file, c);
     return {c.instance().empty() ? "base" : c.instance(), c.robot_name()};
+  }
+  if (kind == "planner") {
+    config::PlannerConfig c;
+    cfg::load_yaml_file(file, c);
+    return {c.instance().empty() ? "planner" : c.instance(), c.robot_name()};
   }
   config::HumanComponentConfig c;
   cfg::load_yaml_file(file, c);

@@ -24,6 +24,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 const std::map<std::string, std::string> kBuildDirs = {{"duet_arm", "components/arm"},
+                                                       {"duet_planner", "components/planner"},
                                                        {"duet_base_odometry", "components/base_odometry"},
                                                        {"duet_human_perception", "components/human_perception"}};
 
@@ -152,6 +153,11 @@ int supervise(const ResolvedDeployment& d, const SupervisorOptions& o, const std
     }
   };
   std::string failure;
+  int task_verdict = -1;
+  if (o.until_task_done)
+    DUET_THROW_UNLESS(ConfigError,
+                      std::any_of(specs.begin(), specs.end(), [](const auto& c) { return c.kind == "planner"; }),
+                      d.path, ": --until-task-done needs a planner component on the launched host(s)");
   // Start in dependency order: each waits for the components it comes after to be up — on this host, or on
   // another host of the deployment (seen through its health topic over the network).
   std::map<std::string, std::unique_ptr<mw::Subscriber<mw::ComponentHealth>>> remote;
@@ -188,7 +194,7 @@ int supervise(const ResolvedDeployment& d, const SupervisorOptions& o, const std
     launch(c);
   }
   // Supervise.
-  while (failure.empty() && !stop) {
+  while (failure.empty() && !stop && task_verdict < 0) {
     if (o.duration_s >= 0 && std::chrono::duration<double>(Clock::now() - t_start).count() >= o.duration_s) break;
     for (Child& c : children) {
       pump(c, out);
@@ -206,6 +212,12 @@ int supervise(const ResolvedDeployment& d, const SupervisorOptions& o, const std
           const std::string how = WIFEXITED(st) ? "exited with status " + std::to_string(WEXITSTATUS(st))
                                                 : "was killed by signal " + std::to_string(WTERMSIG(st));
           c.pid = -1;
+          if (o.until_task_done && c.spec->kind == "planner") {
+            task_verdict = clean ? 0 : 1;
+            log(std::string("task ") + (clean ? "done" : "FAILED") + ": planner " + how);
+            if (!clean) failure = "the task failed (planner " + how + ")";
+            break;
+          }
           const bool again = c.spec->restart == "always" || (c.spec->restart == "on-failure" && !clean);
           if (again && c.restarts < o.max_restarts) {
             const double backoff = std::min(8.0, 0.5 * static_cast<double>(1 << c.restarts));

@@ -19,6 +19,8 @@ struct SupervisorOptions {
   std::string bin_dir;         ///< where the component executables are; empty = beside/under the duet binary
   double up_timeout_s{30};     ///< how long a component may take to publish its first health sample
   int max_restarts{5};         ///< a component restarted more often has failed for good
+  /// Stop everything when the planner's process ends and return its verdict (0 task done, 1 failed).
+  bool until_task_done{false};
 };
 
 /// Returns the process exit status (0 stopped normally, 1 a required component failed for good).
