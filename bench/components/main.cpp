@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -37,7 +38,7 @@ pid_t spawn(const std::vector<std::string>& argv, const std::vector<std::string>
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string set = "assist", backend = "cyclonedds";
+  std::string set = "assist", backend = "cyclonedds", planner;
   int seconds = 10, domain = 230;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
@@ -45,6 +46,7 @@ int main(int argc, char** argv) {
     else if (k == "--seconds") seconds = std::atoi(v.c_str());
     else if (k == "--domain") domain = std::atoi(v.c_str());
     else if (k == "--backend") backend = v;
+    else if (k == "--planner") planner = v;
   }
   const std::string src = DUET_SOURCE_DIR_FALLBACK, bin = DUET_BINARY_DIR_FALLBACK;
   struct Proc {
@@ -69,6 +71,18 @@ int main(int argc, char** argv) {
     states.push_back(std::make_unique<duet::mw::Subscriber<duet::mw::KinematicState>>(
         *p, "duet/assist/" + pr.instance + "/state", duet::mw::Qos{duet::mw::Reliability::kBestEffort, duet::mw::Durability::kVolatile, 64, 0, 0}));
   }
+  std::unique_ptr<duet::mw::Subscriber<duet::mw::TaskStatus>> status;
+  if (!planner.empty()) {
+    procs.push_back({"planner", bin + "/components/planner/duet_planner", planner});
+    status = std::make_unique<duet::mw::Subscriber<duet::mw::TaskStatus>>(*p, "duet/assist/planner/status",
+        duet::mw::Qos{duet::mw::Reliability::kReliable, duet::mw::Durability::kVolatile, 1000, 0, 0});
+    health.push_back(std::make_unique<duet::mw::Subscriber<duet::mw::ComponentHealth>>(*p, "duet/assist/planner/health",
+                                                                                      duet::mw::command_qos()));
+    states.push_back(std::make_unique<duet::mw::Subscriber<duet::mw::KinematicState>>(*p, "duet/assist/planner/none",
+                                                                                      duet::mw::command_qos()));
+  }
+  std::vector<double> compute_us;
+  duet::mw::TaskStatus ts;
   std::vector<pid_t> pids;
   for (const Proc& pr : procs) pids.push_back(spawn({pr.exe, pr.config}, env));
   std::fprintf(stderr, "[bench] %zu component(s) at 1 kHz on %s domain %d for %d s ...\n", procs.size(), backend.c_str(), domain, seconds);
@@ -85,6 +99,9 @@ int main(int argc, char** argv) {
       while (health[i]->take(last[i])) {
       }
     }
+    if (status)
+      while (status->take(ts))
+        if (ts.state == "running" && std::chrono::steady_clock::now() > count_from) compute_us.push_back(ts.compute_time_us);
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   for (pid_t pid : pids) kill(pid, SIGTERM);
@@ -97,6 +114,12 @@ int main(int argc, char** argv) {
     std::printf("%-10s %10.1f %10.1f %10.1f %10.1f %10llu %10llu %14.1f\n", procs[i].instance.c_str(), h.measured_rate_hz,
                 h.period_p50_us, h.period_p99_us, h.period_max_us, static_cast<unsigned long long>(h.overruns),
                 static_cast<unsigned long long>(h.cycles), static_cast<double>(received[i]) / (seconds - 2));
+  }
+  if (!compute_us.empty()) {
+    std::sort(compute_us.begin(), compute_us.end());
+    const auto pct = [&](double q) { return compute_us[std::min(compute_us.size() - 1, static_cast<std::size_t>(q * static_cast<double>(compute_us.size())))]; };
+    std::printf("planner compute per cycle (17-DOF: blocks from the messages, compose, CDTS, primitives, 2-level DLS; no DDS I/O): p50 %.1f us, p99 %.1f us, max %.1f us (%zu samples)\n",
+                pct(0.5), pct(0.99), compute_us.back(), compute_us.size());
   }
   return 0;
 }

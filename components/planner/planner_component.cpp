@@ -134,9 +134,16 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
     std::reverse(p.begin(), p.end());
     return p;
   };
+  std::vector<std::vector<int>> paths(slots.size());
+  for (std::size_t i = 0; i < slots.size(); ++i) paths[i] = path_of(static_cast<int>(i));
+  std::vector<kin::SubsystemBlock> blocks;
+  blocks.reserve(slots.size());
+  std::vector<ctrl::Task> levels, prims;
+  levels.reserve(8);
+  prims.reserve(8);
   int total = 0;
   std::size_t phase = 0;
-  std::int64_t phase_start = 0, within_since = 0;
+  std::int64_t phase_start = 0, within_since = 0, stale_since = 0;
   std::vector<dq::DualQuaternion> x0;  // per primitive, captured at phase start
   mw::TaskStatus st;
   st.task = setup.task.name();
@@ -185,10 +192,19 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
       publish_zero();
       status("stale", "state of '" + stale + "' is missing or older than " + std::to_string(pc.stale_after_periods()) +
                           " periods: all commands zero");
-      phase_start = 0;  // the phase clock restarts when the states are fresh again
+      // x_0 of the phase is kept (a `motion` reference must not shift), and stale time does not count towards
+      // the phase's timeout.
+      if (stale_since == 0) stale_since = wake;
+      within_since = 0;
       continue;
     }
-    // 2. Subsystem blocks from the published x_i, J_i.
+    if (stale_since != 0) {
+      if (phase_start != 0) phase_start += wake - stale_since;
+      stale_since = 0;
+      rt::log_info(me, "states fresh again: resuming phase " + std::to_string(phase + 1));
+    }
+    // 2. Subsystem blocks from the published x_i, J_i. (compute_time_us measures from here to the solution.)
+    const auto t_math = rt::mono_ns();
     total = 0;
     for (Slot& s : slots) {
       s.dof = static_cast<int>(s.msg.qdot.size());
@@ -201,8 +217,8 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
       s.vmax = VectorXq::Map(s.msg.velocity_limits.data(), s.dof);
     }
     const auto pose_of = [&](int i, dq::DualQuaternion& x, Jacobian8& J) {
-      std::vector<kin::SubsystemBlock> blocks;
-      for (int k : path_of(i)) {
+      blocks.clear();
+      for (int k : paths[static_cast<std::size_t>(i)]) {
         const Slot& s = slots[static_cast<std::size_t>(k)];
         blocks.push_back({s.mount, s.x, &s.J, s.column});
       }
@@ -236,10 +252,13 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
           variable(p.variable(), x, J);
           x0.push_back(x);
         }
+      st.errors.clear();
+      for (const auto& l : ph.levels())
+        for (const auto& p : l.primitives()) st.errors.push_back({p.variable() + ":" + (p.kind().empty() ? "dual_position" : p.kind()), 0.0});
       rt::log_info(me, "phase " + std::to_string(phase + 1) + "/" + std::to_string(setup.task.phases_size()) + " '" + ph.name() + "'");
     }
     // 4. Tasks per level; columns of subsystems not allowed to move are removed.
-    VectorXq mask = VectorXq::Ones(total);
+    VectorXq mask = VectorXq::Ones(total);  // fixed capacity: no allocation
     if (ph.move_size() > 0) {
       mask.setZero();
       for (const auto& m : ph.move()) {
@@ -247,12 +266,11 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
         mask.segment(s.column, s.dof).setOnes();
       }
     }
-    std::vector<ctrl::Task> levels;
-    st.errors.clear();
+    levels.clear();
     double worst = 0;
     std::size_t k = 0;
     for (const auto& l : ph.levels()) {
-      std::vector<ctrl::Task> prims;
+      prims.clear();
       for (const auto& p : l.primitives()) {
         dq::DualQuaternion x;
         Jacobian8 J;
@@ -266,7 +284,7 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
         t.J = t.J * mask.asDiagonal();
         const double e = t.error.norm();
         worst = std::max(worst, e);
-        st.errors.push_back({p.variable() + ":" + (p.kind().empty() ? "dual_position" : p.kind()), e});
+        st.errors[k - 1].error_norm = e;
         prims.push_back(std::move(t));
       }
       if (prims.size() == 1) levels.push_back(prims[0]);
@@ -284,6 +302,7 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
     for (const Slot& s : slots) lim.max_step.segment(s.column, s.dof) = s.vmax;
     // The solution is a joint velocity: the gains are in 1/s (continuous law 3.53 with ẋ_d = 0).
     const ctrl::SolveResult r = ctrl::solve(levels, so, lim);
+    st.compute_time_us = static_cast<double>(rt::mono_ns() - t_math) / 1e3;
     // 5. Commands.
     for (Slot& s : slots) {
       mw::JointVelocityCommand c;
@@ -294,7 +313,7 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
       c.valid_until_ns = now + 50000000;
       s.command->publish(c);
     }
-    st.compute_time_us = static_cast<double>(rt::mono_ns() - t0) / 1e3;
+    (void)t0;
     // 6. Completion, timeout.
     const double tol = ph.tolerance() > 0 ? ph.tolerance() : 1e-3;
     const double dwell = ph.dwell_s() > 0 ? ph.dwell_s() : 0.2;
