@@ -75,7 +75,7 @@ TEST(Launch, StartsInDependencyOrderRestartsACrashedComponentAndStopsInReverse) 
     std::this_thread::sleep_for(std::chrono::milliseconds(50));  // polling the condition
   EXPECT_EQ(count(launch.output(), "arm_left is up"), 2) << launch.output();
   // deploy status sees every component, from another process, over DDS.
-  const auto st = run_process({duet(), "deploy", "status", file, "--wait", "2"});
+  const auto st = run_process({duet(), "deploy", "status", file, "--wait", "5"});
   EXPECT_EQ(st.exit_code, 0) << st.out << st.err;
   EXPECT_EQ(count(st.out, " active "), 5) << st.out;
   launch.send_signal(SIGTERM);

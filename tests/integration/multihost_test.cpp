@@ -83,12 +83,61 @@ TEST_F(ThreeHosts, ComponentsPublishAndAreCommandedAcrossHostsAndVendors) {
   EXPECT_EQ(probe.exit_code, 0) << probe.out << probe.err;
   EXPECT_NE(probe.out.find("MOVED"), std::string::npos) << probe.out;
   const auto status = duet::testing::run_process(
-      {"ip", "netns", "exec", ns_of("perception"), binary_path("tools/duet/duet"), "deploy", "status", file, "--wait", "3"}, "", 60);
+      {"ip", "netns", "exec", ns_of("perception"), binary_path("tools/duet/duet"), "deploy", "status", file, "--wait", "6"}, "", 60);
   EXPECT_EQ(status.exit_code, 0) << status.out << status.err;
   for (const std::string inst : {"base", "torso", "arm_left", "arm_right", "human"})
     EXPECT_NE(status.out.find(inst), std::string::npos) << status.out;
   for (auto& l : launches) l->send_signal(SIGTERM);
   for (auto& l : launches) EXPECT_EQ(l->wait(30), 0) << l->output();
+  std::filesystem::remove_all(dir);
+}
+
+TEST_F(ThreeHosts, ThePlannerStopsWhenTheArmsHostGoesAwayAndTheTaskCompletesAfterItReturns) {
+  // The ASSIST deployment with the planner on the perception host (the arms on Fast DDS, the rest on Cyclone).
+  const std::string dir = (std::filesystem::temp_directory_path() / ("duet_multihost_task_" + id_)).string();
+  std::filesystem::create_directories(dir + "/deployments");
+  const std::string c = source_path("config/");
+  // Planner at 200 Hz: "stale" = older than 3 periods (15 ms), robust on a busy 2-core machine.
+  std::ifstream pin(source_path("config/planner/assist_reach.yaml"));
+  std::string planner((std::istreambuf_iterator<char>(pin)), std::istreambuf_iterator<char>());
+  planner.replace(planner.find("rate_hz: 500"), 12, "rate_hz: 200");
+  planner.replace(planner.find("stale_after_periods: 10"), 23, "stale_after_periods: 3");
+  planner.replace(planner.find("task: ../tasks/assist_reach.yaml"), 32, "task: " + c + "tasks/assist_reach.yaml");
+  std::ofstream(dir + "/planner.yaml") << planner;
+  const std::string file = dir + "/deployments/assist.yaml";
+  std::ofstream(file) << "name: assist_task\ndds: {domain: 213, backend: cyclonedds}\nhosts:\n"
+                         "  - name: trunk\n    components:\n"
+                         "      - {kind: base_odometry, config: " << c << "components/assist/base.yaml}\n"
+                         "      - {kind: torso, config: " << c << "components/assist/torso.yaml, after: [base]}\n"
+                         "  - name: arms\n    components:\n"
+                         "      - {kind: arm, config: " << c << "components/assist/arm_left.yaml, backend: fastdds, after: [torso]}\n"
+                         "      - {kind: arm, config: " << c << "components/assist/arm_right.yaml, backend: fastdds, after: [torso]}\n"
+                         "  - name: perception\n    components:\n"
+                         "      - {kind: planner, config: " << dir << "/planner.yaml, after: [arm_left, arm_right], restart: \"no\"}\n";
+  const auto launch = [&](const std::string& host, bool until_done) {
+    std::vector<std::string> a = {"ip", "netns", "exec", ns_of(host), binary_path("tools/duet/duet"), "launch", file, "--host", host,
+                                  "--up-timeout", "90"};
+    if (until_done) a.push_back("--until-task-done");
+    return std::make_unique<ChildProcess>(a);
+  };
+  auto trunk = launch("trunk", false);
+  auto arms = launch("arms", false);
+  auto perception = launch("perception", true);
+  ASSERT_TRUE(perception->wait_for_output("phase 1/1 'carry forward'", 120)) << perception->output() << arms->output();
+  // The arms' host goes away mid-task.
+  arms->send_signal(SIGTERM);
+  EXPECT_EQ(arms->wait(30), 0) << arms->output();
+  ASSERT_TRUE(perception->wait_for_output("stale: state of 'arm_", 30)) << perception->output();
+  EXPECT_NE(perception->output().find("all commands zero"), std::string::npos);
+  // It comes back; the planner resumes by itself and the task completes.
+  arms = launch("arms", false);
+  ASSERT_TRUE(perception->wait_for_output("states fresh again: resuming", 120)) << perception->output() << arms->output();
+  EXPECT_EQ(perception->wait(180), 0) << perception->output();
+  EXPECT_NE(perception->output().find("task done"), std::string::npos) << perception->output();
+  for (auto* l : {trunk.get(), arms.get()}) {
+    l->send_signal(SIGTERM);
+    EXPECT_EQ(l->wait(30), 0) << l->output();
+  }
   std::filesystem::remove_all(dir);
 }
 

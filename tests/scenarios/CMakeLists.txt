@@ -3,3 +3,6 @@
 duet_add_test(NAME kuka_setpoint_test SRCS kuka_setpoint_test.cpp DEPS duet::mw duet::kinematics TIMEOUT 600)
 add_dependencies(kuka_setpoint_test duet duet_arm duet_planner)
 set_tests_properties(kuka_setpoint_test PROPERTIES LABELS "dds;scenarios")
+duet_add_test(NAME assist_reach_test SRCS assist_reach_test.cpp DEPS duet::testing TIMEOUT 600)
+add_dependencies(assist_reach_test duet duet_arm duet_base_odometry duet_planner)
+set_tests_properties(assist_reach_test PROPERTIES LABELS "dds;scenarios")

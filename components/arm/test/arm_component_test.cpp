@@ -87,10 +87,21 @@ struct ArmUnderTest {
     c.valid_until_ns = wall_ns() + valid_for_ns;
     cmd->publish(c);
   }
+  // Matched on our side is not enough: the component's reader may not know our writer yet, and a volatile
+  // reader drops what is written before it does. Send zero commands until its health counts one as accepted.
   bool wait_command_match() {
     for (int i = 0; i < 400 && cmd->status().matched_readers < 1; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(25));
-    return cmd->status().matched_readers >= 1;
+    const std::size_t n = state_dof();
+    for (int i = 0; i < 100; ++i) {
+      for (int k = 0; k < 5; ++k) {
+        send(std::vector<double>(n, 0.0), 100000000, 1000000 + static_cast<std::uint64_t>(i));
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the command rate itself
+      }
+      if (latest_health().commands_accepted > 0) return true;
+    }
+    return false;
   }
+  std::size_t state_dof() { return latest().q.size(); }
 };
 
 void expect_state_matches_library(const mw::KinematicState& s, const kin::SerialChain& chain) {
@@ -126,17 +137,20 @@ TEST_P(ArmSwap, SameExecutablePublishesTheConfiguredModelAndExecutesCommands) {
   // Move joint 0 at 0.3 rad/s for ~0.5 s (commands at 50 Hz, each valid 100 ms).
   std::vector<double> v(static_cast<std::size_t>(chain.dof()), 0.0);
   v[0] = 0.3;
+  const auto t_first = std::chrono::steady_clock::now();
   for (int i = 0; i < 25; ++i) {
     arm.send(v, 100000000, static_cast<std::uint64_t>(i));
     std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the command rate itself
   }
+  // On a busy machine the sending stretches: bound the motion by the window the commands really covered.
+  const double window = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_first).count();
   // No more commands: the arm stops by itself within the timeout.
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // > command_timeout_s: lets the timeout act
   const mw::KinematicState s1 = arm.latest();
   expect_state_matches_library(s1, chain);
   const double moved = s1.q[0] - s0.q[0];
-  EXPECT_GT(moved, 0.3 * 0.5 * 0.6) << "moved " << moved;  // timing on a busy machine: generous band
-  EXPECT_LT(moved, 0.3 * 0.5 * 1.6 + 0.03) << "moved " << moved;
+  EXPECT_GT(moved, 0.3 * (window - 0.02) * 0.6) << "moved " << moved << " in " << window << " s";
+  EXPECT_LT(moved, 0.3 * (window + 0.1) + 0.01) << "moved " << moved << " in " << window << " s";
   for (std::size_t i = 1; i < s1.q.size(); ++i) EXPECT_NEAR(s1.q[i], s0.q[i], 1e-12);
   const mw::KinematicState s2 = arm.latest();
   EXPECT_NEAR(s2.q[0], s1.q[0], 1e-12) << "kept moving without commands";
@@ -190,7 +204,7 @@ TEST(ArmSafety, BadCommandsAreRejectedCountedAndTheArmHoldsStill) {
     const mw::KinematicState s = arm.latest();
     for (std::size_t i = 0; i < 7; ++i) EXPECT_NEAR(s.q[i], s0.q[i], 1e-12) << b.reason;
   }
-  EXPECT_NE(arm.proc->output().find("holding still"), std::string::npos);
+  EXPECT_TRUE(arm.proc->wait_for_output("holding still", 10)) << arm.proc->output();
 }
 
 TEST(ArmConfig, BadConfigurationNamesTheFieldPath) {

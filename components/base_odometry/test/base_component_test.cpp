@@ -31,6 +31,7 @@ struct BaseUnderTest {
   std::unique_ptr<mw::Subscriber<mw::KinematicState>> state;
   std::unique_ptr<mw::Subscriber<mw::BaseOdometry>> odom;
   std::unique_ptr<mw::Publisher<mw::JointVelocityCommand>> cmd;
+  std::unique_ptr<mw::Subscriber<mw::ComponentHealth>> health;
   BaseUnderTest(const std::string& yaml, const std::string& backend, const std::string& test_backend, int domain) {
     dir = (std::filesystem::temp_directory_path() / ("duet_base_" + std::to_string(getpid()) + "_" + std::to_string(domain))).string();
     std::filesystem::create_directories(dir);
@@ -46,6 +47,7 @@ struct BaseUnderTest {
     state = std::make_unique<mw::Subscriber<mw::KinematicState>>(*p, "duet/testbot/base/state", mw::state_qos(2000000));
     odom = std::make_unique<mw::Subscriber<mw::BaseOdometry>>(*p, "duet/testbot/base/odometry", mw::state_qos(2000000));
     cmd = std::make_unique<mw::Publisher<mw::JointVelocityCommand>>(*p, "duet/testbot/base/command", mw::command_qos());
+    health = std::make_unique<mw::Subscriber<mw::ComponentHealth>>(*p, "duet/testbot/base/health", mw::command_qos());
     proc = std::make_unique<ChildProcess>(
         std::vector<std::string>{duet::testing::binary_path("components/base_odometry/duet_base_odometry"), config});
   }
@@ -61,7 +63,9 @@ struct BaseUnderTest {
     ADD_FAILURE() << "no state\n" << proc->output();
     return s;
   }
+  double window = 0;  // how long the last drive() really sent commands (s)
   void drive(std::vector<double> u, int ms) {
+    const auto t_first = std::chrono::steady_clock::now();
     for (int i = 0; i * 20 < ms; ++i) {
       mw::JointVelocityCommand c;
       c.target = "base";
@@ -70,11 +74,28 @@ struct BaseUnderTest {
       cmd->publish(c);
       std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the command rate itself
     }
+    window = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_first).count();
     std::this_thread::sleep_for(std::chrono::milliseconds(250));  // > timeout: the base has stopped
   }
+  // Until the base's health counts an accepted (zero) command, its reader may not know our writer yet.
   bool matched() {
     for (int i = 0; i < 400 && cmd->status().matched_readers < 1; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(25));
-    return cmd->status().matched_readers >= 1;
+    const std::size_t n = latest().qdot.size();
+    mw::ComponentHealth h;
+    for (int i = 0; i < 100; ++i) {
+      for (int k = 0; k < 5; ++k) {
+        mw::JointVelocityCommand c;
+        c.target = "base";
+        c.qdot.assign(n, 0.0);
+        c.valid_until_ns = wall_ns() + 100000000;
+        cmd->publish(c);
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the command rate itself
+      }
+      while (health->take(h)) {
+      }
+      if (h.commands_accepted > 0) return true;
+    }
+    return false;
   }
 };
 
@@ -99,8 +120,8 @@ TEST(BaseOdometry, HolonomicBaseMovesInAnyDirection_Eq4_11) {
   const mw::KinematicState s1 = b.latest();
   expect_matches(s1, kin::HolonomicBase{});
   EXPECT_NEAR(s1.q[0], 1.0, 1e-9);
-  EXPECT_GT(s1.q[1] - 2.0, 0.4 * 0.5 * 0.6);
-  EXPECT_LT(s1.q[1] - 2.0, 0.4 * 0.5 * 1.6 + 0.02);
+  EXPECT_GT(s1.q[1] - 2.0, 0.4 * (b.window - 0.02) * 0.6) << b.window;
+  EXPECT_LT(s1.q[1] - 2.0, 0.4 * (b.window + 0.1) + 0.01) << b.window;
   EXPECT_NEAR(s1.q[2], 0.5, 1e-9);
 }
 
@@ -113,20 +134,20 @@ TEST(BaseOdometry, DifferentialBaseDrivesAndTurnsButNeverSlidesSideways_Eq4_12) 
   b.drive({4.0, 4.0}, 500);  // both wheels: straight ahead along x (heading 0) at 0.4 m/s
   mw::KinematicState s1 = b.latest();
   expect_matches(s1, model);
-  EXPECT_GT(s1.q[0], 0.4 * 0.5 * 0.6);
+  EXPECT_GT(s1.q[0], 0.4 * (b.window - 0.02) * 0.6) << b.window;
   EXPECT_NEAR(s1.q[1], 0.0, 1e-9);
   EXPECT_NEAR(s1.q[2], 0.0, 1e-9);
   b.drive({2.0, -2.0}, 400);  // turn on the spot: φ̇ = r(ω_r − ω_l)/(2b) = 1 rad/s
   const mw::KinematicState s2 = b.latest();
   EXPECT_NEAR(s2.q[0], s1.q[0], 1e-9);
   EXPECT_NEAR(s2.q[1], s1.q[1], 1e-9);
-  EXPECT_GT(s2.q[2], 0.4 * 0.6);
+  EXPECT_GT(s2.q[2], 1.0 * (b.window - 0.02) * 0.6) << b.window;
   // A holonomic-style command (3 inputs) is rejected: the base holds still.
   b.drive({0.0, 0.4, 0.0}, 200);
   const mw::KinematicState s3 = b.latest();
   EXPECT_NEAR(s3.q[0], s2.q[0], 1e-9);
   EXPECT_NEAR(s3.q[1], s2.q[1], 1e-9);
-  EXPECT_NE(b.proc->output().find("qdot has 3 entries, expected 2"), std::string::npos) << b.proc->output();
+  EXPECT_TRUE(b.proc->wait_for_output("qdot has 3 entries, expected 2", 10)) << b.proc->output();
   mw::BaseOdometry o;
   ASSERT_TRUE(b.odom->wait_for_data(2000000000) && b.odom->take_latest(o));
   EXPECT_EQ(o.wheel_rates.size(), 2u);

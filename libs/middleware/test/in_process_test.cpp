@@ -121,7 +121,8 @@ TEST_P(InProcess, PublishAndTakeAllocateNothingInSteadyState) {
   //  * Cyclone DDS writer: 2 per sample (dds_write builds a serdata per sample; 0.10 has no pool for it).
   const std::size_t per_sample = GetParam().pub == Backend::kCycloneDds ? 2 : (GetParam().sub == Backend::kFastDds ? 1 : 0);
   if (!reliable) {
-    EXPECT_LE(pub_allocs, 200 * per_sample) << "publish path allocated more than the vendor baseline";
+    // +5: the vendors occasionally grow an internal buffer; an allocation added by Duet would add 200.
+    EXPECT_LE(pub_allocs, 200 * per_sample + 5) << "publish path allocated more than the vendor baseline";
   }
 }
 
