@@ -8,6 +8,7 @@
 #include "duet/kin/robot_description.hpp"
 #include "duet/rt/clock.hpp"
 #include "duet/rt/command_gate.hpp"
+#include "duet/rt/dds_settings.hpp"
 #include "duet/rt/health_reporter.hpp"
 #include "duet/rt/log.hpp"
 #include "duet/rt/periodic_loop.hpp"
@@ -37,18 +38,6 @@ config::ArmComponentConfig load_arm_config(const std::string& path) {
   return c;
 }
 
-namespace {
-mw::ParticipantOptions participant_options(const config::DdsSettings& d, const std::string& origin) {
-  mw::ParticipantOptions o;
-  o.backend = d.backend().empty() ? mw::backend_from_env() : mw::parse_backend(d.backend());
-  o.domain = d.domain();
-  if (const char* env = std::getenv("DUET_DOMAIN"); env && d.domain() == 0) o.domain = std::atoi(env);
-  o.interface = d.interface();
-  for (const auto& p : d.peers()) o.peers.push_back(p);
-  (void)origin;
-  return o;
-}
-}  // namespace
 
 ArmComponent::ArmComponent(const config::ArmComponentConfig& c, const std::string& origin, const std::string& dir)
     : cfg_(c),
@@ -71,11 +60,7 @@ ArmComponent::ArmComponent(const config::ArmComponentConfig& c, const std::strin
     }
   }
   driver_->configure(chain_, q0_);
-  try {
-    participant_ = mw::Participant::create(participant_options(c.dds(), origin));
-  } catch (const ConfigError& e) {
-    throw ConfigError(origin + ": dds: " + e.what());
-  }
+  participant_ = mw::Participant::create(rt::participant_options(c.dds(), origin));
 }
 
 void ArmComponent::run(const std::atomic<bool>& stop) {

@@ -8,6 +8,7 @@
 #include "duet/error.hpp"
 #include "duet/rt/clock.hpp"
 #include "duet/rt/command_gate.hpp"
+#include "duet/rt/dds_settings.hpp"
 #include "duet/rt/health_reporter.hpp"
 #include "duet/rt/log.hpp"
 #include "duet/rt/periodic_loop.hpp"
@@ -54,17 +55,7 @@ BaseComponent::BaseComponent(const config::BaseComponentConfig& c, const std::st
   } catch (const ConfigError& e) {
     throw ConfigError(origin + ": " + e.what());
   }
-  mw::ParticipantOptions o;
-  try {
-    o.backend = c.dds().backend().empty() ? mw::backend_from_env() : mw::parse_backend(c.dds().backend());
-  } catch (const ConfigError& e) {
-    throw ConfigError(origin + ": dds: " + e.what());
-  }
-  o.domain = c.dds().domain();
-  if (const char* env = std::getenv("DUET_DOMAIN"); env && o.domain == 0) o.domain = std::atoi(env);
-  o.interface = c.dds().interface();
-  for (const auto& p : c.dds().peers()) o.peers.push_back(p);
-  participant_ = mw::Participant::create(o);
+  participant_ = mw::Participant::create(rt::participant_options(c.dds(), origin));
 }
 
 void BaseComponent::run(const std::atomic<bool>& stop) {

@@ -8,6 +8,7 @@
 #include "duet/error.hpp"
 #include "duet/mw/participant.hpp"
 #include "duet/rt/clock.hpp"
+#include "duet/rt/dds_settings.hpp"
 #include "duet/rt/health_reporter.hpp"
 #include "duet/rt/log.hpp"
 #include "duet/rt/periodic_loop.hpp"
@@ -32,16 +33,7 @@ int run_human(const std::string& path) {
   auto& stop = rt::install_stop_signals();
   const config::HumanComponentConfig c = load_human_config(path);
   auto driver = make_human_driver(c, path, std::filesystem::path(path).parent_path().string());
-  mw::ParticipantOptions o;
-  try {
-    o.backend = c.dds().backend().empty() ? mw::backend_from_env() : mw::parse_backend(c.dds().backend());
-  } catch (const ConfigError& e) {
-    throw ConfigError(path + ": dds: " + e.what());
-  }
-  o.domain = c.dds().domain();
-  if (const char* env = std::getenv("DUET_DOMAIN"); env && o.domain == 0) o.domain = std::atoi(env);
-  o.interface = c.dds().interface();
-  auto p = mw::Participant::create(o);
+  auto p = mw::Participant::create(rt::participant_options(c.dds(), path));
   const std::string base = "duet/" + c.robot_name() + "/" + c.instance() + "/";
   rt::PeriodicLoop loop(c.rate_hz());
   mw::Publisher<mw::HumanState> pub(*p, base + "state", mw::state_qos(loop.period_ns()));

@@ -14,6 +14,7 @@
 #include "duet/kin/robot_description.hpp"
 #include "duet/mw/participant.hpp"
 #include "duet/rt/clock.hpp"
+#include "duet/rt/dds_settings.hpp"
 #include "duet/rt/health_reporter.hpp"
 #include "duet/rt/log.hpp"
 #include "duet/rt/periodic_loop.hpp"
@@ -105,12 +106,7 @@ PlannerSetup load_planner(const std::string& path) {
 int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
   const config::PlannerConfig& pc = setup.planner;
   const std::string& me = pc.instance();
-  mw::ParticipantOptions o;
-  o.backend = pc.dds().backend().empty() ? mw::backend_from_env() : mw::parse_backend(pc.dds().backend());
-  o.domain = pc.dds().domain();
-  if (const char* env = std::getenv("DUET_DOMAIN"); env && o.domain == 0) o.domain = std::atoi(env);
-  o.interface = pc.dds().interface();
-  auto participant = mw::Participant::create(o);
+  auto participant = mw::Participant::create(rt::participant_options(pc.dds(), setup.origin));
   rt::PeriodicLoop loop(pc.rate_hz());
   const double period = 1.0 / pc.rate_hz();
   std::vector<Slot> slots(static_cast<std::size_t>(pc.subsystems_size()));
