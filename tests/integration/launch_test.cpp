@@ -113,6 +113,8 @@ TEST(Launch, BadDeploymentsAreRejectedBeforeAnythingStarts) {
        "arm_left.after: unknown instance 'nobody'"},
       {"hosts:\n  - name: h\n    components:\n      - {kind: arm, config: " + c + "arm_left.yaml, restart: sometimes}\n",
        "hosts[0].components[0].restart: 'sometimes'"},
+      {"dds: {discovery: peers}\nhosts:\n  - name: h\n    components:\n      - {kind: arm, config: " + c + "arm_left.yaml}\n",
+       "hosts: 'h' has no address, but dds.discovery is peers"},
       {"hosts:\n  - name: h\n    components:\n      - {kind: arm, config: " + c + "arm_left.yaml, after: [arm_right]}\n"
        "      - {kind: arm, config: " + c + "arm_right.yaml, after: [arm_left]}\n",
        "dependency cycle"},

@@ -64,6 +64,14 @@ ResolvedDeployment load_deployment(const std::string& path) {
   DUET_THROW_UNLESS(ConfigError, discovery == "multicast" || discovery == "peers", path, ": dds.discovery: '", discovery,
                     "', expected multicast or peers");
   DUET_THROW_UNLESS(ConfigError, d.hosts_size() > 0, path, ": hosts: expected at least one host");
+  // Discovery settings reach every component through its environment.
+  std::string peers;
+  if (discovery == "peers")
+    for (const auto& h : d.hosts()) {
+      DUET_THROW_UNLESS(ConfigError, !h.address().empty(), path, ": hosts: '", h.name(),
+                        "' has no address, but dds.discovery is peers");
+      peers += (peers.empty() ? "" : ",") + h.address();
+    }
   std::vector<ResolvedComponent> all;
   std::set<std::string> host_names;
   for (int h = 0; h < d.hosts_size(); ++h) {
@@ -105,6 +113,8 @@ ResolvedDeployment load_deployment(const std::string& path) {
       rc.optional = s.optional();
       for (const auto& a : s.after()) rc.after.push_back(a);
       rc.env = {{"DUET_DDS", rc.backend}, {"DUET_DOMAIN", std::to_string(rc.domain)}};
+      if (!d.dds().interface().empty()) rc.env.emplace_back("DUET_INTERFACE", d.dds().interface());
+      if (!peers.empty()) rc.env.emplace_back("DUET_PEERS", peers);
       for (const auto& e : s.env()) rc.env.emplace_back(e.name(), e.value());
       rc.health_topic = "duet/" + robot + "/" + rc.instance + "/health";
       all.push_back(std::move(rc));
