@@ -45,6 +45,19 @@ struct Slot {
   VectorXq vmax;
 };
 
+// Zero velocity to every subsystem whose size is known (the safe stop).
+void publish_zero(std::vector<Slot>& slots, std::int64_t now) {
+  for (Slot& s : slots) {
+    if (s.dof <= 0) continue;
+    mw::JointVelocityCommand c;
+    c.header.stamp_ns = now;
+    c.target = s.instance;
+    c.qdot.assign(static_cast<std::size_t>(s.dof), 0.0);
+    c.valid_until_ns = now + 50000000;
+    s.command->publish(c);
+  }
+}
+
 }  // namespace
 
 PlannerSetup load_planner(const std::string& path) {
@@ -163,16 +176,6 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
         if (stale.empty()) stale = s.instance;
       }
     }
-    const auto publish_zero = [&] {
-      for (Slot& s : slots) {
-        mw::JointVelocityCommand c;
-        c.header.stamp_ns = now;
-        c.target = s.instance;
-        c.qdot.assign(static_cast<std::size_t>(std::max(s.dof, 0)), 0.0);
-        c.valid_until_ns = now + 50000000;
-        if (s.dof > 0) s.command->publish(c);
-      }
-    };
     const auto status = [&](const std::string& state, const std::string& reason) {
       st.header.stamp_ns = now;
       ++st.header.seq;
@@ -185,7 +188,7 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
       last_reason = reason;
     };
     if (!stale.empty()) {
-      publish_zero();
+      publish_zero(slots, now);
       status("stale", "state of '" + stale + "' is missing or older than " + std::to_string(pc.stale_after_periods()) +
                           " periods: all commands zero");
       // x_0 of the phase is kept (a `motion` reference must not shift), and stale time does not count towards
@@ -322,7 +325,7 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
         ++phase;
         phase_start = 0;
         if (phase == static_cast<std::size_t>(setup.task.phases_size())) {
-          publish_zero();
+          publish_zero(slots, now);
           status("done", "all phases complete");
           verdict = 0;
         }
@@ -332,7 +335,7 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
       within_since = 0;
     }
     if (t_phase > timeout) {
-      publish_zero();
+      publish_zero(slots, now);
       status("failed", "phase '" + ph.name() + "' timed out after " + std::to_string(timeout) + " s, error " + std::to_string(worst));
       verdict = 1;
       break;
@@ -341,13 +344,7 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
     else ++st.header.seq;
     loop.end_cycle(rt::mono_ns());
   }
-  for (Slot& s : slots) {
-    mw::JointVelocityCommand c;
-    c.target = s.instance;
-    c.qdot.assign(static_cast<std::size_t>(std::max(s.dof, 0)), 0.0);
-    c.valid_until_ns = rt::wall_ns() + 50000000;
-    if (s.dof > 0) s.command->publish(c);
-  }
+  publish_zero(slots, rt::wall_ns());
   return verdict < 0 ? 0 : verdict;
 }
 

@@ -86,18 +86,10 @@ int deploy_command(const std::vector<std::string>& args, std::ostream& out, std:
     double wait_s = 3;
     for (std::size_t i = 2; i + 1 < args.size(); i += 2)
       if (args[i] == "--wait") wait_s = number(args[i], args[i + 1]);
-    std::map<std::pair<std::string, int>, std::unique_ptr<mw::Participant>> ps;
+    launch::ParticipantPool pool;
     std::vector<std::unique_ptr<mw::Subscriber<mw::ComponentHealth>>> subs;
-    for (const auto& c : d.components) {
-      auto& p = ps[{c.backend, c.domain}];
-      if (!p) {
-        mw::ParticipantOptions po;
-        po.backend = mw::parse_backend(c.backend);
-        po.domain = c.domain;
-        p = mw::Participant::create(po);
-      }
-      subs.push_back(std::make_unique<mw::Subscriber<mw::ComponentHealth>>(*p, c.health_topic, mw::command_qos()));
-    }
+    for (const auto& c : d.components)
+      subs.push_back(std::make_unique<mw::Subscriber<mw::ComponentHealth>>(pool.get(c), c.health_topic, mw::command_qos()));
     std::vector<mw::ComponentHealth> last(subs.size());
     std::vector<bool> seen(subs.size(), false);
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);

@@ -141,6 +141,17 @@ ResolvedDeployment load_deployment(const std::string& path) {
   return r;
 }
 
+mw::Participant& ParticipantPool::get(const ResolvedComponent& c) {
+  auto& p = pool_[{c.backend, c.domain}];
+  if (!p) {
+    mw::ParticipantOptions o;
+    o.backend = mw::parse_backend(c.backend);
+    o.domain = c.domain;
+    p = mw::Participant::create(o);
+  }
+  return *p;
+}
+
 std::vector<ResolvedComponent> components_of(const ResolvedDeployment& d, const std::string& host) {
   std::vector<ResolvedComponent> v;
   for (const auto& c : d.components)

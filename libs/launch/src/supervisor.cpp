@@ -107,21 +107,12 @@ int supervise(const ResolvedDeployment& d, const SupervisorOptions& o, const std
                       o.host, "'");
   const std::vector<ResolvedComponent> specs = components_of(d, o.all_hosts ? "" : o.host);
   // One participant per (backend, domain) to watch the health topics: that is how "up" is decided.
-  std::map<std::pair<std::string, int>, std::unique_ptr<mw::Participant>> watchers;
+  // Health topics decide when a component is up.
+  ParticipantPool watchers;
   std::vector<Child> children(specs.size());
-  const auto watcher = [&](const ResolvedComponent& spec) -> mw::Participant& {
-    auto& w = watchers[{spec.backend, spec.domain}];
-    if (!w) {
-      mw::ParticipantOptions po;
-      po.backend = mw::parse_backend(spec.backend);
-      po.domain = spec.domain;
-      w = mw::Participant::create(po);
-    }
-    return *w;
-  };
   for (std::size_t i = 0; i < specs.size(); ++i) {
     children[i].spec = &specs[i];
-    children[i].health = std::make_unique<mw::Subscriber<mw::ComponentHealth>>(watcher(specs[i]), specs[i].health_topic,
+    children[i].health = std::make_unique<mw::Subscriber<mw::ComponentHealth>>(watchers.get(specs[i]), specs[i].health_topic,
                                                                                 mw::command_qos());
   }
   const auto t_start = Clock::now();
@@ -174,7 +165,7 @@ int supervise(const ResolvedDeployment& d, const SupervisorOptions& o, const std
         const auto it = std::find_if(d.components.begin(), d.components.end(), [&](const auto& x) { return x.instance == dep; });
         if (it == d.components.end()) continue;  // validated at load time
         auto& r = remote[dep];
-        if (!r) r = std::make_unique<mw::Subscriber<mw::ComponentHealth>>(watcher(*it), it->health_topic, mw::command_qos());
+        if (!r) r = std::make_unique<mw::Subscriber<mw::ComponentHealth>>(watchers.get(*it), it->health_topic, mw::command_qos());
         sub = r.get();
         up = &remote_up;
         where = " (on host " + it->host + ")";

@@ -133,15 +133,22 @@ dds_qos_t* make_qos(const Qos& q) {
   return qos;
 }
 
+// Topic + QoS + writer or reader: what both endpoint kinds create first.
+template <typename Create>
+dds_entity_t create_endpoint(dds_entity_t participant, const TypeOps& ops, const std::string& topic, const Qos& q,
+                             dds_entity_t& topic_out, Create create, const char* what) {
+  topic_out = check(dds_create_topic(participant, ops.desc, topic.c_str(), nullptr, nullptr), "dds_create_topic(" + topic + ")");
+  dds_qos_t* qos = make_qos(q);
+  const dds_entity_t e = create(participant, topic_out, qos, nullptr);
+  dds_delete_qos(qos);
+  return check(e, std::string(what) + "(" + topic + ")");
+}
+
 class CycloneWriter final : public detail::WriterImpl {
  public:
   CycloneWriter(dds_entity_t participant, TypeId id, const std::string& topic, const Qos& q)
       : ops_(type_ops(id)), sample_(ops_.c_size, 0) {
-    topic_ = check(dds_create_topic(participant, ops_.desc, topic.c_str(), nullptr, nullptr), "dds_create_topic(" + topic + ")");
-    dds_qos_t* qos = make_qos(q);
-    writer_ = dds_create_writer(participant, topic_, qos, nullptr);
-    dds_delete_qos(qos);
-    check(writer_, "dds_create_writer(" + topic + ")");
+    writer_ = create_endpoint(participant, ops_, topic, q, topic_, dds_create_writer, "dds_create_writer");
   }
   ~CycloneWriter() override { dds_delete(writer_); }
   bool write(const void* value) override {
@@ -170,11 +177,7 @@ class CycloneReader final : public detail::ReaderImpl {
  public:
   CycloneReader(dds_entity_t participant, TypeId id, const std::string& topic, const Qos& q)
       : ops_(type_ops(id)), sample_(ops_.c_size, 0) {
-    topic_ = check(dds_create_topic(participant, ops_.desc, topic.c_str(), nullptr, nullptr), "dds_create_topic(" + topic + ")");
-    dds_qos_t* qos = make_qos(q);
-    reader_ = dds_create_reader(participant, topic_, qos, nullptr);
-    dds_delete_qos(qos);
-    check(reader_, "dds_create_reader(" + topic + ")");
+    reader_ = create_endpoint(participant, ops_, topic, q, topic_, dds_create_reader, "dds_create_reader");
     condition_ = check(dds_create_readcondition(reader_, DDS_ANY_STATE), "dds_create_readcondition");
     waitset_ = check(dds_create_waitset(participant), "dds_create_waitset");
     check(dds_waitset_attach(waitset_, condition_, 0), "dds_waitset_attach");

@@ -4,10 +4,12 @@
 // own schema (so a typo fails the launch, not a running robot), instances are unique, dependencies exist and
 // have no cycle, and the start order follows them.
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "duet/config/deployment.pb.h"
+#include "duet/mw/participant.hpp"
 
 namespace duet::launch {
 
@@ -32,6 +34,15 @@ struct ResolvedDeployment {
 
 /// Loads FILE. Throws ConfigError naming the deployment file (and the component file) and the field path.
 ResolvedDeployment load_deployment(const std::string& path);
+
+/// One DDS participant per (backend, domain) of a deployment, to watch its components' health topics.
+class ParticipantPool {
+ public:
+  mw::Participant& get(const ResolvedComponent& c);
+
+ private:
+  std::map<std::pair<std::string, int>, std::unique_ptr<mw::Participant>> pool_;
+};
 
 /// The components of one host (or all with host empty), in start order.
 std::vector<ResolvedComponent> components_of(const ResolvedDeployment& d, const std::string& host);
