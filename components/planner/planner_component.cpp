@@ -2,6 +2,7 @@
 #include "planner_component.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <map>
 
@@ -29,6 +30,33 @@ ctrl::PrimitiveKind kind_of(const std::string& k, const std::string& where) {
   if (k == "distance") return ctrl::PrimitiveKind::kDistance;
   throw ConfigError(where + ".kind: '" + k + "', expected dual_position, orientation, position or distance");
 }
+
+enum class Part { kHand, kWrist, kElbow };
+Part part_of(const std::string& p, const std::string& where) {
+  if (p.empty() || p == "hand") return Part::kHand;
+  if (p == "wrist") return Part::kWrist;
+  if (p == "elbow") return Part::kElbow;
+  throw ConfigError(where + ": '" + p + "', expected hand, wrist or elbow");
+}
+
+// A frame another component publishes (the person's hand...): the latest and the previous sample, for the
+// reference and its feed-forward rate.
+struct FrameSource {
+  std::string instance;
+  std::unique_ptr<mw::Subscriber<mw::HumanState>> sub;
+  mw::HumanState msg, prev, incoming;
+  bool have{false}, have_prev{false};
+  std::int64_t received_mono{0};
+  // The part of a sample, or false when the tracker does not provide it.
+  static bool part(const mw::HumanState& m, Part p, dq::DualQuaternion& x) {
+    switch (p) {
+      case Part::kHand: x = m.hand.to_dq(); return true;
+      case Part::kWrist: x = m.wrist.to_dq(); return m.has_wrist;
+      case Part::kElbow: x = m.elbow.to_dq(); return m.has_elbow;
+    }
+    return false;
+  }
+};
 
 struct Slot {
   std::string instance;
@@ -71,6 +99,12 @@ PlannerSetup load_planner(const std::string& path) {
   if (p.rate_hz() == 0) p.set_rate_hz(1000);
   DUET_THROW_UNLESS(ConfigError, p.rate_hz() > 0 && p.rate_hz() <= 10000, path, ": rate_hz: ", p.rate_hz(), ", expected 0..10000");
   if (p.stale_after_periods() == 0) p.set_stale_after_periods(3);
+  if (p.frame_stale_s() == 0) p.set_frame_stale_s(0.5);
+  if (p.limit_horizon_s() == 0) p.set_limit_horizon_s(0.1);
+  DUET_THROW_UNLESS(ConfigError, p.frame_stale_s() > 0 && std::isfinite(p.frame_stale_s()), path, ": frame_stale_s: ",
+                    p.frame_stale_s(), ", expected > 0 s");
+  DUET_THROW_UNLESS(ConfigError, p.limit_horizon_s() > 0 && std::isfinite(p.limit_horizon_s()), path, ": limit_horizon_s: ",
+                    p.limit_horizon_s(), ", expected > 0 s");
   std::map<std::string, int> index;
   for (int i = 0; i < p.subsystems_size(); ++i) {
     const auto& sub = p.subsystems(i);
@@ -107,10 +141,18 @@ PlannerSetup load_planner(const std::string& path) {
         const bool coop = prim.variable() == "relative" || prim.variable() == "absolute";
         DUET_THROW_UNLESS(ConfigError, coop ? !p.left_arm().empty() : index.count(prim.variable()) > 0, w, ".variable: '",
                           prim.variable(), "', expected a subsystem or relative/absolute (with left_arm and right_arm)");
-        const int refs = (prim.target_size() ? 1 : 0) + (prim.motion_size() ? 1 : 0) + (prim.hold() ? 1 : 0);
-        DUET_THROW_UNLESS(ConfigError, refs == 1, w, ": give exactly one of target, motion, hold");
+        const int refs = (prim.target_size() ? 1 : 0) + (prim.motion_size() ? 1 : 0) + (prim.hold() ? 1 : 0) +
+                         (prim.has_from() ? 1 : 0);
+        DUET_THROW_UNLESS(ConfigError, refs == 1, w, ": give exactly one of target, motion, hold, from");
         kin::frame_from_config(prim.target(), w, "target");
         kin::frame_from_config(prim.motion(), w, "motion");
+        if (prim.has_from()) {
+          DUET_THROW_UNLESS(ConfigError, !prim.from().instance().empty(), w, ".from.instance: missing (the component publishing the frame)");
+          part_of(prim.from().part(), w + ".from.part");
+          kin::frame_from_config(prim.from().offset(), w, "from.offset");
+        }
+        DUET_THROW_UNLESS(ConfigError, !prim.feedforward() || prim.has_from(), w,
+                          ".feedforward: true needs a moving reference (`from`)");
       }
   }
   return s;
@@ -135,6 +177,21 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
     s.command = std::make_unique<mw::Publisher<mw::JointVelocityCommand>>(*participant, base + "command", mw::command_qos());
     index[s.instance] = i;
   }
+  // Frames of other components named by `from` references, one subscription per component. No deadline or
+  // lease is requested: a tracker's rate is its own (10 Hz here), and the age check below is the planner's.
+  std::vector<FrameSource> frames;
+  std::map<std::string, int> frame_index;
+  for (const auto& ph : setup.task.phases())
+    for (const auto& l : ph.levels())
+      for (const auto& p : l.primitives()) {
+        if (!p.has_from() || frame_index.count(p.from().instance())) continue;
+        frame_index[p.from().instance()] = static_cast<int>(frames.size());
+        FrameSource& f = frames.emplace_back();
+        f.instance = p.from().instance();
+        f.sub = std::make_unique<mw::Subscriber<mw::HumanState>>(
+            *participant, "duet/" + pc.robot_name() + "/" + f.instance + "/state",
+            mw::Qos{mw::Reliability::kBestEffort, mw::Durability::kVolatile, 1, 0, 0});
+      }
   mw::Publisher<mw::TaskStatus> status_pub(*participant, "duet/" + pc.robot_name() + "/" + me + "/status", mw::command_qos());
   rt::HealthReporter health(*participant, "duet/" + pc.robot_name() + "/" + me + "/health", me, "planner", pc.rate_hz());
   const auto path_of = [&](int i) {  // indices from the world to subsystem i
@@ -176,6 +233,18 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
         if (stale.empty()) stale = s.instance;
       }
     }
+    for (FrameSource& f : frames) {
+      if (f.sub->take_latest(f.incoming)) {
+        std::swap(f.prev, f.msg);
+        std::swap(f.msg, f.incoming);
+        f.have_prev = f.have;
+        f.have = true;
+        f.received_mono = wake;
+      }
+      if (!f.have || static_cast<double>(wake - f.received_mono) * 1e-9 > pc.frame_stale_s()) {
+        if (stale.empty()) stale = f.instance;
+      }
+    }
     const auto status = [&](const std::string& state, const std::string& reason) {
       st.header.stamp_ns = now;
       ++st.header.seq;
@@ -184,13 +253,16 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
       st.phase_index = static_cast<std::uint32_t>(phase);
       st.phase = phase < static_cast<std::size_t>(setup.task.phases_size()) ? setup.task.phases(static_cast<int>(phase)).name() : "";
       status_pub.publish(st);
-      if (reason != last_reason && !reason.empty()) rt::log_info(me, state + ": " + reason);
+      if ((reason != last_reason || (state == "stale" && stale_since == 0)) && !reason.empty()) rt::log_info(me, state + ": " + reason);
       last_reason = reason;
     };
     if (!stale.empty()) {
       publish_zero(slots, now);
-      status("stale", "state of '" + stale + "' is missing or older than " + std::to_string(pc.stale_after_periods()) +
-                          " periods: all commands zero");
+      status("stale", frame_index.count(stale)
+                          ? "frame of '" + stale + "' is missing or older than " + std::to_string(pc.frame_stale_s()) +
+                                " s: all commands zero"
+                          : "state of '" + stale + "' is missing or older than " + std::to_string(pc.stale_after_periods()) +
+                                " periods: all commands zero");
       // x_0 of the phase is kept (a `motion` reference must not shift), and stale time does not count towards
       // the phase's timeout.
       if (stale_since == 0) stale_since = wake;
@@ -253,7 +325,7 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
         }
       st.errors.clear();
       for (const auto& l : ph.levels())
-        for (const auto& p : l.primitives()) st.errors.push_back({p.variable() + ":" + (p.kind().empty() ? "dual_position" : p.kind()), 0.0});
+        for (const auto& p : l.primitives()) st.errors.push_back({p.variable() + ":" + (p.kind().empty() ? "dual_position" : p.kind()), 0.0, {}, {}});
       rt::log_info(me, "phase " + std::to_string(phase + 1) + "/" + std::to_string(setup.task.phases_size()) + " '" + ph.name() + "'");
     }
     // 4. Tasks per level; columns of subsystems not allowed to move are removed.
@@ -267,6 +339,7 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
     }
     levels.clear();
     double worst = 0;
+    std::string missing_part;
     std::size_t k = 0;
     for (const auto& l : ph.levels()) {
       prims.clear();
@@ -274,16 +347,37 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
         dq::DualQuaternion x;
         Jacobian8 J;
         variable(p.variable(), x, J);
+        const ctrl::PrimitiveKind kind = kind_of(p.kind(), "primitive");
         dq::DualQuaternion xd;
+        ctrl::VectorXt feedforward;
         if (p.target_size()) xd = kin::frame_from_config(p.target(), setup.origin, "target");
         else if (p.motion_size()) xd = dq::dec_mul(x0[k], kin::frame_from_config(p.motion(), setup.origin, "motion"));
-        else xd = x0[k];
+        else if (p.has_from()) {
+          const FrameSource& f = frames[static_cast<std::size_t>(frame_index.at(p.from().instance()))];
+          const Part part = part_of(p.from().part(), "from.part");
+          const dq::DualQuaternion offset = kin::frame_from_config(p.from().offset(), setup.origin, "from.offset");
+          dq::DualQuaternion frame, before;
+          if (!FrameSource::part(f.msg, part, frame)) {
+            missing_part = p.from().instance() + "." + (p.from().part().empty() ? "hand" : p.from().part());
+            frame = dq::DualQuaternion::identity();
+          }
+          xd = frame * offset;
+          // u̇_d from the last two frame samples, by their source stamps (held between tracker samples).
+          const double dt = static_cast<double>(f.msg.header.stamp_ns - f.prev.header.stamp_ns) * 1e-9;
+          if (p.feedforward() && f.have_prev && dt > 0 && dt <= 1.0 && FrameSource::part(f.prev, part, before))
+            feedforward = (ctrl::primitive_value(kind, xd) - ctrl::primitive_value(kind, before * offset)) / dt;
+        } else xd = x0[k];
         ++k;
-        ctrl::Task t = ctrl::make_task(kind_of(p.kind(), "primitive"), x, J, xd, p.gain() > 0 ? p.gain() : 1.0);
+        ctrl::Task t = ctrl::make_task(kind, x, J, xd, p.gain() > 0 ? p.gain() : 1.0);
         t.J = t.J * mask.asDiagonal();
+        t.feedforward = feedforward;
         const double e = t.error.norm();
         worst = std::max(worst, e);
-        st.errors[k - 1].error_norm = e;
+        mw::PrimitiveError& pe = st.errors[k - 1];
+        pe.error_norm = e;
+        const ctrl::VectorXt u = ctrl::primitive_value(kind, x), ud = ctrl::primitive_value(kind, xd);
+        pe.value.assign(u.data(), u.data() + u.size());
+        pe.reference.assign(ud.data(), ud.data() + ud.size());
         prims.push_back(std::move(t));
       }
       if (prims.size() == 1) levels.push_back(prims[0]);
@@ -296,9 +390,32 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
     ctrl::SolverOptions so;
     so.inverse.kind = ph.inverse() == "pinv" ? ctrl::InverseKind::kPseudoInverse : ctrl::InverseKind::kDampedLeastSquares;
     so.inverse.damping = ph.damping() > 0 ? ph.damping() : 0.01;
+    if (!missing_part.empty()) {
+      publish_zero(slots, now);
+      status("stale", "frame '" + missing_part + "' is not provided by its tracker: all commands zero");
+      if (stale_since == 0) stale_since = wake;
+      within_since = 0;
+      continue;
+    }
+    // Velocity limits scale the whole solution; position limits lock a joint that would reach its limit within
+    // limit_horizon_s (q + q̇·h beyond the limit). The solver tests q + Δq, so q and the limits are given over h.
     ctrl::StepLimits lim;
     lim.max_step.resize(total);
-    for (const Slot& s : slots) lim.max_step.segment(s.column, s.dof) = s.vmax;
+    lim.q.resize(total);
+    lim.lower.resize(total);
+    lim.upper.resize(total);
+    const double h = pc.limit_horizon_s();
+    for (const Slot& s : slots) {
+      lim.max_step.segment(s.column, s.dof) = s.vmax;
+      const bool limited = static_cast<int>(s.msg.lower_limits.size()) == s.dof &&
+                           static_cast<int>(s.msg.upper_limits.size()) == s.dof && static_cast<int>(s.msg.q.size()) == s.dof;
+      for (int j = 0; j < s.dof; ++j) {
+        const auto u = static_cast<std::size_t>(j);
+        lim.q[s.column + j] = limited ? s.msg.q[u] / h : 0.0;
+        lim.lower[s.column + j] = limited ? s.msg.lower_limits[u] / h : -HUGE_VAL;
+        lim.upper[s.column + j] = limited ? s.msg.upper_limits[u] / h : HUGE_VAL;
+      }
+    }
     // The solution is a joint velocity: the gains are in 1/s (continuous law 3.53 with ẋ_d = 0).
     const ctrl::SolveResult r = ctrl::solve(levels, so, lim);
     st.compute_time_us = static_cast<double>(rt::mono_ns() - t_math) / 1e3;

@@ -31,6 +31,8 @@ class SimHuman final : public HumanDriver {
                       " entries, expected 2 [x, y]");
     DUET_THROW_UNLESS(ConfigError, s.walk_speed() >= 0, origin, ": sim.walk_speed: ", s.walk_speed(), ", expected >= 0");
     DUET_THROW_UNLESS(ConfigError, s.noise_std() >= 0, origin, ": sim.noise_std: ", s.noise_std(), ", expected >= 0");
+    DUET_THROW_UNLESS(ConfigError, std::isfinite(s.walk_after_s()) && s.walk_after_s() >= 0, origin, ": sim.walk_after_s: ",
+                      s.walk_after_s(), ", expected >= 0 s");
     DUET_THROW_UNLESS(ConfigError, s.hand_circle_radius() == 0 || s.hand_circle_period_s() > 0, origin,
                       ": sim.hand_circle_period_s: ", s.hand_circle_period_s(), ", expected > 0 with a hand circle");
     start_ = s.start_size() ? Vector3d(s.start(0), s.start(1), s.start(2)) : Vector3d(2.0, 0.0, M_PI);
@@ -40,9 +42,9 @@ class SimHuman final : public HumanDriver {
     elbow_ = frame_or(s.elbow_offset(), origin, "sim.elbow_offset", dq::from_translation(Vector3d(0.1, 0.0, 1.1)));
   }
   bool read(double t, mw::HumanState& out) noexcept override {
-    // Walk in a straight line to the goal, then stand.
+    // Stand for walk_after_s, walk in a straight line to the goal, then stand.
     const Eigen::Vector2d d = goal_ - start_.head<2>();
-    const double len = d.norm(), travelled = std::min(len, speed_ * t);
+    const double len = d.norm(), travelled = std::clamp(speed_ * (t - s_.walk_after_s()), 0.0, len);
     const Eigen::Vector2d p = len > 0 ? Eigen::Vector2d(start_.head<2>() + d * (travelled / len)) : Eigen::Vector2d(start_.head<2>());
     const DualQuaternion person = dq::from_rotation_translation(dq::rotation(start_[2], Vector3d::UnitZ()), {0, p.x(), p.y(), 0});
     DualQuaternion hand = person * hand_;

@@ -7,6 +7,7 @@
 #include "duet/cli/commands.hpp"
 #include "duet/error.hpp"
 #include "duet/scenarios/broom.hpp"
+#include "mobile_pouring_demo.hpp"
 
 namespace duet::cli {
 namespace {
@@ -64,15 +65,30 @@ int broom(const std::vector<std::string>& args, std::ostream& out) {
   return 0;
 }
 
+int mobile_pouring(const std::vector<std::string>& args, std::ostream& out) {
+  PouringDemoOptions o;
+  o.deployment = find_config("deployments/mobile_pouring.yaml");
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    DUET_THROW_UNLESS(ConfigError, i + 1 < args.size(), args[i], ": missing value");
+    if (args[i] == "--out") o.out_dir = args[++i];
+    else if (args[i] == "--deployment") o.deployment = args[++i];
+    else if (args[i] == "--domain") o.domain = std::stoi(args[++i]);
+    else if (args[i] == "--backend") o.backend = args[++i];
+    else if (args[i] == "--timeout") o.timeout_s = std::stod(args[++i]);
+    else throw ConfigError("unknown argument '" + args[i] + "' (expected --out, --deployment, --domain, --backend, --timeout)");
+  }
+  return mobile_pouring_demo(o, out);
+}
+
 }  // namespace
 
 int demo_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   try {
-    if (args.empty() || args[0] != "broom") {
-      err << "duet demo: expected 'broom' (the only demo so far)\n";
-      return 2;
-    }
-    return broom(std::vector<std::string>(args.begin() + 1, args.end()), out);
+    const std::vector<std::string> rest(args.begin() + (args.empty() ? 0 : 1), args.end());
+    if (!args.empty() && args[0] == "broom") return broom(rest, out);
+    if (!args.empty() && args[0] == "mobile_pouring") return mobile_pouring(rest, out);
+    err << "duet demo: expected broom or mobile_pouring\n";
+    return 2;
   } catch (const ConfigError& e) {
     err << "duet demo: " << e.what() << '\n';
     return 2;

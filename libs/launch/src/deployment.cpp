@@ -141,6 +141,19 @@ ResolvedDeployment load_deployment(const std::string& path) {
   return r;
 }
 
+void override_dds(ResolvedDeployment& d, int domain, const std::string& backend) {
+  DUET_THROW_UNLESS(ConfigError, domain < 233, "--domain: ", domain, ", expected 0..232");
+  if (!backend.empty()) mw::parse_backend(backend);  // throws with the known names
+  for (ResolvedComponent& c : d.components) {
+    if (domain >= 0) c.domain = domain;
+    if (!backend.empty()) c.backend = backend;
+    for (auto& [k, v] : c.env) {
+      if (k == "DUET_DOMAIN") v = std::to_string(c.domain);
+      if (k == "DUET_DDS") v = c.backend;
+    }
+  }
+}
+
 mw::Participant& ParticipantPool::get(const ResolvedComponent& c) {
   auto& p = pool_[{c.backend, c.domain}];
   if (!p) {

@@ -86,7 +86,8 @@ inline TaskStatus task_status(std::uint64_t seq) {
   t.phase_index = static_cast<std::uint32_t>(seq % 3);
   t.state = "running";
   t.reason = seq % 4 == 2 ? std::string(2000, 'r') : "";
-  for (std::size_t i = 0; i < seq % 4; ++i) t.errors.push_back({"primitive_" + std::to_string(i), doubles(seq, 4, 1.0)[i]});
+  for (std::size_t i = 0; i < seq % 4; ++i)
+    t.errors.push_back({"primitive_" + std::to_string(i), doubles(seq, 4, 1.0)[i], doubles(seq + i, i + 1, 2.0), doubles(seq, 4, 3.0)});
   t.x_a = dq(seq);
   t.x_r = dq(seq + 7);
   t.compute_time_us = 12.5;

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "duet/scenarios/broom.hpp"
+#include "duet/scenarios/plot.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -151,25 +152,12 @@ unset multiplot
 
 std::vector<std::string> write_broom_report(const BroomRun& augmented, const BroomRun& prioritized,
                                             const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  DUET_THROW_UNLESS(Error, !ec, dir, ": cannot create directory: ", ec.message());
+  make_report_dir(dir);
   std::vector<std::string> files = {write_csv(augmented, dir), write_csv(prioritized, dir)};
-  const std::filesystem::path script = std::filesystem::path(dir) / "broom_plots.gp";
-  {
-    std::ofstream out(script);
-    DUET_THROW_UNLESS(Error, out.good(), script.string(), ": cannot write");
-    out << kGnuplot;
-  }
-  files.push_back(script.string());
-  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
-    const std::string cmd = "gnuplot -e \"dir='" + dir + "'\" '" + script.string() + "'";
-    if (std::system(cmd.c_str()) == 0) {
-      for (const char* f : {"fig26_relative_dq.png", "fig27_absolute_dq.png", "fig28_relative_angle.png",
-                            "fig29_relative_translation.png"})
-        files.push_back((std::filesystem::path(dir) / f).string());
-    }
-  }
+  for (std::string& f : plot_with_gnuplot(dir, "broom_plots.gp", kGnuplot,
+                                          {"fig26_relative_dq.png", "fig27_absolute_dq.png", "fig28_relative_angle.png",
+                                           "fig29_relative_translation.png"}))
+    files.push_back(std::move(f));
   return files;
 }
 

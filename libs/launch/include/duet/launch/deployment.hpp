@@ -35,6 +35,10 @@ struct ResolvedDeployment {
 /// Loads FILE. Throws ConfigError naming the deployment file (and the component file) and the field path.
 ResolvedDeployment load_deployment(const std::string& path);
 
+/// Moves every component to `domain` (< 0 keeps each one's) and, when `backend` is not empty, to that DDS vendor
+/// — for tests and demos that must not collide with a running deployment. Throws ConfigError on a bad value.
+void override_dds(ResolvedDeployment& d, int domain, const std::string& backend);
+
 /// One DDS participant per (backend, domain) of a deployment, to watch its components' health topics.
 class ParticipantPool {
  public:

@@ -72,6 +72,7 @@ struct FesCommand {
 struct PrimitiveError {
   std::string name;
   double error_norm{0};
+  std::vector<double> value, reference;  ///< u_m and u_d of the primitive
   bool operator==(const PrimitiveError&) const = default;
 };
 
@@ -138,7 +139,7 @@ bool type_from_name(const std::string& name, TypeId& id);
 #define DUET_FIELDS_HumanState(X) \
   X(header) X(hand) X(wrist) X(elbow) X(has_wrist) X(has_elbow) X(arm_q) X(arm_jacobian)
 #define DUET_FIELDS_FesCommand(X) X(header) X(elbow_flexion_angle) X(hand_open) X(valid_until_ns)
-#define DUET_FIELDS_PrimitiveError(X) X(name) X(error_norm)
+#define DUET_FIELDS_PrimitiveError(X) X(name) X(error_norm) X(value) X(reference)
 #define DUET_FIELDS_ComponentHealth(X)                                                                            \
   X(header) X(instance) X(kind) X(state) X(rate_hz) X(measured_rate_hz) X(period_p50_us) X(period_p99_us)        \
       X(period_max_us) X(overruns) X(cycles) X(commands_accepted) X(commands_rejected) X(last_error)
