@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: Apache-2.0
 // Cyclone DDS 0.10 backend (C API). The only file that includes Cyclone headers.
 #include <dds/dds.h>
+#include <dds/ddsi/ddsi_serdata.h>
 
 #include <atomic>
 #include <cstring>
 #include <mutex>
 
 #include "duet_msgs.h"  // idlc output (build/idl/cyclonedds)
+#include "duet/mw/cdr.hpp"
+#include "duet/mw/cdr_size.hpp"
 #include "duet/mw/participant.hpp"
 
 namespace duet::mw::backends {
@@ -144,14 +147,36 @@ dds_entity_t create_endpoint(dds_entity_t participant, const TypeOps& ops, const
   return check(e, std::string(what) + "(" + topic + ")");
 }
 
+// A value of a type chosen at run time and its CDR decoder.
+struct ValueHolder {
+  std::shared_ptr<void> value;
+  std::string (*decode)(const std::vector<std::uint8_t>&, void*){nullptr};
+};
+ValueHolder holder_for(TypeId id) {
+  return with_type(id, []<typename T>() {
+    return ValueHolder{std::make_shared<T>(), [](const std::vector<std::uint8_t>& b, void* v) {
+                         return cdr_decode(b.data(), b.size(), *static_cast<T*>(v));
+                       }};
+  });
+}
+
 class CycloneWriter final : public detail::WriterImpl {
  public:
-  CycloneWriter(dds_entity_t participant, TypeId id, const std::string& topic, const Qos& q)
-      : ops_(type_ops(id)), sample_(ops_.c_size, 0) {
+  CycloneWriter(dds_entity_t participant, TypeId id, const std::string& topic, const Qos& q, bool serialized)
+      : ops_(type_ops(id)), sample_(ops_.c_size, 0), serialized_(serialized) {
     writer_ = create_endpoint(participant, ops_, topic, q, topic_, dds_create_writer, "dds_create_writer");
+    if (serialized_) decoded_ = holder_for(id);
   }
   ~CycloneWriter() override { dds_delete(writer_); }
   bool write(const void* value) override {
+    if (serialized_) {
+      // Cyclone 0.10 has no public call giving a writer's sertype (needed to wrap bytes in a serdata for
+      // dds_writecdr): decode the bytes and write them typed. For Duet's @final types the bytes Cyclone then
+      // sends equal the input (plain CDR has one encoding; the replay tests compare them).
+      const auto& b = static_cast<const SerializedSample*>(value)->bytes;
+      if (!decoded_.decode(b, decoded_.value.get()).empty()) return false;
+      value = decoded_.value.get();
+    }
     ops_.to(value, sample_.data(), scratch_);
     return dds_write(writer_, sample_.data()) == DDS_RETCODE_OK;
   }
@@ -170,13 +195,15 @@ class CycloneWriter final : public detail::WriterImpl {
   TypeOps ops_;
   std::vector<unsigned char> sample_;  // the C struct, pointing into the value being written
   Scratch scratch_;
+  bool serialized_;
+  ValueHolder decoded_;
   dds_entity_t topic_{0}, writer_{0};
 };
 
 class CycloneReader final : public detail::ReaderImpl {
  public:
-  CycloneReader(dds_entity_t participant, TypeId id, const std::string& topic, const Qos& q)
-      : ops_(type_ops(id)), sample_(ops_.c_size, 0) {
+  CycloneReader(dds_entity_t participant, TypeId id, const std::string& topic, const Qos& q, bool serialized)
+      : ops_(type_ops(id)), sample_(ops_.c_size, 0), serialized_(serialized) {
     reader_ = create_endpoint(participant, ops_, topic, q, topic_, dds_create_reader, "dds_create_reader");
     condition_ = check(dds_create_readcondition(reader_, DDS_ANY_STATE), "dds_create_readcondition");
     waitset_ = check(dds_create_waitset(participant), "dds_create_waitset");
@@ -190,14 +217,31 @@ class CycloneReader final : public detail::ReaderImpl {
   }
   bool take(void* value, SampleInfo* info) override {
     std::lock_guard<std::mutex> lock(mutex_);
-    void* samples[1] = {sample_.data()};
     dds_sample_info_t si;
+    if (serialized_) {
+      for (;;) {
+        ddsi_serdata* sd = nullptr;
+        const dds_return_t n = dds_takecdr(reader_, &sd, 1, &si, DDS_ANY_STATE);
+        if (n <= 0) return false;
+        if (!si.valid_data) {
+          ddsi_serdata_unref(sd);
+          continue;
+        }
+        auto& b = static_cast<SerializedSample*>(value)->bytes;
+        b.resize(ddsi_serdata_size(sd));
+        ddsi_serdata_to_ser(sd, 0, b.size(), b.data());
+        ddsi_serdata_unref(sd);
+        if (info) info->source_timestamp_ns = si.source_timestamp, info->writer_id = si.publication_handle;
+        return true;
+      }
+    }
+    void* samples[1] = {sample_.data()};
     for (;;) {
       const dds_return_t n = dds_take(reader_, samples, &si, 1, 1);
       if (n <= 0) return false;
       if (!si.valid_data) continue;  // instance state change only
       ops_.from(sample_.data(), value);
-      if (info) info->source_timestamp_ns = si.source_timestamp;
+      if (info) info->source_timestamp_ns = si.source_timestamp, info->writer_id = si.publication_handle;
       return true;
     }
   }
@@ -233,6 +277,7 @@ class CycloneReader final : public detail::ReaderImpl {
  private:
   TypeOps ops_;
   std::vector<unsigned char> sample_;  // reused C sample: Cyclone keeps its buffers when large enough
+  bool serialized_;
   std::mutex mutex_, status_mutex_;
   std::uint64_t liveliness_lost_{0};
   std::function<void()> on_data_;
@@ -317,10 +362,16 @@ class CycloneParticipant final : public Participant {
   Backend backend() const override { return Backend::kCycloneDds; }
   int domain() const override { return domain_; }
   std::unique_ptr<detail::WriterImpl> create_writer(TypeId t, const std::string& topic, const Qos& q) override {
-    return std::make_unique<CycloneWriter>(participant_, t, topic, q);
+    return std::make_unique<CycloneWriter>(participant_, t, topic, q, false);
   }
   std::unique_ptr<detail::ReaderImpl> create_reader(TypeId t, const std::string& topic, const Qos& q) override {
-    return std::make_unique<CycloneReader>(participant_, t, topic, q);
+    return std::make_unique<CycloneReader>(participant_, t, topic, q, false);
+  }
+  std::unique_ptr<detail::WriterImpl> create_serialized_writer(TypeId t, const std::string& topic, const Qos& q) override {
+    return std::make_unique<CycloneWriter>(participant_, t, topic, q, true);
+  }
+  std::unique_ptr<detail::ReaderImpl> create_serialized_reader(TypeId t, const std::string& topic, const Qos& q) override {
+    return std::make_unique<CycloneReader>(participant_, t, topic, q, true);
   }
 
  private:

@@ -13,6 +13,7 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <cstring>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -106,6 +107,50 @@ std::unique_ptr<SampleSlot> make_slot(TypeId id) {
   throw MiddlewareError("fastdds: unknown type id");
 }
 
+// Serialized samples: the SampleSlot is the SerializedSample itself.
+struct SerializedSlot final : SampleSlot {
+  SerializedSample s;
+  void* data() override { return &s; }
+  void from_value(const void* v) override { s.bytes = static_cast<const SerializedSample*>(v)->bytes; }
+  void to_value(void* v) const override { static_cast<SerializedSample*>(v)->bytes = s.bytes; }
+};
+
+// A type registered under a Duet type's name whose data is the bytes on the wire (encapsulation included, as in
+// Fast DDS's own payloads), so its endpoints match the typed ones of other participants.
+class SerializedPubSubType final : public fdds::TopicDataType {
+ public:
+  SerializedPubSubType(const std::string& name, std::uint32_t max_size) {
+    setName(name.c_str());
+    m_typeSize = max_size;
+    m_isGetKeyDefined = false;
+  }
+  bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
+    const auto& b = static_cast<SerializedSample*>(data)->bytes;
+    if (b.size() < 4 || b.size() > payload->max_size) return false;
+    std::memcpy(payload->data, b.data(), b.size());
+    payload->length = static_cast<std::uint32_t>(b.size());
+    payload->encapsulation = b[1] == 1 ? CDR_LE : CDR_BE;
+    return true;
+  }
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    static_cast<SerializedSample*>(data)->bytes.assign(payload->data, payload->data + payload->length);
+    return true;
+  }
+  std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
+    return [data] { return static_cast<std::uint32_t>(static_cast<SerializedSample*>(data)->bytes.size()); };
+  }
+  void* createData() override { return new SerializedSample(); }
+  void deleteData(void* data) override { delete static_cast<SerializedSample*>(data); }
+  bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
+};
+
+fdds::TypeSupport make_type(TypeId id);
+
+fdds::TypeSupport make_serialized_type(TypeId id) {
+  const fdds::TypeSupport typed = make_type(id);
+  return fdds::TypeSupport(new SerializedPubSubType(typed.get_type_name(), typed->m_typeSize));
+}
+
 fdds::TypeSupport make_type(TypeId id) {
   switch (id) {
     case TypeId::kKinematicState: return fdds::TypeSupport(new duet::msg::KinematicStatePubSubType());
@@ -141,9 +186,22 @@ void apply(const Qos& q, Q& out) {
 
 class FastParticipant;
 
+std::unique_ptr<SampleSlot> slot_for(TypeId id, bool serialized) {
+  if (serialized) return std::make_unique<SerializedSlot>();
+  return make_slot(id);
+}
+
+std::uint64_t writer_id(const fdds::InstanceHandle_t& h) {
+  std::uint64_t a = 0, b = 0;
+  std::memcpy(&a, h.value, 8);
+  std::memcpy(&b, h.value + 8, 8);
+  return a ^ (b * 0x9E3779B97F4A7C15ULL);
+}
+
 class FastWriter final : public detail::WriterImpl {
  public:
-  FastWriter(fdds::DomainParticipant* p, fdds::Topic* topic, TypeId id, const Qos& q) : slot_(make_slot(id)) {
+  FastWriter(fdds::DomainParticipant* p, fdds::Topic* topic, TypeId id, const Qos& q, bool serialized)
+      : slot_(slot_for(id, serialized)) {
     publisher_ = p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     if (!publisher_) throw MiddlewareError("fastdds: create_publisher failed");
     fdds::DataWriterQos wq = fdds::DATAWRITER_QOS_DEFAULT;
@@ -183,7 +241,8 @@ class FastWriter final : public detail::WriterImpl {
 
 class FastReader final : public detail::ReaderImpl, public fdds::DataReaderListener {
  public:
-  FastReader(fdds::DomainParticipant* p, fdds::Topic* topic, TypeId id, const Qos& q) : slot_(make_slot(id)) {
+  FastReader(fdds::DomainParticipant* p, fdds::Topic* topic, TypeId id, const Qos& q, bool serialized)
+      : slot_(slot_for(id, serialized)) {
     participant_ = p;
     subscriber_ = p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
     if (!subscriber_) throw MiddlewareError("fastdds: create_subscriber failed");
@@ -205,8 +264,11 @@ class FastReader final : public detail::ReaderImpl, public fdds::DataReaderListe
     while (reader_->take_next_sample(slot_->data(), &si) == RC::RETCODE_OK) {
       if (!si.valid_data) continue;
       slot_->to_value(value);
-      if (info) info->source_timestamp_ns = static_cast<std::int64_t>(si.source_timestamp.seconds()) * 1000000000 +
-                                            si.source_timestamp.nanosec();
+      if (info) {
+        info->source_timestamp_ns = static_cast<std::int64_t>(si.source_timestamp.seconds()) * 1000000000 +
+                                    si.source_timestamp.nanosec();
+        info->writer_id = writer_id(si.publication_handle);
+      }
       return true;
     }
     return false;
@@ -337,18 +399,29 @@ class FastParticipant final : public Participant {
   int domain() const override { return domain_; }
   std::vector<EndpointInfo> endpoints() override { return discovery_.snapshot(); }
   std::unique_ptr<detail::WriterImpl> create_writer(TypeId t, const std::string& topic, const Qos& q) override {
-    return std::make_unique<FastWriter>(participant_, topic_for(t, topic), t, q);
+    return std::make_unique<FastWriter>(participant_, topic_for(t, topic, false), t, q, false);
   }
   std::unique_ptr<detail::ReaderImpl> create_reader(TypeId t, const std::string& topic, const Qos& q) override {
-    return std::make_unique<FastReader>(participant_, topic_for(t, topic), t, q);
+    return std::make_unique<FastReader>(participant_, topic_for(t, topic, false), t, q, false);
+  }
+  std::unique_ptr<detail::WriterImpl> create_serialized_writer(TypeId t, const std::string& topic, const Qos& q) override {
+    return std::make_unique<FastWriter>(participant_, topic_for(t, topic, true), t, q, true);
+  }
+  std::unique_ptr<detail::ReaderImpl> create_serialized_reader(TypeId t, const std::string& topic, const Qos& q) override {
+    return std::make_unique<FastReader>(participant_, topic_for(t, topic, true), t, q, true);
   }
 
  private:
-  fdds::Topic* topic_for(TypeId t, const std::string& name) {
+  fdds::Topic* topic_for(TypeId t, const std::string& name, bool serialized) {
     std::lock_guard<std::mutex> lock(mutex_);
+    const auto kind = serialized_types_.find(type_name(t));
+    if (kind != serialized_types_.end() && kind->second != serialized)
+      throw MiddlewareError(std::string("fastdds: type ") + type_name(t) + " is used both typed and serialized in one participant; "
+                            "give the serialized endpoints a participant of their own");
     if (auto it = topics_.find(name); it != topics_.end()) return it->second;
-    fdds::TypeSupport ts = make_type(t);
+    fdds::TypeSupport ts = serialized ? make_serialized_type(t) : make_type(t);
     if (participant_->find_type(ts.get_type_name()).empty()) ts.register_type(participant_);
+    serialized_types_[type_name(t)] = serialized;
     fdds::Topic* topic = participant_->create_topic(name, ts.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
     if (!topic) throw MiddlewareError("fastdds: create_topic(" + name + ", " + ts.get_type_name() + ") failed");
     topics_[name] = topic;
@@ -358,6 +431,7 @@ class FastParticipant final : public Participant {
   DiscoveryListener discovery_;
   std::mutex mutex_;
   std::map<std::string, fdds::Topic*> topics_;
+  std::map<std::string, bool> serialized_types_;  // type name → registered serialized
   fdds::DomainParticipant* participant_{nullptr};
 };
 

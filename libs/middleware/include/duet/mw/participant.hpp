@@ -53,6 +53,13 @@ struct ReaderStatus {
 /// What a reader got besides the sample.
 struct SampleInfo {
   std::int64_t source_timestamp_ns{0};
+  std::uint64_t writer_id{0};  ///< identifies the sending writer on this reader (its instance handle, hashed)
+};
+
+/// A sample exactly as it is on the wire: the 4-byte encapsulation header (00 01 00 00 = CDR little endian)
+/// followed by the XCDR1 body. What `duet record` stores and `duet replay` sends.
+struct SerializedSample {
+  std::vector<std::uint8_t> bytes;
 };
 
 /// A writer or reader seen through discovery (remote or local).
@@ -98,6 +105,11 @@ class Participant {
 
   virtual std::unique_ptr<detail::WriterImpl> create_writer(TypeId type, const std::string& topic, const Qos& qos) = 0;
   virtual std::unique_ptr<detail::ReaderImpl> create_reader(TypeId type, const std::string& topic, const Qos& qos) = 0;
+  /// Endpoints that carry SerializedSample (write/take take a SerializedSample*): they match the typed endpoints
+  /// of `type` on other participants. On Fast DDS a participant uses a type either typed or serialized, not
+  /// both (one registered type per name): use a participant of its own for serialized endpoints.
+  virtual std::unique_ptr<detail::WriterImpl> create_serialized_writer(TypeId type, const std::string& topic, const Qos& qos) = 0;
+  virtual std::unique_ptr<detail::ReaderImpl> create_serialized_reader(TypeId type, const std::string& topic, const Qos& qos) = 0;
 };
 
 /// Typed publisher. publish() is allocation-free once the vendor sample buffers have grown to the sample size.
@@ -144,6 +156,37 @@ class Subscriber {
   std::unique_ptr<detail::ReaderImpl> impl_;
   std::string topic_;
   T scratch_{};
+};
+
+/// Publishes serialized samples of a Duet type, unchanged.
+class SerializedPublisher {
+ public:
+  SerializedPublisher(Participant& p, TypeId type, const std::string& topic, const Qos& qos)
+      : impl_(p.create_serialized_writer(type, topic, qos)), topic_(topic) {}
+  bool publish(const SerializedSample& s) { return impl_->write(&s); }
+  WriterStatus status() { return impl_->status(); }
+  const std::string& topic() const { return topic_; }
+
+ private:
+  std::unique_ptr<detail::WriterImpl> impl_;
+  std::string topic_;
+};
+
+/// Receives the samples of a Duet type as the bytes on the wire.
+class SerializedSubscriber {
+ public:
+  SerializedSubscriber(Participant& p, TypeId type, const std::string& topic, const Qos& qos)
+      : impl_(p.create_serialized_reader(type, topic, qos)), topic_(topic) {}
+  bool take(SerializedSample& out, SampleInfo* info = nullptr) { return impl_->take(&out, info); }
+  bool wait_for_data(std::int64_t timeout_ns) { return impl_->wait(timeout_ns); }
+  ReaderStatus status() { return impl_->status(); }
+  /// `cb` runs on a middleware thread when data arrives (take everything there).
+  void on_data(std::function<void()> cb) { impl_->set_on_data(std::move(cb)); }
+  const std::string& topic() const { return topic_; }
+
+ private:
+  std::unique_ptr<detail::ReaderImpl> impl_;
+  std::string topic_;
 };
 
 }  // namespace duet::mw
