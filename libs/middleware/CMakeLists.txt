@@ -34,6 +34,8 @@ endif()
 if(DUET_BUILD_TESTS)
   # Domains 140-143.
   duet_add_test(NAME mw_in_process_test SRCS test/in_process_test.cpp DEPS duet::mw duet::alloc_counter)
+  duet_add_test(NAME mw_serialized_test SRCS test/serialized_test.cpp DEPS duet::mw duet::testing)
+  set_tests_properties(mw_serialized_test PROPERTIES LABELS dds)
   set_tests_properties(mw_in_process_test PROPERTIES LABELS dds)
 endif()
 if(DUET_BUILD_TESTS)
