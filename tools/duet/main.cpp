@@ -15,6 +15,11 @@ constexpr const char* kUsage =
     "  kinematics --robot FILE [--robot FILE]     JSON lines {\"q\":[..]} -> fkm and Jacobians\n"
     "  kinematics --base holonomic|differential [--wheel-radius R --track-width L]\n"
     "  demo broom [--out DIR] [--gain G] [--steps N]   example 3.4, augmented vs prioritized, with plots\n"
+    "  demo mobile_pouring [--out DIR] [--domain D] [--backend B]   sections 4.3-4.4 over DDS, figs. 40-41\n"
+    "  record -o FILE.mcap (-a | TOPIC... | --regex RE) [--compression zstd|lz4|none] [--split-size MB]\n"
+    "        [--split-duration S] [--duration S] [DDS flags]   DDS traffic to MCAP, loss counted from Header.seq\n"
+    "  replay FILE [--rate R] [--loop] [--start-offset S] [--topics A,B] [--remap FROM:=TO] [DDS flags]\n"
+    "  bag info FILE | export FILE [--topics T] [-o OUT.jsonl] | recover FILE [-o OUT.mcap]\n"
     "  topic list | echo T | hz T | bw T | info T  [--backend fastdds|cyclonedds] [--domain D] [--interface I]\n"
     "        [--peer IP] [--wait S] [--count N] [--duration S] [--json]   (DUET_DDS, DUET_DOMAIN as defaults)\n"
     "  launch FILE --all-hosts | --host NAME [--duration S]   supervise a deployment's components\n"
@@ -58,6 +63,9 @@ int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 2, argv + argc);
   if (verb == "kinematics") return duet::cli::kinematics_command(args, std::cin, std::cout, std::cerr);
   if (verb == "demo") return duet::cli::demo_command(args, std::cout, std::cerr);
+  if (verb == "record") return duet::cli::record_command(args, std::cout, std::cerr);
+  if (verb == "replay") return duet::cli::replay_command(args, std::cout, std::cerr);
+  if (verb == "bag") return duet::cli::bag_command(args, std::cout, std::cerr);
   if (verb == "topic") return duet::cli::topic_command(args, std::cout, std::cerr);
   if (verb == "bench") return run_bench(args);
   if (verb == "launch") return duet::cli::launch_command(args, std::cout, std::cerr);

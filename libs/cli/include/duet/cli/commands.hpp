@@ -21,7 +21,15 @@ int launch_command(const std::vector<std::string>& args, std::ostream& out, std:
 /// `duet deploy render FILE --out DIR [...]` and `duet deploy status FILE [--wait S]`.
 int deploy_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
-/// `duet demo broom [--out DIR] [--gain G] [--steps N]`.
+/// `duet demo broom [--out DIR] [--gain G] [--steps N]` | `duet demo mobile_pouring [--out DIR] [--domain D] [--backend B]`.
 int demo_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+/// `duet record -o FILE.mcap (-a | TOPIC... | --regex RE) [--compression zstd|lz4|none] [--split-size MB]
+/// [--split-duration S] [--duration S] [--flush-period S] [DDS flags]`.
+int record_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+/// `duet replay FILE [--rate R] [--loop] [--start-offset S] [--topics A,B] [--remap FROM:=TO] [DDS flags]`.
+int replay_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+/// `duet bag info FILE | export FILE [--topics T] [-o OUT.jsonl] | recover FILE [-o OUT.mcap]`.
+int bag_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 }  // namespace duet::cli

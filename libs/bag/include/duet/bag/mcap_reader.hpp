@@ -1,0 +1,33 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// Reads an MCAP file front to back: schemas, channels and messages in file order (a chunk's records in its
+// order), decompressing chunks (zstd, lz4, none) and checking their CRCs. A file cut short (a recorder killed
+// with kill -9) is read up to its last complete, intact chunk; the result says where and why reading stopped.
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "duet/bag/mcap_records.hpp"
+
+namespace duet::bag {
+
+struct ScanResult {
+  bool complete{false};           ///< DataEnd, summary and footer present
+  std::uint64_t data_end{0};      ///< file offset after the last complete record of the data section
+  std::uint64_t file_size{0};
+  std::uint64_t chunks{0}, messages{0};
+  std::string stopped;            ///< why reading stopped early ("" when complete)
+};
+
+struct ScanCallbacks {
+  std::function<void(const Schema&)> schema;
+  std::function<void(const Channel&)> channel;
+  /// Return false to stop reading.
+  std::function<bool(const Message&)> message;
+};
+
+/// Reads `path`. Throws BagError when it is not an MCAP file at all; a truncated or corrupt tail is reported in
+/// the result, not thrown.
+ScanResult scan_mcap(const std::string& path, const ScanCallbacks& cb);
+
+}  // namespace duet::bag

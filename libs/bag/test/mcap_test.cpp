@@ -1,0 +1,134 @@
+// SPDX-License-Identifier: Apache-2.0
+// MCAP writer and reader: round trip with each compression, chunking, the summary, a file cut at every kind of
+// place (as kill -9 leaves it), a corrupt chunk, and a file that is not MCAP.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "duet/bag/mcap_reader.hpp"
+#include "duet/bag/mcap_writer.hpp"
+
+namespace duet::bag {
+namespace {
+
+std::string temp(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("duet_mcap_" + std::to_string(getpid()) + "_" + name)).string();
+}
+
+std::vector<std::uint8_t> payload(std::uint32_t i) {
+  std::vector<std::uint8_t> p(40 + i % 50);
+  for (std::size_t k = 0; k < p.size(); ++k) p[k] = static_cast<std::uint8_t>(i * 31 + k);
+  return p;
+}
+
+// Writes n messages on two channels; returns the path.
+std::string write_file(const std::string& name, Compression c, std::uint32_t n, std::size_t chunk_size) {
+  const std::string path = temp(name);
+  WriterOptions o;
+  o.compression = c;
+  o.chunk_size = chunk_size;
+  McapWriter w(path, o);
+  w.add_schema({1, "duet::msg::KinematicState", "omgidl", "module duet { };"});
+  w.add_channel({1, 1, "duet/a/state", "cdr", {{"duet.reliability", "best_effort"}}});
+  w.add_channel({2, 1, "duet/b/state", "cdr", {}});
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const auto p = payload(i);
+    w.write({static_cast<std::uint16_t>(1 + i % 2), i, 1000000000ULL + i * 1000ULL, 999000000ULL + i * 1000ULL, p.data(), p.size()});
+  }
+  w.close();
+  return path;
+}
+
+struct Collected {
+  std::vector<Schema> schemas;
+  std::vector<Channel> channels;
+  std::vector<std::pair<Message, std::vector<std::uint8_t>>> messages;
+};
+
+ScanResult collect(const std::string& path, Collected& c) {
+  return scan_mcap(path, {[&](const Schema& s) { c.schemas.push_back(s); }, [&](const Channel& ch) { c.channels.push_back(ch); },
+                          [&](const Message& m) {
+                            c.messages.push_back({m, std::vector<std::uint8_t>(m.data, m.data + m.size)});
+                            return true;
+                          }});
+}
+
+class RoundTrip : public ::testing::TestWithParam<Compression> {};
+
+TEST_P(RoundTrip, EveryMessageComesBackInOrderWithItsTimes) {
+  const std::string path = write_file(std::string("rt_") + compression_name(GetParam()), GetParam(), 5000, 16 * 1024);
+  Collected c;
+  const ScanResult r = collect(path, c);
+  EXPECT_TRUE(r.complete) << r.stopped;
+  EXPECT_GT(r.chunks, 5u);
+  ASSERT_EQ(c.messages.size(), 5000u);
+  ASSERT_EQ(c.channels.size(), 2u);
+  EXPECT_EQ(c.channels[0].metadata.at("duet.reliability"), "best_effort");
+  ASSERT_EQ(c.schemas.size(), 1u);
+  EXPECT_EQ(c.schemas[0].encoding, "omgidl");
+  for (std::uint32_t i = 0; i < 5000; ++i) {
+    const auto& [m, bytes] = c.messages[i];
+    EXPECT_EQ(m.sequence, i);
+    EXPECT_EQ(m.channel_id, 1 + i % 2);
+    EXPECT_EQ(m.log_time, 1000000000ULL + i * 1000ULL);
+    EXPECT_EQ(m.publish_time, 999000000ULL + i * 1000ULL);
+    ASSERT_EQ(bytes, payload(i)) << i;
+  }
+  std::filesystem::remove(path);
+}
+
+INSTANTIATE_TEST_SUITE_P(Compressions, RoundTrip, ::testing::Values(Compression::kZstd, Compression::kLz4, Compression::kNone),
+                         [](const auto& i) { return std::string(i.param == Compression::kNone ? "none" : compression_name(i.param)); });
+
+TEST(Mcap, FileCutAnywhereReadsToItsLastCompleteChunk) {
+  const std::string path = write_file("cut", Compression::kZstd, 3000, 8 * 1024);
+  Collected full;
+  const ScanResult all = collect(path, full);
+  ASSERT_TRUE(all.complete);
+  std::ifstream in(path, std::ios::binary);
+  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // Cut at many places of the data section: never an exception, messages are a prefix of the full list and
+  // only whole chunks are delivered.
+  for (std::size_t cut = 9; cut < all.data_end; cut += 997) {
+    const std::string p = temp("cut_part");
+    std::ofstream(p, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(cut));
+    Collected part;
+    const ScanResult r = collect(p, part);
+    EXPECT_FALSE(r.complete);
+    EXPECT_FALSE(r.stopped.empty());
+    EXPECT_LE(r.data_end, cut);
+    ASSERT_LE(part.messages.size(), full.messages.size());
+    for (std::size_t i = 0; i < part.messages.size(); ++i) ASSERT_EQ(part.messages[i].second, full.messages[i].second);
+    std::filesystem::remove(p);
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(Mcap, CorruptChunkStopsReadingWithTheReason) {
+  const std::string path = write_file("corrupt", Compression::kNone, 2000, 8 * 1024);
+  Collected full;
+  const ScanResult all = collect(path, full);
+  std::fstream f(path, std::ios::binary | std::ios::in | std::ios::out);
+  f.seekp(static_cast<std::streamoff>(all.data_end / 2));
+  f.put('\x5a').put('\x5a').put('\x5a');
+  f.close();
+  Collected part;
+  const ScanResult r = collect(path, part);
+  EXPECT_FALSE(r.complete);
+  EXPECT_NE(r.stopped.find("byte"), std::string::npos) << r.stopped;
+  EXPECT_LT(part.messages.size(), full.messages.size());
+  std::filesystem::remove(path);
+}
+
+TEST(Mcap, NotAnMcapFileIsAnError) {
+  const std::string p = temp("not_mcap");
+  std::ofstream(p) << "hello world, not a recording";
+  EXPECT_THROW(scan_mcap(p, {}), BagError);
+  EXPECT_THROW(scan_mcap(temp("missing"), {}), BagError);
+  EXPECT_THROW(parse_compression("gzip"), ConfigError);
+  std::filesystem::remove(p);
+}
+
+}  // namespace
+}  // namespace duet::bag

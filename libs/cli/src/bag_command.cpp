@@ -1,0 +1,201 @@
+// SPDX-License-Identifier: Apache-2.0
+// `duet record`, `duet replay`, `duet bag info|export|recover`.
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <ostream>
+
+#include "duet/bag/bag_tools.hpp"
+#include "duet/bag/player.hpp"
+#include "duet/bag/recorder.hpp"
+#include "duet/cli/commands.hpp"
+#include "duet/error.hpp"
+
+namespace duet::cli {
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+void install_signals() {
+  g_stop = false;
+  std::signal(SIGINT, [](int) { g_stop = true; });
+  std::signal(SIGTERM, [](int) { g_stop = true; });
+}
+
+double number(const std::string& flag, const std::string& v) {
+  try {
+    std::size_t used = 0;
+    const double d = std::stod(v, &used);
+    if (used == v.size()) return d;
+  } catch (const std::exception&) {
+  }
+  throw ConfigError(flag + ": expected a number, got '" + v + "'");
+}
+
+mw::ParticipantOptions dds_defaults() {
+  mw::ParticipantOptions p;
+  p.backend = mw::backend_from_env();
+  if (const char* d = std::getenv("DUET_DOMAIN")) p.domain = std::atoi(d);
+  return p;
+}
+
+// --backend/--domain/--interface/--peer; true when `a` was one of them.
+bool dds_flag(const std::string& a, const std::string& v, mw::ParticipantOptions& p) {
+  if (a == "--backend") p.backend = mw::parse_backend(v);
+  else if (a == "--domain") p.domain = static_cast<int>(number(a, v));
+  else if (a == "--interface") p.interface = v;
+  else if (a == "--peer") p.peers.push_back(v);
+  else return false;
+  return true;
+}
+
+int guarded(std::ostream& err, const char* verb, const std::function<int()>& f) {
+  try {
+    return f();
+  } catch (const ConfigError& e) {
+    err << "duet " << verb << ": " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    err << "duet " << verb << ": " << e.what() << '\n';
+    return 1;
+  }
+}
+
+}  // namespace
+
+int record_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  return guarded(err, "record", [&] {
+    bag::RecordOptions o;
+    o.dds = dds_defaults();
+    for (std::size_t i = 0; i < args.size(); ++i) {
+      const std::string& a = args[i];
+      if (a == "-a" || a == "--all") {
+        o.all = true;
+        continue;
+      }
+      if (a.rfind("-", 0) != 0) {
+        o.topics.push_back(a);
+        continue;
+      }
+      DUET_THROW_UNLESS(ConfigError, i + 1 < args.size(), a, ": missing value");
+      const std::string& v = args[++i];
+      if (dds_flag(a, v, o.dds)) continue;
+      if (a == "-o" || a == "--output") o.output = v;
+      else if (a == "--regex") o.regex = v;
+      else if (a == "--compression") o.writer.compression = bag::parse_compression(v);
+      else if (a == "--chunk-size") o.writer.chunk_size = static_cast<std::size_t>(number(a, v));
+      else if (a == "--flush-period") o.flush_period_s = number(a, v);
+      else if (a == "--split-size") o.split_bytes = static_cast<std::uint64_t>(number(a, v) * 1e6);
+      else if (a == "--split-duration") o.split_duration_s = number(a, v);
+      else if (a == "--duration") o.duration_s = number(a, v);
+      else if (a == "--status-period") o.status_period_s = number(a, v);
+      else throw ConfigError("unknown option '" + a + "'");
+    }
+    install_signals();
+    const bag::RecordSummary s = bag::record(o, g_stop, err);
+    char line[256];
+    std::snprintf(line, sizeof line, "recorded %llu messages, %.2f MB in %.1f s, lost %llu, into", static_cast<unsigned long long>(s.messages),
+                  static_cast<double>(s.bytes) / 1e6, s.seconds, static_cast<unsigned long long>(s.lost));
+    out << line;
+    for (const auto& f : s.files) out << ' ' << f;
+    out << '\n';
+    for (const auto& t : s.topics)
+      out << "  " << t.topic << "  " << t.type << "  " << t.messages << " msgs  " << t.bytes << " B  lost " << t.lost << '\n';
+    return 0;
+  });
+}
+
+int replay_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  return guarded(err, "replay", [&] {
+    bag::ReplayOptions o;
+    o.dds = dds_defaults();
+    for (std::size_t i = 0; i < args.size(); ++i) {
+      const std::string& a = args[i];
+      if (a == "--loop") {
+        o.loop = true;
+        continue;
+      }
+      if (a == "--no-keys") {
+        o.keys = false;
+        continue;
+      }
+      if (a.rfind("-", 0) != 0) {
+        DUET_THROW_UNLESS(ConfigError, o.file.empty(), "more than one FILE: '", o.file, "' and '", a, "'");
+        o.file = a;
+        continue;
+      }
+      DUET_THROW_UNLESS(ConfigError, i + 1 < args.size(), a, ": missing value");
+      const std::string& v = args[++i];
+      if (dds_flag(a, v, o.dds)) continue;
+      if (a == "--rate") o.rate = number(a, v);
+      else if (a == "--start-offset") o.start_offset_s = number(a, v);
+      else if (a == "--topics") {
+        for (std::size_t s = 0, e; s <= v.size(); s = e + 1) {
+          e = v.find(',', s);
+          if (e == std::string::npos) e = v.size();
+          if (e > s) o.topics.push_back(v.substr(s, e - s));
+        }
+      } else if (a == "--remap") o.remap.insert(bag::parse_remap(v));
+      else if (a == "--wait-for-readers") o.wait_for_readers_s = number(a, v);
+      else throw ConfigError("unknown option '" + a + "'");
+    }
+    DUET_THROW_UNLESS(ConfigError, !o.file.empty(), "missing FILE.mcap");
+    install_signals();
+    const bag::ReplaySummary s = bag::replay(o, g_stop, err);
+    char line[256];
+    std::snprintf(line, sizeof line, "replayed %llu messages in %.2f s (%llu failed); timing error p50 %.1f us, p99 %.1f us, max %.1f us\n",
+                  static_cast<unsigned long long>(s.published), s.seconds, static_cast<unsigned long long>(s.failed),
+                  s.timing_error_p50_us, s.timing_error_p99_us, s.timing_error_max_us);
+    out << line;
+    return s.failed == 0 ? 0 : 1;
+  });
+}
+
+int bag_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  return guarded(err, "bag", [&] {
+    DUET_THROW_UNLESS(ConfigError, args.size() >= 2, "expected info FILE | export FILE [--topics T,..] [-o OUT] | recover FILE [-o OUT]");
+    const std::string& verb = args[0];
+    const std::string& file = args[1];
+    std::string output;
+    std::vector<std::string> topics;
+    bag::WriterOptions w;
+    for (std::size_t i = 2; i < args.size(); ++i) {
+      DUET_THROW_UNLESS(ConfigError, i + 1 < args.size(), args[i], ": missing value");
+      const std::string& a = args[i];
+      const std::string& v = args[++i];
+      if (a == "-o" || a == "--output") output = v;
+      else if (a == "--topics") topics.push_back(v);
+      else if (a == "--compression") w.compression = bag::parse_compression(v);
+      else throw ConfigError("unknown option '" + a + "'");
+    }
+    if (verb == "info") {
+      bag::print_info(bag::bag_info(file), out);
+      return 0;
+    }
+    if (verb == "export") {
+      std::ofstream f;
+      if (!output.empty()) {
+        f.open(output);
+        DUET_THROW_UNLESS(ConfigError, f.good(), output, ": cannot write");
+      }
+      const std::uint64_t n = bag::export_jsonl(file, topics, output.empty() ? out : f);
+      err << "exported " << n << " messages\n";
+      return 0;
+    }
+    if (verb == "recover") {
+      if (output.empty()) {
+        output = file;
+        const auto dot = output.rfind(".mcap");
+        output = (dot == std::string::npos ? output : output.substr(0, dot)) + ".recovered.mcap";
+      }
+      const bag::RecoverResult r = bag::recover(file, output, w);
+      out << "recovered " << r.messages << " messages in " << r.input.chunks << " chunks from " << file
+          << (r.input.complete ? " (it was complete)" : " (read stopped " + r.input.stopped + ")") << " into " << output << '\n';
+      return 0;
+    }
+    throw ConfigError("unknown bag verb '" + verb + "' (expected info, export, recover)");
+  });
+}
+
+}  // namespace duet::cli
