@@ -60,7 +60,12 @@ void typed_to_serialized(Participant& pp, Participant& sp, const std::string& to
     ASSERT_TRUE(eventually([&] { return sub.take(got, &info); })) << topic << " sample " << s;
     std::vector<std::uint8_t> expected;
     cdr_encode(make(s), expected);
-    EXPECT_EQ(got.bytes, expected) << topic << " sample " << s;
+    // Cyclone DDS zeroes CDR padding, so its bytes are exactly cdr_encode's. Fast DDS 2.9 leaves padding bytes
+    // uninitialised (leftovers of earlier samples): equal sizes, and equal once re-encoded.
+    EXPECT_EQ(got.bytes.size(), expected.size()) << topic << " sample " << s;
+    if (pp.backend() == Backend::kCycloneDds) {
+      EXPECT_EQ(got.bytes, expected) << topic << " sample " << s;
+    }
     EXPECT_GT(info.source_timestamp_ns, 0);
     T back;
     EXPECT_EQ(cdr_decode(got.bytes.data(), got.bytes.size(), back), "");

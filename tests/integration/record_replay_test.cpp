@@ -1,0 +1,313 @@
+// SPDX-License-Identifier: Apache-2.0
+// `duet record` / `duet replay` / `duet bag` end to end, with real processes over DDS on loopback:
+//  - every sample a publisher sent is in the recording, bit-exact (publishers in their own processes, the
+//    recorder on the same or the other vendor);
+//  - the official MCAP reader (@mcap/core) reads the file and Foxglove's omgidl deserializer decodes every
+//    message to the values that were sent;
+//  - record → replay → record gives identical payloads, with inter-arrival times within a stated tolerance;
+//  - a recorder killed with kill -9 leaves a file readable up to its last chunk (≤ 1 s lost), `duet bag recover`
+//    completes it, and the official reader then reads it;
+//  - a running deployment (every component at 1 kHz) is recorded with 0 samples lost after discovery.
+// Domains 67-75.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "../../libs/middleware/test/canonical_samples.hpp"
+#include "duet/bag/mcap_reader.hpp"
+#include "duet/mw/cdr.hpp"
+#include "duet/mw/cdr_size.hpp"
+#include "duet/mw/introspection.hpp"
+#include "duet/testing/paths.hpp"
+#include "duet/testing/process.hpp"
+
+namespace {
+
+using duet::testing::binary_path;
+using duet::testing::ChildProcess;
+using duet::testing::run_process;
+using duet::testing::source_path;
+
+std::string temp_dir(const std::string& name) {
+  const auto d = std::filesystem::temp_directory_path() / ("duet_rr_" + name + "_" + std::to_string(getpid()));
+  std::filesystem::create_directories(d);
+  return d.string();
+}
+
+std::vector<std::string> peer_pub(const std::string& backend, int domain, const std::string& topic, const std::string& type,
+                                  int count, int period_us) {
+  return {binary_path("libs/middleware/duet_mw_peer"), "pub", "--backend", backend, "--domain", std::to_string(domain),
+          "--topic", topic, "--type", type, "--count", std::to_string(count), "--period-us", std::to_string(period_us),
+          "--qos", "reliable", "--start-on-signal", "1", "--interface", "lo", "--timeout-s", "60"};
+}
+
+std::vector<std::string> record_cmd(const std::string& backend, int domain, const std::string& file,
+                                    std::vector<std::string> extra = {}, bool loopback = true) {
+  std::vector<std::string> v = {binary_path("tools/duet/duet"), "record", "-a", "-o", file, "--backend", backend,
+                                "--domain", std::to_string(domain), "--status-period", "0.5"};
+  if (loopback) v.insert(v.end(), {"--interface", "lo"});
+  v.insert(v.end(), extra.begin(), extra.end());
+  return v;
+}
+
+struct Recorded {
+  std::string topic;
+  std::uint64_t log_time;
+  std::vector<std::uint8_t> bytes;
+};
+
+std::vector<Recorded> read_all(const std::string& file, duet::bag::ScanResult* result = nullptr) {
+  std::map<std::uint16_t, std::string> topics;
+  std::vector<Recorded> v;
+  const auto r = duet::bag::scan_mcap(file, {nullptr, [&](const duet::bag::Channel& c) { topics[c.id] = c.topic; },
+                                             [&](const duet::bag::Message& m) {
+                                               v.push_back({topics[m.channel_id], m.log_time,
+                                                            std::vector<std::uint8_t>(m.data, m.data + m.size)});
+                                               return true;
+                                             }});
+  if (result) *result = r;
+  return v;
+}
+
+// Dump of the canonical sample of `topic`'s type for the sample's own Header.seq, and of the recorded bytes.
+template <typename T>
+void expect_canonical(const std::vector<Recorded>& all, const std::string& topic, T (*make)(std::uint64_t), int count) {
+  std::map<std::uint64_t, int> seen;
+  for (const Recorded& r : all) {
+    if (r.topic != topic) continue;
+    T v;
+    ASSERT_EQ(duet::mw::cdr_decode(r.bytes.data(), r.bytes.size(), v), "") << topic;
+    // Values, bit for bit. (Not the raw bytes: Fast DDS 2.9 leaves CDR padding bytes uninitialised — they carry
+    // leftovers of earlier samples — so only Cyclone's bytes equal cdr_encode's zero-padded ones.)
+    ASSERT_EQ(duet::mw::dump(v), duet::mw::dump(make(v.header.seq))) << topic << " seq " << v.header.seq;
+    ++seen[v.header.seq];
+  }
+  EXPECT_EQ(seen.size(), static_cast<std::size_t>(count)) << topic;
+  for (int s = 1; s <= count; ++s) EXPECT_EQ(seen[static_cast<std::uint64_t>(s)], 1) << topic << " seq " << s;
+}
+
+// The bytes re-encoded by Duet's codec: the same values with zero padding.
+std::vector<std::uint8_t> canonical(const std::vector<std::uint8_t>& bytes, const std::string& topic) {
+  std::vector<std::uint8_t> out;
+  duet::mw::with_type(topic == "duet/test/rr_state" ? duet::mw::TypeId::kKinematicState : duet::mw::TypeId::kTaskStatus,
+                      [&]<typename T>() {
+                        T v;
+                        if (duet::mw::cdr_decode(bytes.data(), bytes.size(), v).empty()) duet::mw::cdr_encode(v, out);
+                      });
+  return out;
+}
+
+struct Case {
+  const char* name;
+  const char* publisher;  // vendor of the publishers
+  const char* recorder;   // vendor of the recorder (and of the replay)
+  int domain;
+};
+
+class RecordReplay : public ::testing::TestWithParam<Case> {};
+
+// Records two publishers (2 kHz states, 200 Hz task status) and returns the file.
+std::string record_canonical(const Case& c, const std::string& dir, const std::string& name) {
+  const std::string file = dir + "/" + name + ".mcap";
+  ChildProcess rec(record_cmd(c.recorder, c.domain, file));
+  ChildProcess a(peer_pub(c.publisher, c.domain, "duet/test/rr_state", "KinematicState", 4000, 500));
+  ChildProcess b(peer_pub(c.publisher, c.domain, "duet/test/rr_status", "TaskStatus", 400, 5000));
+  EXPECT_TRUE(a.wait_for_output("MATCHED", 30)) << a.output();
+  EXPECT_TRUE(b.wait_for_output("MATCHED", 30)) << b.output();
+  EXPECT_TRUE(rec.wait_for_output("record: matched duet/test/rr_state", 30)) << rec.output();
+  EXPECT_TRUE(rec.wait_for_output("record: matched duet/test/rr_status", 30)) << rec.output();
+  a.send_signal(SIGUSR1);
+  b.send_signal(SIGUSR1);
+  EXPECT_TRUE(a.wait_for_output("SENT", 60)) << a.output();
+  EXPECT_TRUE(b.wait_for_output("SENT", 60)) << b.output();
+  // Everything sent is acknowledged (reliable) once the recorder's status shows it: wait for the count.
+  EXPECT_TRUE(rec.wait_for_output("duet/test/rr_state 4000 msgs", 30)) << rec.output().substr(rec.output().size() > 3000 ? rec.output().size() - 3000 : 0);
+  EXPECT_TRUE(rec.wait_for_output("duet/test/rr_status 400 msgs", 30)) << rec.output();
+  rec.send_signal(SIGINT);
+  EXPECT_EQ(rec.wait(30), 0) << rec.output();
+  EXPECT_NE(rec.output().find("lost 0"), std::string::npos) << rec.output();
+  return file;
+}
+
+TEST_P(RecordReplay, EverySampleIsRecordedBitExactlyAndFoxgloveDecodesThem) {
+  const Case c = GetParam();
+  const std::string dir = temp_dir(c.name);
+  const std::string file = record_canonical(c, dir, "first");
+  duet::bag::ScanResult scan;
+  const auto all = read_all(file, &scan);
+  EXPECT_TRUE(scan.complete) << scan.stopped;
+  expect_canonical(all, "duet/test/rr_state", duet::mw::test::kinematic_state, 4000);
+  expect_canonical(all, "duet/test/rr_status", duet::mw::test::task_status, 400);
+
+  // The official reader and decoder: same values, message by message.
+  const auto js = run_process({"node", source_path("tests/js/verify_mcap.mjs"), file}, "", 120);
+  ASSERT_EQ(js.exit_code, 0) << js.err.substr(0, 2000);
+  std::istringstream lines(js.out);
+  std::string line;
+  std::size_t i = 0, checked = 0;
+  while (std::getline(lines, line)) {
+    ASSERT_LT(i, all.size());
+    const auto tab = line.find('\t');
+    ASSERT_NE(tab, std::string::npos);
+    EXPECT_EQ(line.substr(0, tab), all[i].topic);
+    duet::mw::TypeId id = all[i].topic == "duet/test/rr_state" ? duet::mw::TypeId::kKinematicState : duet::mw::TypeId::kTaskStatus;
+    duet::mw::with_type(id, [&]<typename T>() {
+      T v;
+      ASSERT_EQ(duet::mw::cdr_decode(all[i].bytes.data(), all[i].bytes.size(), v), "");
+      ASSERT_EQ(line.substr(tab + 1), duet::mw::dump(v)) << "message " << i;
+    });
+    ++i, ++checked;
+  }
+  EXPECT_EQ(checked, all.size());
+
+  // `duet bag info` and `export` agree with the file.
+  const auto info = run_process({binary_path("tools/duet/duet"), "bag", "info", file});
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_NE(info.out.find("complete, indexed"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("duet/test/rr_state"), std::string::npos) << info.out;
+  const auto exp = run_process({binary_path("tools/duet/duet"), "bag", "export", file, "--topics", "duet/test/rr_status"});
+  ASSERT_EQ(exp.exit_code, 0) << exp.err;
+  EXPECT_EQ(std::count(exp.out.begin(), exp.out.end(), '\n'), 400);
+  EXPECT_NE(exp.out.find("\"phase\":"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_P(RecordReplay, ReplayOfARecordingRecordsToIdenticalPayloadsOnTime) {
+  const Case c = GetParam();
+  const std::string dir = temp_dir(std::string(c.name) + "_replay");
+  const std::string first = record_canonical(c, dir, "first");
+  const std::string second = dir + "/second.mcap";
+  // Replay on the recorder's vendor into a recorder on the publishers' vendor, on another domain.
+  ChildProcess rec(record_cmd(c.publisher, c.domain + 4, second));
+  const auto rep = run_process({binary_path("tools/duet/duet"), "replay", first, "--backend", c.recorder, "--domain",
+                                std::to_string(c.domain + 4), "--interface", "lo", "--wait-for-readers", "20", "--no-keys"},
+                               "", 120);
+  ASSERT_EQ(rep.exit_code, 0) << rep.out << rep.err;
+  EXPECT_NE(rep.out.find("replayed 4400 messages"), std::string::npos) << rep.out;
+  EXPECT_TRUE(rec.wait_for_output("duet/test/rr_state 4000 msgs", 30)) << rec.output();
+  EXPECT_TRUE(rec.wait_for_output("duet/test/rr_status 400 msgs", 30)) << rec.output();
+  rec.send_signal(SIGINT);
+  ASSERT_EQ(rec.wait(30), 0) << rec.output();
+  const auto a = read_all(first), b = read_all(second);
+  for (const char* topic : {"duet/test/rr_state", "duet/test/rr_status"}) {
+    std::vector<const Recorded*> x, y;
+    for (const auto& r : a) if (r.topic == topic) x.push_back(&r);
+    for (const auto& r : b) if (r.topic == topic) y.push_back(&r);
+    ASSERT_EQ(x.size(), y.size()) << topic;
+    std::vector<double> err_ms;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      // Fast DDS replays the recorded bytes as they are; Cyclone DDS 0.10 (no public raw write) re-encodes them,
+      // which zeroes padding that Fast DDS had left uninitialised: compare exactly, or modulo padding.
+      if (std::string(c.recorder) == "fastdds") ASSERT_EQ(x[i]->bytes, y[i]->bytes) << topic << " message " << i;
+      else ASSERT_EQ(canonical(x[i]->bytes, topic), y[i]->bytes) << topic << " message " << i;
+      if (i == 0) continue;
+      const double d1 = static_cast<double>(x[i]->log_time - x[i - 1]->log_time) * 1e-6;
+      const double d2 = static_cast<double>(y[i]->log_time - y[i - 1]->log_time) * 1e-6;
+      err_ms.push_back(std::abs(d2 - d1));
+    }
+    std::sort(err_ms.begin(), err_ms.end());
+    // Inter-arrival times of the re-recording against the recording: median within 0.5 ms, 99th percentile
+    // within 10 ms (both recordings' receive-time jitter counts; two recorders and a player share a 2-core
+    // machine with the other tests).
+    EXPECT_LT(err_ms[err_ms.size() / 2], 0.5) << topic;
+    EXPECT_LT(err_ms[err_ms.size() * 99 / 100], 10.0) << topic;
+    std::printf("%s %s: inter-arrival error p50 %.3f ms, p99 %.3f ms, max %.3f ms\n", c.name, topic, err_ms[err_ms.size() / 2],
+                err_ms[err_ms.size() * 99 / 100], err_ms.back());
+  }
+  std::filesystem::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, RecordReplay,
+                         ::testing::Values(Case{"fastdds_to_cyclonedds", "fastdds", "cyclonedds", 67},
+                                           Case{"cyclonedds_to_fastdds", "cyclonedds", "fastdds", 68}),
+                         [](const auto& i) { return std::string(i.param.name); });
+
+TEST(RecordCrash, KillDashNineLosesAtMostTheLastSecondAndRecoverCompletesTheFile) {
+  const std::string dir = temp_dir("crash");
+  const std::string file = dir + "/crash.mcap";
+  ChildProcess rec(record_cmd("cyclonedds", 73, file, {"--flush-period", "0.5"}));
+  ChildProcess pub({binary_path("libs/middleware/duet_mw_peer"), "pub", "--backend", "fastdds", "--domain", "73", "--topic",
+                    "duet/test/crash", "--type", "KinematicState", "--count", "1000000", "--period-us", "1000", "--qos",
+                    "reliable", "--interface", "lo", "--timeout-s", "60"});
+  ASSERT_TRUE(rec.wait_for_output("record: matched duet/test/crash", 30)) << rec.output();
+  ASSERT_TRUE(rec.wait_for_output("duet/test/crash 2", 30)) << rec.output();  // ≥ 2000 messages in its status
+  rec.send_signal(SIGKILL);
+  const auto killed_at = std::chrono::system_clock::now();
+  rec.wait(10);
+  duet::bag::ScanResult scan;
+  const auto got = read_all(file, &scan);
+  EXPECT_FALSE(scan.complete);
+  ASSERT_GT(got.size(), 500u) << scan.stopped;
+  const auto killed_ns = static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(killed_at.time_since_epoch()).count());
+  EXPECT_LT(static_cast<double>(killed_ns - got.back().log_time) * 1e-9, 1.0) << "more than the last second was lost";
+  // Messages are consecutive from the first: nothing inside the readable part is missing.
+  for (std::size_t i = 1; i < got.size(); ++i) {
+    std::uint64_t s0, s1;
+    duet::mw::KinematicState a, b;
+    ASSERT_EQ(duet::mw::cdr_decode(got[i - 1].bytes.data(), got[i - 1].bytes.size(), a), "");
+    ASSERT_EQ(duet::mw::cdr_decode(got[i].bytes.data(), got[i].bytes.size(), b), "");
+    s0 = a.header.seq, s1 = b.header.seq;
+    ASSERT_EQ(s1, s0 + 1) << "message " << i;
+  }
+  const auto info = run_process({binary_path("tools/duet/duet"), "bag", "info", file});
+  EXPECT_NE(info.out.find("INCOMPLETE"), std::string::npos) << info.out;
+  const std::string fixed = dir + "/fixed.mcap";
+  const auto r = run_process({binary_path("tools/duet/duet"), "bag", "recover", file, "-o", fixed});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("recovered " + std::to_string(got.size()) + " messages"), std::string::npos) << r.out;
+  duet::bag::ScanResult scan2;
+  EXPECT_EQ(read_all(fixed, &scan2).size(), got.size());
+  EXPECT_TRUE(scan2.complete);
+  const auto js = run_process({"node", source_path("tests/js/verify_mcap.mjs"), fixed}, "", 120);
+  EXPECT_EQ(js.exit_code, 0) << js.err.substr(0, 2000);
+  EXPECT_EQ(static_cast<std::size_t>(std::count(js.out.begin(), js.out.end(), '\n')), got.size());
+  // The unfinished file is refused by the indexed reader — what recover is for.
+  EXPECT_NE(run_process({"node", source_path("tests/js/verify_mcap.mjs"), file}, "", 60).exit_code, 0);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(RecordDeployment, EveryComponentAtFullRateIsRecordedWithoutLoss) {
+  const std::string dir = temp_dir("deployment");
+  const std::string file = dir + "/assist.mcap";
+  ChildProcess rec(record_cmd("fastdds", 74, file, {"--compression", "lz4"}, false));  // components use the default interface
+  std::ifstream in(source_path("deployments/assist_components.yaml"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto d = text.find("domain: ");
+  ASSERT_NE(d, std::string::npos);
+  text.replace(d, text.find_first_of(",}", d) - d, "domain: 74");
+  std::size_t at;
+  while ((at = text.find("../config/")) != std::string::npos) text.replace(at, 10, source_path("config/"));
+  std::ofstream(dir + "/deployment.yaml") << text;
+  const auto launch = run_process({binary_path("tools/duet/duet"), "launch", dir + "/deployment.yaml", "--all-hosts",
+                                   "--duration", "6"}, "", 120);
+  ASSERT_EQ(launch.exit_code, 0) << launch.out << launch.err;
+  rec.send_signal(SIGINT);
+  ASSERT_EQ(rec.wait(30), 0) << rec.output();
+  const auto info = run_process({binary_path("tools/duet/duet"), "bag", "info", file});
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  // Per topic: Header.seq has no gap from the first recorded sample on (samples published before the recorder
+  // had discovered a new writer are not "sent to" it; the first recorded seq shows how many).
+  std::map<std::string, std::vector<std::uint64_t>> seqs;
+  for (const Recorded& r : read_all(file)) {
+    if (r.topic.find("/state") == std::string::npos || r.topic.find("/human/") != std::string::npos) continue;  // KinematicState
+    duet::mw::KinematicState s;
+    ASSERT_EQ(duet::mw::cdr_decode(r.bytes.data(), r.bytes.size(), s), "") << r.topic;
+    seqs[r.topic].push_back(s.header.seq);
+  }
+  EXPECT_EQ(seqs.size(), 4u) << info.out;  // base, torso, two arms
+  for (const auto& [topic, v] : seqs) {
+    ASSERT_GT(v.size(), 3000u) << topic << " (1 kHz for ~6 s)\n" << info.out;
+    for (std::size_t i = 1; i < v.size(); ++i) ASSERT_EQ(v[i], v[i - 1] + 1) << topic << " at " << i;
+    std::printf("%s: %zu samples, seq %llu..%llu, 0 lost\n", topic.c_str(), v.size(), static_cast<unsigned long long>(v.front()),
+                static_cast<unsigned long long>(v.back()));
+  }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
