@@ -32,8 +32,8 @@ constexpr const char* kUsage =
 // the build tree (bench/), else on the PATH. Benchmarks are separate binaries so that `duet` itself does not
 // link the raw vendor baselines.
 int run_bench(const std::vector<std::string>& args) {
-  if (args.empty() || (args[0] != "latency" && args[0] != "kinematics" && args[0] != "components")) {
-    std::cerr << "duet bench: expected latency, kinematics or components\n";
+  if (args.empty() || (args[0] != "latency" && args[0] != "kinematics" && args[0] != "components" && args[0] != "record")) {
+    std::cerr << "duet bench: expected latency, kinematics, components or record\n";
     return 2;
   }
   const std::string exe = "duet_bench_" + args[0];

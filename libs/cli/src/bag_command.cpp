@@ -68,6 +68,7 @@ int record_command(const std::vector<std::string>& args, std::ostream& out, std:
   return guarded(err, "record", [&] {
     bag::RecordOptions o;
     o.dds = dds_defaults();
+    o.dds.socket_buffer_bytes = 4u << 20;  // bursts of 100k+ samples/s; the kernel caps it at net.core.rmem_max
     for (std::size_t i = 0; i < args.size(); ++i) {
       const std::string& a = args[i];
       if (a == "-a" || a == "--all") {
@@ -90,6 +91,7 @@ int record_command(const std::vector<std::string>& args, std::ostream& out, std:
       else if (a == "--split-duration") o.split_duration_s = number(a, v);
       else if (a == "--duration") o.duration_s = number(a, v);
       else if (a == "--status-period") o.status_period_s = number(a, v);
+      else if (a == "--socket-buffer") o.dds.socket_buffer_bytes = static_cast<std::size_t>(number(a, v) * 1e6);
       else throw ConfigError("unknown option '" + a + "'");
     }
     install_signals();

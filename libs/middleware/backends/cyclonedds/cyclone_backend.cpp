@@ -168,6 +168,7 @@ class CycloneWriter final : public detail::WriterImpl {
     if (serialized_) decoded_ = holder_for(id);
   }
   ~CycloneWriter() override { dds_delete(writer_); }
+  void flush() override { dds_write_flush(writer_); }
   bool write(const void* value) override {
     if (serialized_) {
       // Cyclone 0.10 has no public call giving a writer's sertype (needed to wrap bytes in a serdata for
@@ -292,6 +293,15 @@ std::string config_xml(const ParticipantOptions& o) {
   else
     x += "<NetworkInterface name=\"" + o.interface + "\" multicast=\"true\"/>";
   x += "</Interfaces><AllowMulticast>true</AllowMulticast></General>";
+  if (o.socket_buffer_bytes > 0 || o.write_batch) {
+    x += "<Internal>";
+    if (o.socket_buffer_bytes > 0) {
+      const std::string n = std::to_string(o.socket_buffer_bytes) + "B";
+      x += "<SocketReceiveBufferSize min=\"" + n + "\"/><SocketSendBufferSize min=\"" + n + "\"/>";
+    }
+    if (o.write_batch) x += "<WriteBatch>true</WriteBatch>";
+    x += "</Internal>";
+  }
   // ParticipantIndex=auto gives well-known unicast ports, so Fast DDS peers find Cyclone at once
   // (DDS-NOTES.md §2); the peer list adds unicast discovery where multicast is filtered.
   x += "<Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>100</MaxAutoParticipantIndex><Peers>";

@@ -386,6 +386,13 @@ class FastParticipant final : public Participant {
       mc.port = static_cast<uint32_t>(7400 + 250 * o.domain);
       pq.wire_protocol().builtin.initialPeersList.push_back(mc);
     }
+    if (o.socket_buffer_bytes > 0) {
+      pq.transport().listen_socket_buffer_size = static_cast<uint32_t>(o.socket_buffer_bytes);
+      pq.transport().send_socket_buffer_size = static_cast<uint32_t>(o.socket_buffer_bytes);
+      for (auto& t : pq.transport().user_transports)
+        if (auto* udp = dynamic_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(t.get()))
+          udp->receiveBufferSize = udp->sendBufferSize = static_cast<uint32_t>(o.socket_buffer_bytes);
+    }
     participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
         static_cast<fdds::DomainId_t>(o.domain), pq, &discovery_, fdds::StatusMask::none());
     if (!participant_) throw MiddlewareError("fastdds: create_participant(domain " + std::to_string(o.domain) + ") failed");

@@ -36,6 +36,12 @@ struct ParticipantOptions {
   std::string interface;
   /// Unicast peers (IP addresses) in addition to multicast discovery.
   std::vector<std::string> peers;
+  /// UDP socket send/receive buffer size to ask the kernel for (0 = the vendor's default). A recorder of
+  /// 100k+ samples/s needs megabytes; the kernel caps it at net.core.rmem_max / wmem_max.
+  std::size_t socket_buffer_bytes{0};
+  /// Cyclone DDS: pack several samples into one UDP datagram (Internal/WriteBatch) — for high-rate publishers of
+  /// small samples, at the cost of a little latency. Fast DDS: no equivalent, ignored.
+  bool write_batch{false};
 };
 
 struct WriterStatus {
@@ -80,6 +86,7 @@ class WriterImpl {
   virtual ~WriterImpl() = default;
   virtual bool write(const void* sample) = 0;  ///< false on a vendor error (counted)
   virtual WriterStatus status() = 0;
+  virtual void flush() {}  ///< sends what write batching still holds (Cyclone WriteBatch)
 };
 class ReaderImpl {
  public:
@@ -120,6 +127,8 @@ class Publisher {
       : impl_(p.create_writer(TypeTraits<T>::id, topic, qos)), topic_(topic) {}
   bool publish(const T& sample) { return impl_->write(&sample); }
   WriterStatus status() { return impl_->status(); }
+  /// With write batching (ParticipantOptions::write_batch): send the samples still held back.
+  void flush() { impl_->flush(); }
   const std::string& topic() const { return topic_; }
 
  private:
