@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -82,6 +83,20 @@ int main(int argc, char** argv) {
                                                                                       duet::mw::command_qos()));
   }
   std::vector<double> compute_us;
+  // End-to-end: an arm's state stamp → the command computed from it arriving here (a reader beside the arm, on
+  // its DDS path), timestamped in the middleware's listener thread.
+  std::mutex e2e_mutex;
+  std::vector<double> e2e_us;
+  std::unique_ptr<duet::mw::Subscriber<duet::mw::JointVelocityCommand>> arm_cmd;
+  if (!planner.empty()) {
+    arm_cmd = std::make_unique<duet::mw::Subscriber<duet::mw::JointVelocityCommand>>(*p, "duet/assist/arm_left/command",
+                                                                                      duet::mw::command_qos());
+    arm_cmd->on_sample([&](const duet::mw::JointVelocityCommand& c) {
+      const auto now = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+      std::lock_guard<std::mutex> l(e2e_mutex);
+      if (c.header.stamp_ns > 0) e2e_us.push_back(static_cast<double>(now - c.header.stamp_ns) / 1e3);
+    });
+  }
   duet::mw::TaskStatus ts;
   std::vector<pid_t> pids;
   for (const Proc& pr : procs) pids.push_back(spawn({pr.exe, pr.config}, env));
@@ -104,6 +119,7 @@ int main(int argc, char** argv) {
         if (ts.state == "running" && std::chrono::steady_clock::now() > count_from) compute_us.push_back(ts.compute_time_us);
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
+  arm_cmd.reset();
   for (pid_t pid : pids) kill(pid, SIGTERM);
   for (pid_t pid : pids) waitpid(pid, nullptr, 0);
   std::printf("\nComponents at 1 kHz (%s, %s), loop statistics over each component's last 4096 periods; µs\n", set.c_str(), backend.c_str());
@@ -120,6 +136,13 @@ int main(int argc, char** argv) {
     const auto pct = [&](double q) { return compute_us[std::min(compute_us.size() - 1, static_cast<std::size_t>(q * static_cast<double>(compute_us.size())))]; };
     std::printf("planner compute per cycle (17-DOF: blocks from the messages, compose, CDTS, primitives, 2-level DLS; no DDS I/O): p50 %.1f us, p99 %.1f us, max %.1f us (%zu samples)\n",
                 pct(0.5), pct(0.99), compute_us.back(), compute_us.size());
+  }
+  if (e2e_us.size() > 100) {
+    e2e_us.erase(e2e_us.begin(), e2e_us.begin() + static_cast<std::ptrdiff_t>(e2e_us.size() / 10));  // start-up, in time order
+    std::sort(e2e_us.begin(), e2e_us.end());
+    const auto pct = [&](double q) { return e2e_us[std::min(e2e_us.size() - 1, static_cast<std::size_t>(q * static_cast<double>(e2e_us.size())))]; };
+    std::printf("end to end, arm_left state stamp -> its command received (state -> planner -> command, incl. waiting for the planner's next cycle): p50 %.0f us, p99 %.0f us, max %.0f us (%zu commands)\n",
+                pct(0.5), pct(0.99), e2e_us.back(), e2e_us.size());
   }
   return 0;
 }

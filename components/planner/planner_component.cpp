@@ -422,7 +422,9 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
     // 5. Commands.
     for (Slot& s : slots) {
       mw::JointVelocityCommand c;
-      c.header.stamp_ns = now;
+      // The stamp of the state this command was computed from (the subsystem measures state → command latency
+      // from it); validity is counted from now.
+      c.header.stamp_ns = s.msg.header.stamp_ns;
       c.header.seq = st.header.seq;
       c.target = s.instance;
       c.qdot.assign(r.dq.data() + s.column, r.dq.data() + s.column + s.dof);
