@@ -58,6 +58,16 @@ struct FrameSource {
   }
 };
 
+// A primitive with everything parsed once (the loop must not parse configuration at 1 kHz).
+struct PrimitivePlan {
+  ctrl::PrimitiveKind kind{ctrl::PrimitiveKind::kDualPosition};
+  int variable{-1};  // slot index, or kRelative / kAbsolute
+  dq::DualQuaternion target, motion, offset;
+  Part part{Part::kHand};
+  int frame{-1};     // index in `frames` for a `from` reference
+};
+constexpr int kRelative = -1, kAbsolute = -2;
+
 struct Slot {
   std::string instance;
   int parent{-1};
@@ -192,6 +202,24 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
             *participant, "duet/" + pc.robot_name() + "/" + f.instance + "/state",
             mw::Qos{mw::Reliability::kBestEffort, mw::Durability::kVolatile, 1, 0, 0});
       }
+  std::vector<std::vector<PrimitivePlan>> plans;  // per phase, primitives in level order
+  for (const auto& ph : setup.task.phases()) {
+    auto& v = plans.emplace_back();
+    for (const auto& l : ph.levels())
+      for (const auto& p : l.primitives()) {
+        PrimitivePlan pp;
+        pp.kind = kind_of(p.kind(), "primitive");
+        pp.variable = p.variable() == "relative" ? kRelative : p.variable() == "absolute" ? kAbsolute : index.at(p.variable());
+        pp.target = kin::frame_from_config(p.target(), setup.origin, "target");
+        pp.motion = kin::frame_from_config(p.motion(), setup.origin, "motion");
+        if (p.has_from()) {
+          pp.offset = kin::frame_from_config(p.from().offset(), setup.origin, "from.offset");
+          pp.part = part_of(p.from().part(), "from.part");
+          pp.frame = frame_index.at(p.from().instance());
+        }
+        v.push_back(pp);
+      }
+  }
   mw::Publisher<mw::TaskStatus> status_pub(*participant, "duet/" + pc.robot_name() + "/" + me + "/status", mw::command_qos());
   rt::HealthReporter health(*participant, "duet/" + pc.robot_name() + "/" + me + "/health", me, "planner", pc.rate_hz());
   const auto path_of = [&](int i) {  // indices from the world to subsystem i
@@ -344,28 +372,29 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
     for (const auto& l : ph.levels()) {
       prims.clear();
       for (const auto& p : l.primitives()) {
+        const PrimitivePlan& pp = plans[phase][k];
         dq::DualQuaternion x;
         Jacobian8 J;
-        variable(p.variable(), x, J);
-        const ctrl::PrimitiveKind kind = kind_of(p.kind(), "primitive");
+        if (pp.variable == kRelative) x = cdts.x_r, J = cdts.J_r;
+        else if (pp.variable == kAbsolute) x = cdts.x_a, J = cdts.J_a;
+        else pose_of(pp.variable, x, J);
+        const ctrl::PrimitiveKind kind = pp.kind;
         dq::DualQuaternion xd;
         ctrl::VectorXt feedforward;
-        if (p.target_size()) xd = kin::frame_from_config(p.target(), setup.origin, "target");
-        else if (p.motion_size()) xd = dq::dec_mul(x0[k], kin::frame_from_config(p.motion(), setup.origin, "motion"));
-        else if (p.has_from()) {
-          const FrameSource& f = frames[static_cast<std::size_t>(frame_index.at(p.from().instance()))];
-          const Part part = part_of(p.from().part(), "from.part");
-          const dq::DualQuaternion offset = kin::frame_from_config(p.from().offset(), setup.origin, "from.offset");
+        if (p.target_size()) xd = pp.target;
+        else if (p.motion_size()) xd = dq::dec_mul(x0[k], pp.motion);
+        else if (pp.frame >= 0) {
+          const FrameSource& f = frames[static_cast<std::size_t>(pp.frame)];
           dq::DualQuaternion frame, before;
-          if (!FrameSource::part(f.msg, part, frame)) {
+          if (!FrameSource::part(f.msg, pp.part, frame)) {
             missing_part = p.from().instance() + "." + (p.from().part().empty() ? "hand" : p.from().part());
             frame = dq::DualQuaternion::identity();
           }
-          xd = frame * offset;
+          xd = frame * pp.offset;
           // u̇_d from the last two frame samples, by their source stamps (held between tracker samples).
           const double dt = static_cast<double>(f.msg.header.stamp_ns - f.prev.header.stamp_ns) * 1e-9;
-          if (p.feedforward() && f.have_prev && dt > 0 && dt <= 1.0 && FrameSource::part(f.prev, part, before))
-            feedforward = (ctrl::primitive_value(kind, xd) - ctrl::primitive_value(kind, before * offset)) / dt;
+          if (p.feedforward() && f.have_prev && dt > 0 && dt <= 1.0 && FrameSource::part(f.prev, pp.part, before))
+            feedforward = (ctrl::primitive_value(kind, xd) - ctrl::primitive_value(kind, before * pp.offset)) / dt;
         } else xd = x0[k];
         ++k;
         ctrl::Task t = ctrl::make_task(kind, x, J, xd, p.gain() > 0 ? p.gain() : 1.0);

@@ -30,6 +30,8 @@ int launch_command(const std::vector<std::string>& args, std::ostream& out, std:
   try {
     DUET_THROW_UNLESS(ConfigError, !args.empty(), "usage: duet launch FILE [--host NAME | --all-hosts] [--duration S]");
     launch::SupervisorOptions o;
+    int domain = -1;
+    std::string backend;
     for (std::size_t i = 1; i < args.size(); ++i) {
       const std::string& a = args[i];
       if (a == "--all-hosts") {
@@ -47,9 +49,13 @@ int launch_command(const std::vector<std::string>& args, std::ostream& out, std:
       else if (a == "--bin-dir") o.bin_dir = v;
       else if (a == "--max-restarts") o.max_restarts = static_cast<int>(number(a, v));
       else if (a == "--up-timeout") o.up_timeout_s = number(a, v);
-      else throw ConfigError("unknown option '" + a + "' (expected --host, --all-hosts, --duration, --bin-dir, --max-restarts)");
+      else if (a == "--domain") domain = static_cast<int>(number(a, v));
+      else if (a == "--backend") backend = v;
+      else throw ConfigError("unknown option '" + a + "' (expected --host, --all-hosts, --until-task-done, --duration, --bin-dir, "
+                             "--max-restarts, --up-timeout, --domain, --backend)");
     }
-    const launch::ResolvedDeployment d = launch::load_deployment(args[0]);
+    launch::ResolvedDeployment d = launch::load_deployment(args[0]);
+    launch::override_dds(d, domain, backend);
     std::signal(SIGINT, [](int) { g_stop = true; });
     std::signal(SIGTERM, [](int) { g_stop = true; });
     return launch::supervise(d, o, g_stop, out);

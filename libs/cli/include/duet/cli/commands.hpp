@@ -16,7 +16,8 @@ int kinematics_command(const std::vector<std::string>& args, std::istream& in, s
 /// [--peer IP] [--wait S] [--count N] [--duration S] [--json]`.
 int topic_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
-/// `duet launch FILE [--host NAME | --all-hosts] [--duration S] [--bin-dir DIR] [--max-restarts N]`.
+/// `duet launch FILE [--host NAME | --all-hosts] [--until-task-done] [--duration S] [--bin-dir DIR] [--max-restarts N]
+/// [--domain D] [--backend B]` (the last two override the deployment's, for tests and side-by-side runs).
 int launch_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 /// `duet deploy render FILE --out DIR [...]` and `duet deploy status FILE [--wait S]`.
 int deploy_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
