@@ -40,7 +40,7 @@ target_link_libraries(duet_bench_record PRIVATE duet::bag duet::mw duet::testing
 target_compile_definitions(duet_bench_record PRIVATE DUET_BINARY_DIR_FALLBACK="${PROJECT_BINARY_DIR}")
 duet_target_defaults(duet_bench_record)
 if(DUET_BUILD_TESTS)
-  add_test(NAME bench_record_smoke COMMAND duet_bench_record --seconds 0.5 --rates 2000 --backend cyclonedds --domain-base 75
+  add_test(NAME bench_record_smoke COMMAND duet_bench_record --seconds 0.5 --rates 2000 --backend cyclonedds --domain-base 78
            --out ${CMAKE_CURRENT_BINARY_DIR}/bench_record_smoke)
   set_tests_properties(bench_record_smoke PROPERTIES LABELS "bench;dds" TIMEOUT 300)
 endif()

@@ -28,7 +28,8 @@ using namespace duet;
 using Clock = std::chrono::steady_clock;
 int g_depth = 100000;  // publisher history (--depth)
 std::string g_interface = "lo";
-mw::Backend g_publisher = mw::Backend::kCycloneDds;  // --publisher-backend: the synthetic publisher's vendor  // --interface ("any" = the vendor's default transports, e.g. Fast DDS shared memory)
+mw::Backend g_publisher = mw::Backend::kCycloneDds;
+bool g_batch = true;  // Cyclone write batching in the synthetic publisher (off for the replay-timing source)  // --publisher-backend: the synthetic publisher's vendor  // --interface ("any" = the vendor's default transports, e.g. Fast DDS shared memory)
 
 std::string duet_binary() {
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe").parent_path();
@@ -79,7 +80,7 @@ Result run(mw::Backend backend, int domain, double rate, double seconds, const s
   po.domain = domain;
   po.interface = g_interface == "any" ? "" : g_interface;
   po.socket_buffer_bytes = 4u << 20;
-  po.write_batch = true;  // Cyclone: several samples per datagram (the synthetic publisher must outpace the recorder)
+  po.write_batch = g_batch;  // Cyclone: several samples per datagram (the synthetic publisher must outpace the recorder)
   auto p = mw::Participant::create(po);
   // Reliable, with a history deep enough (0.5 s at 200k/s) that a datagram dropped by a full socket buffer can
   // still be repaired: loss then means the recorder did not keep up.
@@ -187,9 +188,11 @@ int main(int argc, char** argv) {
   // schedule is what is measured).
   {
     const std::string file = out + "/replay_source.mcap";
-    const Result r = run(backends.front(), domain, 1000, seconds, file, state_msg);
+    g_batch = false;  // batching would bunch the 1 kHz samples into bursts, and the recording would keep them
+    // Another domain: Cyclone DDS fixes a domain's configuration (batching) when a process first creates it.
+    const Result r = run(backends.front(), domain + 1, 1000, seconds, file, state_msg);
     const auto rep = testing::run_process({duet_binary(), "replay", file, "--backend", mw::backend_name(backends.front()),
-                                           "--domain", std::to_string(domain), "--interface", "lo", "--wait-for-readers", "0",
+                                           "--domain", std::to_string(domain + 1), "--interface", "lo", "--wait-for-readers", "0",
                                            "--no-keys"},
                                           "", 120);
     std::printf("\nreplay of %llu messages at 1 kHz, rate 1 (%s): %s", static_cast<unsigned long long>(r.recorded),

@@ -2,6 +2,7 @@
 #include "duet/bag/player.hpp"
 
 #include <poll.h>
+#include <sys/prctl.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -19,6 +20,8 @@ namespace duet::bag {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+// Sleep until this long before a message's time, then spin: wake-ups on a VM come 100-300 µs late.
+constexpr int kSpinUs = 400;
 
 // Raw, non-blocking keys for the lifetime of the object when stdin is a terminal.
 class Keys {
@@ -109,6 +112,8 @@ ReplaySummary replay(const ReplayOptions& o, const std::atomic<bool>& stop, std:
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   status << "replay: " << outs.size() << " topic(s) from " << o.file << " at rate " << o.rate << (o.loop ? ", looping" : "") << '\n';
 
+  // Wake-ups as close to the schedule as the kernel allows (the default timer slack is 50 µs).
+  ::prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
   Keys keys(o.keys);
   if (keys.active()) status << "replay: keys — space pause/resume, s step (paused), q quit\n";
   ReplaySummary sum;
@@ -128,7 +133,7 @@ ReplaySummary replay(const ReplayOptions& o, const std::atomic<bool>& stop, std:
                          const auto target = start + std::chrono::nanoseconds(static_cast<std::int64_t>(
                                                          static_cast<double>(m.log_time - base) / o.rate));
                          bool step = false;
-                         for (;;) {  // keys, pause, then sleep to the target (the last 200 µs spinning)
+                         for (;;) {  // keys, pause, then sleep to the target (the last kSpinUs spinning)
                            const int k = keys.poll(0);
                            if (k == ' ') {
                              paused = !paused;
@@ -149,7 +154,7 @@ ReplaySummary replay(const ReplayOptions& o, const std::atomic<bool>& stop, std:
                            break;
                          }
                          if (!step) {
-                           const auto t_sleep = target - std::chrono::microseconds(200);
+                           const auto t_sleep = target - std::chrono::microseconds(kSpinUs);
                            if (Clock::now() < t_sleep) std::this_thread::sleep_until(t_sleep);
                            while (Clock::now() < target) {
                            }
