@@ -220,6 +220,12 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
         v.push_back(pp);
       }
   }
+  std::vector<std::vector<bool>> needs_frame;  // per phase, per frame source
+  for (const auto& v : plans) {
+    auto& n = needs_frame.emplace_back(frames.size(), false);
+    for (const PrimitivePlan& pp : v)
+      if (pp.frame >= 0) n[static_cast<std::size_t>(pp.frame)] = true;
+  }
   mw::Publisher<mw::TaskStatus> status_pub(*participant, "duet/" + pc.robot_name() + "/" + me + "/status", mw::command_qos());
   rt::HealthReporter health(*participant, "duet/" + pc.robot_name() + "/" + me + "/health", me, "planner", pc.rate_hz());
   const auto path_of = [&](int i) {  // indices from the world to subsystem i
@@ -269,7 +275,9 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
         f.have = true;
         f.received_mono = wake;
       }
-      if (!f.have || static_cast<double>(wake - f.received_mono) * 1e-9 > pc.frame_stale_s()) {
+      // Only a phase that references the frame needs it fresh (filling the glass does not need the person).
+      const bool needed = phase < needs_frame.size() && needs_frame[phase][static_cast<std::size_t>(&f - frames.data())];
+      if (needed && (!f.have || static_cast<double>(wake - f.received_mono) * 1e-9 > pc.frame_stale_s())) {
         if (stale.empty()) stale = f.instance;
       }
     }

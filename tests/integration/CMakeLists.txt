@@ -14,5 +14,5 @@ duet_add_test(NAME multihost_test SRCS multihost_test.cpp DEPS duet::testing TIM
 add_dependencies(multihost_test duet duet_netns_probe duet_arm duet_base_odometry duet_human_perception duet_planner)
 set_tests_properties(multihost_test PROPERTIES LABELS "dds;netns;launch")
 duet_add_test(NAME record_replay_test SRCS record_replay_test.cpp DEPS duet::bag duet::mw duet::testing TIMEOUT 900)
-add_dependencies(record_replay_test duet duet_mw_peer duet_arm duet_base_odometry)
+add_dependencies(record_replay_test duet duet_mw_peer duet_arm duet_base_odometry duet_human_perception duet_planner)
 set_tests_properties(record_replay_test PROPERTIES LABELS "dds;bag")

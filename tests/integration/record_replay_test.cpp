@@ -7,8 +7,9 @@
 //  - record → replay → record gives identical payloads, with inter-arrival times within a stated tolerance;
 //  - a recorder killed with kill -9 leaves a file readable up to its last chunk (≤ 1 s lost), `duet bag recover`
 //    completes it, and the official reader then reads it;
-//  - a running deployment (every component at 1 kHz) is recorded with 0 samples lost after discovery.
-// Domains 67-75.
+//  - a running deployment (every component at 1 kHz) is recorded with 0 samples lost after discovery;
+//  - a replayed topic stands in for a live component: a recorded person drives the mobile_pouring planner.
+// Domains 67-74.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -307,6 +308,54 @@ TEST(RecordDeployment, EveryComponentAtFullRateIsRecordedWithoutLoss) {
     std::printf("%s: %zu samples, seq %llu..%llu, 0 lost\n", topic.c_str(), v.size(), static_cast<unsigned long long>(v.front()),
                 static_cast<unsigned long long>(v.back()));
   }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+
+namespace {
+
+// A recorded topic stands in for a live component: the person of a recorded session (the human component's
+// state, 20 s) drives the mobile_pouring planner, whose deployment here has no human component at all.
+TEST(ReplayStandsIn, RecordedPersonDrivesThePlannerOfTheMobilePouringTask) {
+  const std::string dir = temp_dir("standin");
+  const std::string file = dir + "/person.mcap";
+  {
+    ChildProcess rec({binary_path("tools/duet/duet"), "record", "-o", file, "duet/chapter4/human/state", "--backend",
+                      "cyclonedds", "--domain", "69", "--status-period", "0.5"});
+    setenv("DUET_DOMAIN", "69", 1);
+    setenv("DUET_DDS", "fastdds", 1);
+    ChildProcess human({binary_path("components/human_perception/duet_human_perception"),
+                        source_path("config/components/mobile_pouring/human.yaml")});
+    unsetenv("DUET_DOMAIN");
+    unsetenv("DUET_DDS");
+    ASSERT_TRUE(rec.wait_for_output("record: matched duet/chapter4/human/state", 30)) << rec.output();
+    // 20 s of the person: standing, stepping back 0.85 m from 6 s on, standing again (10 Hz tracker).
+    ASSERT_TRUE(rec.wait_for_output("duet/chapter4/human/state 200 msgs", 40)) << rec.output();
+    rec.send_signal(SIGINT);
+    ASSERT_EQ(rec.wait(30), 0) << rec.output();
+  }
+  // The deployment without its human component.
+  std::ifstream in(source_path("deployments/mobile_pouring.yaml"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()), kept;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find("kind: human_perception") != std::string::npos) continue;
+    const auto h = line.find(", human]");
+    if (h != std::string::npos) line.replace(h, 8, "]");
+    kept += line + "\n";
+  }
+  std::size_t at;
+  while ((at = kept.find("../config/")) != std::string::npos) kept.replace(at, 10, source_path("config/"));
+  std::ofstream(dir + "/no_human.yaml") << kept;
+  ChildProcess launch({binary_path("tools/duet/duet"), "launch", dir + "/no_human.yaml", "--all-hosts", "--until-task-done",
+                       "--domain", "70"});
+  ASSERT_TRUE(launch.wait_for_output("frame of 'human' is missing", 60)) << launch.output();  // waiting for the person
+  ChildProcess replay({binary_path("tools/duet/duet"), "replay", file, "--backend", "fastdds", "--domain", "70", "--no-keys"});
+  EXPECT_EQ(launch.wait(120), 0) << launch.output();
+  EXPECT_NE(launch.output().find("phase 'reaching' done"), std::string::npos) << launch.output();
+  EXPECT_NE(launch.output().find("task done"), std::string::npos) << launch.output();
+  EXPECT_EQ(replay.wait(60), 0) << replay.output();
   std::filesystem::remove_all(dir);
 }
 
