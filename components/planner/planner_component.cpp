@@ -31,6 +31,25 @@ ctrl::PrimitiveKind kind_of(const std::string& k, const std::string& where) {
   throw ConfigError(where + ".kind: '" + k + "', expected dual_position, orientation, position or distance");
 }
 
+// "instance:index" → (subsystem index, joint index).
+std::pair<int, int> held_joint(const std::string& h, const std::map<std::string, int>& index, const std::string& where) {
+  const auto colon = h.rfind(':');
+  int joint = -1;
+  if (colon != std::string::npos && colon + 1 < h.size()) {
+    try {
+      std::size_t used = 0;
+      joint = std::stoi(h.substr(colon + 1), &used);
+      if (used != h.size() - colon - 1) joint = -1;
+    } catch (const std::exception&) {
+      joint = -1;
+    }
+  }
+  const auto it = colon == std::string::npos ? index.end() : index.find(h.substr(0, colon));
+  if (it == index.end() || joint < 0)
+    throw ConfigError(where + ": '" + h + "', expected SUBSYSTEM:JOINT_INDEX with a subsystem of the chain (e.g. arm_left:5)");
+  return {it->second, joint};
+}
+
 enum class Part { kHand, kWrist, kElbow };
 Part part_of(const std::string& p, const std::string& where) {
   if (p.empty() || p == "hand") return Part::kHand;
@@ -143,6 +162,9 @@ PlannerSetup load_planner(const std::string& path) {
     DUET_THROW_UNLESS(ConfigError, phase.inverse().empty() || phase.inverse() == "pinv" || phase.inverse() == "dls", pw,
                       ".inverse: '", phase.inverse(), "', expected pinv or dls");
     for (const auto& m : phase.move()) DUET_THROW_UNLESS(ConfigError, index.count(m), pw, ".move: '", m, "' is not a subsystem");
+    for (const auto& h : phase.hold_joints()) held_joint(h, index, pw + ".hold_joints");
+    DUET_THROW_UNLESS(ConfigError, std::isfinite(phase.duration_s()) && phase.duration_s() >= 0, pw, ".duration_s: ",
+                      phase.duration_s(), ", expected >= 0 s");
     for (int l = 0; l < phase.levels_size(); ++l)
       for (int k = 0; k < phase.levels(l).primitives_size(); ++k) {
         const auto& prim = phase.levels(l).primitives(k);
@@ -373,6 +395,19 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
         mask.segment(s.column, s.dof).setOnes();
       }
     }
+    std::string bad_hold;
+    for (const auto& h : ph.hold_joints()) {
+      const auto [sub, joint] = held_joint(h, index, "hold_joints");
+      const Slot& s = slots[static_cast<std::size_t>(sub)];
+      if (joint < s.dof) mask[s.column + joint] = 0.0;
+      else bad_hold = h + " (the subsystem has " + std::to_string(s.dof) + " joints)";
+    }
+    if (!bad_hold.empty()) {
+      publish_zero(slots, now);
+      status("failed", "phase '" + ph.name() + "': hold_joints " + bad_hold);
+      verdict = 1;
+      break;
+    }
     levels.clear();
     double worst = 0;
     std::string missing_part;
@@ -474,9 +509,10 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
     const double dwell = ph.dwell_s() > 0 ? ph.dwell_s() : 0.2;
     const double timeout = ph.timeout_s() > 0 ? ph.timeout_s() : 60;
     const double t_phase = static_cast<double>(wake - phase_start) * 1e-9;
-    if (worst < tol) {
+    const bool timed = ph.duration_s() > 0;
+    if (timed ? t_phase >= ph.duration_s() : worst < tol) {
       if (within_since == 0) within_since = wake;
-      if (static_cast<double>(wake - within_since) * 1e-9 >= dwell) {
+      if (timed || static_cast<double>(wake - within_since) * 1e-9 >= dwell) {
         rt::log_info(me, "phase '" + ph.name() + "' done in " + std::to_string(t_phase) + " s, error " + std::to_string(worst));
         ++phase;
         phase_start = 0;
@@ -490,7 +526,7 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
     } else {
       within_since = 0;
     }
-    if (t_phase > timeout) {
+    if (!timed && t_phase > timeout) {
       publish_zero(slots, now);
       status("failed", "phase '" + ph.name() + "' timed out after " + std::to_string(timeout) + " s, error " + std::to_string(worst));
       verdict = 1;

@@ -16,6 +16,7 @@ struct Bad {
   const char* planner_extra;  // appended to a valid planner file
   const char* primitive;      // the one primitive of the task's one phase
   const char* expected;       // in stderr
+  const char* phase_extra = "";  // appended to the phase
 };
 
 class PlannerConfig : public ::testing::TestWithParam<Bad> {};
@@ -26,7 +27,7 @@ TEST_P(PlannerConfig, IsRejectedWithTheFieldPath) {
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "planner.yaml") << "robot_name: r\nsubsystems:\n  - {instance: arm}\ntask: task.yaml\n" << b.planner_extra;
   std::ofstream(dir / "task.yaml") << "name: t\nphases:\n  - name: p\n    levels:\n      - primitives:\n          - " << b.primitive
-                                   << "\n";
+                                   << "\n" << b.phase_extra;
   const auto r = duet::testing::run_process(
       {duet::testing::binary_path("components/planner/duet_planner"), (dir / "planner.yaml").string()}, "", 30);
   EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
@@ -51,7 +52,13 @@ INSTANTIATE_TEST_SUITE_P(
             "limit_horizon_s: -0.5, expected > 0 s"},
         Bad{"variable", "", "{variable: relative, kind: position, hold: true}",
             "variable: 'relative', expected a subsystem or relative/absolute (with left_arm and right_arm)"},
-        Bad{"kind", "", "{variable: arm, kind: pose, hold: true}", "kind: 'pose', expected dual_position"}),
+        Bad{"kind", "", "{variable: arm, kind: pose, hold: true}", "kind: 'pose', expected dual_position"},
+        Bad{"hold_joint", "", "{variable: arm, kind: position, hold: true}",
+            "phases[0].hold_joints: 'wrist:5', expected SUBSYSTEM:JOINT_INDEX", "    hold_joints: ['wrist:5']\n"},
+        Bad{"hold_index", "", "{variable: arm, kind: position, hold: true}",
+            "phases[0].hold_joints: 'arm:x', expected SUBSYSTEM:JOINT_INDEX", "    hold_joints: ['arm:x']\n"},
+        Bad{"duration", "", "{variable: arm, kind: position, hold: true}", "phases[0].duration_s: -2, expected >= 0 s",
+            "    duration_s: -2\n"}),
     [](const auto& i) { return std::string(i.param.name); });
 
 }  // namespace
