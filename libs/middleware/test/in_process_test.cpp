@@ -11,6 +11,7 @@
 #include "duet/mw/participant.hpp"
 #include "duet/testing/alloc_counter.hpp"
 #include "duet/testing/compare.hpp"
+#include "duet/testing/eventually.hpp"
 
 namespace duet::mw {
 namespace {
@@ -23,16 +24,7 @@ std::string name(const ::testing::TestParamInfo<Pair>& p) {
   return std::string(backend_name(p.param.pub)) + "_to_" + backend_name(p.param.sub);
 }
 
-// Polls `cond` every millisecond for at most `timeout_s` (a condition, not a fixed sleep).
-template <typename F>
-bool eventually(F&& cond, double timeout_s = 20) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (!cond()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  return true;
-}
+using testing::eventually;
 
 class InProcess : public ::testing::TestWithParam<Pair> {
  protected:

@@ -12,6 +12,7 @@
 #include "duet/mw/introspection.hpp"
 #include "duet/mw/participant.hpp"
 #include "duet/testing/compare.hpp"
+#include "duet/testing/eventually.hpp"
 
 namespace duet::mw {
 namespace {
@@ -21,15 +22,7 @@ struct Pair {
   int domain;
 };
 
-template <typename F>
-bool eventually(F&& cond, double timeout_s = 20) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (!cond()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  return true;
-}
+using testing::eventually;
 
 class Serialized : public ::testing::TestWithParam<Pair> {
  protected:
