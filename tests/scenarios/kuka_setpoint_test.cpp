@@ -120,4 +120,37 @@ TEST(KukaSetpoint, OneCommandRunsTheScenarioAndReturnsTheVerdict) {
   std::filesystem::remove_all(dir);
 }
 
+// Figures 23-24: the discrete law (3.55) with gains 0.01, 0.05 and 0.1 converges, faster for larger gains. The
+// planner's gains are rates (1/s): one period T applies Δq = J⁺ K T e, so λ = K T; at 100 Hz, K = 1, 5, 10 /s.
+// Here the arm is on Fast DDS and the planner on Cyclone DDS (the other tests: the reverse). Domain 54.
+TEST(KukaSetpoint, LargerGainsConvergeFaster_Example3_2_Figures23_24) {
+  const std::string dir = (std::filesystem::temp_directory_path() / ("duet_gains_" + std::to_string(getpid()))).string();
+  std::filesystem::create_directories(dir);
+  std::ifstream in(source_path("config/tasks/kuka_setpoint.yaml"));
+  const std::string task((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<double> seconds;
+  for (const double lambda : {0.01, 0.05, 0.1}) {
+    std::string t = task;
+    const auto g = t.find("gain: 3.0");
+    ASSERT_NE(g, std::string::npos);
+    t.replace(g, 9, "gain: " + std::to_string(lambda * 100));
+    std::ofstream(dir + "/task.yaml") << t;
+    std::ofstream(dir + "/planner.yaml") << "robot_name: kuka\nsubsystems: [{instance: arm}]\nrate_hz: 100\ntask: task.yaml\n";
+    std::ofstream(dir + "/kuka.yaml") << "name: kuka\ndds: {domain: 54, backend: cyclonedds}\nhosts:\n  - name: robot\n    components:\n"
+                                      << "      - {kind: arm, config: " << source_path("config/components/kuka_arm.yaml")
+                                      << ", backend: fastdds}\n"
+                                      << "      - {kind: planner, config: " << dir << "/planner.yaml, after: [arm], restart: \"no\"}\n";
+    const auto r = duet::testing::run_process(
+        {binary_path("tools/duet/duet"), "launch", dir + "/kuka.yaml", "--all-hosts", "--until-task-done"}, "", 120);
+    ASSERT_EQ(r.exit_code, 0) << "gain " << lambda << '\n' << r.out << r.err;
+    const auto at = r.out.find("phase 'reach the set-point' done in ");
+    ASSERT_NE(at, std::string::npos) << r.out;
+    seconds.push_back(std::stod(r.out.substr(at + 36)));
+    std::printf("gain %.2f (K = %.0f /s at 100 Hz): converged in %.2f s\n", lambda, lambda * 100, seconds.back());
+  }
+  EXPECT_GT(seconds[0], seconds[1]);
+  EXPECT_GT(seconds[1], seconds[2]);
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
