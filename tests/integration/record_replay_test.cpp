@@ -9,7 +9,7 @@
 //    completes it, and the official reader then reads it;
 //  - a running deployment (every component at 1 kHz) is recorded with 0 samples lost after discovery;
 //  - a replayed topic stands in for a live component: a recorded person drives the mobile_pouring planner.
-// Domains 67-74.
+// Domains 67-75.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "../../libs/middleware/test/canonical_samples.hpp"
@@ -355,6 +356,77 @@ TEST(ReplayStandsIn, RecordedPersonDrivesThePlannerOfTheMobilePouringTask) {
   EXPECT_NE(launch.output().find("phase 'reaching' done"), std::string::npos) << launch.output();
   EXPECT_NE(launch.output().find("task done"), std::string::npos) << launch.output();
   EXPECT_EQ(replay.wait(60), 0) << replay.output();
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(RecordSplit, SplitByDurationGivesCompleteFilesWithEveryMessage) {
+  const std::string dir = temp_dir("split");
+  ChildProcess pub({binary_path("libs/middleware/duet_mw_peer"), "pub", "--backend", "cyclonedds", "--domain", "75", "--topic",
+                    "duet/test/split", "--type", "KinematicState", "--count", "3000", "--period-us", "1000", "--qos",
+                    "reliable", "--interface", "lo", "--start-on-signal", "1", "--timeout-s", "60"});
+  ChildProcess rec(record_cmd("cyclonedds", 75, dir + "/run.mcap", {"--split-duration", "1"}));
+  ASSERT_TRUE(pub.wait_for_output("MATCHED", 30)) << pub.output();
+  ASSERT_TRUE(rec.wait_for_output("record: matched duet/test/split", 30)) << rec.output();
+  pub.send_signal(SIGUSR1);
+  ASSERT_TRUE(pub.wait_for_output("SENT", 60)) << pub.output();
+  ASSERT_TRUE(rec.wait_for_output("duet/test/split 3000 msgs", 30)) << rec.output();
+  rec.send_signal(SIGINT);
+  ASSERT_EQ(rec.wait(30), 0) << rec.output();
+  std::size_t files = 0, messages = 0;
+  std::set<std::uint64_t> seqs;
+  for (int i = 0; std::filesystem::exists(dir + "/run_" + std::to_string(i) + ".mcap"); ++i) {
+    duet::bag::ScanResult scan;
+    for (const Recorded& r : read_all(dir + "/run_" + std::to_string(i) + ".mcap", &scan)) {
+      duet::mw::KinematicState s;
+      ASSERT_EQ(duet::mw::cdr_decode(r.bytes.data(), r.bytes.size(), s), "");
+      seqs.insert(s.header.seq);
+      ++messages;
+    }
+    EXPECT_TRUE(scan.complete) << "file " << i << ": " << scan.stopped;
+    ++files;
+  }
+  EXPECT_GE(files, 3u);  // 3 s of data, a new file every second
+  EXPECT_EQ(messages, 3000u);
+  EXPECT_EQ(seqs.size(), 3000u);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(BagCli, BadInputIsRefusedWithTheReason) {
+  const std::string duet = binary_path("tools/duet/duet");
+  const std::string dir = temp_dir("cli");
+  std::ofstream(dir + "/not.mcap") << "this is not a recording";
+  struct Bad {
+    std::vector<std::string> args;
+    int code;
+    const char* says;
+  };
+  const std::vector<Bad> cases = {
+      {{"record", "-a"}, 2, "-o FILE.mcap is required"},
+      {{"record", "-o", dir + "/x.mcap"}, 2, "give -a (all topics), topic names, or --regex"},
+      {{"record", "-a", "-o", dir + "/x.mcap", "--compression", "gzip"}, 2, "compression: 'gzip', expected zstd, lz4 or none"},
+      {{"record", "-a", "-o", dir + "/x.mcap", "--regex", "(("}, 2, "--regex '(('"},
+      {{"record", "-a", "-o", dir + "/x.mcap", "--flush-period", "5"}, 2, "expected (0, 1]"},
+      {{"replay"}, 2, "missing FILE.mcap"},
+      {{"replay", dir + "/missing.mcap"}, 1, "cannot open"},
+      {{"replay", dir + "/not.mcap"}, 1, "not an MCAP file"},
+      {{"replay", dir + "/not.mcap", "--rate", "0"}, 2, "--rate 0, expected (0, 1000]"},
+      {{"replay", dir + "/not.mcap", "--remap", "nothing"}, 2, "expected FROM:=TO"},
+      {{"bag", "info", dir + "/not.mcap"}, 1, "not an MCAP file"},
+      {{"bag", "frobnicate", dir + "/not.mcap"}, 2, "unknown bag verb 'frobnicate'"},
+      {{"bag", "recover", dir + "/not.mcap", "-o", dir + "/not.mcap"}, 2, "the output must be another file"},
+  };
+  for (const Bad& b : cases) {
+    std::vector<std::string> argv = {duet};
+    argv.insert(argv.end(), b.args.begin(), b.args.end());
+    const auto r = run_process(argv, "", 30);
+    EXPECT_EQ(r.exit_code, b.code) << b.args[0] << " " << (b.args.size() > 1 ? b.args[1] : "") << "\n" << r.err;
+    EXPECT_NE(r.err.find(b.says), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
+  }
   std::filesystem::remove_all(dir);
 }
 
