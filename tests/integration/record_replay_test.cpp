@@ -12,7 +12,13 @@
 // Domains 67-75.
 #include <gtest/gtest.h>
 
+#include <poll.h>
+#include <pty.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -427,6 +433,65 @@ TEST(BagCli, BadInputIsRefusedWithTheReason) {
     EXPECT_NE(r.err.find(b.says), std::string::npos) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
   }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+
+namespace {
+
+// Reads from the pty until `text` appears (or the timeout); returns everything read.
+bool pty_wait(int fd, std::string& seen, const std::string& text, double timeout_s) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (seen.find(text) == std::string::npos) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, 50) <= 0) continue;
+    char buf[512];
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n <= 0) return seen.find(text) != std::string::npos;
+    seen.append(buf, static_cast<std::size_t>(n));
+  }
+  return true;
+}
+
+// On a terminal, replay takes keys: space pauses and resumes, s steps one message while paused, q quits.
+TEST(ReplayKeys, SpacePausesAndResumesQQuitsOnATerminal) {
+  const std::string dir = temp_dir("keys");
+  const std::string file = dir + "/slow.mcap";
+  {  // 3 s of 1 kHz states.
+    ChildProcess rec(record_cmd("cyclonedds", 75, file, {"--duration", "4"}));
+    ChildProcess pub({binary_path("libs/middleware/duet_mw_peer"), "pub", "--backend", "cyclonedds", "--domain", "75", "--topic",
+                      "duet/test/keys", "--type", "KinematicState", "--count", "3000", "--period-us", "1000", "--qos",
+                      "reliable", "--interface", "lo", "--timeout-s", "60"});
+    ASSERT_EQ(rec.wait(60), 0) << rec.output();
+  }
+  int fd = -1;
+  const pid_t pid = ::forkpty(&fd, nullptr, nullptr, nullptr);
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string duet = binary_path("tools/duet/duet");
+    ::execl(duet.c_str(), duet.c_str(), "replay", file.c_str(), "--backend", "cyclonedds", "--domain", "75", "--interface", "lo",
+            "--wait-for-readers", "0", "--rate", "0.5", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  std::string seen;
+  EXPECT_TRUE(pty_wait(fd, seen, "keys", 20)) << seen;
+  ASSERT_EQ(::write(fd, " ", 1), 1);
+  EXPECT_TRUE(pty_wait(fd, seen, "replay: paused", 10)) << seen;
+  ASSERT_EQ(::write(fd, "s", 1), 1);
+  ASSERT_EQ(::write(fd, " ", 1), 1);
+  EXPECT_TRUE(pty_wait(fd, seen, "replay: resumed", 10)) << seen;
+  ASSERT_EQ(::write(fd, "q", 1), 1);
+  EXPECT_TRUE(pty_wait(fd, seen, "replayed", 20)) << seen;
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ::close(fd);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << seen;
+  // Quit early: fewer messages than the recording holds (6 s at rate 0.5).
+  const auto at = seen.find("replayed ");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_LT(std::stoul(seen.substr(at + 9)), read_all(file).size()) << seen;
   std::filesystem::remove_all(dir);
 }
 
