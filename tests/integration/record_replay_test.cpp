@@ -63,6 +63,19 @@ std::vector<std::string> record_cmd(const std::string& backend, int domain, cons
   return v;
 }
 
+// Waits until the recorder's status line shows at least `n` messages on `topic`.
+bool wait_for_count(ChildProcess& rec, const std::string& topic, std::uint64_t n, double timeout_s) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  const std::string key = " | " + topic + " ";
+  while (std::chrono::steady_clock::now() < end) {
+    rec.wait_for_output("\x01never\x01", 0.2);  // reads what the recorder printed meanwhile
+    const std::string& out = rec.output();
+    const auto at = out.rfind(key);
+    if (at != std::string::npos && std::stoull(out.substr(at + key.size())) >= n) return true;
+  }
+  return false;
+}
+
 struct Recorded {
   std::string topic;
   std::uint64_t log_time;
@@ -243,7 +256,7 @@ TEST(RecordCrash, KillDashNineLosesAtMostTheLastSecondAndRecoverCompletesTheFile
                     "duet/test/crash", "--type", "KinematicState", "--count", "1000000", "--period-us", "1000", "--qos",
                     "reliable", "--interface", "lo", "--timeout-s", "60"});
   ASSERT_TRUE(rec.wait_for_output("record: matched duet/test/crash", 30)) << rec.output();
-  ASSERT_TRUE(rec.wait_for_output("duet/test/crash 2", 30)) << rec.output();  // ≥ 2000 messages in its status
+  ASSERT_TRUE(wait_for_count(rec, "duet/test/crash", 2000, 30)) << rec.output();
   rec.send_signal(SIGKILL);
   const auto killed_at = std::chrono::system_clock::now();
   rec.wait(10);
