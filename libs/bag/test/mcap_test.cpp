@@ -1,13 +1,15 @@
 // SPDX-License-Identifier: Apache-2.0
 // MCAP writer and reader: round trip with each compression, chunking, the summary, a file cut at every kind of
-// place (as kill -9 leaves it), a corrupt chunk, and a file that is not MCAP.
+// place (as kill -9 leaves it), a corrupt chunk, a file that is not MCAP; channel QoS metadata and Header.seq.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
+#include "duet/bag/channel_info.hpp"
 #include "duet/bag/mcap_reader.hpp"
 #include "duet/bag/mcap_writer.hpp"
+#include "duet/mw/cdr.hpp"
 
 namespace duet::bag {
 namespace {
@@ -128,6 +130,40 @@ TEST(Mcap, NotAnMcapFileIsAnError) {
   EXPECT_THROW(scan_mcap(temp("missing"), {}), BagError);
   EXPECT_THROW(parse_compression("gzip"), ConfigError);
   std::filesystem::remove(p);
+}
+
+}  // namespace
+}  // namespace duet::bag
+
+namespace duet::bag {
+namespace {
+
+TEST(ChannelInfo, QosRoundTripsThroughMetadataAndBadValuesAreErrors) {
+  const mw::Qos q{mw::Reliability::kBestEffort, mw::Durability::kTransientLocal, 5, 3000000, 10000000};
+  const mw::Qos back = qos_from_metadata(qos_metadata(q), mw::command_qos());
+  EXPECT_EQ(back.reliability, q.reliability);
+  EXPECT_EQ(back.durability, q.durability);
+  EXPECT_EQ(back.depth, 5);
+  EXPECT_EQ(back.deadline_ns, q.deadline_ns);
+  EXPECT_EQ(back.liveliness_lease_ns, q.liveliness_lease_ns);
+  EXPECT_THROW(qos_from_metadata({{"duet.reliability", "sometimes"}}, q), BagError);
+  EXPECT_THROW(qos_from_metadata({{"duet.deadline_ns", "-4"}}, q), BagError);
+  EXPECT_THROW(qos_from_metadata({{"duet.history_depth", "12x"}}, q), BagError);
+  EXPECT_EQ(qos_from_metadata({}, q).depth, 5);  // missing keys keep the fallback
+}
+
+TEST(ChannelInfo, HeaderSeqIsReadFromTheBytesOfEveryFrameIdLength) {
+  for (const std::string frame : {"", "a", "abc", "abcd", "world", "a_much_longer_frame_name"}) {
+    mw::JointVelocityCommand c;
+    c.header.frame_id = frame;
+    c.header.seq = 0x0102030405060708ULL;
+    std::vector<std::uint8_t> b;
+    mw::cdr_encode(c, b);
+    std::uint64_t seq = 0;
+    ASSERT_TRUE(header_seq(b.data(), b.size(), seq)) << frame;
+    EXPECT_EQ(seq, c.header.seq) << frame;
+    EXPECT_FALSE(header_seq(b.data(), 10, seq));
+  }
 }
 
 }  // namespace
