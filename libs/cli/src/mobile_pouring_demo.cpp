@@ -90,15 +90,15 @@ int mobile_pouring_demo(const PouringDemoOptions& o, std::ostream& out) {
   mw::TaskStatus st;
   mw::BaseOdometry base;
   mw::HumanState human;
-  bool have_status = false;
+  bool have_status = false, have_base = false, have_human = false;
   std::int64_t t0 = 0;
   double next_line = 0;
   std::string final_state, final_reason, printed_state;
   char line[512];
   while (!finished) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    base_sub.take_latest(base);
-    human_sub.take_latest(human);
+    if (base_sub.take_latest(base)) have_base = true;
+    if (human_sub.take_latest(human)) have_human = true;
     if (!status_sub.take_latest(st)) continue;
     if (!have_status) t0 = st.header.stamp_ns, have_status = true;
     const double t = static_cast<double>(st.header.stamp_ns - t0) * 1e-9;
@@ -123,6 +123,9 @@ int mobile_pouring_demo(const PouringDemoOptions& o, std::ostream& out) {
       next_line = t + 1.0;
     }
     if (st.state != "running") continue;  // stale cycles carry no fresh x_a, x_r
+    // The plots need this watcher's own view of the base and the person: no sample before both have arrived here
+    // (the planner may see them before this process does).
+    if (!have_base || !have_human) continue;
     phases.back().final_errors.clear();
     for (const auto& e : st.errors) phases.back().final_errors.emplace_back(e.name, e.error_norm);
     scen::PouringSample s;
