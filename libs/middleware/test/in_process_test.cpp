@@ -6,6 +6,7 @@
 #include <chrono>
 #include <thread>
 
+#include "backend_pair.hpp"
 #include "canonical_samples.hpp"
 #include "duet/mw/introspection.hpp"
 #include "duet/mw/participant.hpp"
@@ -16,26 +17,10 @@
 namespace duet::mw {
 namespace {
 
-struct Pair {
-  Backend pub, sub;
-  int domain;
-};
-std::string name(const ::testing::TestParamInfo<Pair>& p) {
-  return std::string(backend_name(p.param.pub)) + "_to_" + backend_name(p.param.sub);
-}
 
 using testing::eventually;
 
-class InProcess : public ::testing::TestWithParam<Pair> {
- protected:
-  std::unique_ptr<Participant> make(Backend b) {
-    ParticipantOptions o;
-    o.domain = GetParam().domain;
-    o.backend = b;
-    o.interface = "lo";
-    return Participant::create(o);
-  }
-};
+class InProcess : public test::BackendPairTest {};
 
 TEST_P(InProcess, KeepLastOneStateHoldsOnlyTheNewestSample) {
   auto pp = make(GetParam().pub), sp = make(GetParam().sub);
@@ -118,12 +103,7 @@ TEST_P(InProcess, PublishAndTakeAllocateNothingInSteadyState) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Pairs, InProcess,
-                         ::testing::Values(Pair{Backend::kFastDds, Backend::kFastDds, 140},
-                                           Pair{Backend::kCycloneDds, Backend::kCycloneDds, 141},
-                                           Pair{Backend::kFastDds, Backend::kCycloneDds, 142},
-                                           Pair{Backend::kCycloneDds, Backend::kFastDds, 143}),
-                         name);
+INSTANTIATE_TEST_SUITE_P(Pairs, InProcess, test::all_pairs(140), test::pair_name);
 
 TEST(Middleware, BadConfigurationIsAClearError) {
   ParticipantOptions o;

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <thread>
 
+#include "backend_pair.hpp"
 #include "canonical_samples.hpp"
 #include "duet/mw/cdr.hpp"
 #include "duet/mw/introspection.hpp"
@@ -17,23 +18,10 @@
 namespace duet::mw {
 namespace {
 
-struct Pair {
-  Backend pub, sub;
-  int domain;
-};
 
 using testing::eventually;
 
-class Serialized : public ::testing::TestWithParam<Pair> {
- protected:
-  std::unique_ptr<Participant> make(Backend b) {
-    ParticipantOptions o;
-    o.domain = GetParam().domain;
-    o.backend = b;
-    o.interface = "lo";
-    return Participant::create(o);
-  }
-};
+class Serialized : public test::BackendPairTest {};
 
 Qos every_sample() {
   Qos q = command_qos();
@@ -103,14 +91,7 @@ TEST_P(Serialized, FastDdsRefusesTypedAndSerializedUseOfOneTypeInOneParticipant)
   EXPECT_THROW(SerializedSubscriber(*pp, TypeId::kKinematicState, "duet/test/mixed_b", command_qos()), MiddlewareError);
 }
 
-INSTANTIATE_TEST_SUITE_P(Pairs, Serialized,
-                         ::testing::Values(Pair{Backend::kFastDds, Backend::kFastDds, 63},
-                                           Pair{Backend::kCycloneDds, Backend::kCycloneDds, 64},
-                                           Pair{Backend::kFastDds, Backend::kCycloneDds, 65},
-                                           Pair{Backend::kCycloneDds, Backend::kFastDds, 66}),
-                         [](const auto& p) {
-                           return std::string(backend_name(p.param.pub)) + "_to_" + backend_name(p.param.sub);
-                         });
+INSTANTIATE_TEST_SUITE_P(Pairs, Serialized, test::all_pairs(63), test::pair_name);
 
 TEST(Cdr, RejectsMalformedBytesWithTheFieldPath) {
   std::vector<std::uint8_t> b;
