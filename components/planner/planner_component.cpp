@@ -87,6 +87,14 @@ struct PrimitivePlan {
 };
 constexpr int kRelative = -1, kAbsolute = -2;
 
+// A phase with its names resolved to indices once.
+struct PhasePlan {
+  std::vector<PrimitivePlan> primitives;  // in level order
+  std::vector<int> move;                  // slot indices allowed to move (empty = all)
+  std::vector<std::pair<int, int>> hold;  // (slot, joint) held still
+  std::vector<bool> needs_frame;          // per frame source: referenced by this phase
+};
+
 struct Slot {
   std::string instance;
   int parent{-1};
@@ -224,9 +232,10 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
             *participant, "duet/" + pc.robot_name() + "/" + f.instance + "/state",
             mw::Qos{mw::Reliability::kBestEffort, mw::Durability::kVolatile, 1, 0, 0});
       }
-  std::vector<std::vector<PrimitivePlan>> plans;  // per phase, primitives in level order
+  std::vector<PhasePlan> plans;
   for (const auto& ph : setup.task.phases()) {
-    auto& v = plans.emplace_back();
+    PhasePlan& plan = plans.emplace_back();
+    plan.needs_frame.assign(frames.size(), false);
     for (const auto& l : ph.levels())
       for (const auto& p : l.primitives()) {
         PrimitivePlan pp;
@@ -238,15 +247,12 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
           pp.offset = kin::frame_from_config(p.from().offset(), setup.origin, "from.offset");
           pp.part = part_of(p.from().part(), "from.part");
           pp.frame = frame_index.at(p.from().instance());
+          plan.needs_frame[static_cast<std::size_t>(pp.frame)] = true;
         }
-        v.push_back(pp);
+        plan.primitives.push_back(pp);
       }
-  }
-  std::vector<std::vector<bool>> needs_frame;  // per phase, per frame source
-  for (const auto& v : plans) {
-    auto& n = needs_frame.emplace_back(frames.size(), false);
-    for (const PrimitivePlan& pp : v)
-      if (pp.frame >= 0) n[static_cast<std::size_t>(pp.frame)] = true;
+    for (const auto& m : ph.move()) plan.move.push_back(index.at(m));
+    for (const auto& h : ph.hold_joints()) plan.hold.push_back(held_joint(h, index, "hold_joints"));
   }
   mw::Publisher<mw::TaskStatus> status_pub(*participant, "duet/" + pc.robot_name() + "/" + me + "/status", mw::command_qos());
   rt::HealthReporter health(*participant, "duet/" + pc.robot_name() + "/" + me + "/health", me, "planner", pc.rate_hz());
@@ -298,7 +304,7 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
         f.received_mono = wake;
       }
       // Only a phase that references the frame needs it fresh (filling the glass does not need the person).
-      const bool needed = phase < needs_frame.size() && needs_frame[phase][static_cast<std::size_t>(&f - frames.data())];
+      const bool needed = phase < plans.size() && plans[phase].needs_frame[static_cast<std::size_t>(&f - frames.data())];
       if (needed && (!f.have || static_cast<double>(wake - f.received_mono) * 1e-9 > pc.frame_stale_s())) {
         if (stale.empty()) stale = f.instance;
       }
@@ -388,19 +394,20 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
     }
     // 4. Tasks per level; columns of subsystems not allowed to move are removed.
     VectorXq mask = VectorXq::Ones(total);  // fixed capacity: no allocation
-    if (ph.move_size() > 0) {
+    const PhasePlan& plan = plans[phase];
+    if (!plan.move.empty()) {
       mask.setZero();
-      for (const auto& m : ph.move()) {
-        const Slot& s = slots[static_cast<std::size_t>(index.at(m))];
+      for (const int m : plan.move) {
+        const Slot& s = slots[static_cast<std::size_t>(m)];
         mask.segment(s.column, s.dof).setOnes();
       }
     }
     std::string bad_hold;
-    for (const auto& h : ph.hold_joints()) {
-      const auto [sub, joint] = held_joint(h, index, "hold_joints");
+    for (std::size_t h = 0; h < plan.hold.size(); ++h) {
+      const auto [sub, joint] = plan.hold[h];
       const Slot& s = slots[static_cast<std::size_t>(sub)];
       if (joint < s.dof) mask[s.column + joint] = 0.0;
-      else bad_hold = h + " (the subsystem has " + std::to_string(s.dof) + " joints)";
+      else bad_hold = ph.hold_joints(static_cast<int>(h)) + " (the subsystem has " + std::to_string(s.dof) + " joints)";
     }
     if (!bad_hold.empty()) {
       publish_zero(slots, now);
@@ -415,7 +422,7 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
     for (const auto& l : ph.levels()) {
       prims.clear();
       for (const auto& p : l.primitives()) {
-        const PrimitivePlan& pp = plans[phase][k];
+        const PrimitivePlan& pp = plans[phase].primitives[k];
         dq::DualQuaternion x;
         Jacobian8 J;
         if (pp.variable == kRelative) x = cdts.x_r, J = cdts.J_r;
