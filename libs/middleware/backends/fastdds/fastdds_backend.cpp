@@ -107,12 +107,14 @@ std::unique_ptr<SampleSlot> make_slot(TypeId id) {
   throw MiddlewareError("fastdds: unknown type id");
 }
 
-// Serialized samples: the SampleSlot is the SerializedSample itself.
+// Serialized samples need no conversion: a write serializes the caller's sample itself (Fast DDS copies it into
+// its payload during write()), and a take hands the received bytes over by swapping buffers.
 struct SerializedSlot final : SampleSlot {
-  SerializedSample s;
-  void* data() override { return &s; }
-  void from_value(const void* v) override { s.bytes = static_cast<const SerializedSample*>(v)->bytes; }
-  void to_value(void* v) const override { static_cast<SerializedSample*>(v)->bytes = s.bytes; }
+  mutable SerializedSample received;
+  const SerializedSample* to_write{nullptr};
+  void* data() override { return to_write ? const_cast<SerializedSample*>(to_write) : &received; }
+  void from_value(const void* v) override { to_write = static_cast<const SerializedSample*>(v); }
+  void to_value(void* v) const override { std::swap(static_cast<SerializedSample*>(v)->bytes, received.bytes); }
 };
 
 // A type registered under a Duet type's name whose data is the bytes on the wire (encapsulation included, as in
