@@ -4,6 +4,7 @@
 // vendors put on the wire (DDS-NOTES.md §1). Used where a recording is read without a DDS vendor (`duet bag
 // export`, replay on Cyclone DDS 0.10, which has no public API to write raw bytes on a typed writer) and by tests
 // that check a vendor's bytes. The field walk is the same as the backends' converters (DUET_FIELDS_*).
+#include <array>
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -48,10 +49,27 @@ struct CdrReader {
   const std::uint8_t* data;
   std::size_t size, off{4};
   std::string error;  // first failure: the field path and what went wrong
-  std::string path;
+  // The path to the current field, kept as names and indices and spelled out only on failure (decoding is a hot
+  // path: replay on Cyclone DDS, export).
+  struct Step {
+    const char* name;  // nullptr for a sequence element
+    std::uint32_t index;
+  };
+  std::array<Step, 16> path{};
+  std::size_t depth{0};
   bool fail(const std::string& what) {
-    if (error.empty()) error = (path.empty() ? std::string("sample") : path) + ": " + what + " at byte " + std::to_string(off);
+    if (!error.empty()) return false;
+    for (std::size_t i = 0; i < depth; ++i) {
+      if (path[i].name) error += (error.empty() ? "" : ".") + std::string(path[i].name);
+      else error += "[" + std::to_string(path[i].index) + "]";
+    }
+    error = (error.empty() ? std::string("sample") : error) + ": " + what + " at byte " + std::to_string(off);
     return false;
+  }
+  bool push(Step st) {
+    if (depth == path.size()) return fail("nested too deep");
+    path[depth++] = st;
+    return true;
   }
   bool align(std::size_t a) {
     off += (a - (off - 4) % a) % a;
@@ -83,21 +101,21 @@ struct CdrReader {
       if (!get(n)) return false;
       if (n > size - off) return fail("sequence length " + std::to_string(n) + " exceeds the sample");
       v.resize(n);
-      const std::string base = path;
+      if (!push({nullptr, 0})) return false;
       for (std::uint32_t i = 0; i < n; ++i) {
-        path = base + "[" + std::to_string(i) + "]";
+        path[depth - 1].index = i;
         if (!get(v[i])) return false;
       }
-      path = base;
+      --depth;
       return true;
     } else {
-      const std::string base = path;
+      if (!push({nullptr, 0})) return false;
       for_each_field(v, [&](const char* name, auto& f) {
         if (!error.empty()) return;
-        path = base.empty() ? name : base + "." + name;
+        path[depth - 1] = {name, 0};
         get(f);
       });
-      path = base;
+      --depth;
       return error.empty();
     }
   }
@@ -120,7 +138,7 @@ std::string cdr_decode(const std::uint8_t* bytes, std::size_t size, T& v) {
   if (size < 4) return "sample of " + std::to_string(size) + " bytes: shorter than the encapsulation header";
   if (bytes[0] != 0x00 || bytes[1] != 0x01)
     return "encapsulation " + std::to_string(bytes[0]) + " " + std::to_string(bytes[1]) + ": expected 0 1 (plain CDR, little endian)";
-  detail::CdrReader r{bytes, size, 4, {}, {}};
+  detail::CdrReader r{bytes, size, 4, {}, {}, 0};
   if (!r.get(v)) return r.error;
   if (size - r.off > 3) return std::to_string(size - r.off) + " bytes left after the sample";
   return {};
