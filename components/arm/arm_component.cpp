@@ -12,6 +12,7 @@
 #include "duet/rt/health_reporter.hpp"
 #include "duet/rt/log.hpp"
 #include "duet/rt/periodic_loop.hpp"
+#include "duet/rt/rate.hpp"
 
 namespace duet::components {
 
@@ -26,9 +27,7 @@ config::ArmComponentConfig load_arm_config(const std::string& path) {
   DUET_THROW_UNLESS(ConfigError, !c.instance().empty(), path, ": instance: missing (e.g. arm_left)");
   DUET_THROW_UNLESS(ConfigError, !c.robot_name().empty(), path, ": robot_name: missing (the robot's name in topics)");
   DUET_THROW_UNLESS(ConfigError, !c.robot().empty(), path, ": robot: missing (a file in config/robots/)");
-  if (c.rate_hz() == 0) c.set_rate_hz(1000);
-  DUET_THROW_UNLESS(ConfigError, c.rate_hz() > 0 && c.rate_hz() <= 20000, path, ": rate_hz: ", c.rate_hz(),
-                    ", expected 0 < rate_hz <= 20000");
+  c.set_rate_hz(rt::resolve_rate_hz(c.has_rate_hz(), c.rate_hz(), 1000, path));
   if (c.command_timeout_s() == 0) c.set_command_timeout_s(0.05);
   DUET_THROW_UNLESS(ConfigError, c.command_timeout_s() > 0 && c.command_timeout_s() <= 10, path,
                     ": command_timeout_s: ", c.command_timeout_s(), ", expected 0 < t <= 10 s");
@@ -66,7 +65,7 @@ ArmComponent::ArmComponent(const config::ArmComponentConfig& c, const std::strin
 void ArmComponent::run(const std::atomic<bool>& stop) {
   const std::string& me = cfg_.instance();
   const int n = chain_.dof();
-  rt::PeriodicLoop loop(cfg_.rate_hz());
+  rt::PeriodicLoop loop(cfg_.rate_hz(), &stop);
   // State: best effort keep-last 1 with a deadline of 3 periods and a lease of 10 (mw::state_qos).
   mw::Publisher<mw::KinematicState> state_pub(*participant_, topics_.state, mw::state_qos(loop.period_ns()));
   mw::Subscriber<mw::JointVelocityCommand> cmd_sub(*participant_, topics_.command, mw::command_qos());

@@ -12,6 +12,7 @@
 #include "duet/rt/health_reporter.hpp"
 #include "duet/rt/log.hpp"
 #include "duet/rt/periodic_loop.hpp"
+#include "duet/rt/rate.hpp"
 
 namespace duet::components {
 
@@ -33,9 +34,7 @@ config::BaseComponentConfig load_base_config(const std::string& path) {
                     c.input_limits_size(), " entries, expected ", n);
   for (int i = 0; i < c.input_limits_size(); ++i)
     DUET_THROW_UNLESS(ConfigError, c.input_limits(i) > 0, path, ": input_limits[", i, "]: ", c.input_limits(i), ", expected > 0");
-  if (c.rate_hz() == 0) c.set_rate_hz(1000);
-  DUET_THROW_UNLESS(ConfigError, c.rate_hz() > 0 && c.rate_hz() <= 20000, path, ": rate_hz: ", c.rate_hz(),
-                    ", expected 0 < rate_hz <= 20000");
+  c.set_rate_hz(rt::resolve_rate_hz(c.has_rate_hz(), c.rate_hz(), 1000, path));
   if (c.command_timeout_s() == 0) c.set_command_timeout_s(0.05);
   DUET_THROW_UNLESS(ConfigError, c.driver().empty() || c.driver() == "sim", path, ": driver: unknown driver '", c.driver(),
                     "' (known: sim)");
@@ -61,7 +60,7 @@ BaseComponent::BaseComponent(const config::BaseComponentConfig& c, const std::st
 void BaseComponent::run(const std::atomic<bool>& stop) {
   const std::string& me = cfg_.instance();
   const std::string base = "duet/" + cfg_.robot_name() + "/" + me + "/";
-  rt::PeriodicLoop loop(cfg_.rate_hz());
+  rt::PeriodicLoop loop(cfg_.rate_hz(), &stop);
   mw::Publisher<mw::KinematicState> state_pub(*participant_, base + "state", mw::state_qos(loop.period_ns()));
   mw::Publisher<mw::BaseOdometry> odom_pub(*participant_, base + "odometry", mw::state_qos(loop.period_ns()));
   mw::Subscriber<mw::JointVelocityCommand> cmd_sub(*participant_, base + "command", mw::command_qos());

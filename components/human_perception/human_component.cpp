@@ -12,6 +12,7 @@
 #include "duet/rt/health_reporter.hpp"
 #include "duet/rt/log.hpp"
 #include "duet/rt/periodic_loop.hpp"
+#include "duet/rt/rate.hpp"
 #include "human_driver.hpp"
 
 namespace duet::components {
@@ -22,9 +23,7 @@ config::HumanComponentConfig load_human_config(const std::string& path) {
   if (c.instance().empty()) c.set_instance("human");
   DUET_THROW_UNLESS(ConfigError, !c.robot_name().empty(), path, ": robot_name: missing (the robot's name in topics)");
   if (c.frame_id().empty()) c.set_frame_id("world");
-  if (c.rate_hz() == 0) c.set_rate_hz(10);
-  DUET_THROW_UNLESS(ConfigError, c.rate_hz() > 0 && c.rate_hz() <= 2000, path, ": rate_hz: ", c.rate_hz(),
-                    ", expected 0 < rate_hz <= 2000");
+  c.set_rate_hz(rt::resolve_rate_hz(c.has_rate_hz(), c.rate_hz(), 10, path, 2000));
   if (c.command_timeout_s() == 0) c.set_command_timeout_s(0.5);
   return c;
 }
@@ -35,7 +34,7 @@ int run_human(const std::string& path) {
   auto driver = make_human_driver(c, path, std::filesystem::path(path).parent_path().string());
   auto p = mw::Participant::create(rt::participant_options(c.dds(), path));
   const std::string base = "duet/" + c.robot_name() + "/" + c.instance() + "/";
-  rt::PeriodicLoop loop(c.rate_hz());
+  rt::PeriodicLoop loop(c.rate_hz(), &stop);
   mw::Publisher<mw::HumanState> pub(*p, base + "state", mw::state_qos(loop.period_ns()));
   mw::Subscriber<mw::FesCommand> fes(*p, base + "fes", mw::command_qos());
   rt::HealthReporter health(*p, base + "health", c.instance(), "human_perception", c.rate_hz());

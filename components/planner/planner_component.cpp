@@ -14,11 +14,13 @@
 #include "duet/kin/coupled_chain.hpp"
 #include "duet/kin/robot_description.hpp"
 #include "duet/mw/participant.hpp"
+#include "duet/mw/sample_check.hpp"
 #include "duet/rt/clock.hpp"
 #include "duet/rt/dds_settings.hpp"
 #include "duet/rt/health_reporter.hpp"
 #include "duet/rt/log.hpp"
 #include "duet/rt/periodic_loop.hpp"
+#include "duet/rt/rate.hpp"
 
 namespace duet::components {
 namespace {
@@ -66,6 +68,8 @@ struct FrameSource {
   mw::HumanState msg, prev, incoming;
   bool have{false}, have_prev{false};
   std::int64_t received_mono{0};
+  mw::SampleProblem problem;  // of the newest sample, which was then not used
+  std::uint64_t rejected{0};
   // The part of a sample, or false when the tracker does not provide it.
   static bool part(const mw::HumanState& m, Part p, dq::DualQuaternion& x) {
     switch (p) {
@@ -101,9 +105,12 @@ struct Slot {
   dq::DualQuaternion mount{dq::DualQuaternion::identity()};
   std::unique_ptr<mw::Subscriber<mw::KinematicState>> state;
   std::unique_ptr<mw::Publisher<mw::JointVelocityCommand>> command;
-  mw::KinematicState msg;
+  mw::KinematicState msg, incoming;
   bool have{false};
   std::int64_t received_mono{0};
+  mw::SampleProblem problem;  // of the newest sample, which was then not used
+  std::uint64_t rejected{0};
+  std::uint64_t command_seq{0};  // Header.seq of this slot's command writer: +1 per published command
   int dof{0}, column{0};
   dq::DualQuaternion x;
   Jacobian8 J;
@@ -116,6 +123,7 @@ void publish_zero(std::vector<Slot>& slots, std::int64_t now) {
     if (s.dof <= 0) continue;
     mw::JointVelocityCommand c;
     c.header.stamp_ns = now;
+    c.header.seq = ++s.command_seq;
     c.target = s.instance;
     c.qdot.assign(static_cast<std::size_t>(s.dof), 0.0);
     c.valid_until_ns = now + 50000000;
@@ -133,8 +141,7 @@ PlannerSetup load_planner(const std::string& path) {
   if (p.instance().empty()) p.set_instance("planner");
   DUET_THROW_UNLESS(ConfigError, !p.robot_name().empty(), path, ": robot_name: missing");
   DUET_THROW_UNLESS(ConfigError, p.subsystems_size() > 0, path, ": subsystems: expected at least one");
-  if (p.rate_hz() == 0) p.set_rate_hz(1000);
-  DUET_THROW_UNLESS(ConfigError, p.rate_hz() > 0 && p.rate_hz() <= 10000, path, ": rate_hz: ", p.rate_hz(), ", expected 0..10000");
+  p.set_rate_hz(rt::resolve_rate_hz(p.has_rate_hz(), p.rate_hz(), 1000, path));
   if (p.stale_after_periods() == 0) p.set_stale_after_periods(3);
   if (p.frame_stale_s() == 0) p.set_frame_stale_s(0.5);
   if (p.limit_horizon_s() == 0) p.set_limit_horizon_s(0.1);
@@ -202,7 +209,7 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
   const config::PlannerConfig& pc = setup.planner;
   const std::string& me = pc.instance();
   auto participant = mw::Participant::create(rt::participant_options(pc.dds(), setup.origin));
-  rt::PeriodicLoop loop(pc.rate_hz());
+  rt::PeriodicLoop loop(pc.rate_hz(), &stop);
   const double period = 1.0 / pc.rate_hz();
   std::vector<Slot> slots(static_cast<std::size_t>(pc.subsystems_size()));
   std::map<std::string, int> index;
@@ -277,6 +284,7 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
   st.task = setup.task.name();
   std::string last_reason;
   int verdict = -1;
+  std::uint64_t cycle = 0;  // running status every 20th cycle
   rt::log_info(me, "waiting for " + std::to_string(slots.size()) + " subsystem(s); task '" + setup.task.name() + "' with " +
                        std::to_string(setup.task.phases_size()) + " phase(s)");
   while (!stop && verdict < 0) {
@@ -286,17 +294,40 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
     health.maybe_publish(wake, loop, 0, 0, verdict < 0 ? "active" : "stopped", last_reason);
     // 1. Latest states; freshness.
     std::string stale;
+    // Every received sample is checked before use (issue #11): a bad one is counted, named in the status and
+    // health, and makes its source stale (all commands zero) until a good one arrives.
+    std::string rejected, rejected_count;
     for (Slot& s : slots) {
-      if (s.state->take_latest(s.msg)) {
-        s.have = true;
-        s.received_mono = wake;
+      while (s.state->take(s.incoming)) {
+        mw::SampleProblem problem = mw::check_sample(s.incoming, kMaxChainDof, s.instance.c_str());
+        if (problem) {
+          ++s.rejected;
+          s.problem = problem;
+          s.have = false;
+        } else {
+          std::swap(s.msg, s.incoming);
+          s.problem = {};
+          s.have = true;
+          s.received_mono = wake;
+        }
+      }
+      if (s.problem && rejected.empty()) {
+        rejected = "state of '" + s.instance + "' rejected: " + s.problem.str();
+        rejected_count = " (" + std::to_string(s.rejected) + " rejected so far)";
       }
       if (!s.have || static_cast<double>(wake - s.received_mono) * 1e-9 > pc.stale_after_periods() * period + 0.002) {
         if (stale.empty()) stale = s.instance;
       }
     }
     for (FrameSource& f : frames) {
-      if (f.sub->take_latest(f.incoming)) {
+      while (f.sub->take(f.incoming)) {
+        mw::SampleProblem problem = mw::check_sample(f.incoming);
+        if (problem) {
+          ++f.rejected;
+          f.problem = problem;
+          continue;
+        }
+        f.problem = {};
         std::swap(f.prev, f.msg);
         std::swap(f.msg, f.incoming);
         f.have_prev = f.have;
@@ -305,21 +336,34 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
       }
       // Only a phase that references the frame needs it fresh (filling the glass does not need the person).
       const bool needed = phase < plans.size() && plans[phase].needs_frame[static_cast<std::size_t>(&f - frames.data())];
-      if (needed && (!f.have || static_cast<double>(wake - f.received_mono) * 1e-9 > pc.frame_stale_s())) {
+      if (needed && f.problem && rejected.empty()) {
+        rejected = "frame of '" + f.instance + "' rejected: " + f.problem.str();
+        rejected_count = " (" + std::to_string(f.rejected) + " rejected so far)";
+      }
+      if (needed && (f.problem || !f.have || static_cast<double>(wake - f.received_mono) * 1e-9 > pc.frame_stale_s())) {
         if (stale.empty()) stale = f.instance;
       }
     }
-    const auto status = [&](const std::string& state, const std::string& reason) {
+    // TaskStatus is numbered per published sample (a receiver counts gaps in Header.seq as losses).
+    // `detail` (a running count) is published but does not make a new log line.
+    const auto status = [&](const std::string& state, const std::string& reason, const std::string& detail = "") {
       st.header.stamp_ns = now;
       ++st.header.seq;
       st.state = state;
-      st.reason = reason;
+      st.reason = reason + detail;
       st.phase_index = static_cast<std::uint32_t>(phase);
       st.phase = phase < static_cast<std::size_t>(setup.task.phases_size()) ? setup.task.phases(static_cast<int>(phase)).name() : "";
       status_pub.publish(st);
       if ((reason != last_reason || (state == "stale" && stale_since == 0)) && !reason.empty()) rt::log_info(me, state + ": " + reason);
       last_reason = reason;
     };
+    if (!rejected.empty()) {
+      publish_zero(slots, now);
+      status("stale", rejected + ": all commands zero", rejected_count);
+      if (stale_since == 0) stale_since = wake;
+      within_since = 0;
+      continue;
+    }
     if (!stale.empty()) {
       publish_zero(slots, now);
       status("stale", frame_index.count(stale)
@@ -340,6 +384,15 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
     }
     // 2. Subsystem blocks from the published x_i, J_i. (compute_time_us measures from here to the solution.)
     const auto t_math = rt::mono_ns();
+    total = 0;
+    for (const Slot& s : slots) total += static_cast<int>(s.msg.qdot.size());
+    if (total > kMaxBodyDof) {
+      publish_zero(slots, now);
+      status("failed", "the subsystems have " + std::to_string(total) + " joints together, more than the " +
+                           std::to_string(kMaxBodyDof) + " a whole body may have");
+      verdict = 1;
+      break;
+    }
     total = 0;
     for (Slot& s : slots) {
       s.dof = static_cast<int>(s.msg.qdot.size());
@@ -451,7 +504,7 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
         t.J = t.J * mask.asDiagonal();
         t.feedforward = feedforward;
         const double e = t.error.norm();
-        worst = std::max(worst, e);
+        if (!(e <= worst)) worst = e;  // NaN propagates (std::max would drop it) and then never reads as done
         mw::PrimitiveError& pe = st.errors[k - 1];
         pe.error_norm = e;
         const ctrl::VectorXt u = ctrl::primitive_value(kind, x), ud = ctrl::primitive_value(kind, xd);
@@ -498,13 +551,23 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
     // The solution is a joint velocity: the gains are in 1/s (continuous law 3.53 with ẋ_d = 0).
     const ctrl::SolveResult r = ctrl::solve(levels, so, lim);
     st.compute_time_us = static_cast<double>(rt::mono_ns() - t_math) / 1e3;
+    // Inputs are checked, but a degenerate configuration could still give a non-finite error or solution: never
+    // publish one, never count it as progress.
+    if (!std::isfinite(worst) || !r.dq.head(total).allFinite()) {
+      publish_zero(slots, now);
+      status("stale", std::string("the ") + (std::isfinite(worst) ? "solution" : "task error") +
+                          " is not finite this cycle: all commands zero");
+      if (stale_since == 0) stale_since = wake;
+      within_since = 0;
+      continue;
+    }
     // 5. Commands.
     for (Slot& s : slots) {
       mw::JointVelocityCommand c;
       // The stamp of the state this command was computed from (the subsystem measures state → command latency
       // from it); validity is counted from now.
       c.header.stamp_ns = s.msg.header.stamp_ns;
-      c.header.seq = st.header.seq;
+      c.header.seq = ++s.command_seq;
       c.target = s.instance;
       c.qdot.assign(r.dq.data() + s.column, r.dq.data() + s.column + s.dof);
       c.valid_until_ns = now + 50000000;
@@ -539,8 +602,7 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
       verdict = 1;
       break;
     }
-    if (st.header.seq % 20 == 0) status("running", "");
-    else ++st.header.seq;
+    if (++cycle % 20 == 0) status("running", "");
     loop.end_cycle(rt::mono_ns());
   }
   publish_zero(slots, rt::wall_ns());

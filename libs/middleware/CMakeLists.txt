@@ -13,7 +13,7 @@ target_link_libraries(duet_mw_cyclonedds PRIVATE duet::idl_cyclonedds duet::dq)
 duet_target_defaults(duet_mw_cyclonedds)
 set_target_properties(duet_mw_cyclonedds PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-duet_add_library(NAME middleware SRCS src/participant.cpp $<TARGET_OBJECTS:duet_mw_fastdds> $<TARGET_OBJECTS:duet_mw_cyclonedds>
+duet_add_library(NAME middleware SRCS src/participant.cpp src/sample_check.cpp $<TARGET_OBJECTS:duet_mw_fastdds> $<TARGET_OBJECTS:duet_mw_cyclonedds>
   DEPS duet::dq duet::core PRIVATE_DEPS duet::idl_fastdds duet::idl_cyclonedds)
 add_library(duet::mw ALIAS duet_middleware)
 

@@ -207,6 +207,22 @@ TEST(ArmSafety, BadCommandsAreRejectedCountedAndTheArmHoldsStill) {
   EXPECT_TRUE(arm.proc->wait_for_output("holding still", 10)) << arm.proc->output();
 }
 
+// Issue #11, class 5: at the slowest rate (1 Hz) a SIGTERM during the loop's sleep stops the component at once,
+// not at the next cycle. Domain 199.
+TEST(ArmSignals, StopWithinAFractionOfThePeriodAtTheSlowestRate) {
+  const std::string dir = (std::filesystem::temp_directory_path() / ("duet_arm_sig_" + std::to_string(getpid()))).string();
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/arm.yaml") << "instance: slow\nrobot_name: r\nrobot: "
+                                   << duet::testing::source_path("config/robots/kuka_lwr4.yaml")
+                                   << "\nrate_hz: 1\ndds: {backend: cyclonedds, domain: 199, interface: lo}\n";
+  duet::testing::ChildProcess p({duet::testing::binary_path("components/arm/duet_arm"), dir + "/arm.yaml"});
+  ASSERT_TRUE(p.wait_for_output("active", 20)) << p.output();
+  p.send_signal(SIGTERM);
+  // The loop sleeps up to 1 s here; the stop must come well before that.
+  EXPECT_EQ(p.wait(0.5), 0) << p.output();
+  std::filesystem::remove_all(dir);
+}
+
 TEST(ArmConfig, BadConfigurationNamesTheFieldPath) {
   const std::string dir = (std::filesystem::temp_directory_path() / ("duet_arm_cfg_" + std::to_string(getpid()))).string();
   std::filesystem::create_directories(dir);
@@ -223,6 +239,12 @@ TEST(ArmConfig, BadConfigurationNamesTheFieldPath) {
       {"instance: a\nrobot_name: r\nrobot: " + lwr + "\ndds: {backend: opendds}\n", "'opendds'"},
       {"instance: a\nrobot_name: r\nrobot: nothere.yaml\n", "nothere.yaml: cannot open"},
       {"robot_name: r\nrobot: " + lwr + "\n", "instance: missing"},
+      // Issue #11, class 5: rates outside the documented range, 0 included (it used to mean 1000).
+      {"instance: a\nrobot_name: r\nrobot: " + lwr + "\nrate_hz: 0\n", "rate_hz: 0, expected 1 <= rate_hz <= 10000 Hz"},
+      {"instance: a\nrobot_name: r\nrobot: " + lwr + "\nrate_hz: 1e-6\n", "rate_hz: 1e-06, expected 1 <= rate_hz"},
+      {"instance: a\nrobot_name: r\nrobot: " + lwr + "\nrate_hz: 1e-9\n", "rate_hz: 1e-09, expected 1 <= rate_hz"},
+      {"instance: a\nrobot_name: r\nrobot: " + lwr + "\nrate_hz: 20000\n", "rate_hz: 20000, expected 1 <= rate_hz <= 10000"},
+      {"instance: a\nrobot_name: r\nrobot: " + lwr + "\nsim: {noise_std: 1e308}\n", "sim.noise_std: 1e+308, expected 0..0.1 rad"},
   };
   for (const Case& c : cases) {
     std::ofstream(dir + "/arm.yaml") << c.yaml;

@@ -61,6 +61,10 @@ TEST(SimArmDriver, BadKnobsAreConfigErrorsAndTheLoopAllocatesNothing) {
   config::SimArmSettings s;
   s.set_drop_probability(1.5);
   DUET_EXPECT_THROWS_MESSAGE(SimArmDriver{s}, ConfigError, "sim.drop_probability", "1.5");
+  // Issue #11, class 3: a noise that turns joint angles into inf/NaN is refused.
+  config::SimArmSettings huge;
+  huge.set_noise_std(1e308);
+  DUET_EXPECT_THROWS_MESSAGE(SimArmDriver{huge}, ConfigError, "sim.noise_std: 1e+308, expected 0..0.1 rad");
   const kin::SerialChain arm = lwr4();
   config::SimArmSettings noisy;
   noisy.set_noise_std(1e-3);

@@ -49,6 +49,10 @@ TEST(SimBaseDriver, LimitsLatencyAndDropsAct) {
   bad.set_noise_std(-1);
   DUET_EXPECT_THROWS_MESSAGE(SimBaseDriver(bad, Vector3d::Zero(), nullptr, VectorXq(Vector3d(1, 1, 1))), ConfigError,
                              "sim.noise_std: -1");
+  // Issue #11, class 3: a noise that turns the pose into inf/NaN is refused.
+  bad.set_noise_std(1e308);
+  DUET_EXPECT_THROWS_MESSAGE(SimBaseDriver(bad, Vector3d::Zero(), nullptr, VectorXq(Vector3d(1, 1, 1))), ConfigError,
+                             "sim.noise_std: 1e+308, expected 0..0.1 m");
 }
 
 TEST(SimBaseDriver, TheLoopAllocatesNothing) {

@@ -29,8 +29,13 @@ class SimHuman final : public HumanDriver {
                       " entries, expected 3 [x, y, phi]");
     DUET_THROW_UNLESS(ConfigError, s.goal_size() == 0 || s.goal_size() == 2, origin, ": sim.goal: has ", s.goal_size(),
                       " entries, expected 2 [x, y]");
-    DUET_THROW_UNLESS(ConfigError, s.walk_speed() >= 0, origin, ": sim.walk_speed: ", s.walk_speed(), ", expected >= 0");
-    DUET_THROW_UNLESS(ConfigError, s.noise_std() >= 0, origin, ": sim.noise_std: ", s.noise_std(), ", expected >= 0");
+    // Bounded like every simulated quantity: a person walks at most 3 m/s, tracker noise is at most 10 cm.
+    DUET_THROW_UNLESS(ConfigError, s.walk_speed() >= 0 && s.walk_speed() <= 3, origin, ": sim.walk_speed: ", s.walk_speed(),
+                      ", expected 0..3 m/s");
+    DUET_THROW_UNLESS(ConfigError, s.noise_std() >= 0 && s.noise_std() <= 0.1, origin, ": sim.noise_std: ", s.noise_std(),
+                      ", expected 0..0.1 m");
+    DUET_THROW_UNLESS(ConfigError, s.hand_circle_radius() >= 0 && s.hand_circle_radius() <= 1, origin,
+                      ": sim.hand_circle_radius: ", s.hand_circle_radius(), ", expected 0..1 m");
     DUET_THROW_UNLESS(ConfigError, std::isfinite(s.walk_after_s()) && s.walk_after_s() >= 0, origin, ": sim.walk_after_s: ",
                       s.walk_after_s(), ", expected >= 0 s");
     DUET_THROW_UNLESS(ConfigError, s.hand_circle_radius() == 0 || s.hand_circle_period_s() > 0, origin,
@@ -152,8 +157,9 @@ class FesArm final : public HumanDriver {
     umax_ = s.max_stimulation() != 0 ? s.max_stimulation() : 1.0;
     gain_ = s.flexion_gain() != 0 ? s.flexion_gain() : 2.0;
     relax_ = s.relaxation_rate() != 0 ? s.relaxation_rate() : 0.5;
-    DUET_THROW_UNLESS(ConfigError, kp_ > 0 && ki_ >= 0 && umax_ > 0 && gain_ > 0 && relax_ >= 0, origin,
-                      ": fes_arm: gains, max_stimulation and flexion_gain must be positive");
+    DUET_THROW_UNLESS(ConfigError, kp_ > 0 && ki_ >= 0 && umax_ > 0 && gain_ > 0 && relax_ >= 0 && kp_ <= 1e3 && ki_ <= 1e3 &&
+                          umax_ <= 1e3 && gain_ <= 1e3 && relax_ <= 1e3, origin,
+                      ": fes_arm: gains, max_stimulation and flexion_gain must be positive and at most 1000");
   }
   void command(double, const mw::FesCommand& c, bool valid) noexcept override {
     active_ = valid;

@@ -5,6 +5,7 @@
 #include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
+#include <sys/prctl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -43,10 +44,15 @@ struct Child {
 pid_t start(const ResolvedComponent& c, const std::string& exe, int& fd) {
   int p[2];
   if (pipe(p) != 0) throw Error("pipe failed");
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw Error("fork failed");
   if (pid == 0) {
     setpgid(0, 0);
+    // A component must not outlive its supervisor: its own process group keeps it out of the terminal's SIGINT,
+    // so without this a SIGKILLed `duet launch` would leave its components running (and commanding) forever.
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(1);  // the supervisor died before prctl took effect
     dup2(p[1], 1);
     dup2(p[1], 2);
     close(p[0]);

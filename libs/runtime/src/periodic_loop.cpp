@@ -9,12 +9,14 @@
 
 #include "duet/error.hpp"
 #include "duet/rt/clock.hpp"
+#include "duet/rt/rate.hpp"
 
 namespace duet::rt {
 
-PeriodicLoop::PeriodicLoop(double rate_hz, std::size_t window) : rate_hz_(rate_hz), periods_(window, 0) {
-  DUET_THROW_UNLESS(ConfigError, std::isfinite(rate_hz) && rate_hz > 0 && rate_hz <= 20000, "rate_hz ", rate_hz,
-                    ": expected 0 < rate_hz <= 20000");
+PeriodicLoop::PeriodicLoop(double rate_hz, const std::atomic<bool>* stop, std::size_t window)
+    : rate_hz_(rate_hz), stop_(stop), periods_(window, 0) {
+  DUET_THROW_UNLESS(ConfigError, std::isfinite(rate_hz) && rate_hz >= kMinRateHz && rate_hz <= 20000, "rate_hz ", rate_hz,
+                    ": expected ", kMinRateHz, " <= rate_hz <= 20000");
   period_ns_ = static_cast<std::int64_t>(std::llround(1e9 / rate_hz));
 }
 
@@ -25,8 +27,15 @@ std::int64_t PeriodicLoop::wait_next() {
     next_ += period_ns_;
     const std::int64_t now = mono_ns();
     if (next_ < now - 10 * period_ns_) next_ = now;  // after a long stall, do not try to catch up
-    timespec ts{static_cast<time_t>(next_ / 1000000000), static_cast<long>(next_ % 1000000000)};
-    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+    // With a stop flag: sleep in slices so that a stop request is seen within kStopCheckNs.
+    for (;;) {
+      if (stop_ != nullptr && stop_->load(std::memory_order_relaxed)) break;
+      const std::int64_t until = stop_ == nullptr ? next_ : std::min(next_, mono_ns() + kStopCheckNs);
+      timespec ts{static_cast<time_t>(until / 1000000000), static_cast<long>(until % 1000000000)};
+      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+        if (stop_ != nullptr && stop_->load(std::memory_order_relaxed)) break;
+      }
+      if (until >= next_) break;
     }
   }
   const std::int64_t wake = mono_ns();

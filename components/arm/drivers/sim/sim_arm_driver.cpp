@@ -11,7 +11,9 @@ namespace duet::components {
 SimArmDriver::SimArmDriver(const config::SimArmSettings& s) : s_(s), rng_(s.seed()) {
   DUET_THROW_UNLESS(ConfigError, s.latency_s() >= 0 && s.latency_s() <= 1.0, "sim.latency_s: ", s.latency_s(),
                     ", expected 0..1 s");
-  DUET_THROW_UNLESS(ConfigError, s.noise_std() >= 0, "sim.noise_std: ", s.noise_std(), ", expected >= 0");
+  // Bounded: a huge noise (1e308) turns joint angles into inf/NaN downstream.
+  DUET_THROW_UNLESS(ConfigError, s.noise_std() >= 0 && s.noise_std() <= 0.1, "sim.noise_std: ", s.noise_std(),
+                    ", expected 0..0.1 rad");
   DUET_THROW_UNLESS(ConfigError, s.drop_probability() >= 0 && s.drop_probability() <= 1, "sim.drop_probability: ",
                     s.drop_probability(), ", expected 0..1");
 }

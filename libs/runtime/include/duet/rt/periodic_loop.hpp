@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A periodic loop at a configured rate with timing statistics (period jitter, overruns). Sleeps to absolute
-// deadlines (clock_nanosleep TIMER_ABSTIME on CLOCK_MONOTONIC) so that the rate does not drift.
+// deadlines (clock_nanosleep TIMER_ABSTIME on CLOCK_MONOTONIC) so that the rate does not drift. With a stop flag,
+// the sleep is cut into slices of at most kStopCheckNs and ends as soon as the flag is set: a signal stops a
+// component within ~10 ms at any rate (a signal may be delivered to a middleware thread, so EINTR in this thread
+// cannot be relied on).
 #include <atomic>
 #include <cstdint>
 #include <vector>
@@ -17,13 +20,14 @@ struct LoopStats {
 
 class PeriodicLoop {
  public:
-  /// Throws ConfigError unless 0 < rate_hz ≤ 20 kHz.
-  explicit PeriodicLoop(double rate_hz, std::size_t window = 4096);
+  static constexpr std::int64_t kStopCheckNs = 10000000;
+  /// Throws ConfigError unless kMinRateHz (1 Hz) ≤ rate_hz ≤ 20 kHz (NaN fails). `stop` (optional) ends waits early.
+  explicit PeriodicLoop(double rate_hz, const std::atomic<bool>* stop = nullptr, std::size_t window = 4096);
   double rate_hz() const { return rate_hz_; }
   std::int64_t period_ns() const { return period_ns_; }
 
-  /// Waits for the next deadline and records the period since the previous wake-up. Returns the wake-up time
-  /// (monotonic ns). Allocation-free.
+  /// Waits for the next deadline (or until the stop flag is set) and records the period since the previous wake-up.
+  /// Returns the wake-up time (monotonic ns). Allocation-free.
   std::int64_t wait_next();
   /// Records that the work of this cycle ended at `end_ns` (to count overruns).
   void end_cycle(std::int64_t end_ns);
@@ -32,6 +36,7 @@ class PeriodicLoop {
 
  private:
   double rate_hz_;
+  const std::atomic<bool>* stop_;
   std::int64_t period_ns_;
   std::int64_t next_{0}, last_wake_{0};
   std::vector<std::int64_t> periods_;  // ring buffer, ns
