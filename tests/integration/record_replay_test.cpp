@@ -9,7 +9,7 @@
 //    completes it, and the official reader then reads it;
 //  - a running deployment (every component at 1 kHz) is recorded with 0 samples lost after discovery;
 //  - a replayed topic stands in for a live component: a recorded person drives the mobile_pouring planner.
-// Domains 67-75.
+// Domains 67-75, 78.
 #include <gtest/gtest.h>
 
 #include <poll.h>
@@ -328,6 +328,49 @@ TEST(RecordDeployment, EveryComponentAtFullRateIsRecordedWithoutLoss) {
     for (std::size_t i = 1; i < v.size(); ++i) ASSERT_EQ(v[i], v[i - 1] + 1) << topic << " at " << i;
     std::printf("%s: %zu samples, seq %llu..%llu, 0 lost\n", topic.c_str(), v.size(), static_cast<unsigned long long>(v.front()),
                 static_cast<unsigned long long>(v.back()));
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// Issue #11, class 1: recording never disturbs what it records. With a Cyclone DDS recorder on the domain, the
+// Fast DDS planner of kuka_setpoint used to abort in Fast DDS's statistics module (OutputTrafficManager.hpp:87)
+// as soon as the recorder's reader of the command topic matched; see cyclone_backend.cpp (AllowMulticast). Here a
+// Cyclone recorder and a Fast DDS recorder record every topic of the mixed-vendor deployment (arm on Cyclone,
+// planner on Fast DDS) while its task completes; every topic is in both recordings and the planner's status,
+// numbered per published sample (class 10), has no gap. Domain 78.
+TEST(RecordDoesNotDisturb, BothVendorsRecordersRecordAMixedDeploymentWhileItsTaskCompletes) {
+  const std::string dir = temp_dir("no_disturb");
+  ChildProcess cyc(record_cmd("cyclonedds", 78, dir + "/cyclone.mcap", {}, false));
+  ChildProcess fast(record_cmd("fastdds", 78, dir + "/fast.mcap", {}, false));
+  ASSERT_TRUE(cyc.wait_for_output("record: 0.5 s", 30)) << cyc.output();  // both are on the domain, discovering
+  ASSERT_TRUE(fast.wait_for_output("record: 0.5 s", 30)) << fast.output();
+  const auto launch = run_process({binary_path("tools/duet/duet"), "launch", source_path("deployments/kuka_setpoint.yaml"),
+                                   "--all-hosts", "--until-task-done", "--domain", "78"},
+                                  "", 120);
+  EXPECT_EQ(launch.exit_code, 0) << launch.out << launch.err;
+  EXPECT_NE(launch.out.find("task done"), std::string::npos) << launch.out;
+  for (ChildProcess* rec : {&cyc, &fast}) {
+    rec->send_signal(SIGINT);
+    ASSERT_EQ(rec->wait(30), 0) << rec->output();
+  }
+  for (const char* name : {"cyclone.mcap", "fast.mcap"}) {
+    SCOPED_TRACE(name);
+    std::map<std::string, std::size_t> count;
+    std::vector<std::uint64_t> status_seq;
+    for (const Recorded& r : read_all(dir + "/" + name)) {
+      ++count[r.topic];
+      if (r.topic == "duet/kuka/planner/status") {
+        duet::mw::TaskStatus st;
+        ASSERT_EQ(duet::mw::cdr_decode(r.bytes.data(), r.bytes.size(), st), "");
+        status_seq.push_back(st.header.seq);
+      }
+    }
+    for (const char* topic : {"duet/kuka/arm/state", "duet/kuka/arm/command", "duet/kuka/arm/health",
+                              "duet/kuka/planner/status", "duet/kuka/planner/health"})
+      EXPECT_GT(count[topic], 0u) << topic;
+    EXPECT_GT(count["duet/kuka/arm/command"], 100u);  // the planner commanded for a while, not just once
+    ASSERT_GT(status_seq.size(), 2u);
+    for (std::size_t i = 1; i < status_seq.size(); ++i) EXPECT_EQ(status_seq[i], status_seq[i - 1] + 1) << "at " << i;
   }
   std::filesystem::remove_all(dir);
 }

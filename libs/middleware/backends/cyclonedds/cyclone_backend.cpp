@@ -292,7 +292,15 @@ std::string config_xml(const ParticipantOptions& o) {
     x += "<NetworkInterface address=\"" + o.interface + "\" multicast=\"true\"/>";
   else
     x += "<NetworkInterface name=\"" + o.interface + "\" multicast=\"true\"/>";
-  x += "</Interfaces><AllowMulticast>true</AllowMulticast></General>";
+  // Multicast for discovery only (issue #11, class 1). With AllowMulticast=true every Cyclone reader also announces
+  // the domain's multicast data locator; once two Cyclone readers of one topic (the arm and a recorder, or
+  // `duet topic echo`) are matched to a Fast DDS 2.9.1 reliable writer, that writer sends to the shared multicast
+  // locator, for which it never opened an output channel, and Debian's Fast DDS (built with FASTDDS_STATISTICS and
+  // assertions) aborts in OutputTrafficManager.hpp:87 `it != collection_.end()` — reproduced 3 of 3 with a Cyclone
+  // recorder on the kuka_setpoint deployment. The vendor bug is upstream's (later releases log instead of
+  // asserting; eProsima/Fast-DDS#3169, #3285 are the same assertion from other paths); the workaround is ours: data
+  // goes unicast, which for Duet's one writer → one or two readers per topic costs nothing measurable.
+  x += "</Interfaces><AllowMulticast>spdp</AllowMulticast></General>";
   if (o.socket_buffer_bytes > 0 || o.write_batch) {
     x += "<Internal>";
     if (o.socket_buffer_bytes > 0) {
