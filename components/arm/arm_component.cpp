@@ -13,6 +13,7 @@
 #include "duet/rt/log.hpp"
 #include "duet/rt/periodic_loop.hpp"
 #include "duet/rt/rate.hpp"
+#include "duet/rt/sole_writer_guard.hpp"
 
 namespace duet::components {
 
@@ -85,7 +86,12 @@ void ArmComponent::run(const std::atomic<bool>& stop) {
   dq::DualQuaternion x;
   Jacobian8 J;
   mw::JointVelocityCommand cmd;
+  mw::SampleInfo cmd_info;
   std::uint64_t reported_rejections = 0;
+  std::int64_t last_warn_ns = 0;
+  rt::SoleWriterGuard<mw::KinematicState> sole(*participant_, topics_.state, rt::mono_ns());
+  int reported_writers = 1;
+  std::string refusal;
 
   driver_->activate();
   rt::log_info(me, "active: " + chain_.name() + " (" + std::to_string(n) + " joints) at " + std::to_string(cfg_.rate_hz()) +
@@ -95,10 +101,24 @@ void ArmComponent::run(const std::atomic<bool>& stop) {
   while (!stop) {
     const std::int64_t wake = loop.wait_next();
     const std::int64_t now = rt::wall_ns();
-    while (cmd_sub.take(cmd)) gate.offer(cmd, now);
-    if (gate.rejected() != reported_rejections) {  // log state changes only
+    while (cmd_sub.take(cmd, &cmd_info)) gate.offer(cmd, now, cmd_info.writer_id);
+    // Log rejections at most once a second: a second commander sends at its full rate.
+    if (gate.rejected() != reported_rejections && wake - last_warn_ns >= 1000000000) {
+      rt::log_warn(me, gate.last_rejection() + " (" + std::to_string(gate.rejected() - reported_rejections) + " rejected)");
       reported_rejections = gate.rejected();
-      rt::log_warn(me, gate.last_rejection() + " — holding still");
+      last_warn_ns = wake;
+    }
+    // One publisher per instance: a newcomer refuses, an established component reports the intruder.
+    if (loop.cycles() % 50 == 0) {
+      const rt::WriterVerdict w = sole.check(wake);
+      if (w == rt::WriterVerdict::kNewcomer) {
+        refusal = "instance '" + me + "' already runs: " + std::to_string(sole.last_count()) + " live writers of " + sole.topic() +
+                  " on domain " + std::to_string(participant_->domain()) + "; refusing to run a second";
+        break;
+      }
+      if (w == rt::WriterVerdict::kIntruded && sole.last_count() != reported_writers)
+        rt::log_warn(me, "another process publishes " + sole.topic() + " (" + std::to_string(sole.last_count()) + " live writers)");
+      reported_writers = sole.last_count();
     }
     driver_->write(wake, gate.output(now));
     driver_->read(wake, q, qdot);
@@ -116,6 +136,10 @@ void ArmComponent::run(const std::atomic<bool>& stop) {
   }
   driver_->write(rt::mono_ns(), VectorXq::Zero(n));
   driver_->deactivate();
+  if (!refusal.empty()) {
+    health.maybe_publish(rt::mono_ns() + 1000000000, loop, gate.accepted(), gate.rejected(), "error", refusal);
+    throw ConfigError(refusal);
+  }
   health.maybe_publish(rt::mono_ns() + 1000000000, loop, gate.accepted(), gate.rejected(), "stopped", gate.last_rejection());
   const rt::LoopStats st = loop.stats();
   rt::log_info(me, "stopped after " + std::to_string(st.cycles) + " cycles: rate " + std::to_string(st.measured_rate_hz) +

@@ -13,6 +13,7 @@
 #include "duet/rt/log.hpp"
 #include "duet/rt/periodic_loop.hpp"
 #include "duet/rt/rate.hpp"
+#include "duet/rt/sole_writer_guard.hpp"
 
 namespace duet::components {
 
@@ -78,18 +79,37 @@ void BaseComponent::run(const std::atomic<bool>& stop) {
   mw::BaseOdometry odom;
   odom.header.frame_id = "world";
   mw::JointVelocityCommand cmd;
+  mw::SampleInfo cmd_info;
   Vector3d pose;
   VectorXq u(n);
   std::uint64_t reported = 0;
+  std::int64_t last_warn_ns = 0;
+  rt::SoleWriterGuard<mw::KinematicState> sole(*participant_, base + "state", rt::mono_ns());
+  int reported_writers = 1;
+  std::string refusal;
   rt::log_info(me, std::string("active: ") + cfg_.kind() + " base at " + std::to_string(cfg_.rate_hz()) + " Hz, " +
                        mw::backend_name(participant_->backend()) + " domain " + std::to_string(participant_->domain()));
   while (!stop) {
     const std::int64_t wake = loop.wait_next();
     const std::int64_t now = rt::wall_ns();
-    while (cmd_sub.take(cmd)) gate.offer(cmd, now);
-    if (gate.rejected() != reported) {
+    while (cmd_sub.take(cmd, &cmd_info)) gate.offer(cmd, now, cmd_info.writer_id);
+    // Log rejections at most once a second: a second commander sends at its full rate.
+    if (gate.rejected() != reported && wake - last_warn_ns >= 1000000000) {
+      rt::log_warn(me, gate.last_rejection() + " (" + std::to_string(gate.rejected() - reported) + " rejected)");
       reported = gate.rejected();
-      rt::log_warn(me, gate.last_rejection() + " — holding still");
+      last_warn_ns = wake;
+    }
+    // One publisher per instance: a newcomer refuses, an established component reports the intruder.
+    if (loop.cycles() % 50 == 0) {
+      const rt::WriterVerdict w = sole.check(wake);
+      if (w == rt::WriterVerdict::kNewcomer) {
+        refusal = "instance '" + me + "' already runs: " + std::to_string(sole.last_count()) + " live writers of " + sole.topic() +
+                  " on domain " + std::to_string(participant_->domain()) + "; refusing to run a second";
+        break;
+      }
+      if (w == rt::WriterVerdict::kIntruded && sole.last_count() != reported_writers)
+        rt::log_warn(me, "another process publishes " + sole.topic() + " (" + std::to_string(sole.last_count()) + " live writers)");
+      reported_writers = sole.last_count();
     }
     driver_->write(wake, gate.output(now));
     driver_->read(wake, pose, u);
@@ -122,6 +142,10 @@ void BaseComponent::run(const std::atomic<bool>& stop) {
     loop.end_cycle(rt::mono_ns());
   }
   driver_->write(rt::mono_ns(), VectorXq::Zero(n));
+  if (!refusal.empty()) {
+    health.maybe_publish(rt::mono_ns() + 1000000000, loop, gate.accepted(), gate.rejected(), "error", refusal);
+    throw ConfigError(refusal);
+  }
   health.maybe_publish(rt::mono_ns() + 1000000000, loop, gate.accepted(), gate.rejected(), "stopped", gate.last_rejection());
   const rt::LoopStats st = loop.stats();
   rt::log_info(me, "stopped after " + std::to_string(st.cycles) + " cycles: rate " + std::to_string(st.measured_rate_hz) +

@@ -21,6 +21,7 @@
 #include "duet/rt/log.hpp"
 #include "duet/rt/periodic_loop.hpp"
 #include "duet/rt/rate.hpp"
+#include "duet/rt/sole_writer_guard.hpp"
 
 namespace duet::components {
 namespace {
@@ -105,6 +106,7 @@ struct Slot {
   dq::DualQuaternion mount{dq::DualQuaternion::identity()};
   std::unique_ptr<mw::Subscriber<mw::KinematicState>> state;
   std::unique_ptr<mw::Publisher<mw::JointVelocityCommand>> command;
+  std::unique_ptr<rt::SoleWriterGuard<mw::JointVelocityCommand>> commanders;  // one commander per subsystem
   mw::KinematicState msg, incoming;
   bool have{false};
   std::int64_t received_mono{0};
@@ -221,7 +223,11 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
     s.mount = kin::frame_from_config(ref.mount(), setup.origin, "mount");
     const std::string base = "duet/" + pc.robot_name() + "/" + s.instance + "/";
     s.state = std::make_unique<mw::Subscriber<mw::KinematicState>>(*participant, base + "state", mw::state_qos(loop.period_ns()));
-    s.command = std::make_unique<mw::Publisher<mw::JointVelocityCommand>>(*participant, base + "command", mw::command_qos());
+    // With a liveliness lease, a dead planner stops counting as a commander after kCommandLeaseNs.
+    mw::Qos cq = mw::command_qos();
+    cq.liveliness_lease_ns = rt::kCommandLeaseNs;
+    s.command = std::make_unique<mw::Publisher<mw::JointVelocityCommand>>(*participant, base + "command", cq);
+    s.commanders = std::make_unique<rt::SoleWriterGuard<mw::JointVelocityCommand>>(*participant, base + "command", rt::mono_ns());
     index[s.instance] = i;
   }
   // Frames of other components named by `from` references, one subscription per component. No deadline or
@@ -285,6 +291,9 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
   std::string last_reason;
   int verdict = -1;
   std::uint64_t cycle = 0;  // running status every 20th cycle
+  std::uint64_t guard_cycle = 0;
+  std::string refusal, duplicate;
+  int reported_commanders = 1;
   rt::log_info(me, "waiting for " + std::to_string(slots.size()) + " subsystem(s); task '" + setup.task.name() + "' with " +
                        std::to_string(setup.task.phases_size()) + " phase(s)");
   while (!stop && verdict < 0) {
@@ -297,6 +306,33 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
     // Every received sample is checked before use (issue #11): a bad one is counted, named in the status and
     // health, and makes its source stale (all commands zero) until a good one arrives.
     std::string rejected, rejected_count;
+    // One commander and one publisher per subsystem (issue #11, class 4), checked every 50 cycles.
+    if (++guard_cycle % 50 == 1) {
+      duplicate.clear();
+      for (Slot& s : slots) {
+        const rt::WriterVerdict w = s.commanders->check(wake);
+        if (w == rt::WriterVerdict::kNewcomer) {
+          refusal = "another commander writes " + s.commanders->topic() + " (" + std::to_string(s.commanders->last_count()) +
+                    " live writers): refusing to command alongside it";
+          break;
+        }
+        if (w == rt::WriterVerdict::kIntruded && s.commanders->last_count() != reported_commanders) {
+          rt::log_warn(me, "a second commander appeared on " + s.commanders->topic() + " (" +
+                               std::to_string(s.commanders->last_count()) + " live writers); the subsystems refuse its commands");
+          reported_commanders = s.commanders->last_count();
+        }
+        const int publishers = s.state->status().alive_writers;
+        if (publishers > 1 && duplicate.empty())
+          duplicate = std::to_string(publishers) + " live writers publish the state of '" + s.instance +
+                      "' (two processes of one instance, or a replay onto a live domain)";
+      }
+      if (!refusal.empty()) {
+        publish_zero(slots, now);
+        verdict = 1;
+        break;
+      }
+    }
+    if (!duplicate.empty()) rejected = duplicate;
     for (Slot& s : slots) {
       while (s.state->take(s.incoming)) {
         mw::SampleProblem problem = mw::check_sample(s.incoming, kMaxChainDof, s.instance.c_str());
@@ -606,6 +642,14 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
     loop.end_cycle(rt::mono_ns());
   }
   publish_zero(slots, rt::wall_ns());
+  if (!refusal.empty()) {
+    st.header.stamp_ns = rt::wall_ns();
+    ++st.header.seq;
+    st.state = "failed";
+    st.reason = refusal;
+    status_pub.publish(st);
+    rt::log_error(me, refusal);
+  }
   return verdict < 0 ? 0 : verdict;
 }
 

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -83,6 +84,85 @@ TEST(KukaSetpoint, KilledArmStopsTheTaskAndItResumesAfterRestart) {
   const int rc = planner->wait(90);
   EXPECT_EQ(rc, 0) << planner->output();
   expect_at_target(final_state(216));
+}
+
+// Issue #11, class 4: one commander per subsystem, one process per instance. Domains 222-223.
+duet::mw::ComponentHealth wait_health(duet::mw::Subscriber<duet::mw::ComponentHealth>& sub,
+                                      bool (*done)(const duet::mw::ComponentHealth&), double timeout_s) {
+  duet::mw::ComponentHealth h;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < end)
+    if (sub.wait_for_data(100000000) && sub.take_latest(h) && done(h)) return h;
+  return {};
+}
+
+TEST(TwoCommanders, ASecondPlannerRefusesAndTheArmRefusesAnyOtherWriter) {
+  const std::string dir = (std::filesystem::temp_directory_path() / ("duet_two_cmd_" + std::to_string(getpid()))).string();
+  std::filesystem::create_directories(dir);
+  // A timed phase holding the pose for 8 s: the first planner is still commanding when the others arrive.
+  std::ofstream(dir + "/task.yaml") << "name: hold\nphases:\n  - name: hold still\n    levels:\n      - primitives:\n"
+                                       "          - {variable: arm, kind: dual_position, hold: true, gain: 1}\n    duration_s: 8\n";
+  std::ofstream(dir + "/planner.yaml") << "robot_name: kuka\nsubsystems: [{instance: arm}]\nrate_hz: 200\ntask: task.yaml\n";
+  Env env(222, "fastdds");
+  auto arm = env.arm();
+  setenv("DUET_DDS", "fastdds", 1);
+  ChildProcess first({binary_path("components/planner/duet_planner"), dir + "/planner.yaml"});
+  duet::mw::ParticipantOptions o;
+  o.domain = 222;
+  auto p = duet::mw::Participant::create(o);
+  duet::mw::Subscriber<duet::mw::ComponentHealth> planner_health(*p, "duet/kuka/planner/health", duet::mw::command_qos());
+  // Past the first planner's start-up window, it is the established commander.
+  ASSERT_TRUE(first.wait_for_output("phase 1/1", 30)) << first.output();
+  ASSERT_GT(wait_health(planner_health, [](const duet::mw::ComponentHealth& h) { return h.cycles > 700; }, 30).cycles, 0u)
+      << first.output();
+  // Any other writer of the arm's command topic is refused by the arm (here: this test, at 100 Hz, with a
+  // planner's QoS so that the first planner sees it too).
+  {
+    duet::mw::Qos q = duet::mw::command_qos();
+    q.liveliness_lease_ns = 1000000000;
+    duet::mw::Publisher<duet::mw::JointVelocityCommand> rogue(*p, "duet/kuka/arm/command", q);
+    duet::mw::JointVelocityCommand c;
+    c.target = "arm";
+    c.qdot.assign(7, 0.3);
+    for (int i = 0; i < 300 && arm->output().find("from a second commander") == std::string::npos; ++i) {
+      c.header.seq = static_cast<std::uint64_t>(i + 1);
+      c.valid_until_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                             std::chrono::system_clock::now().time_since_epoch()).count() + 50000000;
+      rogue.publish(c);
+      arm->wait_for_output("from a second commander", 0.01);  // the rogue's rate, and reading the arm's log
+    }
+    EXPECT_NE(arm->output().find("rejected: from a second commander"), std::string::npos) << arm->output();
+    EXPECT_TRUE(first.wait_for_output("a second commander appeared on duet/kuka/arm/command", 10)) << first.output();
+  }
+  // A second planner refuses to command alongside the first, with the reason, and exits 1.
+  setenv("DUET_DDS", "cyclonedds", 1);
+  ChildProcess second({binary_path("components/planner/duet_planner"), dir + "/planner.yaml"});
+  EXPECT_EQ(second.wait(30), 1) << second.output();
+  EXPECT_NE(second.output().find("another commander writes duet/kuka/arm/command"), std::string::npos) << second.output();
+  // The first is undisturbed and completes its task.
+  EXPECT_EQ(first.wait(60), 0) << first.output();
+  std::filesystem::remove_all(dir);
+}
+
+TEST(TwoInstances, ASecondProcessOfOneInstanceRefusesAndTheFirstKeepsRunning) {
+  Env env(223, "cyclonedds");
+  auto first = env.arm();
+  duet::mw::ParticipantOptions o;
+  o.domain = 223;
+  auto p = duet::mw::Participant::create(o);
+  duet::mw::Subscriber<duet::mw::ComponentHealth> health(*p, "duet/kuka/arm/health", duet::mw::command_qos());
+  // 3.5 s of cycles at 1 kHz: past the first arm's start-up window.
+  ASSERT_GT(wait_health(health, [](const duet::mw::ComponentHealth& h) { return h.cycles > 3500; }, 30).cycles, 0u)
+      << first->output();
+  auto second = env.arm();
+  EXPECT_EQ(second->wait(30), 2) << second->output();
+  EXPECT_NE(second->output().find("instance 'arm' already runs: 2 live writers of duet/kuka/arm/state on domain 223"),
+            std::string::npos)
+      << second->output();
+  EXPECT_TRUE(first->wait_for_output("another process publishes duet/kuka/arm/state", 10)) << first->output();
+  EXPECT_EQ(first->wait(0.1), -1) << "the first arm stopped: " << first->output();
+  first->send_signal(SIGTERM);
+  EXPECT_EQ(first->wait(10), 0) << first->output();
 }
 
 }  // namespace

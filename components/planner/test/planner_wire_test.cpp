@@ -95,6 +95,14 @@ class FakeArm {
     }
   }
   const KinematicState& good() const { return good_; }
+  /// A second process publishing this arm's state (here: a second participant of the other vendor).
+  void add_second_writer(duet::mw::Backend backend, int domain) {
+    duet::mw::ParticipantOptions o;
+    o.domain = domain;
+    o.backend = backend;
+    p2_ = duet::mw::Participant::create(o);
+    state2_ = std::make_unique<duet::mw::Publisher<KinematicState>>(*p2_, "duet/kuka/arm/state", duet::mw::state_qos(2000000));
+  }
 
   /// Publishes `s` at 500 Hz until `done` holds (checked after each publish with the newest status and the
   /// commands received since the last call); false after `timeout_s`.
@@ -107,6 +115,7 @@ class FakeArm {
       out.header.stamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                                 std::chrono::system_clock::now().time_since_epoch()).count();
       state_->publish(out);
+      if (state2_) state2_->publish(out);
       std::this_thread::sleep_for(std::chrono::milliseconds(2));  // the arm's rate, not a synchronisation
       std::vector<JointVelocityCommand> cmds;
       JointVelocityCommand c;
@@ -125,6 +134,8 @@ class FakeArm {
  private:
   std::unique_ptr<duet::mw::Participant> p_;
   std::unique_ptr<duet::mw::Publisher<KinematicState>> state_;
+  std::unique_ptr<duet::mw::Participant> p2_;
+  std::unique_ptr<duet::mw::Publisher<KinematicState>> state2_;
   std::unique_ptr<duet::mw::Subscriber<JointVelocityCommand>> cmd_;
   std::unique_ptr<duet::mw::Subscriber<TaskStatus>> status_;
   KinematicState good_;
@@ -178,6 +189,22 @@ void run_all_variants(int domain, const char* planner_backend, duet::mw::Backend
   arm.play(nan_pose, [&](const TaskStatus&, const auto&) { return std::chrono::steady_clock::now() - t0 > std::chrono::seconds(1); });
   EXPECT_FALSE(arm.saw_done());
   EXPECT_EQ(planner.wait(0.05), -1) << "the planner exited: " << planner.output();
+  // Issue #11, class 4: two live publishers of one subsystem's state (good samples, both) stop the planner.
+  ASSERT_TRUE(arm.play(arm.good(), [](const TaskStatus& st, const auto& cmds) { return st.state == "running" && moving(cmds); }))
+      << planner.output();
+  arm.add_second_writer(arm_backend == duet::mw::Backend::kFastDds ? duet::mw::Backend::kCycloneDds : duet::mw::Backend::kFastDds,
+                        domain);
+  ASSERT_TRUE(arm.play(arm.good(), [](const TaskStatus& st, const auto&) {
+    return st.state == "stale" && st.reason.find("2 live writers publish the state of 'arm'") != std::string::npos;
+  })) << planner.output();
+  std::size_t zeros = 0;
+  bool any_motion = false;
+  ASSERT_TRUE(arm.play(arm.good(), [&](const TaskStatus&, const auto& cmds) {
+    any_motion = any_motion || moving(cmds);
+    zeros += cmds.size();
+    return zeros >= 50;
+  }));
+  EXPECT_FALSE(any_motion);
   planner.send_signal(SIGTERM);
   EXPECT_EQ(planner.wait(10), 0) << planner.output();
 }

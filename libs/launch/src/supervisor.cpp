@@ -215,7 +215,9 @@ int supervise(const ResolvedDeployment& d, const SupervisorOptions& o, const std
             if (!clean) failure = "the task failed (planner " + how + ")";
             break;
           }
-          const bool again = c.spec->restart == "always" || (c.spec->restart == "on-failure" && !clean);
+          // Status 2 is a configuration error (or a refused duplicate): running it again cannot help.
+          const bool config_error = WIFEXITED(st) && WEXITSTATUS(st) == 2;
+          const bool again = !config_error && (c.spec->restart == "always" || (c.spec->restart == "on-failure" && !clean));
           if (again && c.restarts < o.max_restarts) {
             const double backoff = std::min(8.0, 0.5 * static_cast<double>(1 << c.restarts));
             c.restart_at = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(backoff));

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace duet::rt {
 
@@ -14,6 +15,7 @@ const char* verdict_text(CommandVerdict v) {
     case CommandVerdict::kNotFinite: return "not finite";
     case CommandVerdict::kBeyondLimits: return "beyond velocity limits";
     case CommandVerdict::kExpired: return "past its validity deadline";
+    case CommandVerdict::kSecondCommander: return "from a second commander";
   }
   return "?";
 }
@@ -25,10 +27,13 @@ CommandGate::CommandGate(std::string target, VectorXq velocity_limits, std::int6
   last_rejection_.reserve(256);
 }
 
-CommandVerdict CommandGate::offer(const mw::JointVelocityCommand& c, std::int64_t now) {
+CommandVerdict CommandGate::offer(const mw::JointVelocityCommand& c, std::int64_t now, std::uint64_t writer_id) {
   CommandVerdict v = CommandVerdict::kAccepted;
   std::size_t bad = 0;
-  if (c.target != target_) {
+  if (has_owner_ && writer_id != owner_ && now - owner_last_ns_ > kOwnerReleaseNs) has_owner_ = false;  // owner gone
+  if (has_owner_ && writer_id != owner_) {
+    v = CommandVerdict::kSecondCommander;
+  } else if (c.target != target_) {
     v = CommandVerdict::kWrongTarget;
   } else if (static_cast<Eigen::Index>(c.qdot.size()) != limits_.size()) {
     v = CommandVerdict::kWrongSize;
@@ -49,10 +54,21 @@ CommandVerdict CommandGate::offer(const mw::JointVelocityCommand& c, std::int64_
     if (v == CommandVerdict::kNotFinite || v == CommandVerdict::kBeyondLimits)
       last_rejection_ += " (qdot[" + std::to_string(bad) + "] = " + std::to_string(c.qdot[bad]) + ")";
     if (v == CommandVerdict::kWrongTarget) last_rejection_ += " ('" + c.target + "', this is '" + target_ + "')";
+    if (v == CommandVerdict::kSecondCommander) {
+      // The owner's command stays active: a second commander must not stop (or move) the subsystem.
+      char ids[96];
+      std::snprintf(ids, sizeof ids, " (writer %016llx; writer %016llx owns this subsystem)",
+                    static_cast<unsigned long long>(writer_id), static_cast<unsigned long long>(owner_));
+      last_rejection_ += ids;
+      return v;
+    }
     active_until_ = 0;  // hold still
     return v;
   }
   ++accepted_;
+  has_owner_ = true;
+  owner_ = writer_id;
+  owner_last_ns_ = now;
   for (std::size_t i = 0; i < c.qdot.size(); ++i) active_[static_cast<Eigen::Index>(i)] = c.qdot[i];
   active_until_ = std::min(c.valid_until_ns, now + timeout_ns_);
   return v;

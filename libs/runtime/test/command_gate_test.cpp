@@ -58,6 +58,35 @@ TEST(CommandGate, RejectsBadCommandsHoldsStillAndSaysWhy) {
   }
 }
 
+// Issue #11, class 4: the first writer owns the stream; a second writer's commands are refused (and do not stop
+// the owner's motion) until the owner has been silent for kOwnerReleaseNs.
+TEST(CommandGate, OneCommanderAtATime) {
+  CommandGate g("arm_left", VectorXq::Constant(3, 1.0), 50 * kMs);
+  const std::int64_t t = 1000 * kMs;
+  constexpr std::uint64_t kFirst = 0x1111, kSecond = 0x2222;
+  ASSERT_EQ(g.offer(cmd({0.1, 0.1, 0.1}, t + 40 * kMs), t, kFirst), CommandVerdict::kAccepted);
+  EXPECT_EQ(g.owner(), kFirst);
+  EXPECT_EQ(g.offer(cmd({-0.5, 0.5, 0.5}, t + 40 * kMs), t + kMs, kSecond), CommandVerdict::kSecondCommander);
+  EXPECT_DOUBLE_EQ(g.output(t + 2 * kMs)[0], 0.1) << "the owner's command stays active";
+  EXPECT_NE(g.last_rejection().find("from a second commander (writer 0000000000002222; writer 0000000000001111 owns"),
+            std::string::npos)
+      << g.last_rejection();
+  // The owner goes on commanding: the second stays refused, however long it insists.
+  for (int i = 1; i <= 30; ++i) {
+    const std::int64_t now = t + i * 100 * kMs;
+    ASSERT_EQ(g.offer(cmd({0.2, 0.2, 0.2}, now + 40 * kMs), now, kFirst), CommandVerdict::kAccepted);
+    ASSERT_EQ(g.offer(cmd({0.3, 0.3, 0.3}, now + 40 * kMs), now, kSecond), CommandVerdict::kSecondCommander);
+  }
+  // The owner falls silent; after the release time the second may take over.
+  const std::int64_t last = t + 3000 * kMs;
+  EXPECT_EQ(g.offer(cmd({0.3, 0.3, 0.3}, last + 500 * kMs + 40 * kMs), last + 500 * kMs, kSecond),
+            CommandVerdict::kSecondCommander);
+  EXPECT_EQ(g.offer(cmd({0.3, 0.3, 0.3}, last + 1001 * kMs + 40 * kMs), last + 1001 * kMs, kSecond), CommandVerdict::kAccepted);
+  EXPECT_EQ(g.owner(), kSecond);
+  EXPECT_EQ(g.offer(cmd({0.1, 0.1, 0.1}, last + 1002 * kMs + 40 * kMs), last + 1002 * kMs, kFirst),
+            CommandVerdict::kSecondCommander);
+}
+
 TEST(CommandGate, AcceptingAndOutputAllocateNothing) {
   CommandGate g("arm_left", VectorXq::Constant(7, 1.0), 50 * kMs);
   const auto c = cmd(std::vector<double>(7, 0.5), 2000 * kMs);

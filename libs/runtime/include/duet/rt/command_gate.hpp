@@ -4,6 +4,9 @@
 // right size, is finite, is within the velocity limits and its validity deadline has not passed. Anything else
 // is rejected (counted, with the reason kept for the health topic) and the subsystem holds still; with no valid
 // command for `timeout_ns`, the output is zero by itself.
+// One commander at a time (issue #11, class 4): the writer of the first accepted command owns the stream; commands
+// of any other writer are rejected while the owner keeps commanding. The owner is released after kOwnerReleaseNs
+// without a command from it (a planner that died or stopped), so a restarted planner can take over.
 #include <cstdint>
 #include <string>
 
@@ -12,15 +15,19 @@
 
 namespace duet::rt {
 
-enum class CommandVerdict { kAccepted, kWrongTarget, kWrongSize, kNotFinite, kBeyondLimits, kExpired };
+enum class CommandVerdict { kAccepted, kWrongTarget, kWrongSize, kNotFinite, kBeyondLimits, kExpired, kSecondCommander };
 const char* verdict_text(CommandVerdict v);
 
 class CommandGate {
  public:
+  static constexpr std::int64_t kOwnerReleaseNs = 1000000000;
   CommandGate(std::string target, VectorXq velocity_limits, std::int64_t timeout_ns);
 
-  /// Judges a received command at wall time `now_ns`; accepted ones become the active command.
-  CommandVerdict offer(const mw::JointVelocityCommand& c, std::int64_t now_ns);
+  /// Judges a received command at wall time `now_ns` from writer `writer_id` (mw::SampleInfo::writer_id; 0 = one
+  /// anonymous writer); accepted ones become the active command.
+  CommandVerdict offer(const mw::JointVelocityCommand& c, std::int64_t now_ns, std::uint64_t writer_id = 0);
+  /// The writer that owns the command stream now (0 = none yet).
+  std::uint64_t owner() const { return owner_; }
   /// The velocity to execute at `now_ns`: the active command until its validity deadline or the timeout after
   /// its arrival (whichever is first), zero otherwise. Allocation-free.
   const VectorXq& output(std::int64_t now_ns);
@@ -35,6 +42,9 @@ class CommandGate {
   std::int64_t timeout_ns_;
   VectorXq active_, zero_;
   std::int64_t active_until_{0};
+  std::uint64_t owner_{0};
+  bool has_owner_{false};
+  std::int64_t owner_last_ns_{0};
   std::uint64_t accepted_{0}, rejected_{0};
   std::string last_rejection_;
 };

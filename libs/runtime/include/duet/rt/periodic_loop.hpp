@@ -25,6 +25,8 @@ class PeriodicLoop {
   explicit PeriodicLoop(double rate_hz, const std::atomic<bool>* stop = nullptr, std::size_t window = 4096);
   double rate_hz() const { return rate_hz_; }
   std::int64_t period_ns() const { return period_ns_; }
+  /// Cycles so far (wake-ups).
+  std::uint64_t cycles() const { return cycles_; }
 
   /// Waits for the next deadline (or until the stop flag is set) and records the period since the previous wake-up.
   /// Returns the wake-up time (monotonic ns). Allocation-free.

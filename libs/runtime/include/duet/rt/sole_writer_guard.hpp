@@ -1,0 +1,54 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// One writer per stream (issue #11, class 4): a subsystem's state has one publisher (its component) and its
+// command stream one commander (the planner). A SoleWriterGuard watches a topic the process itself writes through a
+// reader of its own and counts the writers that are *alive* — liveliness, not matching, so a killed predecessor
+// stops counting after its lease (10 periods for a state, kCommandLeaseNs for a command) and a restart is not
+// refused. The reader requests a long lease (kWatchLeaseNs): Fast DDS 2.9 tracks no liveliness for a reader that
+// requests none (alive count 0 for every writer, measured), and with it both vendors count every writer with a
+// finite lease — all of Duet's state and command writers. A writer offering no lease does not match the watch; the
+// consumers stop that one (the command gate's owner, the planner's state check).
+//
+// Who gives way: a process that finds another live writer within kStartupNs of its own start is the newcomer and
+// must refuse to run; one that has been running longer keeps running and reports the intruder (the newcomer, if it
+// is a Duet component, will leave; the consumers protect against the rest). Two processes started within kStartupNs
+// of each other both refuse: for a robot, no commander beats two.
+#include <cstdint>
+#include <string>
+
+#include "duet/mw/participant.hpp"
+
+namespace duet::rt {
+
+/// Liveliness lease of command writers: a dead commander stops counting after this long.
+inline constexpr std::int64_t kCommandLeaseNs = 1000000000;
+/// Lease the watch reader requests (any finite lease of a writer is shorter, so it matches).
+inline constexpr std::int64_t kWatchLeaseNs = 3600LL * 1000000000LL;
+
+enum class WriterVerdict { kAlone, kNewcomer, kIntruded };
+
+template <typename T>
+class SoleWriterGuard {
+ public:
+  static constexpr std::int64_t kStartupNs = 3000000000;
+  SoleWriterGuard(mw::Participant& p, const std::string& topic, std::int64_t start_mono_ns)
+      : watch_(p, topic, mw::Qos{mw::Reliability::kBestEffort, mw::Durability::kVolatile, 1, 0, kWatchLeaseNs}), start_(start_mono_ns) {}
+
+  /// Live writers of the topic, this process's own included.
+  int writers() { return watch_.status().alive_writers; }
+  /// kAlone with at most one live writer; otherwise kNewcomer within kStartupNs of the start, kIntruded after.
+  WriterVerdict check(std::int64_t now_mono_ns) {
+    last_count_ = writers();
+    if (last_count_ <= 1) return WriterVerdict::kAlone;
+    return now_mono_ns - start_ < kStartupNs ? WriterVerdict::kNewcomer : WriterVerdict::kIntruded;
+  }
+  int last_count() const { return last_count_; }
+  const std::string& topic() const { return watch_.topic(); }
+
+ private:
+  mw::Subscriber<T> watch_;
+  std::int64_t start_;
+  int last_count_{0};
+};
+
+}  // namespace duet::rt
