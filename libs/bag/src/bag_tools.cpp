@@ -61,6 +61,7 @@ void print_info(const BagInfo& i, std::ostream& out) {
   const double dur = static_cast<double>(i.last_ns - i.first_ns) * 1e-9;
   out << "file:      " << i.path << " (" << i.file_bytes << " bytes)\n";
   out << "state:     " << (i.scan.complete ? "complete, indexed" : "INCOMPLETE — " + i.scan.stopped + " (run `duet bag recover`)") << '\n';
+  for (const std::string& d : i.scan.damaged) out << "damaged:   chunk " << d << " — skipped, its messages are not counted\n";
   std::snprintf(line, sizeof line, "duration:  %.3f s\nmessages:  %llu in %llu chunks\n", dur,
                 static_cast<unsigned long long>(i.messages), static_cast<unsigned long long>(i.scan.chunks));
   out << line;
@@ -120,6 +121,9 @@ std::uint64_t export_jsonl(const std::string& path, const std::vector<std::strin
                                           return true;
                                         }});
   if (!r.complete) throw BagError(path + ": read " + std::to_string(n) + " messages, then stopped " + r.stopped);
+  if (!r.damaged.empty())
+    throw BagError(path + ": exported " + std::to_string(n) + " messages; skipped " + std::to_string(r.damaged.size()) +
+                   " damaged chunk(s), the first " + r.damaged.front());
   return n;
 }
 

@@ -131,9 +131,30 @@ ScanResult scan_mcap(const std::string& path, const ScanCallbacks& cb) {
           const std::string kind = in.str("compression");
           const auto csize = in.num<std::uint64_t>("records");
           in.need(csize, "records");
-          chunk.resize(usize);
+          // Sizes from the file are bounded before anything is allocated: by Duet's limit, and by what the
+          // compression can hold (none: equal; zstd: the frame's own content size; lz4: at most 255:1).
+          if (usize > kMaxChunkBytes)
+            throw BagError("Chunk: uncompressed_size " + std::to_string(usize) + " exceeds the " + std::to_string(kMaxChunkBytes) +
+                           " bytes a chunk may have");
+          if (kind.empty() && usize != csize)
+            throw BagError("Chunk: uncompressed_size " + std::to_string(usize) + " but " + std::to_string(csize) +
+                           " uncompressed record bytes");
+          if (kind == "zstd") {
+            const unsigned long long declared = ZSTD_getFrameContentSize(in.p + in.off, csize);
+            if (declared != ZSTD_CONTENTSIZE_UNKNOWN && declared != usize)
+              throw BagError("Chunk: uncompressed_size " + std::to_string(usize) + " but the zstd frame holds " +
+                             (declared == ZSTD_CONTENTSIZE_ERROR ? std::string("no valid frame") : std::to_string(declared) + " bytes"));
+          }
+          if (kind == "lz4" && usize / 255 > csize + 64)
+            throw BagError("Chunk: uncompressed_size " + std::to_string(usize) + " from " + std::to_string(csize) +
+                           " lz4 bytes exceeds lz4's 255:1");
+          try {
+            chunk.resize(usize);
+          } catch (const std::bad_alloc&) {
+            throw BagError("Chunk: cannot allocate " + std::to_string(usize) + " bytes");
+          }
           decompress(kind, in.p + in.off, csize, chunk);
-          if (crc != 0 && crc32(chunk.data(), chunk.size()) != crc) return stop("chunk CRC mismatch");
+          if (crc != 0 && crc32(chunk.data(), chunk.size()) != crc) throw BagError("chunk CRC mismatch");
           // Parse all of it first: a bad record means the chunk is corrupt and none of it is delivered.
           std::size_t p = 0;
           std::vector<std::pair<Op, std::pair<std::size_t, std::size_t>>> records;
@@ -165,7 +186,10 @@ ScanResult scan_mcap(const std::string& path, const ScanCallbacks& cb) {
         default: break;  // header, indexes, statistics, attachments, metadata: not needed front to back
       }
     } catch (const BagError& e) {
-      return stop(e.what());
+      // A damaged chunk is skipped (its record length is intact: the next record starts after it); damage
+      // anywhere else stops the scan.
+      if (op != Op::kChunk) return stop(e.what());
+      res.damaged.push_back("at byte " + std::to_string(off) + ": " + e.what());
     }
     off += 9 + len;
     if (!in_summary) res.data_end = off;

@@ -117,15 +117,21 @@ void McapWriter::add_schema(const Schema& s) {
   DUET_THROW_UNLESS(BagError, s.id != 0, path_, ": schema '", s.name, "': id 0 is reserved");
   for (const Schema& e : schemas_) DUET_THROW_UNLESS(BagError, e.id != s.id, path_, ": schema id ", s.id, " added twice");
   schemas_.push_back(s);
-  Out o{chunk_};
+  // Outside any chunk (MCAP allows both): a damaged chunk must not take the definitions of every later message
+  // with it (issue #11, class 6). The open chunk is written after this record, so order is kept.
+  std::vector<std::uint8_t> b;
+  Out o{b};
   append_schema(o, s);
+  put(b);
 }
 
 void McapWriter::add_channel(const Channel& c) {
   for (const Channel& e : channels_) DUET_THROW_UNLESS(BagError, e.id != c.id, path_, ": channel id ", c.id, " added twice");
   channels_.push_back(c);
-  Out o{chunk_};
+  std::vector<std::uint8_t> b;  // outside any chunk, like schemas
+  Out o{b};
   append_channel(o, c);
+  put(b);
 }
 
 void McapWriter::write(const Message& m) {

@@ -3,9 +3,13 @@
 // place (as kill -9 leaves it), a corrupt chunk, a file that is not MCAP; channel QoS metadata and Header.seq.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 
+#include "duet/bag/bag_tools.hpp"
 #include "duet/bag/channel_info.hpp"
 #include "duet/bag/mcap_reader.hpp"
 #include "duet/bag/mcap_writer.hpp"
@@ -107,7 +111,7 @@ TEST(Mcap, FileCutAnywhereReadsToItsLastCompleteChunk) {
   std::filesystem::remove(path);
 }
 
-TEST(Mcap, CorruptChunkStopsReadingWithTheReason) {
+TEST(Mcap, CorruptBytesNeverThrowAndLoseAtMostWhatTheyHit) {
   const std::string path = write_file("corrupt", Compression::kNone, 2000, 8 * 1024);
   Collected full;
   const ScanResult all = collect(path, full);
@@ -117,9 +121,118 @@ TEST(Mcap, CorruptChunkStopsReadingWithTheReason) {
   f.close();
   Collected part;
   const ScanResult r = collect(path, part);
-  EXPECT_FALSE(r.complete);
-  EXPECT_NE(r.stopped.find("byte"), std::string::npos) << r.stopped;
+  EXPECT_TRUE(!r.damaged.empty() || !r.stopped.empty());
+  if (!r.damaged.empty()) EXPECT_NE(r.damaged[0].find("at byte"), std::string::npos) << r.damaged[0];
   EXPECT_LT(part.messages.size(), full.messages.size());
+  std::filesystem::remove(path);
+}
+
+// The records of a file from the documented layout (magic, then op u8 | length u64 LE | content), not from the
+// reader under test: (op, offset of the record, length of its content).
+std::vector<std::tuple<int, std::size_t, std::uint64_t>> records_of(const std::vector<char>& b) {
+  std::vector<std::tuple<int, std::size_t, std::uint64_t>> v;
+  std::size_t off = 8;
+  while (off + 9 <= b.size()) {
+    std::uint64_t len = 0;
+    for (int i = 0; i < 8; ++i) len |= static_cast<std::uint64_t>(static_cast<std::uint8_t>(b[off + 1 + i])) << (8 * i);
+    v.emplace_back(static_cast<std::uint8_t>(b[off]), off, len);
+    off += 9 + len;
+  }
+  return v;
+}
+
+std::vector<char> bytes_of(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {(std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()};
+}
+
+void put_u64(std::vector<char>& b, std::size_t at, std::uint64_t v) {
+  for (int i = 0; i < 8; ++i) b[at + i] = static_cast<char>((v >> (8 * i)) & 0xff);
+}
+
+// Issue #11, class 6: one flipped bit in the first of 8 chunks loses that chunk's messages only; reading and
+// `recover` go on with the next record and say what was dropped.
+TEST_P(RoundTrip, ADamagedChunkIsSkippedAndTheRestIsRead) {
+  const std::string path = write_file("damaged", GetParam(), 4000, 32 * 1024);
+  Collected full;
+  ASSERT_TRUE(collect(path, full).complete);
+  std::vector<char> b = bytes_of(path);
+  std::vector<std::size_t> chunks;
+  std::vector<std::uint64_t> lengths;
+  for (const auto& [op, off, len] : records_of(b))
+    if (op == 0x06) chunks.push_back(off), lengths.push_back(len);
+  ASSERT_GE(chunks.size(), 8u);
+  b[chunks[0] + 9 + lengths[0] - 100] ^= 0x10;  // a bit inside the first chunk's records
+  const std::string bad = temp("damaged_bit.mcap");
+  std::ofstream(bad, std::ios::binary).write(b.data(), static_cast<std::streamsize>(b.size()));
+  Collected part;
+  const ScanResult r = collect(bad, part);
+  EXPECT_TRUE(r.complete) << r.stopped;
+  ASSERT_EQ(r.damaged.size(), 1u);
+  EXPECT_NE(r.damaged[0].find("at byte " + std::to_string(chunks[0])), std::string::npos) << r.damaged[0];
+  EXPECT_EQ(part.channels.size(), 2u) << "channel definitions live outside chunks";
+  EXPECT_GT(part.messages.size(), full.messages.size() * 6 / 8);
+  EXPECT_LT(part.messages.size(), full.messages.size());
+  // What is delivered is the tail of the full list, unchanged.
+  const std::size_t skip = full.messages.size() - part.messages.size();
+  for (std::size_t i = 0; i < part.messages.size(); ++i) ASSERT_EQ(part.messages[i].second, full.messages[skip + i].second);
+  const std::string out = temp("damaged_bit.recovered.mcap");
+  const RecoverResult rec = recover(bad, out, {});
+  EXPECT_EQ(rec.messages, part.messages.size());
+  ASSERT_EQ(rec.input.damaged.size(), 1u);
+  Collected again;
+  const ScanResult ra = collect(out, again);
+  EXPECT_TRUE(ra.complete);
+  EXPECT_TRUE(ra.damaged.empty());
+  EXPECT_EQ(again.messages.size(), part.messages.size());
+  for (const auto& p : {path, bad, out}) std::filesystem::remove(p);
+}
+
+long max_rss_kb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss;
+}
+
+// Issue #11, class 7: a chunk claiming 4 GiB or 2^62 uncompressed bytes (or 2^64 - 1 compressed ones) in a small
+// file is damage: named with the offset, never allocated.
+TEST_P(RoundTrip, SizesReadFromTheFileAreBoundedBeforeUse) {
+  const std::string path = write_file("sizes", GetParam(), 3000, 32 * 1024);
+  const std::vector<char> good = bytes_of(path);
+  std::size_t chunk = 0;
+  for (const auto& [op, off, len] : records_of(good))
+    if (op == 0x06 && chunk == 0) chunk = off;
+  ASSERT_NE(chunk, 0u);
+  const std::size_t usize_at = chunk + 9 + 16;  // after message_start_time, message_end_time
+  const long rss0 = max_rss_kb();
+  for (const std::uint64_t claim : {4294967296ULL, 1ULL << 62, ~0ULL}) {
+    std::vector<char> b = good;
+    put_u64(b, usize_at, claim);
+    const std::string bad = temp("sizes_bad.mcap");
+    std::ofstream(bad, std::ios::binary).write(b.data(), static_cast<std::streamsize>(b.size()));
+    Collected c;
+    const ScanResult r = collect(bad, c);
+    ASSERT_EQ(r.damaged.size(), 1u) << claim;
+    EXPECT_NE(r.damaged[0].find("at byte " + std::to_string(chunk) + ": Chunk: uncompressed_size " + std::to_string(claim)),
+              std::string::npos)
+        << r.damaged[0];
+    std::filesystem::remove(bad);
+  }
+  // The records length (after the compression string) claiming 2^64 - 1 bytes.
+  {
+    std::vector<char> b = good;
+    std::uint32_t name_len = 0;
+    for (int i = 0; i < 4; ++i) name_len |= static_cast<std::uint32_t>(static_cast<std::uint8_t>(b[usize_at + 12 + i])) << (8 * i);
+    put_u64(b, usize_at + 12 + 4 + name_len, ~0ULL);
+    const std::string bad = temp("sizes_bad.mcap");
+    std::ofstream(bad, std::ios::binary).write(b.data(), static_cast<std::streamsize>(b.size()));
+    Collected c;
+    const ScanResult r = collect(bad, c);
+    ASSERT_EQ(r.damaged.size(), 1u);
+    EXPECT_NE(r.damaged[0].find("field 'records' needs 18446744073709551615 bytes"), std::string::npos) << r.damaged[0];
+    std::filesystem::remove(bad);
+  }
+  EXPECT_LT(max_rss_kb() - rss0, 200 * 1024) << "a claimed size was allocated";
   std::filesystem::remove(path);
 }
 

@@ -192,6 +192,7 @@ int bag_command(const std::vector<std::string>& args, std::ostream& out, std::os
         output = (dot == std::string::npos ? output : output.substr(0, dot)) + ".recovered.mcap";
       }
       const bag::RecoverResult r = bag::recover(file, output, w);
+      for (const std::string& d : r.input.damaged) out << "dropped damaged chunk " << d << '\n';
       out << "recovered " << r.messages << " messages in " << r.input.chunks << " chunks from " << file
           << (r.input.complete ? " (it was complete)" : " (read stopped " + r.input.stopped + ")") << " into " << output << '\n';
       return 0;

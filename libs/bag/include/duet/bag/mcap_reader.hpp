@@ -17,7 +17,14 @@ struct ScanResult {
   std::uint64_t file_size{0};
   std::uint64_t chunks{0}, messages{0};
   std::string stopped;            ///< why reading stopped early ("" when complete)
+  /// Chunks that were skipped because they are damaged (CRC, decompression, sizes), "at byte N: why" each; reading
+  /// went on with the next record. Their messages are lost, the rest is delivered.
+  std::vector<std::string> damaged;
 };
+
+/// Most uncompressed bytes of one chunk Duet reads (its writer closes chunks at 4 MiB by default): a larger claim
+/// is damage, not data, and is never allocated.
+inline constexpr std::uint64_t kMaxChunkBytes = 1ULL << 30;
 
 struct ScanCallbacks {
   std::function<void(const Schema&)> schema;

@@ -99,7 +99,7 @@ struct In {
   std::size_t n, off{0};
   const char* record;
   void need(std::size_t k, const char* field) const {
-    if (off + k > n)
+    if (k > n - off)  // not off + k > n: a size read from the file (2^64 - 1) would wrap around
       throw BagError(std::string(record) + " record: field '" + field + "' needs " + std::to_string(k) + " bytes at offset " +
                      std::to_string(off) + " of " + std::to_string(n));
   }
