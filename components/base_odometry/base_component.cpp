@@ -95,7 +95,10 @@ void BaseComponent::run(const std::atomic<bool>& stop) {
     while (cmd_sub.take(cmd, &cmd_info)) gate.offer(cmd, now, cmd_info.writer_id);
     // Log rejections at most once a second: a second commander sends at its full rate.
     if (gate.rejected() != reported && wake - last_warn_ns >= 1000000000) {
-      rt::log_warn(me, gate.last_rejection() + " (" + std::to_string(gate.rejected() - reported) + " rejected)");
+      rt::log_warn(me, gate.last_rejection() +
+                           (gate.last_verdict() == rt::CommandVerdict::kSecondCommander ? " — the owner's command goes on"
+                                                                                         : " — holding still") +
+                           " (" + std::to_string(gate.rejected() - reported) + " rejected)");
       reported = gate.rejected();
       last_warn_ns = wake;
     }

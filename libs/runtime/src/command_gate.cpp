@@ -47,6 +47,7 @@ CommandVerdict CommandGate::offer(const mw::JointVelocityCommand& c, std::int64_
   }
   if (v != CommandVerdict::kAccepted) {
     ++rejected_;
+    last_verdict_ = v;
     // Rejections are rare: building the message may allocate, acceptance never does.
     last_rejection_ = std::string("command ") + std::to_string(c.header.seq) + " rejected: " + verdict_text(v);
     if (v == CommandVerdict::kWrongSize)

@@ -35,6 +35,7 @@ class CommandGate {
   std::uint64_t accepted() const { return accepted_; }
   std::uint64_t rejected() const { return rejected_; }
   const std::string& last_rejection() const { return last_rejection_; }
+  CommandVerdict last_verdict() const { return last_verdict_; }  ///< of the last rejected command
 
  private:
   std::string target_;
@@ -47,6 +48,7 @@ class CommandGate {
   std::int64_t owner_last_ns_{0};
   std::uint64_t accepted_{0}, rejected_{0};
   std::string last_rejection_;
+  CommandVerdict last_verdict_{CommandVerdict::kAccepted};
 };
 
 }  // namespace duet::rt
