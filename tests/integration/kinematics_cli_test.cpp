@@ -120,8 +120,18 @@ TEST(KinematicsCliBadInput, EachGivesOneLineStatusTwoAndNoPartialOutput) {
   const std::string lwr = robot("kuka_lwr4.yaml");
   const std::vector<BadCase> cases = {
       {{"--robot", lwr}, "{\"q\":[1,2,3]}\n", "stdin line 1: q has 3 entries, expected 7"},
-      {{"--robot", lwr}, "{\"q\":[0,0,0,0,0,0,0]}\n{\"q\":[0,0,\"NaN\",0,0,0,0]}\n", "stdin line 2: q[2] is nan"},
-      {{"--robot", lwr}, "{\"q\":[0,0,0,0,0,0,0], \"qq\": 1}\n", "stdin line 1"},
+      // Strict JSON (issue #11, class 8): NaN cannot be written, "NaN" is a string, 1e999 overflows to inf.
+      {{"--robot", lwr}, "{\"q\":[0,0,0,0,0,0,0]}\n{\"q\":[0,0,\"NaN\",0,0,0,0]}\n",
+       "stdin line 2: expected {\"q\": [numbers]}: column 11: a string where a number is expected"},
+      {{"--robot", lwr}, "{\"q\":[0,0,1e999,0,0,0,0]}\n", "stdin line 1: q[2] is inf, expected a finite number"},
+      {{"--robot", lwr}, "{\"q\":[[1,5],2,3,4,5,6]}\n", "column 7: a nested list where a number is expected"},
+      {{"--robot", lwr}, "{\"q\":[1,2,3,4,5,6,7,]}\n", "trailing comma in q"},
+      {{"--robot", lwr}, "{\"q\":[\"1\",2,3,4,5,6,7]}\n", "a string where a number is expected (write 1, not \"1\")"},
+      {{"--robot", lwr}, "{\"q\":[1,2,3,4,5,6,7],\"q\":[1,2,3,4,5,6,7]}\n", "key 'q' appears twice"},
+      {{"--robot", lwr}, "{\"q\":[1,2,3,4,5,6,7]} x\n", "unexpected text after the object"},
+      {{"--robot", lwr}, "{\"q\":[01,2,3,4,5,6,7]}\n", "expected ',' or ']'"},
+      {{"--robot", lwr}, "{\"q\":[1,2,3,4,5,6,7],}\n", "trailing comma in the object"},
+      {{"--robot", lwr}, "{\"q\":[0,0,0,0,0,0,0], \"qq\": 1}\n", "stdin line 1: expected {\"q\": [numbers]}: column 27: unknown key 'qq'"},
       {{"--robot", lwr}, "not json\n", "stdin line 1"},
       {{"--robot", nonunit}, "", "reference_frame: expected a unit dual quaternion"},
       {{"--robot", "/no/such/robot.yaml"}, "", "/no/such/robot.yaml: cannot open"},

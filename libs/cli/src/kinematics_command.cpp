@@ -9,6 +9,7 @@
 
 #include "duet/cli/commands.hpp"
 #include "duet/cli/json_writer.hpp"
+#include "duet/cli/query_json.hpp"
 #include "duet/config/kinematics_query.pb.h"
 #include "duet/error.hpp"
 #include "duet/kin/cdts.hpp"
@@ -62,19 +63,19 @@ Options parse(const std::vector<std::string>& args) {
 
 // The q vector of one input line, validated: parse errors, unknown fields, non-finite values, wrong size.
 Eigen::VectorXd read_q(const std::string& line, std::size_t line_no, int expected) {
-  config::KinematicsQuery query;
-  google::protobuf::util::JsonParseOptions opts;
-  opts.ignore_unknown_fields = false;
-  const auto status = google::protobuf::util::JsonStringToMessage(line, &query, opts);
-  DUET_THROW_UNLESS(ConfigError, status.ok(), "stdin line ", line_no, ": expected {\"q\": [numbers]}: ",
-                    std::string(status.message()));
-  DUET_THROW_UNLESS(ConfigError, query.q_size() == expected, "stdin line ", line_no, ": q has ", query.q_size(),
+  std::vector<double> v;
+  try {
+    v = parse_query_q(line);
+  } catch (const ConfigError& e) {
+    throw ConfigError("stdin line " + std::to_string(line_no) + ": expected {\"q\": [numbers]}: " + e.what());
+  }
+  DUET_THROW_UNLESS(ConfigError, v.size() == static_cast<std::size_t>(expected), "stdin line ", line_no, ": q has ", v.size(),
                     " entries, expected ", expected);
   Eigen::VectorXd q(expected);
   for (int i = 0; i < expected; ++i) {
-    DUET_THROW_UNLESS(ConfigError, std::isfinite(query.q(i)), "stdin line ", line_no, ": q[", i, "] is ", query.q(i),
-                      ", expected a finite number");
-    q[i] = query.q(i);
+    const double x = v[static_cast<std::size_t>(i)];
+    DUET_THROW_UNLESS(ConfigError, std::isfinite(x), "stdin line ", line_no, ": q[", i, "] is ", x, ", expected a finite number");
+    q[i] = x;
   }
   return q;
 }

@@ -5,7 +5,9 @@
 
 #include <cmath>
 #include <fstream>
+#include <filesystem>
 #include <limits>
+#include <map>
 #include <sstream>
 
 #include "duet/cfg/expression.hpp"
@@ -170,9 +172,14 @@ void yaml_to_message(const YAML::Node& node, pb::Message& msg, const std::string
   if (node.IsNull()) return;  // an empty mapping
   if (!node.IsMap()) fail(origin, node, path, "expected a mapping, got " + shown(node));
   const pb::Descriptor* d = msg.GetDescriptor();
+  // A repeated key would silently win (or concatenate lists): yaml-cpp keeps every pair, so each is seen here.
+  std::map<std::string, int> seen;  // key → its first line
   for (auto it = node.begin(); it != node.end(); ++it) {
+    if (!it->first.IsScalar()) fail(origin, it->first, path, "a key must be a plain name, got " + shown(it->first));
     const std::string key = it->first.as<std::string>();
     const std::string sub = path.empty() ? key : path + "." + key;
+    if (const auto [first, fresh] = seen.emplace(key, it->first.Mark().line + 1); !fresh)
+      fail(origin, it->first, sub, "key '" + key + "' appears twice (first at line " + std::to_string(first->second) + ")");
     const pb::FieldDescriptor* f = d->FindFieldByName(key);
     if (f == nullptr) {
       std::string keys;
@@ -207,6 +214,8 @@ void parse_yaml(const std::string& text, pb::Message& msg, const std::string& or
 }
 
 void load_yaml_file(const std::string& path, pb::Message& msg) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ConfigError(path + ": is a directory, expected a YAML file");
   std::ifstream in(path);
   if (!in.good()) throw ConfigError(path + ": cannot open file");
   std::stringstream ss;

@@ -67,6 +67,18 @@ TEST(YamlProto, MissingFileIsAConfigError) {
   RobotDescription r;
   DUET_EXPECT_THROWS_MESSAGE(load_yaml_file("/nonexistent/robot.yaml", r), ConfigError, "/nonexistent/robot.yaml",
                              "cannot open");
+  DUET_EXPECT_THROWS_MESSAGE(load_yaml_file("/tmp", r), ConfigError, "/tmp: is a directory, expected a YAML file");
+}
+
+// Issue #11, class 8: a repeated key is an error at every level, for scalars and lists alike.
+TEST(YamlProto, ARepeatedKeyIsAnErrorWithBothLines) {
+  RobotDescription r;
+  DUET_EXPECT_THROWS_MESSAGE(parse_yaml("dh:\n  convention: standard\n  convention: modified\n", r, "f.yaml"), ConfigError,
+                             "f.yaml:3:3: dh.convention: key 'convention' appears twice (first at line 2)");
+  DUET_EXPECT_THROWS_MESSAGE(parse_yaml("dh:\n  d: [0, 1]\n  a: [0, 0]\n  d: [2]\n", r, "f.yaml"), ConfigError,
+                             "f.yaml:4:3: dh.d: key 'd' appears twice (first at line 2)");
+  DUET_EXPECT_THROWS_MESSAGE(parse_yaml("name: a\nname: b\n", r, "f.yaml"), ConfigError, "f.yaml:2:1: name: key 'name' appears twice");
+  DUET_EXPECT_THROWS_MESSAGE(parse_yaml("dh: {d: [0], d: [1]}\n", r, "f.yaml"), ConfigError, "key 'd' appears twice");
 }
 
 }  // namespace
