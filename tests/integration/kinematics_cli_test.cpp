@@ -154,5 +154,14 @@ TEST(KinematicsCliBadInput, EachGivesOneLineStatusTwoAndNoPartialOutput) {
   std::filesystem::remove(nonunit);
 }
 
+// Issue #11, class 10: output that cannot be written is a failure (status 1, the reason), never a success.
+TEST(KinematicsCliBadInput, AFullDiskIsAnError) {
+  const auto r = run_process({"/bin/sh", "-c", duet_bin() + " kinematics --robot " + robot("kuka_lwr4.yaml") + " > /dev/full"},
+                             "{\"q\":[0.1,0.2,0.3,0.4,0.5,0.6,0.7]}\n");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("writing stdout failed at input line 1: No space left on device"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
 }  // namespace
 }  // namespace duet

@@ -28,6 +28,7 @@
 
 #include "../../libs/middleware/test/canonical_samples.hpp"
 #include "duet/bag/mcap_reader.hpp"
+#include "duet/bag/mcap_writer.hpp"
 #include "duet/mw/cdr.hpp"
 #include "duet/mw/cdr_size.hpp"
 #include "duet/mw/introspection.hpp"
@@ -461,6 +462,14 @@ TEST(BagCli, BadInputIsRefusedWithTheReason) {
   const std::string duet = binary_path("tools/duet/duet");
   const std::string dir = temp_dir("cli");
   std::ofstream(dir + "/not.mcap") << "this is not a recording";
+  {
+    duet::bag::McapWriter w(dir + "/good.mcap", {});
+    w.add_schema({1, "duet::msg::TaskStatus", "omgidl", "module duet { };"});
+    w.add_channel({1, 1, "duet/x/status", "cdr", {}});
+    std::vector<std::uint8_t> bytes;
+    duet::mw::cdr_encode(duet::mw::TaskStatus{}, bytes);
+    for (std::uint32_t i = 0; i < 2000; ++i) w.write({1, i, 1000 + i, 1000 + i, bytes.data(), bytes.size()});
+  }
   struct Bad {
     std::vector<std::string> args;
     int code;
@@ -480,6 +489,10 @@ TEST(BagCli, BadInputIsRefusedWithTheReason) {
       {{"bag", "info", dir + "/not.mcap"}, 1, "not an MCAP file"},
       {{"bag", "frobnicate", dir + "/not.mcap"}, 2, "unknown bag verb 'frobnicate'"},
       {{"bag", "recover", dir + "/not.mcap", "-o", dir + "/not.mcap"}, 2, "the output must be another file"},
+      // Issue #11, classes 9 and 10: a directory is named as such; a write that fails is an error.
+      {{"bag", "info", dir}, 1, "is a directory, expected an MCAP file"},
+      {{"replay", dir}, 1, "is a directory, expected an MCAP file"},
+      {{"bag", "export", dir + "/good.mcap", "-o", "/dev/full"}, 1, "/dev/full: write failed after 2000 messages"},
   };
   for (const Bad& b : cases) {
     std::vector<std::string> argv = {duet};

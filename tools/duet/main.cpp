@@ -2,12 +2,16 @@
 // `duet` — one command with verbs, like `git` or `ros2`. Only dispatch lives here; the verbs are in libs/cli.
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "duet/cli/commands.hpp"
+
+int dispatch(const std::string& verb, const std::vector<std::string>& args);
 
 namespace {
 constexpr const char* kUsage =
@@ -62,6 +66,17 @@ int main(int argc, char** argv) {
   }
   const std::string verb = argv[1];
   const std::vector<std::string> args(argv + 2, argv + argc);
+  const int rc = dispatch(verb, args);
+  // The final flush is checked for every verb: output lost to a full disk or a closed pipe is a failure.
+  std::cout.flush();
+  if (!std::cout && rc == 0) {  // (a failing verb has said why already)
+    std::cerr << "duet " << verb << ": writing stdout failed: " << std::strerror(errno) << '\n';
+    return 1;
+  }
+  return rc;
+}
+
+int dispatch(const std::string& verb, const std::vector<std::string>& args) {
   if (verb == "kinematics") return duet::cli::kinematics_command(args, std::cin, std::cout, std::cerr);
   if (verb == "demo") return duet::cli::demo_command(args, std::cout, std::cerr);
   if (verb == "record") return duet::cli::record_command(args, std::cout, std::cerr);

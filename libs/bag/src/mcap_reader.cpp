@@ -5,6 +5,7 @@
 #include <zstd.h>
 
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <vector>
 
@@ -81,6 +82,8 @@ void decompress(const std::string& kind, const std::uint8_t* src, std::size_t n,
 }  // namespace
 
 ScanResult scan_mcap(const std::string& path, const ScanCallbacks& cb) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw BagError(path + ": is a directory, expected an MCAP file");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw BagError(path + ": cannot open");
   f.seekg(0, std::ios::end);

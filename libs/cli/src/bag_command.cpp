@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // `duet record`, `duet replay`, `duet bag info|export|recover`.
+#include <cerrno>
+#include <cstring>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -182,6 +184,12 @@ int bag_command(const std::vector<std::string>& args, std::ostream& out, std::os
         DUET_THROW_UNLESS(ConfigError, f.good(), output, ": cannot write");
       }
       const std::uint64_t n = bag::export_jsonl(file, topics, output.empty() ? out : f);
+      // Every write and the final flush are checked: `-o /dev/full` or a full disk is an error, not "exported".
+      if (!output.empty()) f.close();
+      std::ostream& written = output.empty() ? out : f;
+      if (output.empty()) out.flush();
+      if (!written) throw bag::BagError((output.empty() ? std::string("stdout") : output) + ": write failed after " +
+                                        std::to_string(n) + " messages: " + std::strerror(errno));
       err << "exported " << n << " messages\n";
       return 0;
     }

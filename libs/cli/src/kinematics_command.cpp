@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
+#include <cerrno>
+#include <cstring>
 #include <google/protobuf/util/json_util.h>
 
 #include <cmath>
@@ -135,6 +137,11 @@ int kinematics_command(const std::vector<std::string>& args, std::istream& in, s
         j.add_matrix("absolute_pose_jacobian_thesis", kin::absolute_pose_jacobian_thesis(x1, J1, x2, J2));
       }
       out << j.str() << '\n' << std::flush;  // whole lines only
+      // A write that fails (a full disk, a closed pipe) ends the command with an error, never a silent success.
+      if (!out) {
+        err << "duet kinematics: writing stdout failed at input line " << line_no << ": " << std::strerror(errno) << '\n';
+        return 1;
+      }
     }
     return 0;
   } catch (const Error& e) {
