@@ -27,6 +27,8 @@ config::ArmComponentConfig load_arm_config(const std::string& path) {
   cfg::load_yaml_file(path, c);
   DUET_THROW_UNLESS(ConfigError, !c.instance().empty(), path, ": instance: missing (e.g. arm_left)");
   DUET_THROW_UNLESS(ConfigError, !c.robot_name().empty(), path, ": robot_name: missing (the robot's name in topics)");
+  cfg::check_name(c.instance(), path, "instance");
+  cfg::check_name(c.robot_name(), path, "robot_name");
   DUET_THROW_UNLESS(ConfigError, !c.robot().empty(), path, ": robot: missing (a file in config/robots/)");
   c.set_rate_hz(rt::resolve_rate_hz(c.has_rate_hz(), c.rate_hz(), 1000, path));
   if (c.command_timeout_s() == 0) c.set_command_timeout_s(0.05);

@@ -22,6 +22,8 @@ config::BaseComponentConfig load_base_config(const std::string& path) {
   cfg::load_yaml_file(path, c);
   if (c.instance().empty()) c.set_instance("base");
   DUET_THROW_UNLESS(ConfigError, !c.robot_name().empty(), path, ": robot_name: missing (the robot's name in topics)");
+  cfg::check_name(c.instance(), path, "instance");
+  cfg::check_name(c.robot_name(), path, "robot_name");
   DUET_THROW_UNLESS(ConfigError, c.kind() == "holonomic" || c.kind() == "differential", path, ": kind: '", c.kind(),
                     "', expected holonomic or differential");
   if (c.kind() == "differential") {

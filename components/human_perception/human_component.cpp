@@ -22,6 +22,8 @@ config::HumanComponentConfig load_human_config(const std::string& path) {
   cfg::load_yaml_file(path, c);
   if (c.instance().empty()) c.set_instance("human");
   DUET_THROW_UNLESS(ConfigError, !c.robot_name().empty(), path, ": robot_name: missing (the robot's name in topics)");
+  cfg::check_name(c.instance(), path, "instance");
+  cfg::check_name(c.robot_name(), path, "robot_name");
   if (c.frame_id().empty()) c.set_frame_id("world");
   c.set_rate_hz(rt::resolve_rate_hz(c.has_rate_hz(), c.rate_hz(), 10, path, 2000));
   if (c.command_timeout_s() == 0) c.set_command_timeout_s(0.5);

@@ -142,6 +142,8 @@ PlannerSetup load_planner(const std::string& path) {
   config::PlannerConfig& p = s.planner;
   if (p.instance().empty()) p.set_instance("planner");
   DUET_THROW_UNLESS(ConfigError, !p.robot_name().empty(), path, ": robot_name: missing");
+  cfg::check_name(p.instance(), path, "instance");
+  cfg::check_name(p.robot_name(), path, "robot_name");
   DUET_THROW_UNLESS(ConfigError, p.subsystems_size() > 0, path, ": subsystems: expected at least one");
   p.set_rate_hz(rt::resolve_rate_hz(p.has_rate_hz(), p.rate_hz(), 1000, path));
   if (p.stale_after_periods() == 0) p.set_stale_after_periods(3);
@@ -156,6 +158,7 @@ PlannerSetup load_planner(const std::string& path) {
     const auto& sub = p.subsystems(i);
     const std::string where = "subsystems[" + std::to_string(i) + "]";
     DUET_THROW_UNLESS(ConfigError, !sub.instance().empty(), path, ": ", where, ".instance: missing");
+    cfg::check_name(sub.instance(), path, where + ".instance");
     DUET_THROW_UNLESS(ConfigError, sub.parent().empty() || index.count(sub.parent()), path, ": ", where, ".parent: '",
                       sub.parent(), "' is not an earlier subsystem");
     DUET_THROW_UNLESS(ConfigError, index.emplace(sub.instance(), i).second, path, ": ", where, ".instance: '", sub.instance(),
@@ -182,11 +185,23 @@ PlannerSetup load_planner(const std::string& path) {
     for (const auto& h : phase.hold_joints()) held_joint(h, index, pw + ".hold_joints");
     DUET_THROW_UNLESS(ConfigError, std::isfinite(phase.duration_s()) && phase.duration_s() >= 0, pw, ".duration_s: ",
                       phase.duration_s(), ", expected >= 0 s");
+    // Bounds on what the law can use (0 = the default); each test fails on NaN.
+    DUET_THROW_UNLESS(ConfigError, phase.damping() >= 0 && phase.damping() <= 1, pw, ".damping: ", phase.damping(),
+                      ", expected 0 < damping <= 1 (omit it for 0.01)");
+    DUET_THROW_UNLESS(ConfigError, phase.tolerance() >= 0 && phase.tolerance() <= 1, pw, ".tolerance: ", phase.tolerance(),
+                      ", expected 0 < tolerance <= 1 (omit it for 1e-3)");
+    DUET_THROW_UNLESS(ConfigError, phase.dwell_s() >= 0 && phase.dwell_s() <= 60, pw, ".dwell_s: ", phase.dwell_s(),
+                      ", expected 0..60 s");
+    DUET_THROW_UNLESS(ConfigError, phase.timeout_s() >= 0 && phase.timeout_s() <= 86400, pw, ".timeout_s: ", phase.timeout_s(),
+                      ", expected 0..86400 s");
     for (int l = 0; l < phase.levels_size(); ++l)
       for (int k = 0; k < phase.levels(l).primitives_size(); ++k) {
         const auto& prim = phase.levels(l).primitives(k);
         const std::string w = pw + ".levels[" + std::to_string(l) + "].primitives[" + std::to_string(k) + "]";
         kind_of(prim.kind(), w);
+        // The gain is a rate (1/s): one period applies Δq = J⁺ K T e, which overshoots for K T > 1.
+        DUET_THROW_UNLESS(ConfigError, prim.gain() >= 0 && prim.gain() <= p.rate_hz(), w, ".gain: ", prim.gain(),
+                          ", expected 0 < gain <= rate_hz (", p.rate_hz(), " /s; omit it for 1)");
         const bool coop = prim.variable() == "relative" || prim.variable() == "absolute";
         DUET_THROW_UNLESS(ConfigError, coop ? !p.left_arm().empty() : index.count(prim.variable()) > 0, w, ".variable: '",
                           prim.variable(), "', expected a subsystem or relative/absolute (with left_arm and right_arm)");

@@ -131,6 +131,8 @@ TEST(KinematicsCliBadInput, EachGivesOneLineStatusTwoAndNoPartialOutput) {
       {{"--robot", lwr}, "{\"q\":[1,2,3,4,5,6,7]} x\n", "unexpected text after the object"},
       {{"--robot", lwr}, "{\"q\":[01,2,3,4,5,6,7]}\n", "expected ',' or ']'"},
       {{"--robot", lwr}, "{\"q\":[1,2,3,4,5,6,7],}\n", "trailing comma in the object"},
+      {{"--robot", lwr}, std::string("{\"q\":[1,\x07]}\n"), "expected a number, got '\\x07'"},  // control bytes escaped
+      {{"--robot", lwr}, std::string("{\"q\x1b[2J\":[1]}\n"), "control character in a string"},
       {{"--robot", lwr}, "{\"q\":[0,0,0,0,0,0,0], \"qq\": 1}\n", "stdin line 1: expected {\"q\": [numbers]}: column 27: unknown key 'qq'"},
       {{"--robot", lwr}, "not json\n", "stdin line 1"},
       {{"--robot", nonunit}, "", "reference_frame: expected a unit dual quaternion"},

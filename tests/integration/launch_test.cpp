@@ -121,6 +121,18 @@ TEST(Launch, BadDeploymentsAreRejectedBeforeAnythingStarts) {
       {"hots: []\n", "fail.yaml:1:1: hots: unknown key"},
       {"hosts:\n  - name: h\n    components:\n      - {kind: arm, config: " + c + "arm_left.yaml, instance: arm_x}\n",
        "instance: 'arm_x' but"},
+      // Issue #11, class 9: a component config that is a directory, and names that cannot be topic names.
+      {"hosts:\n  - name: h\n    components:\n      - {kind: arm, config: " + t.path + "}\n",
+       t.path + ": is a directory, expected a YAML file"},
+      {"hosts:\n  - name: h\n    components:\n      - {kind: arm, config: " +
+           t.write("slash.yaml", "instance: arm/left\nrobot_name: r\nrobot: x.yaml\n") + "}\n",
+       "slash.yaml: instance: 'arm/left', expected a name for topics"},
+      {"hosts:\n  - name: h\n    components:\n      - {kind: planner, config: " +
+           t.write("space.yaml", "robot_name: my robot\nsubsystems: [{instance: a}]\ntask: t.yaml\n") + "}\n",
+       "space.yaml: robot_name: 'my robot', expected a name for topics"},
+      {"hosts:\n  - name: h\n    components:\n      - {kind: arm, config: " +
+           t.write("bell.yaml", "instance: \"arm\\x07\"\nrobot_name: r\nrobot: x.yaml\n") + "}\n",
+       "bell.yaml: instance: 'arm\\x07', expected a name"},
   };
   for (const Case& k : cases) {
     const std::string file = t.write("deployments/fail.yaml", k.yaml);

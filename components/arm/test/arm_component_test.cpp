@@ -4,6 +4,7 @@
 // and exercises the edge-safety cases. Domains 190-199.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -245,12 +246,19 @@ TEST(ArmConfig, BadConfigurationNamesTheFieldPath) {
       {"instance: a\nrobot_name: r\nrobot: " + lwr + "\nrate_hz: 1e-9\n", "rate_hz: 1e-09, expected 1 <= rate_hz"},
       {"instance: a\nrobot_name: r\nrobot: " + lwr + "\nrate_hz: 20000\n", "rate_hz: 20000, expected 1 <= rate_hz <= 10000"},
       {"instance: a\nrobot_name: r\nrobot: " + lwr + "\nsim: {noise_std: 1e308}\n", "sim.noise_std: 1e+308, expected 0..0.1 rad"},
+      // Issue #11, class 9: a directory as the robot file; a broken URDF gives one line with urdfdom's reason.
+      {"instance: a\nrobot_name: r\nrobot: " + dir + "\n", dir + ": is a directory, expected a YAML file"},
+      {"instance: a\nrobot_name: r\nrobot: " + dir + "/bad_urdf.yaml\n", "not a valid URDF (urdfdom: "},
+      {"instance: arm left\nrobot_name: r\nrobot: " + lwr + "\n", "instance: 'arm left', expected a name for topics"},
   };
+  std::ofstream(dir + "/bad_urdf.yaml") << "name: b\nurdf: {file: bad.urdf, base_link: a, tip_link: b}\n";
+  std::ofstream(dir + "/bad.urdf") << "<robot name=\"b\"><link name=\"a\"/><joint name=\"j\" type=\"revolute\"><parent link=\"a\"/></joint></robot>\n";
   for (const Case& c : cases) {
     std::ofstream(dir + "/arm.yaml") << c.yaml;
     const auto r = duet::testing::run_process({duet::testing::binary_path("components/arm/duet_arm"), dir + "/arm.yaml"});
     EXPECT_EQ(r.exit_code, 2) << c.expected << "\n" << r.err;
     EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line, Duet's: " << r.err;
   }
   std::filesystem::remove_all(dir);
 }

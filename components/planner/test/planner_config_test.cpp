@@ -58,7 +58,19 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"hold_index", "", "{variable: arm, kind: position, hold: true}",
             "phases[0].hold_joints: 'arm:x', expected SUBSYSTEM:JOINT_INDEX", "    hold_joints: ['arm:x']\n"},
         Bad{"duration", "", "{variable: arm, kind: position, hold: true}", "phases[0].duration_s: -2, expected >= 0 s",
-            "    duration_s: -2\n"}),
+            "    duration_s: -2\n"},
+        // Issue #11, classes 5 and 9: values the law cannot use, and rates outside the documented range.
+        Bad{"gain", "", "{variable: arm, kind: position, hold: true, gain: 1e9}",
+            "primitives[0].gain: 1000000000, expected 0 < gain <= rate_hz (1000 /s; omit it for 1)"},
+        Bad{"negative_gain", "", "{variable: arm, kind: position, hold: true, gain: -2}", "primitives[0].gain: -2"},
+        Bad{"damping", "", "{variable: arm, kind: position, hold: true}", "phases[0].damping: -1, expected 0 < damping <= 1",
+            "    damping: -1\n"},
+        Bad{"tolerance", "", "{variable: arm, kind: position, hold: true}", "phases[0].tolerance: 5, expected 0 < tolerance <= 1",
+            "    tolerance: 5\n"},
+        Bad{"rate_zero", "rate_hz: 0\n", "{variable: arm, kind: position, hold: true}", "rate_hz: 0, expected 1 <= rate_hz <= 10000 Hz"},
+        Bad{"rate_tiny", "rate_hz: 1e-9\n", "{variable: arm, kind: position, hold: true}", "rate_hz: 1e-09, expected 1 <= rate_hz"},
+        Bad{"repeated_key", "robot_name: q\n", "{variable: arm, kind: position, hold: true}",
+            "robot_name: key 'robot_name' appears twice (first at line 1)"}),
     [](const auto& i) { return std::string(i.param.name); });
 
 }  // namespace

@@ -3,6 +3,7 @@
 
 #include <google/protobuf/descriptor.h>
 
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <filesystem>
@@ -221,6 +222,34 @@ void load_yaml_file(const std::string& path, pb::Message& msg) {
   std::stringstream ss;
   ss << in.rdbuf();
   parse_yaml(ss.str(), msg, path);
+}
+
+}  // namespace duet::cfg
+
+namespace duet::cfg {
+
+std::string printable(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u >= 0x20 && u < 0x7f) {
+      out += c;
+    } else {
+      const char* d = "0123456789abcdef";
+      out += "\\x";
+      out += d[u >> 4];
+      out += d[u & 15];
+    }
+  }
+  return out;
+}
+
+void check_name(const std::string& value, const std::string& origin, const std::string& field) {
+  bool ok = !value.empty() && value.size() <= 64 && std::isalpha(static_cast<unsigned char>(value[0]));
+  for (const char c : value) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+  if (!ok)
+    throw ConfigError(origin + ": " + field + ": '" + printable(value) +
+                      "', expected a name for topics: a letter, then letters, digits or '_' (at most 64)");
 }
 
 }  // namespace duet::cfg

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "duet/kin/urdf_chain.hpp"
 
+#include <console_bridge/console.h>
+
 #include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
@@ -21,13 +23,34 @@ DualQuaternion to_dq(const urdf::Pose& pose) {
   return dq::from_rotation_translation(r, {0.0, pose.position.x, pose.position.y, pose.position.z});
 }
 
+// urdfdom reports through console_bridge, straight to the console: its lines would precede Duet's own error (issue
+// #11, class 9). While parsing, its messages are captured instead and the first error goes into Duet's message.
+class CapturedUrdfLog final : public console_bridge::OutputHandler {
+ public:
+  CapturedUrdfLog() { console_bridge::useOutputHandler(this); }
+  ~CapturedUrdfLog() override { console_bridge::restorePreviousOutputHandler(); }
+  CapturedUrdfLog(const CapturedUrdfLog&) = delete;
+  CapturedUrdfLog& operator=(const CapturedUrdfLog&) = delete;
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error.empty()) first_error = text;
+  }
+  std::string first_error;
+};
+
 }  // namespace
 
 SerialChain urdf_chain_from_string(const std::string& xml, const std::string& origin, const std::string& base_link,
                                    const std::string& tip_link, const DualQuaternion& reference_frame,
                                    const DualQuaternion& effector) {
-  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
-  DUET_THROW_UNLESS(ModelError, model != nullptr, origin, ": not a valid URDF (urdfdom could not parse it)");
+  urdf::ModelInterfaceSharedPtr model;
+  std::string urdf_error;
+  {
+    CapturedUrdfLog capture;
+    model = urdf::parseURDF(xml);
+    urdf_error = capture.first_error;
+  }
+  DUET_THROW_UNLESS(ModelError, model != nullptr, origin, ": not a valid URDF (urdfdom: ",
+                    urdf_error.empty() ? std::string("could not parse it") : urdf_error, ")");
   DUET_THROW_UNLESS(ModelError, model->getLink(base_link) != nullptr, origin, ": base_link '", base_link,
                     "' is not a link of robot '", model->getName(), "'");
   DUET_THROW_UNLESS(ModelError, model->getLink(tip_link) != nullptr, origin, ": tip_link '", tip_link,

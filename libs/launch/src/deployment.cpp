@@ -24,8 +24,18 @@ const std::map<std::string, KindInfo>& kinds() {
   return k;
 }
 
-// Reads the component file with its own schema and returns (instance, robot_name).
+std::pair<std::string, std::string> read_names(const std::string& kind, const std::string& file);
+
+// Reads the component file with its own schema and returns (instance, robot_name), both valid topic names (an
+// empty or odd name would otherwise reach DDS as a raw error, or start a component under an empty name).
 std::pair<std::string, std::string> identify(const std::string& kind, const std::string& file) {
+  auto names = read_names(kind, file);
+  cfg::check_name(names.first, file, "instance");
+  cfg::check_name(names.second, file, "robot_name");
+  return names;
+}
+
+std::pair<std::string, std::string> read_names(const std::string& kind, const std::string& file) {
   if (kind == "arm" || kind == "torso") {
     config::ArmComponentConfig c;
     cfg::load_yaml_file(file, c);

@@ -30,3 +30,15 @@ M load_yaml_file(const std::string& path) {
 }
 
 }  // namespace duet::cfg
+
+namespace duet::cfg {
+
+/// Instance and robot names become parts of DDS topic names (duet/<robot>/<instance>/state): a letter, then
+/// letters, digits or '_', at most 64 characters. Throws ConfigError "ORIGIN: FIELD: 'VALUE', expected ..." (the
+/// value with control bytes escaped) unless `value` is one.
+void check_name(const std::string& value, const std::string& origin, const std::string& field);
+
+/// `s` with control bytes and non-ASCII bytes as \xNN, for echoing input in an error line.
+std::string printable(const std::string& s);
+
+}  // namespace duet::cfg
