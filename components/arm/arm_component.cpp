@@ -71,7 +71,7 @@ void ArmComponent::run(const std::atomic<bool>& stop) {
   rt::PeriodicLoop loop(cfg_.rate_hz(), &stop);
   // State: best effort keep-last 1 with a deadline of 3 periods and a lease of 10 (mw::state_qos).
   mw::Publisher<mw::KinematicState> state_pub(*participant_, topics_.state, mw::state_qos(loop.period_ns()));
-  mw::Subscriber<mw::JointVelocityCommand> cmd_sub(*participant_, topics_.command, mw::command_qos());
+  mw::Subscriber<mw::JointVelocityCommand> cmd_sub(*participant_, topics_.command, mw::command_reader_qos());
   rt::HealthReporter health(*participant_, topics_.health, me, cfg_.kind(), cfg_.rate_hz());
   rt::CommandGate gate(me, chain_.velocity_limits(), static_cast<std::int64_t>(cfg_.command_timeout_s() * 1e9));
 

@@ -66,7 +66,7 @@ void BaseComponent::run(const std::atomic<bool>& stop) {
   rt::PeriodicLoop loop(cfg_.rate_hz(), &stop);
   mw::Publisher<mw::KinematicState> state_pub(*participant_, base + "state", mw::state_qos(loop.period_ns()));
   mw::Publisher<mw::BaseOdometry> odom_pub(*participant_, base + "odometry", mw::state_qos(loop.period_ns()));
-  mw::Subscriber<mw::JointVelocityCommand> cmd_sub(*participant_, base + "command", mw::command_qos());
+  mw::Subscriber<mw::JointVelocityCommand> cmd_sub(*participant_, base + "command", mw::command_reader_qos());
   rt::HealthReporter health(*participant_, base + "health", me, "base_odometry", cfg_.rate_hz());
   rt::CommandGate gate(me, limits_, static_cast<std::int64_t>(cfg_.command_timeout_s() * 1e9));
   const int n = inputs();

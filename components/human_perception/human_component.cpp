@@ -8,6 +8,7 @@
 #include "duet/error.hpp"
 #include "duet/mw/participant.hpp"
 #include "duet/rt/clock.hpp"
+#include "duet/rt/command_gate.hpp"
 #include "duet/rt/dds_settings.hpp"
 #include "duet/rt/health_reporter.hpp"
 #include "duet/rt/log.hpp"
@@ -38,11 +39,17 @@ int run_human(const std::string& path) {
   const std::string base = "duet/" + c.robot_name() + "/" + c.instance() + "/";
   rt::PeriodicLoop loop(c.rate_hz(), &stop);
   mw::Publisher<mw::HumanState> pub(*p, base + "state", mw::state_qos(loop.period_ns()));
-  mw::Subscriber<mw::FesCommand> fes(*p, base + "fes", mw::command_qos());
+  mw::Subscriber<mw::FesCommand> fes(*p, base + "fes", mw::command_reader_qos());
   rt::HealthReporter health(*p, base + "health", c.instance(), "human_perception", c.rate_hz());
   mw::HumanState s;
   s.header.frame_id = c.frame_id();
-  mw::FesCommand cmd;
+  mw::FesCommand cmd, incoming;
+  mw::SampleInfo info;
+  // One commander of the person's muscles (issue #11, class 4), as the command gate does for an arm: the writer of
+  // the first accepted FesCommand owns the stream until it has been silent for 1 s.
+  std::uint64_t fes_owner = 0;
+  bool fes_owned = false;
+  std::int64_t fes_owner_last = 0;
   std::int64_t cmd_until = 0;
   std::uint64_t accepted = 0, rejected = 0;
   std::string last_error;
@@ -60,9 +67,21 @@ int run_human(const std::string& path) {
       t0 = wake;
     }
     const double t = static_cast<double>(wake - t0) * 1e-9;
-    while (fes.take(cmd)) {
+    while (fes.take(incoming, &info)) {
+      if (fes_owned && info.writer_id != fes_owner && now - fes_owner_last > rt::CommandGate::kOwnerReleaseNs) fes_owned = false;
+      if (fes_owned && info.writer_id != fes_owner) {
+        ++rejected;
+        last_error = "FesCommand " + std::to_string(incoming.header.seq) +
+                     " rejected: from a second commander — the owner's command goes on";
+        if (rejected % 1000 == 1) rt::log_warn(c.instance(), last_error);
+        continue;
+      }
+      cmd = incoming;
       if (cmd.valid_until_ns >= now && std::isfinite(cmd.elbow_flexion_angle)) {
         ++accepted;
+        fes_owned = true;
+        fes_owner = info.writer_id;
+        fes_owner_last = now;
         cmd_until = std::min(cmd.valid_until_ns, now + static_cast<std::int64_t>(c.command_timeout_s() * 1e9));
       } else {
         ++rejected;

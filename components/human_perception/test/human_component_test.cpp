@@ -135,6 +135,47 @@ TEST(HumanPerception, FesArmFlexesUnderStimulationButOnlyRelaxesPassively_Chapte
                                               Vector8d(forearm.pose_jacobian(q).col(0)), 1e-12));
 }
 
+// Issue #11, class 4: one commander of the person's muscles. The first writer holds the elbow at 0.6 rad; a second
+// writer asking for 2.0 rad at the same time is refused and the arm stays with the owner.
+TEST(HumanPerception, ASecondFesCommanderIsRefused) {
+  Human h("driver: fes_arm\nrate_hz: 100\nfes_arm: {initial_angle: 0.2}\n", 208);
+  mw::ParticipantOptions o;
+  o.domain = 208;
+  o.interface = "lo";
+  auto p2 = mw::Participant::create(o);
+  mw::Publisher<mw::FesCommand> second(*p2, "duet/testbot/human/fes", mw::command_qos());
+  for (int i = 0; i < 200 && (h.fes->status().matched_readers < 1 || second.status().matched_readers < 1); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_GE(second.status().matched_readers, 1);
+  std::uint64_t seq = 0;
+  const auto send = [&](bool both, double seconds) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (std::chrono::steady_clock::now() < end) {
+      mw::FesCommand c;
+      c.header.seq = ++seq;
+      c.valid_until_ns = wall_ns() + 200000000;
+      c.elbow_flexion_angle = 0.6;
+      h.fes->publish(c);
+      if (both) {
+        c.elbow_flexion_angle = 2.0;
+        second.publish(c);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the command rate itself
+    }
+  };
+  // The owner's stream is established first: the elbow flexes towards 0.6 rad.
+  for (int i = 0; i < 20; ++i) {
+    send(false, 0.25);
+    const auto v = h.collect(0.05);
+    if (!v.empty() && v.back().arm_q.at(0) > 0.3) break;
+  }
+  send(true, 3.0);
+  const auto v = h.collect(0.3);
+  ASSERT_FALSE(v.empty());
+  EXPECT_NEAR(v.back().arm_q.at(0), 0.6, 0.1) << "the owner's target, not the second commander's";
+  EXPECT_TRUE(h.proc->wait_for_output("rejected: from a second commander", 5)) << h.proc->output();
+}
+
 TEST(HumanPerception, BadConfigurationNamesTheField) {
   const std::string dir = (std::filesystem::temp_directory_path() / ("duet_human_cfg_" + std::to_string(getpid()))).string();
   std::filesystem::create_directories(dir);
