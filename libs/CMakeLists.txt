@@ -2,7 +2,9 @@
 # Dependency order: core -> dq -> config -> kinematics -> control; testing is test-only support.
 add_subdirectory(core)
 add_subdirectory(dq)
-add_subdirectory(testing)
+if(DUET_BUILD_TESTS)  # test-only support: needs GoogleTest, which is only looked for with tests on
+  add_subdirectory(testing)
+endif()
 add_subdirectory(config)
 add_subdirectory(kinematics)
 add_subdirectory(control)

@@ -12,6 +12,7 @@
 #include "duet/launch/render.hpp"
 #include "duet/launch/supervisor.hpp"
 #include "duet/mw/participant.hpp"
+#include "duet/mw/sample_check.hpp"
 
 namespace duet::cli {
 namespace {
@@ -100,8 +101,20 @@ int deploy_command(const std::vector<std::string>& args, std::ostream& out, std:
     std::vector<bool> seen(subs.size(), false);
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
     while (std::chrono::steady_clock::now() < end) {
-      for (std::size_t i = 0; i < subs.size(); ++i)
-        while (subs[i]->take(last[i])) seen[i] = true;
+      for (std::size_t i = 0; i < subs.size(); ++i) {
+        mw::ComponentHealth h;
+        while (subs[i]->take(h)) {
+          // A malformed health sample is shown as such, never printed raw (control bytes, NaN rates).
+          if (const mw::SampleProblem p = mw::check_sample(h); p) {
+            last[i] = {};
+            last[i].state = "malformed";
+            last[i].last_error = p.str();
+          } else {
+            last[i] = h;
+          }
+          seen[i] = true;
+        }
+      }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     char line[512];

@@ -16,6 +16,7 @@
 #include "duet/launch/deployment.hpp"
 #include "duet/launch/supervisor.hpp"
 #include "duet/mw/participant.hpp"
+#include "duet/mw/sample_check.hpp"
 #include "duet/scenarios/plot.hpp"
 #include "duet/scenarios/pouring_report.hpp"
 
@@ -97,9 +98,11 @@ int mobile_pouring_demo(const PouringDemoOptions& o, std::ostream& out) {
   char line[512];
   while (!finished) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    if (base_sub.take_latest(base)) have_base = true;
-    if (human_sub.take_latest(human)) have_human = true;
-    if (!status_sub.take_latest(st)) continue;
+    // Received samples are checked like everywhere else: a malformed one is not plotted or reported.
+    if (mw::BaseOdometry b; base_sub.take_latest(b) && mw::check_sample(b).ok()) base = b, have_base = true;
+    if (mw::HumanState h; human_sub.take_latest(h) && mw::check_sample(h).ok()) human = h, have_human = true;
+    if (mw::TaskStatus s; !status_sub.take_latest(s) || !mw::check_sample(s).ok()) continue;
+    else st = s;
     if (!have_status) t0 = st.header.stamp_ns, have_status = true;
     const double t = static_cast<double>(st.header.stamp_ns - t0) * 1e-9;
     final_state = st.state;

@@ -18,6 +18,7 @@
 
 #include "duet/error.hpp"
 #include "duet/mw/participant.hpp"
+#include "duet/mw/sample_check.hpp"
 
 namespace duet::launch {
 namespace {
@@ -180,7 +181,7 @@ int supervise(const ResolvedDeployment& d, const SupervisorOptions& o, const std
       mw::ComponentHealth h;
       while (!*up && !stop && Clock::now() < deadline) {
         for (Child& p : children) pump(p, out);
-        if (sub->wait_for_data(20000000) && sub->take(h)) {
+        if (sub->wait_for_data(20000000) && sub->take(h) && mw::check_sample(h).ok()) {  // a malformed one proves nothing
           *up = true;
           log(dep + " is up" + where);
         }
@@ -197,7 +198,7 @@ int supervise(const ResolvedDeployment& d, const SupervisorOptions& o, const std
       pump(c, out);
       mw::ComponentHealth h;
       while (c.health->take(h))
-        if (!c.up) {
+        if (!c.up && mw::check_sample(h).ok()) {
           c.up = true;
           log(c.spec->instance + " is up");
         }
