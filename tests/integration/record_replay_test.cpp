@@ -32,6 +32,7 @@
 #include "duet/mw/cdr.hpp"
 #include "duet/mw/cdr_size.hpp"
 #include "duet/mw/introspection.hpp"
+#include "duet/mw/participant.hpp"
 #include "duet/testing/paths.hpp"
 #include "duet/testing/process.hpp"
 
@@ -455,6 +456,36 @@ TEST(RecordSplit, SplitByDurationGivesCompleteFilesWithEveryMessage) {
   EXPECT_GE(files, 3u);  // 3 s of data, a new file every second
   EXPECT_EQ(messages, 3000u);
   EXPECT_EQ(seqs.size(), 3000u);
+  std::filesystem::remove_all(dir);
+}
+
+// Issue #11, class 5: a replay waiting through an hour-long gap of its recording stops at once on SIGINT.
+// Domain 79.
+TEST(ReplayStops, ASignalDuringALongGapEndsItAtOnce) {
+  const std::string dir = temp_dir("gap");
+  {
+    duet::bag::McapWriter w(dir + "/gap.mcap", {});
+    w.add_schema({1, "duet::msg::TaskStatus", "omgidl", "module duet { };"});
+    w.add_channel({1, 1, "duet/x/status", "cdr", {{"duet.type", "duet::msg::TaskStatus"}, {"duet.reliability", "reliable"}}});
+    std::vector<std::uint8_t> bytes;
+    duet::mw::cdr_encode(duet::mw::TaskStatus{}, bytes);
+    w.write({1, 1, 1000000000ULL, 1000000000ULL, bytes.data(), bytes.size()});
+    w.write({1, 2, 3601000000000ULL, 3601000000000ULL, bytes.data(), bytes.size()});  // one hour later
+  }
+  duet::mw::ParticipantOptions po;
+  po.domain = 79;
+  po.interface = "lo";
+  auto p = duet::mw::Participant::create(po);
+  duet::mw::Subscriber<duet::mw::TaskStatus> sub(*p, "duet/x/status", duet::mw::command_qos());
+  ChildProcess replay({binary_path("tools/duet/duet"), "replay", dir + "/gap.mcap", "--backend", "cyclonedds", "--domain", "79",
+                       "--interface", "lo", "--no-keys"});
+  // The first message has been played: the replay now waits an hour for the second.
+  duet::mw::TaskStatus st;
+  bool first = false;
+  for (int i = 0; i < 300 && !first; ++i) first = sub.wait_for_data(100000000) && sub.take(st);
+  ASSERT_TRUE(first) << replay.output();
+  replay.send_signal(SIGINT);
+  EXPECT_GE(replay.wait(2), 0) << "still waiting for the next message an hour away: " << replay.output();
   std::filesystem::remove_all(dir);
 }
 

@@ -151,6 +151,15 @@ ReplaySummary replay(const ReplayOptions& o, const std::atomic<bool>& stop, std:
                              start += Clock::now() - p0;  // paused time does not count
                              continue;
                            }
+                           // Long waits (a gap in the recording, a slow --rate) sleep in 10 ms slices so that a
+                           // signal or a key is seen at once (issue #11, class 5), not after the gap.
+                           const auto t_sleep = start + std::chrono::nanoseconds(static_cast<std::int64_t>(
+                                                            static_cast<double>(m.log_time - base) / o.rate)) -
+                                                std::chrono::microseconds(kSpinUs);
+                           if (!step && Clock::now() + std::chrono::milliseconds(10) < t_sleep) {
+                             std::this_thread::sleep_for(std::chrono::milliseconds(10));
+                             continue;
+                           }
                            break;
                          }
                          if (!step) {
