@@ -2,3 +2,9 @@
 # Tests that run real processes (the duet binary, components); unit tests sit beside each library.
 add_subdirectory(integration)
 add_subdirectory(scenarios)
+# libFuzzer (ASan + UBSan) on the MCAP reader, the CDR decoder with check_sample and the kinematics line parser,
+# 10 s each from the seeds (issue #11; scripts/fuzz SECONDS for longer runs).
+if(DUET_BUILD_TESTS)
+  add_test(NAME fuzz_smoke COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz 10)
+  set_tests_properties(fuzz_smoke PROPERTIES LABELS fuzz TIMEOUT 600)
+endif()

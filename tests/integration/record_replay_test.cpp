@@ -9,7 +9,7 @@
 //    completes it, and the official reader then reads it;
 //  - a running deployment (every component at 1 kHz) is recorded with 0 samples lost after discovery;
 //  - a replayed topic stands in for a live component: a recorded person drives the mobile_pouring planner.
-// Domains 67-75, 78.
+// Domains 67-75, 86-87.
 #include <gtest/gtest.h>
 
 #include <poll.h>
@@ -339,15 +339,15 @@ TEST(RecordDeployment, EveryComponentAtFullRateIsRecordedWithoutLoss) {
 // as soon as the recorder's reader of the command topic matched; see cyclone_backend.cpp (AllowMulticast). Here a
 // Cyclone recorder and a Fast DDS recorder record every topic of the mixed-vendor deployment (arm on Cyclone,
 // planner on Fast DDS) while its task completes; every topic is in both recordings and the planner's status,
-// numbered per published sample (class 10), has no gap. Domain 78.
+// numbered per published sample (class 10), has no gap. Domain 86.
 TEST(RecordDoesNotDisturb, BothVendorsRecordersRecordAMixedDeploymentWhileItsTaskCompletes) {
   const std::string dir = temp_dir("no_disturb");
-  ChildProcess cyc(record_cmd("cyclonedds", 78, dir + "/cyclone.mcap", {}, false));
-  ChildProcess fast(record_cmd("fastdds", 78, dir + "/fast.mcap", {}, false));
+  ChildProcess cyc(record_cmd("cyclonedds", 86, dir + "/cyclone.mcap", {}, false));
+  ChildProcess fast(record_cmd("fastdds", 86, dir + "/fast.mcap", {}, false));
   ASSERT_TRUE(cyc.wait_for_output("record: 0.5 s", 30)) << cyc.output();  // both are on the domain, discovering
   ASSERT_TRUE(fast.wait_for_output("record: 0.5 s", 30)) << fast.output();
   const auto launch = run_process({binary_path("tools/duet/duet"), "launch", source_path("deployments/kuka_setpoint.yaml"),
-                                   "--all-hosts", "--until-task-done", "--domain", "78"},
+                                   "--all-hosts", "--until-task-done", "--domain", "86"},
                                   "", 120);
   EXPECT_EQ(launch.exit_code, 0) << launch.out << launch.err;
   EXPECT_NE(launch.out.find("task done"), std::string::npos) << launch.out;
@@ -460,7 +460,7 @@ TEST(RecordSplit, SplitByDurationGivesCompleteFilesWithEveryMessage) {
 }
 
 // Issue #11, class 5: a replay waiting through an hour-long gap of its recording stops at once on SIGINT.
-// Domain 79.
+// Domain 87.
 TEST(ReplayStops, ASignalDuringALongGapEndsItAtOnce) {
   const std::string dir = temp_dir("gap");
   {
@@ -473,11 +473,11 @@ TEST(ReplayStops, ASignalDuringALongGapEndsItAtOnce) {
     w.write({1, 2, 3601000000000ULL, 3601000000000ULL, bytes.data(), bytes.size()});  // one hour later
   }
   duet::mw::ParticipantOptions po;
-  po.domain = 79;
+  po.domain = 87;
   po.interface = "lo";
   auto p = duet::mw::Participant::create(po);
   duet::mw::Subscriber<duet::mw::TaskStatus> sub(*p, "duet/x/status", duet::mw::command_qos());
-  ChildProcess replay({binary_path("tools/duet/duet"), "replay", dir + "/gap.mcap", "--backend", "cyclonedds", "--domain", "79",
+  ChildProcess replay({binary_path("tools/duet/duet"), "replay", dir + "/gap.mcap", "--backend", "cyclonedds", "--domain", "87",
                        "--interface", "lo", "--no-keys"});
   // The first message has been played: the replay now waits an hour for the second.
   duet::mw::TaskStatus st;

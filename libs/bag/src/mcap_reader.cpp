@@ -71,6 +71,12 @@ void decompress(const std::string& kind, const std::uint8_t* src, std::size_t n,
       }
       done += dst;
       used += srcn;
+      // No progress (the output is full but the frame goes on, or nothing could be consumed): damage, not a loop
+      // forever — found by the fuzzer (fuzz/mcap_reader_fuzz.cpp).
+      if (dst == 0 && srcn == 0) {
+        LZ4F_freeDecompressionContext(d);
+        throw BagError("lz4 chunk: the frame holds more than uncompressed_size or is cut");
+      }
     }
     LZ4F_freeDecompressionContext(d);
     if (done != out.size()) throw BagError("lz4 chunk: size mismatch");
@@ -144,6 +150,9 @@ ScanResult scan_mcap(const std::string& path, const ScanCallbacks& cb) {
                            " uncompressed record bytes");
           if (kind == "zstd") {
             const unsigned long long declared = ZSTD_getFrameContentSize(in.p + in.off, csize);
+            if (usize / kMaxZstdRatio > csize + 64)
+              throw BagError("Chunk: uncompressed_size " + std::to_string(usize) + " from " + std::to_string(csize) +
+                             " zstd bytes exceeds zstd's largest expansion");
             if (declared != ZSTD_CONTENTSIZE_UNKNOWN && declared != usize)
               throw BagError("Chunk: uncompressed_size " + std::to_string(usize) + " but the zstd frame holds " +
                              (declared == ZSTD_CONTENTSIZE_ERROR ? std::string("no valid frame") : std::to_string(declared) + " bytes"));

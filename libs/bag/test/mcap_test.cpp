@@ -188,6 +188,28 @@ TEST_P(RoundTrip, ADamagedChunkIsSkippedAndTheRestIsRead) {
   for (const auto& p : {path, bad, out}) std::filesystem::remove(p);
 }
 
+// Found by fuzz/mcap_reader_fuzz.cpp: an lz4 chunk whose frame holds more than its uncompressed_size looped forever
+// (no progress with a full output buffer). Now it is a damaged chunk like any other.
+TEST(Mcap, AnLz4ChunkLargerThanItsDeclaredSizeIsDamageNotAHang) {
+  const std::string path = write_file("lz4_more", Compression::kLz4, 2000, 32 * 1024);
+  std::vector<char> b = bytes_of(path);
+  std::size_t chunk = 0;
+  for (const auto& [op, off, len] : records_of(b))
+    if (op == 0x06 && chunk == 0) chunk = off;
+  ASSERT_NE(chunk, 0u);
+  const std::size_t usize_at = chunk + 9 + 16;
+  std::uint64_t usize = 0;
+  for (int i = 0; i < 8; ++i) usize |= static_cast<std::uint64_t>(static_cast<std::uint8_t>(b[usize_at + i])) << (8 * i);
+  put_u64(b, usize_at, usize / 2);
+  const std::string bad = temp("lz4_more_bad.mcap");
+  std::ofstream(bad, std::ios::binary).write(b.data(), static_cast<std::streamsize>(b.size()));
+  Collected c;
+  const ScanResult r = collect(bad, c);
+  ASSERT_EQ(r.damaged.size(), 1u);
+  EXPECT_NE(r.damaged[0].find("lz4 chunk"), std::string::npos) << r.damaged[0];
+  for (const auto& p : {path, bad}) std::filesystem::remove(p);
+}
+
 long max_rss_kb() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);

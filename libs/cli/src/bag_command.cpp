@@ -87,7 +87,13 @@ int record_command(const std::vector<std::string>& args, std::ostream& out, std:
       if (a == "-o" || a == "--output") o.output = v;
       else if (a == "--regex") o.regex = v;
       else if (a == "--compression") o.writer.compression = bag::parse_compression(v);
-      else if (a == "--chunk-size") o.writer.chunk_size = static_cast<std::size_t>(number(a, v));
+      else if (a == "--chunk-size") {
+        const double n = number(a, v);
+        // Bounded so that Duet's own reader (kMaxChunkBytes) reads every chunk this writes.
+        DUET_THROW_UNLESS(ConfigError, n >= 1024 && n <= static_cast<double>(bag::kMaxChunkBytes / 4), "--chunk-size ", v,
+                          ", expected 1024..", bag::kMaxChunkBytes / 4, " bytes");
+        o.writer.chunk_size = static_cast<std::size_t>(n);
+      }
       else if (a == "--flush-period") o.flush_period_s = number(a, v);
       else if (a == "--split-size") o.split_bytes = static_cast<std::uint64_t>(number(a, v) * 1e6);
       else if (a == "--split-duration") o.split_duration_s = number(a, v);

@@ -22,9 +22,11 @@ struct ScanResult {
   std::vector<std::string> damaged;
 };
 
-/// Most uncompressed bytes of one chunk Duet reads (its writer closes chunks at 4 MiB by default): a larger claim
-/// is damage, not data, and is never allocated.
-inline constexpr std::uint64_t kMaxChunkBytes = 1ULL << 30;
+/// Most uncompressed bytes of one chunk Duet reads (its writer closes chunks at 4 MiB by default and at most at
+/// kMaxChunkBytes / 4): a larger claim is damage, not data, and is never allocated.
+inline constexpr std::uint64_t kMaxChunkBytes = 256ULL << 20;
+/// The most a zstd frame can expand: every 128 KiB block as a 4-byte RLE block.
+inline constexpr std::uint64_t kMaxZstdRatio = 32768;
 
 struct ScanCallbacks {
   std::function<void(const Schema&)> schema;
