@@ -156,8 +156,11 @@ ReplaySummary replay(const ReplayOptions& o, const std::atomic<bool>& stop, std:
                            const auto t_sleep = start + std::chrono::nanoseconds(static_cast<std::int64_t>(
                                                             static_cast<double>(m.log_time - base) / o.rate)) -
                                                 std::chrono::microseconds(kSpinUs);
+                           // Never past t_sleep: a 10 ms slice that overslept would make the message late (the
+                           // replay-timing test saw the median inter-arrival error go from 0.1 to 1.2 ms).
                            if (!step && Clock::now() + std::chrono::milliseconds(10) < t_sleep) {
-                             std::this_thread::sleep_for(std::chrono::milliseconds(10));
+                             std::this_thread::sleep_until(std::min(Clock::now() + std::chrono::milliseconds(10), t_sleep -
+                                                                        std::chrono::milliseconds(2)));
                              continue;
                            }
                            break;
