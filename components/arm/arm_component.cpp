@@ -89,10 +89,7 @@ void ArmComponent::run(const std::atomic<bool>& stop) {
   Jacobian8 J;
   mw::JointVelocityCommand cmd;
   mw::SampleInfo cmd_info;
-  std::uint64_t reported_rejections = 0;
-  std::int64_t last_warn_ns = 0;
   rt::SoleWriterGuard<mw::KinematicState> sole(*participant_, topics_.state, rt::mono_ns());
-  int reported_writers = 1;
   std::string refusal;
 
   driver_->activate();
@@ -104,27 +101,10 @@ void ArmComponent::run(const std::atomic<bool>& stop) {
     const std::int64_t wake = loop.wait_next();
     const std::int64_t now = rt::wall_ns();
     while (cmd_sub.take(cmd, &cmd_info)) gate.offer(cmd, now, cmd_info.writer_id);
-    // Log rejections at most once a second: a second commander sends at its full rate.
-    if (gate.rejected() != reported_rejections && wake - last_warn_ns >= 1000000000) {
-      rt::log_warn(me, gate.last_rejection() +
-                           (gate.last_verdict() == rt::CommandVerdict::kSecondCommander ? " — the owner's command goes on"
-                                                                                         : " — holding still") +
-                           " (" + std::to_string(gate.rejected() - reported_rejections) + " rejected)");
-      reported_rejections = gate.rejected();
-      last_warn_ns = wake;
-    }
+    gate.log_rejections(me, wake);
     // One publisher per instance: a newcomer refuses, an established component reports the intruder.
-    if (loop.cycles() % 50 == 0) {
-      const rt::WriterVerdict w = sole.check(wake);
-      if (w == rt::WriterVerdict::kNewcomer) {
-        refusal = "instance '" + me + "' already runs: " + std::to_string(sole.last_count()) + " live writers of " + sole.topic() +
-                  " on domain " + std::to_string(participant_->domain()) + "; refusing to run a second";
-        break;
-      }
-      if (w == rt::WriterVerdict::kIntruded && sole.last_count() != reported_writers)
-        rt::log_warn(me, "another process publishes " + sole.topic() + " (" + std::to_string(sole.last_count()) + " live writers)");
-      reported_writers = sole.last_count();
-    }
+    refusal = sole.component_poll(loop.cycles(), wake, me, participant_->domain());
+    if (!refusal.empty()) break;
     driver_->write(wake, gate.output(now));
     driver_->read(wake, q, qdot);
     chain_.fkm_and_jacobian(q, x, J);

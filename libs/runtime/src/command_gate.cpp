@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "duet/rt/log.hpp"
+
 namespace duet::rt {
 
 const char* verdict_text(CommandVerdict v) {
@@ -73,6 +75,15 @@ CommandVerdict CommandGate::offer(const mw::JointVelocityCommand& c, std::int64_
   for (std::size_t i = 0; i < c.qdot.size(); ++i) active_[static_cast<Eigen::Index>(i)] = c.qdot[i];
   active_until_ = std::min(c.valid_until_ns, now + timeout_ns_);
   return v;
+}
+
+void CommandGate::log_rejections(const std::string& me, std::int64_t now) {
+  if (rejected_ == logged_rejections_ || (last_log_ns_ != 0 && now - last_log_ns_ < 1000000000)) return;
+  log_warn(me, last_rejection_ +
+                   (last_verdict_ == CommandVerdict::kSecondCommander ? " — the owner's command goes on" : " — holding still") +
+                   " (" + std::to_string(rejected_ - logged_rejections_) + " rejected)");
+  logged_rejections_ = rejected_;
+  last_log_ns_ = now;
 }
 
 const VectorXq& CommandGate::output(std::int64_t now) { return now <= active_until_ ? active_ : zero_; }

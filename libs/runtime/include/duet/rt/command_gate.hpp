@@ -36,6 +36,8 @@ class CommandGate {
   std::uint64_t rejected() const { return rejected_; }
   const std::string& last_rejection() const { return last_rejection_; }
   CommandVerdict last_verdict() const { return last_verdict_; }  ///< of the last rejected command
+  /// Logs new rejections as `me`, at most once a second (a second commander sends at its full rate).
+  void log_rejections(const std::string& me, std::int64_t now_mono_ns);
 
  private:
   std::string target_;
@@ -49,6 +51,8 @@ class CommandGate {
   std::uint64_t accepted_{0}, rejected_{0};
   std::string last_rejection_;
   CommandVerdict last_verdict_{CommandVerdict::kAccepted};
+  std::uint64_t logged_rejections_{0};
+  std::int64_t last_log_ns_{0};
 };
 
 }  // namespace duet::rt

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "duet/mw/participant.hpp"
+#include "duet/rt/log.hpp"
 
 namespace duet::rt {
 
@@ -43,12 +44,26 @@ class SoleWriterGuard {
     return now_mono_ns - start_ < kStartupNs ? WriterVerdict::kNewcomer : WriterVerdict::kIntruded;
   }
   int last_count() const { return last_count_; }
+  /// What a component does every 50th cycle about its own state topic: "" to go on (an intruder is logged once
+  /// per change of the count), or the newcomer's refusal to run, naming instance `me` and `domain`.
+  std::string component_poll(std::uint64_t cycle, std::int64_t now_mono_ns, const std::string& me, int domain) {
+    if (cycle % 50 != 0) return {};
+    const WriterVerdict w = check(now_mono_ns);
+    if (w == WriterVerdict::kNewcomer)
+      return "instance '" + me + "' already runs: " + std::to_string(last_count_) + " live writers of " + topic() +
+             " on domain " + std::to_string(domain) + "; refusing to run a second";
+    if (w == WriterVerdict::kIntruded && last_count_ != reported_)
+      log_warn(me, "another process publishes " + topic() + " (" + std::to_string(last_count_) + " live writers)");
+    reported_ = last_count_;
+    return {};
+  }
   const std::string& topic() const { return watch_.topic(); }
 
  private:
   mw::Subscriber<T> watch_;
   std::int64_t start_;
   int last_count_{0};
+  int reported_{1};
 };
 
 }  // namespace duet::rt
