@@ -305,7 +305,10 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
   st.task = setup.task.name();
   std::string last_reason;
   int verdict = -1;
-  std::uint64_t cycle = 0;  // running status every 20th cycle
+  // "running" status at 25 Hz of the clock, not every Nth cycle: a planner slowed by load still reports at its rate
+  // (a 2-core CI run saw a third of the samples when counted in cycles).
+  constexpr std::int64_t kRunningStatusPeriodNs = 40000000;
+  std::int64_t last_running_status = 0;
   std::uint64_t guard_cycle = 0;
   std::string refusal, duplicate;
   int reported_commanders = 1;
@@ -653,7 +656,10 @@ int run_planner(const PlannerSetup& setup, const std::atomic<bool>& stop) {
       verdict = 1;
       break;
     }
-    if (++cycle % 20 == 0) status("running", "");
+    if (wake - last_running_status >= kRunningStatusPeriodNs) {
+      last_running_status = wake;
+      status("running", "");
+    }
     loop.end_cycle(rt::mono_ns());
   }
   publish_zero(slots, rt::wall_ns());

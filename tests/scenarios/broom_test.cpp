@@ -63,8 +63,9 @@ TEST_P(Broom, PrioritizedKeepsTheGraspTenTimesBetterThanAugmented_Examples3_4_3_
   const Peak pri = run("prioritized", backend, domain + 1);
   ASSERT_GT(aug.samples, 50u);
   ASSERT_GT(pri.samples, 50u);
-  std::printf("%s: peak relative-translation deviation augmented %.2f mm, prioritized %.3f mm (%.0fx)\n", backend,
-              1e3 * aug.translation_m, 1e3 * pri.translation_m, aug.translation_m / pri.translation_m);
+  std::printf("%s: peak relative-translation deviation augmented %.2f mm (%zu samples), prioritized %.3f mm (%zu samples, %.0fx)\n",
+              backend, 1e3 * aug.translation_m, aug.samples, 1e3 * pri.translation_m, pri.samples,
+              aug.translation_m / pri.translation_m);
   EXPECT_GT(aug.translation_m, 0.005) << "the augmented law should give up part of the grasp";
   EXPECT_GE(aug.translation_m, 10 * pri.translation_m);
 }
