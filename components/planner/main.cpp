@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
   }
   try {
     auto& stop = duet::rt::install_stop_signals();
-    return duet::components::run_planner(duet::components::load_planner(argv[1]), stop);
+    return duet::components::run_planner(duet::plan::load_planner(argv[1]), stop);
   } catch (const duet::ConfigError& e) {
     std::cerr << "duet_planner: " << e.what() << '\n';
     return 2;

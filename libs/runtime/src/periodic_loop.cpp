@@ -22,23 +22,40 @@ PeriodicLoop::PeriodicLoop(double rate_hz, const std::atomic<bool>* stop, std::s
 
 std::int64_t PeriodicLoop::wait_next() {
   if (next_ == 0) {
-    next_ = mono_ns();
+    const std::int64_t now = mono_ns();
+    // Aligned: the first deadline is the next multiple of the period on CLOCK_MONOTONIC, so that every aligned
+    // loop of one rate on this host wakes in the same instant (their states are then one set, not four phases).
+    next_ = aligned_ ? (now / period_ns_ + 1) * period_ns_ : now;
+    if (aligned_) sleep_until_next();
   } else {
     next_ += period_ns_;
     const std::int64_t now = mono_ns();
-    if (next_ < now - 10 * period_ns_) next_ = now;  // after a long stall, do not try to catch up
-    // With a stop flag: sleep in slices so that a stop request is seen within kStopCheckNs.
-    for (;;) {
-      if (stop_ != nullptr && stop_->load(std::memory_order_relaxed)) break;
-      const std::int64_t until = stop_ == nullptr ? next_ : std::min(next_, mono_ns() + kStopCheckNs);
-      timespec ts{static_cast<time_t>(until / 1000000000), static_cast<long>(until % 1000000000)};
-      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-        if (stop_ != nullptr && stop_->load(std::memory_order_relaxed)) break;
-      }
-      if (until >= next_) break;
-    }
+    if (next_ < now - 10 * period_ns_) next_ = aligned_ ? (now / period_ns_ + 1) * period_ns_ : now;  // after a long stall, do not try to catch up
+    sleep_until_next();
   }
-  const std::int64_t wake = mono_ns();
+  record(mono_ns());
+  return last_wake_;
+}
+
+void PeriodicLoop::sleep_until_next() {
+  // With a stop flag: sleep in slices so that a stop request is seen within kStopCheckNs.
+  for (;;) {
+    if (stop_ != nullptr && stop_->load(std::memory_order_relaxed)) break;
+    const std::int64_t until = stop_ == nullptr ? next_ : std::min(next_, mono_ns() + kStopCheckNs);
+    timespec ts{static_cast<time_t>(until / 1000000000), static_cast<long>(until % 1000000000)};
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+      if (stop_ != nullptr && stop_->load(std::memory_order_relaxed)) break;
+    }
+    if (until >= next_) break;
+  }
+}
+
+void PeriodicLoop::mark_wake(std::int64_t wake) {
+  next_ = wake;
+  record(wake);
+}
+
+void PeriodicLoop::record(std::int64_t wake) {
   if (last_wake_ != 0) {
     periods_[head_] = wake - last_wake_;
     head_ = (head_ + 1) % periods_.size();
@@ -48,7 +65,6 @@ std::int64_t PeriodicLoop::wait_next() {
   }
   last_wake_ = wake;
   ++cycles_;
-  return wake;
 }
 
 void PeriodicLoop::end_cycle(std::int64_t end_ns) {

@@ -159,6 +159,9 @@ class Subscriber {
       while (impl_->take(&scratch_, nullptr)) cb(scratch_);
     });
   }
+  /// Calls `cb` (on a middleware thread) when data arrives, without taking it: a wake-up for a loop that takes
+  /// the samples itself (event-driven cycles). Replaces an on_sample callback.
+  void on_data(std::function<void()> cb) { impl_->set_on_data(std::move(cb)); }
   const std::string& topic() const { return topic_; }
 
  private:

@@ -25,18 +25,29 @@ class PeriodicLoop {
   explicit PeriodicLoop(double rate_hz, const std::atomic<bool>* stop = nullptr, std::size_t window = 4096);
   double rate_hz() const { return rate_hz_; }
   std::int64_t period_ns() const { return period_ns_; }
+  /// Deadlines at multiples of the period on CLOCK_MONOTONIC (call before the first wait): loops of one rate on
+  /// one host then run in phase, so an event-driven consumer gets their samples as one set.
+  void align_to_clock() { aligned_ = true; }
   /// Cycles so far (wake-ups).
   std::uint64_t cycles() const { return cycles_; }
 
   /// Waits for the next deadline (or until the stop flag is set) and records the period since the previous wake-up.
   /// Returns the wake-up time (monotonic ns). Allocation-free.
   std::int64_t wait_next();
+  /// For a cycle started by an event instead of the timer (Wakeup): records the wake-up at `wake` like
+  /// wait_next() does, and makes the next deadline one period after it. Allocation-free.
+  void mark_wake(std::int64_t wake);
+  /// The deadline of the next cycle (0 before the first).
+  std::int64_t next_deadline() const { return next_ == 0 ? 0 : next_ + period_ns_; }
   /// Records that the work of this cycle ended at `end_ns` (to count overruns).
   void end_cycle(std::int64_t end_ns);
   /// Statistics over the recent window (sorts a copy: call at a low rate, e.g. for the health topic).
   LoopStats stats() const;
 
  private:
+  void record(std::int64_t wake);
+  void sleep_until_next();
+  bool aligned_{false};
   double rate_hz_;
   const std::atomic<bool>* stop_;
   std::int64_t period_ns_;

@@ -1,0 +1,119 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// The whole-body planner as a value: composes whatever subsystems its configuration names — only from the x_i
+// and J_i they publish and the fixed mounts between them (corollary 4.1) — into each arm's whole-body pose and
+// Jacobian and, with two arms, the cooperative variables (definition 4.1); runs a task's phases with the
+// primitives of table 2, augmented within a level and prioritized across levels; and produces one
+// JointVelocityCommand per subsystem and a TaskStatus per step. Any needed state older than a few periods (or
+// rejected, or published by two writers) → all commands zero and the status names the cause; the task resumes
+// by itself when the states are fresh again.
+//
+// No transport, no clock, no logging inside: `step` is a function of the Inputs and the planner's own state, so
+// the same code runs as a DDS process, in one process on simulated time (duet sim) and on recorded data.
+// Once warm (its first step of a phase), a step allocates nothing.
+#include <string>
+#include <vector>
+
+#include "duet/ctrl/task_solver.hpp"
+#include "duet/kin/cdts.hpp"
+#include "duet/kin/coupled_chain.hpp"
+#include "duet/plan/io.hpp"
+#include "duet/plan/setup.hpp"
+
+namespace duet::plan {
+
+class Planner {
+ public:
+  explicit Planner(PlannerSetup setup);
+
+  const PlannerSetup& setup() const { return setup_; }
+  /// Subsystem instances in configuration order (the order of Inputs::states and Outputs::commands).
+  const std::vector<std::string>& subsystems() const { return subsystem_names_; }
+  /// Instances whose frames the task references (`from`), in the order of Inputs::frames.
+  const std::vector<std::string>& frame_sources() const { return frame_names_; }
+  /// Inputs and Outputs sized for this planner.
+  Inputs make_inputs() const;
+  Outputs make_outputs() const;
+
+  /// One cycle. Does nothing once the task has ended (outputs.verdict >= 0).
+  void step(const Inputs& in, Outputs& out);
+  /// Zero velocity to every subsystem whose size is known (the safe stop), e.g. when the process stops.
+  void zero(std::int64_t stamp_ns, Outputs& out);
+  /// Ends the task as failed for a reason found outside (another commander on the command topics): zero commands
+  /// and a "failed" status with `reason`.
+  void fail(const std::string& reason, std::int64_t stamp_ns, Outputs& out);
+
+  int verdict() const { return verdict_; }
+  std::size_t phase() const { return phase_; }
+  /// The reason of the last published status ("" while running normally): for the health topic.
+  const std::string& last_reason() const { return last_reason_; }
+  /// "running" statuses are published at this period of the planner clock (25 Hz), whatever the cycle rate.
+  static constexpr std::int64_t kRunningStatusPeriodNs = 40000000;
+  /// A command is valid for this long after its step (the subsystem stops when it expires).
+  static constexpr std::int64_t kCommandValidityNs = 50000000;
+
+  // Parsed once (the loop must not parse configuration at 1 kHz); public for the unit tests' readability only.
+  enum class Part { kHand, kWrist, kElbow };
+  struct PrimitivePlan {
+    ctrl::PrimitiveKind kind{ctrl::PrimitiveKind::kDualPosition};
+    int variable{-1};  ///< slot index, or kRelative / kAbsolute
+    enum class Ref { kTarget, kMotion, kHold, kFrame } ref{Ref::kHold};
+    dq::DualQuaternion target, motion, offset;
+    Part part{Part::kHand};
+    int frame{-1};  ///< index in frame_sources() for a `from` reference
+    double gain{1.0};
+    bool feedforward{false};
+    std::string error_name;   ///< "variable:kind" in the status
+    std::string part_name;    ///< "instance.part", for the status when the tracker lacks the part
+  };
+  struct PhasePlan {
+    std::vector<PrimitivePlan> primitives;  ///< in level order
+    std::vector<int> level_sizes;           ///< primitives per level
+    std::vector<int> move;                  ///< slot indices allowed to move (empty = all)
+    std::vector<std::pair<int, int>> hold;  ///< (slot, joint) held still
+    std::vector<bool> needs_frame;          ///< per frame source: referenced by this phase
+    ctrl::SolverOptions solver;
+    double tolerance{1e-3}, dwell_s{0.2}, timeout_s{60}, duration_s{0};
+  };
+  static constexpr int kRelative = -1, kAbsolute = -2;
+
+ private:
+  struct Slot {
+    int parent{-1};
+    dq::DualQuaternion mount{dq::DualQuaternion::identity()};
+    std::vector<int> path;  ///< slot indices from the world to this one
+    std::uint64_t command_seq{0};
+    int dof{0}, column{0};
+    dq::DualQuaternion x;
+    Jacobian8 J;
+    VectorXq vmax;
+  };
+  // Why the commands are zero this step: the status reason is rebuilt only when this changes (no allocation in a
+  // long stale spell).
+  enum class Cause { kNone, kRejectedState, kRejectedFrame, kDuplicate, kStaleState, kStaleFrame, kMissingPart, kNotFinite };
+  void publish_status(const char* state, const std::string& reason, std::int64_t stamp_ns, Outputs& out, const char* detail = "");
+  void hold_stale(Cause cause, int which, const Inputs& in, Outputs& out);
+  void log(Outputs& out, LogLevel level, const std::string& text) const;
+  void pose_of(int slot, dq::DualQuaternion& x, Jacobian8& J);
+
+  PlannerSetup setup_;
+  std::vector<std::string> subsystem_names_, frame_names_;
+  std::vector<Slot> slots_;
+  std::vector<PhasePlan> plans_;
+  int left_{-1}, right_{-1};
+  double period_s_{0};
+  std::vector<kin::SubsystemBlock> blocks_;
+  std::vector<ctrl::Task> levels_, prims_;
+  std::vector<dq::DualQuaternion> x0_;  ///< per primitive, captured at phase start
+  int total_{0};
+  std::size_t phase_{0};
+  bool phase_started_{false}, within_{false}, stale_{false}, have_running_status_{false};
+  std::int64_t phase_start_{0}, within_since_{0}, stale_since_{0}, last_running_status_{0};
+  Cause cause_{Cause::kNone};
+  int cause_which_{-1};
+  std::string reason_, last_reason_;
+  mw::TaskStatus st_;
+  int verdict_{-1};
+};
+
+}  // namespace duet::plan

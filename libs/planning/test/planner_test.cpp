@@ -1,0 +1,289 @@
+// SPDX-License-Identifier: Apache-2.0
+// Planner::step driven directly on simulated time (no DDS): completion, every reference kind, limits, the
+// staleness and rejection rules, timeouts, timed phases, the status cadence, determinism, and the thesis's broom
+// (examples 3.4-3.5) as a unit test.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "duet/dq/decompositional.hpp"
+#include "duet/error.hpp"
+#include "plant.hpp"
+
+namespace duet::plan {
+namespace {
+
+using testing::Arm;
+using testing::Rig;
+using testing::kQ0;
+using testing::kQTarget;
+using testing::pose_yaml;
+using testing::write_setup;
+
+const char* kOneArm = "robot_name: t\nsubsystems:\n  - {instance: arm}\nrate_hz: 500\n";
+
+dq::DualQuaternion pose_at(const std::vector<double>& q) {
+  Arm a("arm", q);
+  dq::DualQuaternion x;
+  Jacobian8 J;
+  a.chain.fkm_and_jacobian(a.q, x, J);
+  return x;
+}
+
+std::string setpoint_task(const std::string& extra = "timeout_s: 40") {
+  return "name: t\nphases:\n  - name: reach\n    levels:\n      - primitives:\n          - {variable: arm, target: " +
+         pose_yaml(pose_at(kQTarget)) + ", gain: 3}\n    tolerance: 2.0e-3\n    " + extra + "\n";
+}
+
+double error_to(const Arm& a, const dq::DualQuaternion& xd) {
+  dq::DualQuaternion x;
+  Jacobian8 J;
+  a.chain.fkm_and_jacobian(a.q, x, J);
+  return (x.vec8() - xd.vec8()).norm();
+}
+
+TEST(Planner, ReachesASetPointAndSaysDone_Example3_2) {
+  Rig r(write_setup(kOneArm, setpoint_task()), {Arm("arm", kQ0)});
+  ASSERT_EQ(r.run(40), 0);
+  EXPECT_LT(error_to(r.arms[0], pose_at(kQTarget)), 2.1e-3);
+  ASSERT_FALSE(r.statuses.empty());
+  EXPECT_EQ(r.statuses.back().state, "done");
+  EXPECT_EQ(r.statuses.back().reason, "all phases complete");
+  EXPECT_TRUE(r.logged("phase 'reach' done"));
+  EXPECT_TRUE(r.logged("phase 1/1 'reach'"));
+  // The final commands are zero (the safe stop), numbered after the last moving one.
+  EXPECT_TRUE(r.out.commands[0].send);
+  for (double v : r.out.commands[0].msg.qdot) EXPECT_EQ(v, 0.0);
+}
+
+TEST(Planner, RunningStatusComesAt25HzOfTheClockWhateverTheRate) {
+  for (const char* rate : {"rate_hz: 100\n", "rate_hz: 1000\n"}) {
+    Rig r(write_setup(std::string("robot_name: t\nsubsystems:\n  - {instance: arm}\n") + rate, setpoint_task()), {Arm("arm", kQ0)});
+    const std::int64_t start = r.now;
+    while (r.now - start < 1000000000) r.step();
+    std::size_t running = 0;
+    for (const auto& s : r.statuses) running += s.state == "running";
+    EXPECT_NEAR(static_cast<double>(running), 25.0, 1.0) << rate;
+    for (std::size_t i = 1; i < r.statuses.size(); ++i) EXPECT_EQ(r.statuses[i].header.seq, r.statuses[i - 1].header.seq + 1);
+  }
+}
+
+TEST(Planner, VelocityLimitsBoundEveryCommand) {
+  Rig r(write_setup(kOneArm, setpoint_task()), {Arm("arm", kQ0)});
+  const VectorXq vmax = r.arms[0].chain.velocity_limits();
+  double peak_ratio = 0;
+  for (int i = 0; i < 500 && r.planner.verdict() < 0; ++i) {
+    r.step();
+    for (int j = 0; j < vmax.size(); ++j)
+      peak_ratio = std::max(peak_ratio, std::abs(r.out.commands[0].msg.qdot[static_cast<std::size_t>(j)]) / vmax[j]);
+  }
+  EXPECT_LE(peak_ratio, 1.0 + 1e-9);
+  EXPECT_GT(peak_ratio, 0.0);
+}
+
+TEST(Planner, AJointNeverCrossesItsPositionLimit) {
+  // A target beyond joint 4's upper limit: the joint stops at it (within one horizon's step), the task times out.
+  Arm probe("arm", kQ0);
+  std::vector<double> beyond = kQ0;
+  beyond[3] = probe.chain.upper_limits()[3] + 0.3;
+  const std::string task = "name: t\nphases:\n  - name: reach\n    levels:\n      - primitives:\n          - {variable: arm, target: " +
+                           pose_yaml(pose_at(beyond)) + ", gain: 3}\n    timeout_s: 4\n";
+  Rig r(write_setup(kOneArm, task), {Arm("arm", kQ0)});
+  EXPECT_EQ(r.run(10), 1);
+  EXPECT_LE(r.arms[0].q[3], probe.chain.upper_limits()[3] + 1e-9);
+  EXPECT_EQ(r.statuses.back().state, "failed");
+  EXPECT_NE(r.statuses.back().reason.find("timed out after 4"), std::string::npos) << r.statuses.back().reason;
+}
+
+TEST(Planner, AMissingStateZeroesEveryCommandAndNamesTheSubsystemThenResumes) {
+  Rig r(write_setup(kOneArm, setpoint_task()), {Arm("arm", kQ0)});
+  for (int i = 0; i < 50; ++i) r.step();
+  ASSERT_EQ(r.statuses.back().state, "running") << r.statuses.back().reason;
+  // 500 Hz, stale after 3 periods + 2 ms = 8 ms: the fourth silent step is still fresh, the fifth is stale.
+  for (int i = 0; i < 4; ++i) {
+    r.step(false);
+    EXPECT_FALSE(r.out.status_due && r.out.status.state == "stale") << i;
+  }
+  r.step(false);
+  ASSERT_TRUE(r.out.status_due);
+  EXPECT_EQ(r.out.status.state, "stale");
+  EXPECT_EQ(r.out.status.reason, "state of 'arm' is missing or older than 3.000000 periods: all commands zero");
+  for (double v : r.out.commands[0].msg.qdot) EXPECT_EQ(v, 0.0);
+  EXPECT_TRUE(r.logged("stale: state of 'arm'"));
+  const std::size_t lines = r.log.size();
+  for (int i = 0; i < 100; ++i) r.step(false);  // a long stale spell logs once
+  EXPECT_EQ(r.log.size(), lines);
+  r.step();
+  EXPECT_TRUE(r.logged("states fresh again: resuming phase 1"));
+  EXPECT_EQ(r.run(40), 0);
+}
+
+TEST(Planner, StaleTimeDoesNotCountTowardsTheTimeout) {
+  Rig r(write_setup(kOneArm, setpoint_task("timeout_s: 1")), {Arm("arm", kQ0)});
+  r.step();
+  for (int i = 0; i < 1500; ++i) r.step(false);  // 3 s without states
+  EXPECT_EQ(r.planner.verdict(), -1);
+  for (int i = 0; i < 400; ++i) r.step();  // 0.8 s moving: still within the 1 s of phase time
+  EXPECT_EQ(r.planner.verdict(), -1) << r.statuses.back().reason;
+  r.run(1);
+  EXPECT_EQ(r.planner.verdict(), 1);
+}
+
+TEST(Planner, ARejectedStateIsNamedCountedAndStopsTheRobot) {
+  Rig r(write_setup(kOneArm, setpoint_task()), {Arm("arm", kQ0)});
+  for (int i = 0; i < 10; ++i) r.step();
+  mw::KinematicState bad = r.arms[0].state(r.now);
+  bad.jacobian.resize(13);
+  r.in.offer_state(0, bad, "arm", r.now);
+  r.in.now_ns = r.now += r.period;
+  r.planner.step(r.in, r.out);
+  ASSERT_TRUE(r.out.status_due);
+  EXPECT_EQ(r.out.status.state, "stale");
+  EXPECT_NE(r.out.status.reason.find("state of 'arm' rejected: jacobian"), std::string::npos) << r.out.status.reason;
+  EXPECT_NE(r.out.status.reason.find("(1 rejected so far)"), std::string::npos) << r.out.status.reason;
+  for (double v : r.out.commands[0].msg.qdot) EXPECT_EQ(v, 0.0);
+  // A state of another subsystem's name is rejected too; NaN in the pose as well.
+  mw::KinematicState other = r.arms[0].state(r.now);
+  other.subsystem = "arm_right";
+  r.in.offer_state(0, other, "arm", r.now);
+  mw::KinematicState nan = r.arms[0].state(r.now);
+  nan.pose.w = std::nan("");
+  r.in.offer_state(0, nan, "arm", r.now);
+  EXPECT_EQ(r.in.states[0].rejected, 3u);
+  r.step();
+  EXPECT_EQ(r.out.status_due ? r.out.status.state : "running", "running");
+}
+
+TEST(Planner, TwoWritersOfOneStateTopicStopTheRobot) {
+  Rig r(write_setup(kOneArm, setpoint_task()), {Arm("arm", kQ0)});
+  r.step();
+  r.in.states[0].live_writers = 2;
+  r.step();
+  ASSERT_TRUE(r.out.status_due);
+  EXPECT_EQ(r.out.status.reason.rfind("2 live writers publish the state of 'arm'", 0), 0u) << r.out.status.reason;
+}
+
+TEST(Planner, AFailureFoundOutsideEndsTheTask) {
+  Rig r(write_setup(kOneArm, setpoint_task()), {Arm("arm", kQ0)});
+  r.step();
+  r.planner.fail("another commander writes duet/t/arm/command", r.now, r.out);
+  EXPECT_EQ(r.planner.verdict(), 1);
+  EXPECT_EQ(r.out.status.state, "failed");
+  for (double v : r.out.commands[0].msg.qdot) EXPECT_EQ(v, 0.0);
+  r.step();
+  EXPECT_FALSE(r.out.status_due);
+  EXPECT_FALSE(r.out.commands[0].send);
+}
+
+TEST(Planner, HoldKeepsAndMotionMovesFromThePoseAtPhaseStart) {
+  const std::string task =
+      "name: t\nphases:\n  - name: hold\n    levels:\n      - primitives:\n          - {variable: arm, hold: true, gain: 5}\n"
+      "    duration_s: 0.5\n  - name: up\n    levels:\n      - primitives:\n          - {variable: arm, kind: position, motion: "
+      "[1, 0, 0, 0, 0, 0, 0, 0.05], gain: 5}\n    tolerance: 1.0e-3\n";
+  Rig r(write_setup(kOneArm, task), {Arm("arm", kQ0)});
+  const dq::DualQuaternion x0 = pose_at(kQ0);
+  for (int i = 0; i < 200; ++i) r.step();
+  EXPECT_LT(error_to(r.arms[0], x0), 1e-9);  // hold from rest: nothing moves
+  ASSERT_EQ(r.run(30), 0);
+  EXPECT_TRUE(r.logged("phase 'hold' done in 0.5"));
+  dq::DualQuaternion x;
+  Jacobian8 J;
+  r.arms[0].chain.fkm_and_jacobian(r.arms[0].q, x, J);
+  const Vector3d moved = dq::translation(x).vec3() - dq::translation(x0).vec3();
+  EXPECT_NEAR(moved.z(), 0.1, 2e-3);  // motion [1,0,0,0, 0,0,0,0.05] is a 0.1 m translation along z
+  EXPECT_NEAR(moved.x(), 0.0, 2e-3);
+}
+
+TEST(Planner, HoldJointsAndMoveRemoveColumns) {
+  const std::string planner = "robot_name: t\nsubsystems:\n  - {instance: left}\n  - {instance: right, mount: [1, 0, 0, 0, 0, 0, 0.2, 0]}\nrate_hz: 500\n";
+  const std::string task = "name: t\nphases:\n  - name: p\n    levels:\n      - primitives:\n          - {variable: left, target: " +
+                           pose_yaml(pose_at(kQTarget)) + ", gain: 3}\n    move: [left]\n    hold_joints: [left:0]\n    timeout_s: 2\n";
+  Rig r(write_setup(planner, task), {Arm("left", kQ0), Arm("right", kQ0)});
+  for (int i = 0; i < 100; ++i) r.step();
+  EXPECT_EQ(r.arms[0].q[0], kQ0[0]);
+  EXPECT_NE(r.arms[0].q[1], kQ0[1]);
+  for (int j = 0; j < 7; ++j) EXPECT_EQ(r.arms[1].q[j], kQ0[static_cast<std::size_t>(j)]);
+}
+
+TEST(Planner, HoldingAJointTheSubsystemLacksFailsWithTheReason) {
+  const std::string task = "name: t\nphases:\n  - name: p\n    levels:\n      - primitives:\n          - {variable: arm, hold: true}\n"
+                           "    hold_joints: [arm:9]\n";
+  Rig r(write_setup(kOneArm, task), {Arm("arm", kQ0)});
+  r.step();
+  EXPECT_EQ(r.planner.verdict(), 1);
+  EXPECT_EQ(r.out.status.reason, "phase 'p': hold_joints arm:9 (the subsystem has 7 joints)");
+}
+
+TEST(Planner, AFrameReferenceFollowsTheTrackerAndGoesStaleWithoutIt) {
+  const std::string task = "name: t\nphases:\n  - name: follow\n    levels:\n      - primitives:\n          - {variable: arm, kind: position, "
+                           "from: {instance: human}, gain: 5}\n    tolerance: 1.0e-3\n";
+  Rig r(write_setup(kOneArm, task), {Arm("arm", kQ0)});
+  ASSERT_EQ(r.planner.frame_sources(), std::vector<std::string>{"human"});
+  r.step();
+  EXPECT_EQ(r.out.status.reason, "frame of 'human' is missing or older than 0.500000 s: all commands zero");
+  const dq::DualQuaternion goal = pose_at(kQTarget);
+  mw::HumanState h;
+  h.hand = mw::DualQuaternion::from(goal);
+  for (int i = 0; i < 15000 && r.planner.verdict() < 0; ++i) {  // a tracker at the planner's rate
+    mw::HumanState copy = h;
+    copy.header.stamp_ns = r.now;
+    r.in.offer_frame(0, copy, r.now);
+    r.step();
+  }
+  ASSERT_EQ(r.planner.verdict(), 0) << r.statuses.back().reason;
+  dq::DualQuaternion x;
+  Jacobian8 J;
+  r.arms[0].chain.fkm_and_jacobian(r.arms[0].q, x, J);
+  EXPECT_LT((dq::translation(x).vec3() - dq::translation(goal).vec3()).norm(), 2e-3);
+}
+
+TEST(Planner, AFramePartTheTrackerLacksIsNamed) {
+  const std::string task = "name: t\nphases:\n  - name: follow\n    levels:\n      - primitives:\n          - {variable: arm, kind: position, "
+                           "from: {instance: human, part: wrist}, gain: 5}\n";
+  Rig r(write_setup(kOneArm, task), {Arm("arm", kQ0)});
+  mw::HumanState h;
+  h.hand = mw::DualQuaternion::from(pose_at(kQ0));
+  r.in.offer_frame(0, h, r.now);
+  r.step();
+  EXPECT_EQ(r.out.status.reason, "frame 'human.wrist' is not provided by its tracker: all commands zero");
+}
+
+TEST(Planner, TheSameInputsGiveBitIdenticalOutputs) {
+  Rig a(write_setup(kOneArm, setpoint_task()), {Arm("arm", kQ0)});
+  Rig b(write_setup(kOneArm, setpoint_task()), {Arm("arm", kQ0)});
+  for (int i = 0; i < 300; ++i) {
+    a.step();
+    b.step();
+    ASSERT_EQ(a.out.commands[0].msg, b.out.commands[0].msg) << i;
+    ASSERT_EQ(a.out.status, b.out.status) << i;
+  }
+}
+
+TEST(Planner, PrioritizedKeepsTheGraspWhileTheAbsolutePoseTurns_Examples3_4_3_5) {
+  // The broom deployment's own planner and task files, its arms' initial configurations.
+  const auto run = [](const std::string& law) {
+    Rig r(load_planner(duet::testing::source_path("config/planner/broom_" + law + ".yaml")),
+          {Arm("arm_left", {0.46, 1.08, 0.0, -1.01, 0.26, 0.78, 0.27}), Arm("arm_right", {-0.35, 0.21, -0.43, -1.74, 0.04, 1.16, -0.20})});
+    EXPECT_EQ(r.run(10), 0);
+    double peak = 0;
+    const Vector3d p0 = dq::translation(r.statuses.front().x_r.to_dq()).vec3();
+    for (const auto& s : r.statuses) peak = std::max(peak, (dq::translation(s.x_r.to_dq()).vec3() - p0).norm());
+    return peak;
+  };
+  const double aug = run("augmented"), pri = run("prioritized");
+  EXPECT_GT(aug, 0.005);
+  EXPECT_GE(aug, 10 * pri) << "augmented " << aug << " m, prioritized " << pri << " m";
+}
+
+TEST(PlannerSetup, ATriggerOtherThanStatesOrTimerIsRefused) {
+  EXPECT_EQ(write_setup(kOneArm, setpoint_task()).planner.trigger(), "states");
+  try {
+    write_setup(std::string(kOneArm) + "trigger: sometimes\n", setpoint_task());
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("trigger: 'sometimes', expected states or timer"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace duet::plan
