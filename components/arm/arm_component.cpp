@@ -69,6 +69,8 @@ void ArmComponent::run(const std::atomic<bool>& stop) {
   const std::string& me = cfg_.instance();
   const int n = chain_.dof();
   rt::PeriodicLoop loop(cfg_.rate_hz(), &stop);
+  // In phase with every other subsystem of this rate on the host: an event-driven planner gets one set of states.
+  loop.align_to_clock();
   // State: best effort keep-last 1 with a deadline of 3 periods and a lease of 10 (mw::state_qos).
   mw::Publisher<mw::KinematicState> state_pub(*participant_, topics_.state, mw::state_qos(loop.period_ns()));
   mw::Subscriber<mw::JointVelocityCommand> cmd_sub(*participant_, topics_.command, mw::command_reader_qos());

@@ -64,6 +64,8 @@ void BaseComponent::run(const std::atomic<bool>& stop) {
   const std::string& me = cfg_.instance();
   const std::string base = "duet/" + cfg_.robot_name() + "/" + me + "/";
   rt::PeriodicLoop loop(cfg_.rate_hz(), &stop);
+  // In phase with every other subsystem of this rate on the host: an event-driven planner gets one set of states.
+  loop.align_to_clock();
   mw::Publisher<mw::KinematicState> state_pub(*participant_, base + "state", mw::state_qos(loop.period_ns()));
   mw::Publisher<mw::BaseOdometry> odom_pub(*participant_, base + "odometry", mw::state_qos(loop.period_ns()));
   mw::Subscriber<mw::JointVelocityCommand> cmd_sub(*participant_, base + "command", mw::command_reader_qos());

@@ -12,6 +12,7 @@
 #include "duet/rt/log.hpp"
 #include "duet/rt/periodic_loop.hpp"
 #include "duet/rt/sole_writer_guard.hpp"
+#include "duet/rt/state_set_trigger.hpp"
 #include "duet/rt/wakeup.hpp"
 
 namespace duet::components {
@@ -21,7 +22,6 @@ struct Link {  // one subsystem's topics
   std::unique_ptr<mw::Subscriber<mw::KinematicState>> state;
   std::unique_ptr<mw::Publisher<mw::JointVelocityCommand>> command;
   std::unique_ptr<rt::SoleWriterGuard<mw::JointVelocityCommand>> commanders;  // one commander per subsystem
-  bool fresh{false};  // a state arrived since the last cycle
 };
 
 void emit(const plan::Outputs& out, std::vector<Link>& links, mw::Publisher<mw::TaskStatus>& status, const std::string& me) {
@@ -36,6 +36,25 @@ void emit(const plan::Outputs& out, std::vector<Link>& links, mw::Publisher<mw::
   }
 }
 
+// One commander and one publisher per subsystem (issue #11, class 4): a newcomer commander refuses to command
+// alongside an established one; a second state publisher makes the subsystem stale (plan::StateInput::live_writers).
+void check_writers(std::vector<Link>& links, plan::Inputs& in, plan::Planner& planner, plan::Outputs& out, std::int64_t now,
+                   const std::string& me, int& reported) {
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    rt::SoleWriterGuard<mw::JointVelocityCommand>& g = *links[i].commanders;
+    const rt::WriterVerdict w = g.check(now);
+    if (w == rt::WriterVerdict::kNewcomer)
+      return planner.fail("another commander writes " + g.topic() + " (" + std::to_string(g.last_count()) +
+                              " live writers): refusing to command alongside it", rt::wall_ns(), out);
+    if (w == rt::WriterVerdict::kIntruded && g.last_count() != reported) {
+      rt::log_warn(me, "a second commander appeared on " + g.topic() + " (" + std::to_string(g.last_count()) +
+                           " live writers); the subsystems refuse its commands");
+      reported = g.last_count();
+    }
+    in.states[i].live_writers = links[i].state->status().alive_writers;
+  }
+}
+
 }  // namespace
 
 int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) {
@@ -46,6 +65,7 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
   rt::PeriodicLoop loop(pc.rate_hz(), &stop);
   rt::Wakeup wakeup(&stop);
   const bool on_states = pc.trigger() == "states";
+  rt::StateSetTrigger trigger(planner.subsystems().size(), loop.period_ns());
   std::vector<Link> links(planner.subsystems().size());
   for (std::size_t i = 0; i < links.size(); ++i) {
     const std::string base = "duet/" + pc.robot_name() + "/" + planner.subsystems()[i] + "/";
@@ -73,60 +93,29 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
     for (std::size_t i = 0; i < links.size(); ++i)
       while (links[i].state->take(state_in)) {
         in.offer_state(i, state_in, planner.subsystems()[i], now);
-        links[i].fresh = true;
+        trigger.arrived(i, now);
       }
     for (std::size_t f = 0; f < frames.size(); ++f)
       while (frames[f]->take(frame_in)) in.offer_frame(f, frame_in, now);
   };
-  const auto all_fresh = [&] {
-    for (const Link& l : links) if (!l.fresh) return false;
-    return true;
-  };
-  std::uint64_t guard_cycle = 0;
-  int reported_commanders = 1;
   rt::log_info(me, "waiting for " + std::to_string(links.size()) + " subsystem(s); task '" + setup.task.name() + "' with " +
                        std::to_string(setup.task.phases_size()) + " phase(s); cycle on " + pc.trigger());
-  std::int64_t last = 0;
+  int reported = 1;  // commanders last reported
   while (!stop && planner.verdict() < 0) {
-    std::int64_t wake;
-    if (!on_states) {
+    std::int64_t wake = 0;
+    if (on_states) {
+      for (wake = rt::mono_ns(), take_all(wake); !stop && !trigger.due(wake); wake = rt::mono_ns(), take_all(wake))
+        wakeup.wait_until(trigger.deadline());
+      trigger.started(wake);
+      loop.mark_wake(wake);
+    } else {
       wake = loop.wait_next();
       take_all(wake);
-    } else {
-      // As soon as every subsystem has a new state, but not sooner than 0.9 period after the last cycle; at the
-      // latest 1.5 periods after it (the timer fallback that lets a silent subsystem go stale).
-      const std::int64_t earliest = last + loop.period_ns() * 9 / 10, latest = last + loop.period_ns() * 3 / 2;
-      for (;;) {
-        wake = rt::mono_ns();
-        take_all(wake);
-        if (stop || wake >= latest || (wake >= earliest && all_fresh())) break;
-        wakeup.wait_until(all_fresh() ? earliest : latest);
-      }
-      loop.mark_wake(wake);
-      last = wake;
     }
-    for (Link& l : links) l.fresh = false;
     in.now_ns = wake;
     in.stamp_ns = rt::wall_ns();
     health.maybe_publish(wake, loop, 0, 0, "active", planner.last_reason());
-    // One commander and one publisher per subsystem (issue #11, class 4), checked every 50 cycles.
-    if (++guard_cycle % 50 == 1) {
-      for (std::size_t i = 0; i < links.size(); ++i) {
-        rt::SoleWriterGuard<mw::JointVelocityCommand>& g = *links[i].commanders;
-        const rt::WriterVerdict w = g.check(wake);
-        if (w == rt::WriterVerdict::kNewcomer) {
-          planner.fail("another commander writes " + g.topic() + " (" + std::to_string(g.last_count()) +
-                           " live writers): refusing to command alongside it", in.stamp_ns, out);
-          break;
-        }
-        if (w == rt::WriterVerdict::kIntruded && g.last_count() != reported_commanders) {
-          rt::log_warn(me, "a second commander appeared on " + g.topic() + " (" + std::to_string(g.last_count()) +
-                               " live writers); the subsystems refuse its commands");
-          reported_commanders = g.last_count();
-        }
-        in.states[i].live_writers = links[i].state->status().alive_writers;
-      }
-    }
+    if (loop.cycles() % 50 == 1) check_writers(links, in, planner, out, wake, me, reported);  // one commander, one publisher each
     if (planner.verdict() < 0) {
       const auto t0 = rt::mono_ns();
       planner.step(in, out);

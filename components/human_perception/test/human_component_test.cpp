@@ -93,7 +93,9 @@ TEST(HumanPerception, ReplayPlaysTheLogAtItsOwnTimes) {
   EXPECT_EQ(v.back().header.seq, 5u);
   for (std::size_t i = 0; i < v.size(); ++i) {
     const double line = static_cast<double>(v[i].header.seq - 1);
-    if (i > 0) EXPECT_EQ(v[i].header.seq, v[i - 1].header.seq + 1);
+    if (i > 0) {
+      EXPECT_EQ(v[i].header.seq, v[i - 1].header.seq + 1);
+    }
     EXPECT_NEAR(hand_position(v[i]).x(), 0.1 * line, 1e-12);  // p = 2 D P*
   }
   // Published at the log's times: consecutive stamps ~100 ms apart.
