@@ -23,7 +23,7 @@ add_executable(duet_bench_latency latency/main.cpp latency/duet_pingpong.cpp
 target_link_libraries(duet_bench_latency PRIVATE duet::mw duet::idl_fastdds duet::idl_cyclonedds duet::alloc_counter duet::testing)
 duet_target_defaults(duet_bench_latency)
 if(DUET_BUILD_TESTS)
-  add_test(NAME bench_latency_smoke COMMAND duet_bench_latency --seconds 1 --rate 200 --rounds 1 --domain-base 220 --skip-ddsperf)
+  add_test(NAME bench_latency_smoke COMMAND duet_bench_latency --seconds 1 --rate 200 --rounds 1 --domain-base 150 --skip-ddsperf)
   set_tests_properties(bench_latency_smoke PROPERTIES LABELS "bench;dds" TIMEOUT 300)
 endif()
 

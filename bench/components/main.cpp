@@ -2,6 +2,9 @@
 // duet bench components — runs components as real processes and reports, from their health topics, the loop
 // rate and period jitter they achieve on this machine.
 //   duet_bench_components [--set arm|assist] [--seconds S] [--domain D] [--backend fastdds|cyclonedds]
+//                         [--planner CONFIG [--triggers states,timer]]
+// With --triggers, the same set runs once per planner trigger (issue #12: the event-driven cycle beside the
+// timer-driven one in one run), each on its own domain, and a table compares them.
 // arm: one LWR 4 arm at 1 kHz. assist: the ASSIST-like robot's base, torso and two arms, all at 1 kHz together.
 #include <signal.h>
 #include <sys/wait.h>
@@ -11,6 +14,10 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
 #include <map>
 #include <mutex>
 #include <string>
@@ -36,11 +43,61 @@ pid_t spawn(const std::vector<std::string>& argv, const std::vector<std::string>
   return pid;
 }
 
+// The planner file with `trigger: T` and its task path made absolute, in a temporary file.
+std::string planner_with_trigger(const std::string& path, const std::string& trigger) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  const std::string dir = std::filesystem::absolute(std::filesystem::path(path)).parent_path().string();
+  const std::string out = (std::filesystem::temp_directory_path() / ("duet_bench_planner_" + trigger + "_" + std::to_string(getpid()) + ".yaml")).string();
+  std::ofstream o(out);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("trigger:", 0) == 0) continue;
+    if (line.rfind("task: ", 0) == 0 && line[6] != '/') line = "task: " + dir + "/" + line.substr(6);
+    o << line << '\n';
+  }
+  o << "trigger: " << trigger << '\n';
+  return out;
+}
+
+// Runs this benchmark once per trigger (a child process each, so every run starts clean) and tabulates the
+// end-to-end and compute lines they print.
+int compare_triggers(const char* self, const std::vector<std::string>& base_args, const std::string& planner,
+                     const std::string& triggers, int domain) {
+  std::vector<std::pair<std::string, std::string>> rows;
+  std::stringstream list(triggers);
+  int k = 0;
+  for (std::string t; std::getline(list, t, ',');) {
+    const std::string cfg = planner_with_trigger(planner, t);
+    std::string cmd = std::string(self);
+    for (const auto& a : base_args) cmd += " " + a;
+    cmd += " --planner " + cfg + " --domain " + std::to_string(domain + k++);
+    std::fprintf(stderr, "[bench] trigger %s\n", t.c_str());
+    FILE* f = popen(cmd.c_str(), "r");
+    std::string all, e2e, compute;
+    char buf[4096];
+    while (f && std::fgets(buf, sizeof buf, f)) {
+      all += buf;
+      const std::string line = buf;
+      if (line.rfind("end to end", 0) == 0) e2e = line.substr(line.find(": p50") + 2);
+      if (line.rfind("planner compute", 0) == 0) compute = line.substr(line.find(": p50") + 2);
+    }
+    if (f) pclose(f);
+    std::fputs(all.c_str(), stdout);
+    std::filesystem::remove(cfg);
+    rows.push_back({t, "state -> command " + (e2e.empty() ? std::string("n/a\n") : e2e) + "           compute " +
+                           (compute.empty() ? std::string("n/a\n") : compute)});
+  }
+  std::printf("\nPlanner trigger comparison (same run, same machine):\n");
+  for (const auto& [t, r] : rows) std::printf("  %-7s %s", t.c_str(), r.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string set = "assist", backend = "cyclonedds", planner;
+  std::string set = "assist", backend = "cyclonedds", planner, triggers;
   int seconds = 10, domain = 230;
+  std::vector<std::string> base_args;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
     if (k == "--set") set = v;
@@ -48,7 +105,10 @@ int main(int argc, char** argv) {
     else if (k == "--domain") domain = std::atoi(v.c_str());
     else if (k == "--backend") backend = v;
     else if (k == "--planner") planner = v;
+    else if (k == "--triggers") triggers = v;
+    if (k != "--planner" && k != "--triggers" && k != "--domain") base_args.insert(base_args.end(), {k, v});
   }
+  if (!triggers.empty() && !planner.empty()) return compare_triggers(argv[0], base_args, planner, triggers, domain - 8);
   const std::string src = DUET_SOURCE_DIR_FALLBACK, bin = DUET_BINARY_DIR_FALLBACK;
   struct Proc {
     std::string instance, exe, config;

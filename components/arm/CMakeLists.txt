@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-add_library(duet_arm_component STATIC arm_component.cpp drivers/arm_driver_registry.cpp drivers/sim/sim_arm_driver.cpp)
+add_library(duet_arm_component STATIC arm_core.cpp arm_component.cpp drivers/arm_driver_registry.cpp drivers/sim/sim_arm_driver.cpp)
 target_include_directories(duet_arm_component PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(duet_arm_component PUBLIC duet::rt duet::kinematics duet::config duet::proto)
 duet_target_defaults(duet_arm_component)

@@ -1,6 +1,10 @@
 # SPDX-License-Identifier: Apache-2.0
-add_executable(duet_human_perception human_component.cpp drivers/human_drivers.cpp)
-target_link_libraries(duet_human_perception PRIVATE duet::rt duet::kinematics duet::config duet::proto)
+add_library(duet_human_component STATIC human_core.cpp drivers/human_drivers.cpp)
+target_include_directories(duet_human_component PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(duet_human_component PUBLIC duet::rt duet::kinematics duet::config duet::proto)
+duet_target_defaults(duet_human_component)
+add_executable(duet_human_perception human_component.cpp)
+target_link_libraries(duet_human_perception PRIVATE duet_human_component)
 duet_target_defaults(duet_human_perception)
 duet_add_test(NAME human_component_test SRCS test/human_component_test.cpp DEPS duet::mw duet::kinematics)
 if(TARGET human_component_test)

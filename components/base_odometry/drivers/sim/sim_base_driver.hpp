@@ -2,7 +2,7 @@
 #pragma once
 #include <random>
 
-#include "../../base_component.hpp"
+#include "../../base_core.hpp"
 
 namespace duet::components {
 

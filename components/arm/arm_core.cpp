@@ -1,0 +1,92 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "arm_core.hpp"
+
+#include <filesystem>
+
+#include "duet/cfg/yaml_proto.hpp"
+#include "duet/error.hpp"
+#include "duet/kin/robot_description.hpp"
+#include "duet/rt/rate.hpp"
+
+namespace duet::components {
+
+config::ArmComponentConfig load_arm_config(const std::string& path) {
+  config::ArmComponentConfig c;
+  cfg::load_yaml_file(path, c);
+  DUET_THROW_UNLESS(ConfigError, !c.instance().empty(), path, ": instance: missing (e.g. arm_left)");
+  DUET_THROW_UNLESS(ConfigError, !c.robot_name().empty(), path, ": robot_name: missing (the robot's name in topics)");
+  cfg::check_name(c.instance(), path, "instance");
+  cfg::check_name(c.robot_name(), path, "robot_name");
+  DUET_THROW_UNLESS(ConfigError, !c.robot().empty(), path, ": robot: missing (a file in config/robots/)");
+  c.set_rate_hz(rt::resolve_rate_hz(c.has_rate_hz(), c.rate_hz(), 1000, path));
+  if (c.command_timeout_s() == 0) c.set_command_timeout_s(0.05);
+  DUET_THROW_UNLESS(ConfigError, c.command_timeout_s() > 0 && c.command_timeout_s() <= 10, path,
+                    ": command_timeout_s: ", c.command_timeout_s(), ", expected 0 < t <= 10 s");
+  if (c.kind().empty()) c.set_kind("arm");
+  DUET_THROW_UNLESS(ConfigError, c.kind() == "arm" || c.kind() == "torso", path, ": kind: '", c.kind(),
+                    "', expected arm or torso");
+  return c;
+}
+
+namespace {
+std::string robot_path(const config::ArmComponentConfig& c, const std::string& dir) {
+  return std::filesystem::path(c.robot()).is_absolute() ? c.robot() : (std::filesystem::path(dir) / c.robot()).string();
+}
+void assign(std::vector<double>& dst, const VectorXq& v) { dst.assign(v.data(), v.data() + v.size()); }
+}  // namespace
+
+ArmCore::ArmCore(const config::ArmComponentConfig& c, const std::string& origin, const std::string& dir)
+    : cfg_(c),
+      chain_(kin::load_robot(robot_path(c, dir))),
+      driver_(make_arm_driver(c, origin)),
+      gate_(c.instance(), chain_.velocity_limits(), static_cast<std::int64_t>(c.command_timeout_s() * 1e9)) {
+  const int n = chain_.dof();
+  VectorXq q0 = VectorXq::Zero(n);
+  if (c.initial_q_size() != 0) {
+    DUET_THROW_UNLESS(ConfigError, c.initial_q_size() == n, origin, ": initial_q: has ", c.initial_q_size(),
+                      " entries, expected ", n, " (the joints of ", chain_.name(), ")");
+    for (int i = 0; i < n; ++i) {
+      const double v = c.initial_q(i);
+      DUET_THROW_UNLESS(ConfigError, v >= chain_.lower_limits()[i] && v <= chain_.upper_limits()[i], origin,
+                        ": initial_q[", i, "]: ", v, " is outside the joint limits [", chain_.lower_limits()[i], ", ",
+                        chain_.upper_limits()[i], "]");
+      q0[i] = v;
+    }
+  }
+  driver_->configure(chain_, q0);
+  state_.subsystem = c.instance();
+  state_.header.frame_id = c.mount_frame().empty() ? "mount" : c.mount_frame();
+  state_.joint_names = chain_.joint_names();
+  assign(state_.lower_limits, chain_.lower_limits());
+  assign(state_.upper_limits, chain_.upper_limits());
+  assign(state_.velocity_limits, chain_.velocity_limits());
+  state_.jacobian.resize(static_cast<std::size_t>(8 * n));
+  state_.q.resize(static_cast<std::size_t>(n));
+  state_.qdot.resize(static_cast<std::size_t>(n));
+  q_ = q0;
+  qdot_ = VectorXq::Zero(n);
+}
+
+const mw::KinematicState& ArmCore::step(std::int64_t now, std::int64_t stamp_ns) {
+  const int n = chain_.dof();
+  driver_->write(now, gate_.output(stamp_ns));
+  driver_->read(now, q_, qdot_);
+  dq::DualQuaternion x;
+  Jacobian8 J;
+  chain_.fkm_and_jacobian(q_, x, J);
+  state_.header.stamp_ns = stamp_ns;
+  ++state_.header.seq;
+  state_.pose = mw::DualQuaternion::from(x);
+  for (int r = 0; r < 8; ++r)
+    for (int c = 0; c < n; ++c) state_.jacobian[static_cast<std::size_t>(r * n + c)] = J(r, c);
+  assign(state_.q, q_);
+  assign(state_.qdot, qdot_);
+  return state_;
+}
+
+void ArmCore::deactivate(std::int64_t now) {
+  driver_->write(now, VectorXq::Zero(chain_.dof()));
+  driver_->deactivate();
+}
+
+}  // namespace duet::components

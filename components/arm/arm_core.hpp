@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// The arm/torso core: driver + command gate + kinematics → KinematicState, with no transport and no clock. The
+// process (ArmComponent) feeds it DDS commands on the wall clock; duet sim feeds it commands on simulated time.
+#include <memory>
+#include <string>
+
+#include "drivers/arm_driver.hpp"
+#include "duet/config/components.pb.h"
+#include "duet/kin/serial_chain.hpp"
+#include "duet/mw/messages.hpp"
+#include "duet/rt/command_gate.hpp"
+
+namespace duet::components {
+
+/// Loads and validates an arm component file. Throws ConfigError naming the file and field.
+config::ArmComponentConfig load_arm_config(const std::string& path);
+
+class ArmCore {
+ public:
+  /// configure: load the robot (relative to `dir`), check initial_q, create and configure the driver.
+  ArmCore(const config::ArmComponentConfig& c, const std::string& origin, const std::string& dir);
+  void activate() { driver_->activate(); }
+  /// A received command (the gate checks target, size, limits, validity and its single owner).
+  void offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, std::uint64_t writer) { gate_.offer(c, stamp_ns, writer); }
+  /// One cycle at `now` (the driver's clock) stamped `stamp_ns`: the gate's output to the driver, the measured
+  /// state read back, x_i and J_i computed. Allocation-free.
+  const mw::KinematicState& step(std::int64_t now, std::int64_t stamp_ns);
+  /// Brings the subsystem to rest.
+  void deactivate(std::int64_t now);
+
+  const config::ArmComponentConfig& config() const { return cfg_; }
+  const kin::SerialChain& chain() const { return chain_; }
+  rt::CommandGate& gate() { return gate_; }
+  const mw::KinematicState& state() const { return state_; }
+
+ private:
+  config::ArmComponentConfig cfg_;
+  kin::SerialChain chain_;
+  std::unique_ptr<ArmDriver> driver_;
+  rt::CommandGate gate_;
+  mw::KinematicState state_;
+  VectorXq q_, qdot_;
+};
+
+}  // namespace duet::components

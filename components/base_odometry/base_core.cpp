@@ -1,0 +1,100 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "base_core.hpp"
+
+#include <cmath>
+
+#include "drivers/sim/sim_base_driver.hpp"
+#include "duet/cfg/yaml_proto.hpp"
+#include "duet/error.hpp"
+#include "duet/rt/rate.hpp"
+
+namespace duet::components {
+
+config::BaseComponentConfig load_base_config(const std::string& path) {
+  config::BaseComponentConfig c;
+  cfg::load_yaml_file(path, c);
+  if (c.instance().empty()) c.set_instance("base");
+  DUET_THROW_UNLESS(ConfigError, !c.robot_name().empty(), path, ": robot_name: missing (the robot's name in topics)");
+  cfg::check_name(c.instance(), path, "instance");
+  cfg::check_name(c.robot_name(), path, "robot_name");
+  DUET_THROW_UNLESS(ConfigError, c.kind() == "holonomic" || c.kind() == "differential", path, ": kind: '", c.kind(),
+                    "', expected holonomic or differential");
+  if (c.kind() == "differential") {
+    DUET_THROW_UNLESS(ConfigError, c.wheel_radius() > 0, path, ": wheel_radius: ", c.wheel_radius(), ", expected > 0 (m)");
+    DUET_THROW_UNLESS(ConfigError, c.half_track() > 0, path, ": half_track: ", c.half_track(), ", expected > 0 (m)");
+  }
+  DUET_THROW_UNLESS(ConfigError, c.initial_pose_size() == 0 || c.initial_pose_size() == 3, path, ": initial_pose: has ",
+                    c.initial_pose_size(), " entries, expected 3 [x, y, phi]");
+  const int n = c.kind() == "holonomic" ? 3 : 2;
+  DUET_THROW_UNLESS(ConfigError, c.input_limits_size() == 0 || c.input_limits_size() == n, path, ": input_limits: has ",
+                    c.input_limits_size(), " entries, expected ", n);
+  for (int i = 0; i < c.input_limits_size(); ++i)
+    DUET_THROW_UNLESS(ConfigError, c.input_limits(i) > 0, path, ": input_limits[", i, "]: ", c.input_limits(i), ", expected > 0");
+  c.set_rate_hz(rt::resolve_rate_hz(c.has_rate_hz(), c.rate_hz(), 1000, path));
+  if (c.command_timeout_s() == 0) c.set_command_timeout_s(0.05);
+  DUET_THROW_UNLESS(ConfigError, c.driver().empty() || c.driver() == "sim", path, ": driver: unknown driver '", c.driver(),
+                    "' (known: sim)");
+  return c;
+}
+
+BaseCore::BaseCore(const config::BaseComponentConfig& c, const std::string& origin)
+    : cfg_(c), holonomic_(c.kind() == "holonomic"), model_(kin::HolonomicBase{}) {
+  if (!holonomic_) model_ = kin::DifferentialDriveBase(c.wheel_radius(), c.half_track());
+  limits_ = holonomic_ ? VectorXq(Vector3d(1.0, 1.0, 1.0)) : VectorXq(Eigen::Vector2d(10.0, 10.0));
+  for (int i = 0; i < c.input_limits_size(); ++i) limits_[i] = c.input_limits(i);
+  Vector3d pose0 = Vector3d::Zero();
+  for (int i = 0; i < c.initial_pose_size(); ++i) pose0[i] = c.initial_pose(i);
+  try {
+    driver_ = std::make_unique<SimBaseDriver>(c.sim(), pose0,
+                                              holonomic_ ? nullptr : &std::get<kin::DifferentialDriveBase>(model_), limits_);
+  } catch (const ConfigError& e) {
+    throw ConfigError(origin + ": " + e.what());
+  }
+  gate_ = std::make_unique<rt::CommandGate>(c.instance(), limits_, static_cast<std::int64_t>(c.command_timeout_s() * 1e9));
+  const int n = inputs();
+  state_.subsystem = c.instance();
+  state_.header.frame_id = "world";
+  state_.joint_names = holonomic_ ? std::vector<std::string>{"x", "y", "phi"} : std::vector<std::string>{"wheel_right", "wheel_left"};
+  state_.velocity_limits.assign(limits_.data(), limits_.data() + n);
+  state_.lower_limits.assign(static_cast<std::size_t>(n), -INFINITY);
+  state_.upper_limits.assign(static_cast<std::size_t>(n), INFINITY);
+  state_.jacobian.resize(static_cast<std::size_t>(8 * n));
+  state_.q.resize(3);
+  state_.qdot.resize(static_cast<std::size_t>(n));
+  odom_.header.frame_id = "world";
+  u_ = VectorXq::Zero(n);
+}
+
+void BaseCore::step(std::int64_t now, std::int64_t stamp_ns) {
+  const int n = inputs();
+  driver_->write(now, gate_->output(stamp_ns));
+  Vector3d pose;
+  driver_->read(now, pose, u_);
+  dq::DualQuaternion x;
+  Jacobian8 J;
+  std::visit(
+      [&](const auto& m) {
+        x = m.fkm(pose);
+        J = m.pose_jacobian(pose);
+      },
+      model_);
+  state_.header.stamp_ns = stamp_ns;
+  ++state_.header.seq;
+  state_.pose = mw::DualQuaternion::from(x);
+  for (int r = 0; r < 8; ++r)
+    for (int c = 0; c < n; ++c) state_.jacobian[static_cast<std::size_t>(r * n + c)] = J(r, c);
+  state_.q.assign(pose.data(), pose.data() + 3);
+  state_.qdot.assign(u_.data(), u_.data() + n);
+  odom_.header = state_.header;
+  odom_.x = pose[0], odom_.y = pose[1], odom_.phi = pose[2];
+  const Vector3d rates = holonomic_ ? Vector3d(u_[0], u_[1], u_[2])
+                                    : Vector3d(std::get<kin::DifferentialDriveBase>(model_).wheel_map(pose[2]) *
+                                               Eigen::Vector2d(u_[0], u_[1]));
+  odom_.vx = rates[0], odom_.vy = rates[1], odom_.omega = rates[2];
+  if (holonomic_) odom_.wheel_rates.clear();
+  else odom_.wheel_rates.assign(u_.data(), u_.data() + 2);
+}
+
+void BaseCore::deactivate(std::int64_t now) { driver_->write(now, VectorXq::Zero(inputs())); }
+
+}  // namespace duet::components

@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// The mobile-base core (section 4.2.1): driver + command gate + base model → KinematicState (the base pose
+// x_base in the world, its Jacobian — (4.11) on [ẋ ẏ φ̇] or (4.12) on the wheel rates — q = [x y φ], q̇ = the
+// inputs) and BaseOdometry. No transport, no clock: the process and duet sim drive it.
+#include <memory>
+#include <string>
+#include <variant>
+
+#include "duet/config/components.pb.h"
+#include "duet/kin/mobile_base.hpp"
+#include "duet/mw/messages.hpp"
+#include "duet/rt/command_gate.hpp"
+
+namespace duet::components {
+
+/// Driver of a base: inputs in, configuration [x y φ] and input rates out. `sim` is built in; hardware drivers
+/// implement the same interface.
+class BaseDriver {
+ public:
+  virtual ~BaseDriver() = default;
+  virtual void read(std::int64_t now_ns, Vector3d& pose, VectorXq& inputs) noexcept = 0;
+  virtual void write(std::int64_t now_ns, const VectorXq& inputs) noexcept = 0;
+};
+
+/// Loads and validates a base component file. Throws ConfigError naming the file and field.
+config::BaseComponentConfig load_base_config(const std::string& path);
+
+class BaseCore {
+ public:
+  BaseCore(const config::BaseComponentConfig& c, const std::string& origin);
+  void offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, std::uint64_t writer) { gate_->offer(c, stamp_ns, writer); }
+  /// One cycle at `now` (the driver's clock) stamped `stamp_ns`; then state() and odometry() hold the result.
+  void step(std::int64_t now, std::int64_t stamp_ns);
+  void deactivate(std::int64_t now);
+  int inputs() const { return holonomic_ ? 3 : 2; }
+  const config::BaseComponentConfig& config() const { return cfg_; }
+  rt::CommandGate& gate() { return *gate_; }
+  const mw::KinematicState& state() const { return state_; }
+  const mw::BaseOdometry& odometry() const { return odom_; }
+
+ private:
+  config::BaseComponentConfig cfg_;
+  bool holonomic_;
+  std::variant<kin::HolonomicBase, kin::DifferentialDriveBase> model_;
+  VectorXq limits_, u_;
+  std::unique_ptr<BaseDriver> driver_;
+  std::unique_ptr<rt::CommandGate> gate_;
+  mw::KinematicState state_;
+  mw::BaseOdometry odom_;
+};
+
+}  // namespace duet::components

@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "human_core.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "duet/cfg/yaml_proto.hpp"
+#include "duet/error.hpp"
+#include "duet/rt/command_gate.hpp"
+#include "duet/rt/rate.hpp"
+
+namespace duet::components {
+
+config::HumanComponentConfig load_human_config(const std::string& path) {
+  config::HumanComponentConfig c;
+  cfg::load_yaml_file(path, c);
+  if (c.instance().empty()) c.set_instance("human");
+  DUET_THROW_UNLESS(ConfigError, !c.robot_name().empty(), path, ": robot_name: missing (the robot's name in topics)");
+  cfg::check_name(c.instance(), path, "instance");
+  cfg::check_name(c.robot_name(), path, "robot_name");
+  if (c.frame_id().empty()) c.set_frame_id("world");
+  c.set_rate_hz(rt::resolve_rate_hz(c.has_rate_hz(), c.rate_hz(), 10, path, 2000));
+  if (c.command_timeout_s() == 0) c.set_command_timeout_s(0.5);
+  return c;
+}
+
+HumanCore::HumanCore(const config::HumanComponentConfig& c, const std::string& origin, const std::string& dir)
+    : cfg_(c), driver_(make_human_driver(c, origin, dir)) {
+  state_.header.frame_id = c.frame_id();
+}
+
+std::string HumanCore::offer_fes(const mw::FesCommand& c, std::int64_t now, std::uint64_t writer) {
+  now_ = now;
+  if (owned_ && writer != owner_ && now - owner_last_ > rt::CommandGate::kOwnerReleaseNs) owned_ = false;
+  if (owned_ && writer != owner_) {
+    ++rejected_;
+    last_error_ = "FesCommand " + std::to_string(c.header.seq) + " rejected: from a second commander — the owner's command goes on";
+    return rejected_ % 1000 == 1 ? last_error_ : "";
+  }
+  cmd_ = c;
+  if (cmd_.valid_until_ns >= now && std::isfinite(cmd_.elbow_flexion_angle)) {
+    ++accepted_;
+    owned_ = true;
+    owner_ = writer;
+    owner_last_ = now;
+    cmd_until_ = std::min(cmd_.valid_until_ns, now + static_cast<std::int64_t>(cfg_.command_timeout_s() * 1e9));
+    return "";
+  }
+  ++rejected_;
+  cmd_until_ = 0;
+  last_error_ = "FesCommand " + std::to_string(cmd_.header.seq) + " rejected: " +
+                (std::isfinite(cmd_.elbow_flexion_angle) ? "past its validity deadline" : "not finite") + " — stimulation off";
+  return last_error_;
+}
+
+bool HumanCore::step(double t, std::int64_t stamp_ns) {
+  driver_->command(t, cmd_, stamp_ns <= cmd_until_);
+  if (!driver_->read(t, state_)) return false;
+  state_.header.stamp_ns = stamp_ns;
+  ++state_.header.seq;
+  return true;
+}
+
+}  // namespace duet::components
