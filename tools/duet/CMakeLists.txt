@@ -1,4 +1,4 @@
 # SPDX-License-Identifier: Apache-2.0
 add_executable(duet main.cpp)
-target_link_libraries(duet PRIVATE duet::cli)
+target_link_libraries(duet PRIVATE duet::cli duet::lockstep)
 duet_target_defaults(duet)

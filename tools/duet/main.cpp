@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "duet/cli/commands.hpp"
+#include "duet/lockstep/simulation.hpp"
 
 int dispatch(const std::string& verb, const std::vector<std::string>& args);
 
@@ -28,7 +29,8 @@ constexpr const char* kUsage =
     "        [--peer IP] [--wait S] [--count N] [--duration S] [--json]   (DUET_DDS, DUET_DOMAIN as defaults)\n"
     "  launch FILE --all-hosts | --host NAME [--until-task-done] [--duration S] [--domain D] [--backend B]\n"
     "        supervise a deployment's components (a scenario: exit 0 when the planner completes its task)\n"
-    "  deploy render FILE --out DIR [--bin-dir D] [--root R]   systemd units + compose files per host\n"
+    "  sim FILE [--until-task-done] [--duration S] [--out DIR] [--record F.mcap] [--seed N] [--delay-ticks K] [--realtime]\n"
+    "        the same components in one process on simulated time, in lockstep (deterministic; fast)\n"    "  deploy render FILE --out DIR [--bin-dir D] [--root R]   systemd units + compose files per host\n"
     "  deploy status FILE [--wait S]                  every component's health, over DDS\n"
     "  bench latency [--seconds S] [--rate HZ]     ping-pong through Duet vs raw vendor APIs vs ddsperf\n"
     "  bench kinematics [google-benchmark flags]   fkm/Jacobians/CDTS/whole-body step vs KDL\n";
@@ -85,6 +87,7 @@ int dispatch(const std::string& verb, const std::vector<std::string>& args) {
   if (verb == "topic") return duet::cli::topic_command(args, std::cout, std::cerr);
   if (verb == "bench") return run_bench(args);
   if (verb == "launch") return duet::cli::launch_command(args, std::cout, std::cerr);
+  if (verb == "sim") return duet::lockstep::sim_command(args, std::cout, std::cerr);
   if (verb == "deploy") return duet::cli::deploy_command(args, std::cout, std::cerr);
   std::cerr << "duet: unknown verb '" << verb << "'\n" << kUsage;
   return 2;

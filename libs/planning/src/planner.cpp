@@ -129,12 +129,20 @@ void Planner::log(Outputs& out, LogLevel level, const std::string& text) const {
 }
 
 void Planner::zero(std::int64_t stamp_ns, Outputs& out) {
+  for (CommandOutput& c : out.commands) c.send = false;  // outside a step: nothing of this step to replace
+  zero_commands(stamp_ns, out);
+}
+
+void Planner::zero_commands(std::int64_t stamp_ns, Outputs& out) {
   for (std::size_t i = 0; i < slots_.size(); ++i) {
     CommandOutput& c = out.commands[i];
+    // A command already produced this step (the last moving one before "done") is replaced, not followed: one
+    // command per subsystem per step, and no gap in its Header.seq.
+    const bool replacing = c.send;
     c.send = slots_[i].dof > 0;
     if (!c.send) continue;
     c.msg.header.stamp_ns = stamp_ns;
-    c.msg.header.seq = ++slots_[i].command_seq;
+    if (!replacing) c.msg.header.seq = ++slots_[i].command_seq;
     c.msg.qdot.assign(static_cast<std::size_t>(slots_[i].dof), 0.0);
     c.msg.valid_until_ns = stamp_ns + kCommandValidityNs;
   }
@@ -167,6 +175,8 @@ void Planner::publish_status(const char* state, const std::string& reason, std::
 }
 
 void Planner::fail(const std::string& reason, std::int64_t stamp_ns, Outputs& out) {
+  out.status_due = false;
+  out.log_count = 0;
   zero(stamp_ns, out);
   publish_status("failed", reason, stamp_ns, out);
   verdict_ = 1;
@@ -216,7 +226,7 @@ void Planner::hold_stale(Cause cause, int which, const Inputs& in, Outputs& out)
     std::snprintf(detail, sizeof detail, " (%llu rejected so far)", static_cast<unsigned long long>(in.states[static_cast<std::size_t>(which)].rejected));
   else if (cause == Cause::kRejectedFrame)
     std::snprintf(detail, sizeof detail, " (%llu rejected so far)", static_cast<unsigned long long>(in.frames[static_cast<std::size_t>(which)].rejected));
-  zero(in.stamp_ns, out);
+  zero_commands(in.stamp_ns, out);
   publish_status("stale", reason_, in.stamp_ns, out, detail);
   if (!stale_) stale_ = true, stale_since_ = in.now_ns;
   within_ = false;
@@ -272,7 +282,7 @@ void Planner::step(const Inputs& in, Outputs& out) {
   int total = 0;
   for (const StateInput& s : in.states) total += static_cast<int>(s.msg.qdot.size());
   if (total > kMaxBodyDof) {
-    zero(in.stamp_ns, out);
+    zero_commands(in.stamp_ns, out);
     publish_status("failed", "the subsystems have " + std::to_string(total) + " joints together, more than the " +
                                  std::to_string(kMaxBodyDof) + " a whole body may have", in.stamp_ns, out);
     verdict_ = out.verdict = 1;
@@ -341,7 +351,7 @@ void Planner::step(const Inputs& in, Outputs& out) {
       mask[s.column + joint] = 0.0;
       continue;
     }
-    zero(in.stamp_ns, out);
+    zero_commands(in.stamp_ns, out);
     publish_status("failed", "phase '" + ph.name() + "': hold_joints " + ph.hold_joints(static_cast<int>(h)) + " (the subsystem has " +
                                  std::to_string(s.dof) + " joints)", in.stamp_ns, out);
     verdict_ = out.verdict = 1;
@@ -448,7 +458,7 @@ void Planner::step(const Inputs& in, Outputs& out) {
       ++phase_;
       phase_started_ = false;
       if (phase_ == static_cast<std::size_t>(setup_.task.phases_size())) {
-        zero(in.stamp_ns, out);
+        zero_commands(in.stamp_ns, out);
         publish_status("done", "all phases complete", in.stamp_ns, out);
         verdict_ = out.verdict = 0;
       }
@@ -458,7 +468,7 @@ void Planner::step(const Inputs& in, Outputs& out) {
     within_ = false;
   }
   if (!timed && t_phase > plan.timeout_s) {
-    zero(in.stamp_ns, out);
+    zero_commands(in.stamp_ns, out);
     publish_status("failed", "phase '" + ph.name() + "' timed out after " + std::to_string(plan.timeout_s) + " s, error " +
                                  std::to_string(worst), in.stamp_ns, out);
     verdict_ = out.verdict = 1;

@@ -54,6 +54,12 @@ TEST(Planner, ReachesASetPointAndSaysDone_Example3_2) {
   // The final commands are zero (the safe stop), numbered after the last moving one.
   EXPECT_TRUE(r.out.commands[0].send);
   for (double v : r.out.commands[0].msg.qdot) EXPECT_EQ(v, 0.0);
+  // One command per step, numbered without gaps (the last moving one is replaced by the stop, not followed).
+  ASSERT_GT(r.command_seqs.size(), 100u);
+  for (std::size_t i = 0; i < r.command_seqs.size(); ++i) ASSERT_EQ(r.command_seqs[i], i + 1) << i;
+  // Stopping outside a step numbers on.
+  r.planner.zero(r.now, r.out);
+  EXPECT_EQ(r.out.commands[0].msg.header.seq, r.command_seqs.back() + 1);
 }
 
 TEST(Planner, RunningStatusComesAt25HzOfTheClockWhateverTheRate) {

@@ -74,6 +74,7 @@ struct Rig {
   std::int64_t period;
   std::vector<mw::TaskStatus> statuses;
   std::vector<std::string> log;
+  std::vector<std::uint64_t> command_seqs;  // Header.seq of the first subsystem's commands, as sent
   Rig(PlannerSetup s, std::vector<Arm> a)
       : planner(std::move(s)), arms(std::move(a)), in(planner.make_inputs()), out(planner.make_outputs()),
         period(static_cast<std::int64_t>(1e9 / planner.setup().planner.rate_hz())) {}
@@ -89,6 +90,7 @@ struct Rig {
     planner.step(in, out);
     for (std::size_t i = 0; i < arms.size(); ++i) arms[i].apply(out.commands[i], 1e-9 * static_cast<double>(period));
     if (out.status_due) statuses.push_back(out.status);
+    if (out.commands[0].send) command_seqs.push_back(out.commands[0].msg.header.seq);
     for (std::size_t l = 0; l < out.log_count; ++l) log.push_back(out.log[l].text);
   }
   /// Steps until the task ends or `seconds` of simulated time pass; returns the verdict.

@@ -1,0 +1,41 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// duet sim: every component of a deployment (all hosts) in one process, on simulated time, in lockstep (issue
+// #12). Each tick advances the clock by the fastest component's period; each component whose period is due runs,
+// in the deployment's dependency order, through the same core its process wraps (ArmCore, BaseCore, HumanCore,
+// plan::Planner); what it publishes reaches its subscribers after a transport delay (default one tick). No
+// threads, no wall clock, seeded drivers: the same deployment and seed give bit-identical outputs.
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+
+#include "duet/launch/deployment.hpp"
+
+namespace duet::lockstep {
+
+struct SimOptions {
+  bool until_task_done{false};  ///< exit 0 only when every planner completed its task
+  double duration_s{600};       ///< simulated seconds at most
+  std::string out_dir;          ///< the TaskStatus stream of each planner as <out_dir>/<instance>_status.csv
+  std::string record;           ///< every topic as an MCAP recording (readable by duet bag / replay / Foxglove)
+  bool has_seed{false};
+  std::uint32_t seed{0};        ///< added to every simulated driver's seed (noise, drops)
+  int delay_ticks{1};           ///< transport delay between a publish and its delivery, in ticks (0..1000)
+  bool realtime{false};         ///< pace to the wall clock and also publish on DDS
+};
+
+struct SimResult {
+  int exit_code{0};        ///< 0 like `duet launch --until-task-done` on success, 1 on a failed task or timeout
+  double simulated_s{0}, wall_s{0};
+  std::uint64_t ticks{0};
+};
+
+/// Runs the deployment. Progress lines (each component's log on simulated time, the verdict) go to `out`.
+/// Throws ConfigError for a deployment, component or option it cannot simulate (naming file and field).
+SimResult run_simulation(const launch::ResolvedDeployment& d, const SimOptions& o, std::ostream& out);
+
+/// `duet sim DEPLOYMENT [--until-task-done] [--duration S] [--out DIR] [--record FILE.mcap] [--seed N]
+/// [--delay-ticks K] [--realtime] [--domain D] [--backend B]`.
+int sim_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+}  // namespace duet::lockstep

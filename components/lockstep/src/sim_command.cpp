@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: Apache-2.0
+// `duet sim DEPLOYMENT ...`: the options, checked, then run_simulation.
+#include <cmath>
+#include <ostream>
+
+#include "duet/error.hpp"
+#include "duet/lockstep/simulation.hpp"
+
+namespace duet::lockstep {
+namespace {
+
+double number(const std::string& flag, const std::string& v) {
+  std::size_t used = 0;
+  double x = 0;
+  try {
+    x = std::stod(v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  DUET_THROW_UNLESS(ConfigError, used == v.size() && !v.empty() && std::isfinite(x), flag, ": expected a finite number, got '", v, "'");
+  return x;
+}
+
+int integer(const std::string& flag, const std::string& v, double lo, double hi) {
+  const double x = number(flag, v);
+  DUET_THROW_UNLESS(ConfigError, x == std::floor(x) && x >= lo && x <= hi, flag, ": ", v, ", expected an integer ", lo, "..", hi);
+  return static_cast<int>(x);
+}
+
+}  // namespace
+
+int sim_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  try {
+    DUET_THROW_UNLESS(ConfigError, !args.empty() && args[0].rfind("--", 0) != 0,
+                      "usage: duet sim DEPLOYMENT [--until-task-done] [--duration S] [--out DIR] [--record FILE.mcap] [--seed N] "
+                      "[--delay-ticks K] [--realtime] [--domain D] [--backend B]");
+    SimOptions o;
+    int domain = -1;
+    std::string backend;
+    for (std::size_t i = 1; i < args.size(); ++i) {
+      const std::string& a = args[i];
+      if (a == "--until-task-done") o.until_task_done = true;
+      else if (a == "--realtime") o.realtime = true;
+      else {
+        DUET_THROW_UNLESS(ConfigError, i + 1 < args.size(), a, ": missing value");
+        const std::string& v = args[++i];
+        if (a == "--duration") o.duration_s = number(a, v);
+        else if (a == "--out") o.out_dir = v;
+        else if (a == "--record") o.record = v;
+        else if (a == "--seed") o.has_seed = true, o.seed = static_cast<std::uint32_t>(integer(a, v, 0, 2147483647));
+        else if (a == "--delay-ticks") o.delay_ticks = integer(a, v, 0, 1000);
+        else if (a == "--domain") domain = integer(a, v, 0, 230);
+        else if (a == "--backend") backend = v;
+        else throw ConfigError("unknown option '" + a + "' (expected --until-task-done, --duration, --out, --record, --seed, "
+                               "--delay-ticks, --realtime, --domain, --backend)");
+      }
+    }
+    launch::ResolvedDeployment d = launch::load_deployment(args[0]);
+    launch::override_dds(d, domain, backend);
+    return run_simulation(d, o, out).exit_code;
+  } catch (const ConfigError& e) {
+    err << "duet sim: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    err << "duet sim: " << e.what() << '\n';
+    return 1;
+  }
+}
+
+}  // namespace duet::lockstep
