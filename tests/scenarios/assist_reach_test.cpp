@@ -9,6 +9,7 @@
 
 #include "duet/testing/paths.hpp"
 #include "duet/testing/process.hpp"
+#include "lockstep.hpp"
 
 namespace {
 
@@ -27,6 +28,7 @@ TEST(AssistReach, WholeBodyTaskCompletesFromPublishedStatesOnly_Corollary4_1) {
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("phase 'carry forward' done"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("task done"), std::string::npos) << r.out;
+  duet::testing::expect_lockstep_agrees(duet::testing::source_path("deployments/assist_reach.yaml"), r.out, "assist_reach");
   std::filesystem::remove_all(dir);
 }
 

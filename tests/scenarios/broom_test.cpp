@@ -14,6 +14,7 @@
 #include "duet/mw/participant.hpp"
 #include "duet/testing/paths.hpp"
 #include "duet/testing/process.hpp"
+#include "lockstep.hpp"
 
 namespace {
 
@@ -51,6 +52,7 @@ Peak run(const std::string& law, const std::string& backend, int domain) {
       "", 120);
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("phase 'sweep' done"), std::string::npos) << r.out;
+  duet::testing::expect_lockstep_agrees(duet::testing::source_path("deployments/broom_" + law + ".yaml"), r.out, "broom_" + law + backend);
   std::lock_guard<std::mutex> l(m);
   return peak;
 }

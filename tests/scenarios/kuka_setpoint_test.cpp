@@ -16,6 +16,7 @@
 #include "duet/testing/compare.hpp"
 #include "duet/testing/paths.hpp"
 #include "duet/testing/process.hpp"
+#include "lockstep.hpp"
 
 namespace {
 
@@ -71,6 +72,7 @@ TEST(KukaSetpoint, ConvergesOverDdsWithThePlannerOnTheOtherVendor_Example3_2) {
   EXPECT_EQ(rc, 0) << planner->output();
   EXPECT_NE(planner->output().find("done in"), std::string::npos) << planner->output();
   expect_at_target(final_state(215));
+  duet::testing::expect_lockstep_agrees(source_path("deployments/kuka_setpoint.yaml"), planner->output(), "kuka");
 }
 
 TEST(KukaSetpoint, KilledArmStopsTheTaskAndItResumesAfterRestart) {
@@ -99,9 +101,10 @@ duet::mw::ComponentHealth wait_health(duet::mw::Subscriber<duet::mw::ComponentHe
 TEST(TwoCommanders, ASecondPlannerRefusesAndTheArmRefusesAnyOtherWriter) {
   const std::string dir = (std::filesystem::temp_directory_path() / ("duet_two_cmd_" + std::to_string(getpid()))).string();
   std::filesystem::create_directories(dir);
-  // A timed phase holding the pose for 8 s: the first planner is still commanding when the others arrive.
+  // A timed phase holding the pose for 20 s: the first planner is still commanding when the others arrive, even
+  // on a loaded 2-core machine (8 s was not always enough under ctest -j2).
   std::ofstream(dir + "/task.yaml") << "name: hold\nphases:\n  - name: hold still\n    levels:\n      - primitives:\n"
-                                       "          - {variable: arm, kind: dual_position, hold: true, gain: 1}\n    duration_s: 8\n";
+                                       "          - {variable: arm, kind: dual_position, hold: true, gain: 1}\n    duration_s: 20\n";
   std::ofstream(dir + "/planner.yaml") << "robot_name: kuka\nsubsystems: [{instance: arm}]\nrate_hz: 200\ntask: task.yaml\n";
   Env env(222, "fastdds");
   auto arm = env.arm();

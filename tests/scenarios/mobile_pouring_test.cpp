@@ -15,6 +15,7 @@
 
 #include "duet/testing/paths.hpp"
 #include "duet/testing/process.hpp"
+#include "lockstep.hpp"
 
 namespace {
 
@@ -89,6 +90,12 @@ TEST_P(MobilePouring, RobotFollowsThePersonThenPours_Table4) {
   EXPECT_EQ(rows.back()[1], 1);
   for (const char* f : {"phases.csv", "mobile_pouring.gp", "launch.log"})
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
+  {  // the planner's own log, in launch.log, against the lockstep run (issue #12)
+    std::ifstream log(dir + "/launch.log");
+    const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+    duet::testing::expect_lockstep_agrees(duet::testing::source_path("deployments/mobile_pouring.yaml"), text,
+                                          std::string("mobile_pouring_") + c.name);
+  }
   if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
     for (const char* f : {"fig40_top_view.png", "fig41_position_responses.png"})
       EXPECT_GT(std::filesystem::file_size(dir + "/" + f), 10000u) << f;

@@ -7,6 +7,7 @@
 
 #include "duet/testing/paths.hpp"
 #include "duet/testing/process.hpp"
+#include "lockstep.hpp"
 
 namespace {
 
@@ -28,6 +29,9 @@ TEST_P(Scenario, CompletesEveryPhaseOverDds) {
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
   for (const char* p : c.phases) EXPECT_NE(r.out.find(std::string("phase '") + p + "' done"), std::string::npos) << p << '\n' << r.out;
   EXPECT_NE(r.out.find("task done"), std::string::npos) << r.out;
+  // The same deployment under duet sim completes the same phases, within the same tolerances (issue #12).
+  duet::testing::expect_lockstep_agrees(duet::testing::source_path(std::string("deployments/") + c.deployment + ".yaml"), r.out,
+                                        std::string(c.deployment) + "_" + c.backend);
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // `duet sim DEPLOYMENT ...`: the options, checked, then run_simulation.
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <ostream>
 
 #include "duet/error.hpp"
@@ -42,6 +44,10 @@ int sim_command(const std::vector<std::string>& args, std::ostream& out, std::os
       if (a == "--until-task-done") o.until_task_done = true;
       else if (a == "--realtime") o.realtime = true;
       else {
+        static const char* with_value[] = {"--duration", "--out", "--record", "--seed", "--delay-ticks", "--domain", "--backend"};
+        DUET_THROW_UNLESS(ConfigError, std::find(std::begin(with_value), std::end(with_value), a) != std::end(with_value),
+                          "unknown option '", a, "' (expected --until-task-done, --duration, --out, --record, --seed, "
+                          "--delay-ticks, --realtime, --domain, --backend)");
         DUET_THROW_UNLESS(ConfigError, i + 1 < args.size(), a, ": missing value");
         const std::string& v = args[++i];
         if (a == "--duration") o.duration_s = number(a, v);
@@ -50,9 +56,7 @@ int sim_command(const std::vector<std::string>& args, std::ostream& out, std::os
         else if (a == "--seed") o.has_seed = true, o.seed = static_cast<std::uint32_t>(integer(a, v, 0, 2147483647));
         else if (a == "--delay-ticks") o.delay_ticks = integer(a, v, 0, 1000);
         else if (a == "--domain") domain = integer(a, v, 0, 230);
-        else if (a == "--backend") backend = v;
-        else throw ConfigError("unknown option '" + a + "' (expected --until-task-done, --duration, --out, --record, --seed, "
-                               "--delay-ticks, --realtime, --domain, --backend)");
+        else backend = v;
       }
     }
     launch::ResolvedDeployment d = launch::load_deployment(args[0]);

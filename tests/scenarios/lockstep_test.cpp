@@ -1,0 +1,173 @@
+// SPDX-License-Identifier: Apache-2.0
+// Every deployment of deployments/ under `duet sim` (issue #12): the task completes with every phase, twice with
+// byte-identical status CSV and MCAP recording; with measurement noise configured, --seed N repeats exactly and
+// another seed differs; the recording reads back with `duet bag info`; the thesis's broom claim holds in lockstep too;
+// bad options are refused with the reason; --realtime publishes on DDS (domain 227).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "duet/dq/dual_quaternion.hpp"
+#include "duet/mw/participant.hpp"
+#include <regex>
+
+#include "lockstep.hpp"
+
+namespace {
+
+using duet::testing::binary_path;
+using duet::testing::run_process;
+using duet::testing::source_path;
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+class EveryDeployment : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(EveryDeployment, CompletesInLockstepWithIdenticalOutputsOnEveryRun) {
+  const std::string deployment = source_path(std::string("deployments/") + GetParam() + ".yaml");
+  const std::string tag = std::string(GetParam());
+  const auto a = duet::testing::run_sim(deployment, tag + "_a", {"--record", "/dev/null"});  // recording path exercised
+  std::filesystem::create_directories(std::filesystem::temp_directory_path() / "duet_sim_rec");
+  const std::string rec_a = (std::filesystem::temp_directory_path() / "duet_sim_rec" / (tag + "_a.mcap")).string();
+  const std::string rec_b = (std::filesystem::temp_directory_path() / "duet_sim_rec" / (tag + "_b.mcap")).string();
+  const auto b = duet::testing::run_sim(deployment, tag + "_b", {"--record", rec_a});
+  const auto c = duet::testing::run_sim(deployment, tag + "_c", {"--record", rec_b});
+  for (const auto* r : {&a, &b, &c}) {
+    ASSERT_EQ(r->process.exit_code, 0) << r->process.out << r->process.err;
+    EXPECT_NE(r->process.out.find("[sim] task done: planner"), std::string::npos) << r->process.out;
+  }
+  const duet::plan::PlannerSetup setup = duet::plan::load_planner(duet::testing::planner_of(deployment));
+  ASSERT_EQ(b.phases.size(), static_cast<std::size_t>(setup.task.phases_size())) << b.process.out;
+  for (std::size_t i = 0; i < b.phases.size(); ++i) EXPECT_EQ(b.phases[i].name, setup.task.phases(static_cast<int>(i)).name());
+  ASSERT_GT(b.status.size(), 10u);
+  EXPECT_EQ(b.status.back()[2], "done");
+  // Deterministic: byte for byte.
+  EXPECT_EQ(slurp(b.out_dir + "/planner_status.csv"), slurp(c.out_dir + "/planner_status.csv"));
+  EXPECT_EQ(slurp(rec_a), slurp(rec_b));
+  EXPECT_GT(std::filesystem::file_size(rec_a), 10000u);
+  const auto info = run_process({binary_path("tools/duet/duet"), "bag", "info", rec_a}, "", 60);
+  EXPECT_EQ(info.exit_code, 0) << info.out << info.err;
+  EXPECT_NE(info.out.find("complete, indexed"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("/planner/status"), std::string::npos) << info.out;
+  for (const auto* r : {&a, &b, &c}) std::filesystem::remove_all(r->out_dir);
+  std::filesystem::remove(rec_a);
+  std::filesystem::remove(rec_b);
+}
+
+INSTANTIATE_TEST_SUITE_P(Deployments, EveryDeployment,
+                         ::testing::Values("kuka_setpoint", "broom_augmented", "broom_prioritized", "balloon", "pouring_two_arm",
+                                           "handover", "assist_reach", "mobile_pouring"));
+
+// Examples 3.4-3.5 in lockstep: the prioritized law keeps the grasp at least ten times better.
+double peak_relative_drift(const duet::testing::SimRun& r) {
+  // Columns 7..14: x_r (w x y z dw dx dy dz).
+  double peak = 0;
+  bool have0 = false;
+  Eigen::Vector3d p0 = Eigen::Vector3d::Zero();
+  for (std::size_t i = 1; i < r.status.size(); ++i) {
+    if (r.status[i][2] != "running") continue;
+    duet::Vector8d v;
+    for (int k = 0; k < 8; ++k) v[k] = std::stod(r.status[i][static_cast<std::size_t>(7 + k)]);
+    const Eigen::Vector3d p = duet::dq::translation(duet::dq::DualQuaternion::from_vec8(v)).vec3();
+    if (!have0) p0 = p, have0 = true;
+    peak = std::max(peak, (p - p0).norm());
+  }
+  return peak;
+}
+
+TEST(Lockstep, PrioritizedKeepsTheGraspTenTimesBetterThanAugmented_Examples3_4_3_5) {
+  const auto aug = duet::testing::run_sim(source_path("deployments/broom_augmented.yaml"), "broom_aug");
+  const auto pri = duet::testing::run_sim(source_path("deployments/broom_prioritized.yaml"), "broom_pri");
+  ASSERT_EQ(aug.process.exit_code, 0) << aug.process.out;
+  ASSERT_EQ(pri.process.exit_code, 0) << pri.process.out;
+  const double a = peak_relative_drift(aug), p = peak_relative_drift(pri);
+  std::printf("lockstep: peak relative-translation deviation augmented %.2f mm, prioritized %.3f mm\n", 1e3 * a, 1e3 * p);
+  EXPECT_GT(a, 0.005);
+  EXPECT_GE(a, 10 * p);
+}
+
+TEST(Lockstep, BadOptionsAndUnsimulatableDeploymentsAreRefusedWithTheReason) {
+  const std::string duet = binary_path("tools/duet/duet"), d = source_path("deployments/kuka_setpoint.yaml");
+  const struct {
+    std::vector<std::string> args;
+    const char* says;
+  } cases[] = {
+      {{"sim"}, "usage: duet sim DEPLOYMENT"},
+      {{"sim", d, "--delay-ticks", "-1"}, "--delay-ticks: -1, expected an integer 0..1000"},
+      {{"sim", d, "--seed", "x"}, "--seed: expected a finite number, got 'x'"},
+      {{"sim", d, "--duration", "nan"}, "--duration: expected a finite number, got 'nan'"},
+      {{"sim", d, "--duration", "0"}, "--duration: 0, expected 0 < S <= 86400 s"},
+      {{"sim", d, "--frobnicate"}, "unknown option '--frobnicate'"},
+      {{"sim", source_path("deployments/assist_components.yaml"), "--until-task-done"}, "--until-task-done needs a planner"},
+      {{"sim", "/nonexistent.yaml"}, "/nonexistent.yaml"},
+  };
+  for (const auto& c : cases) {
+    std::vector<std::string> argv = {duet};
+    argv.insert(argv.end(), c.args.begin(), c.args.end());
+    const auto r = run_process(argv, "", 30);
+    EXPECT_EQ(r.exit_code, 2) << c.says << '\n' << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
+  }
+}
+
+TEST(Lockstep, ARealDriverIsNotSimulatedSilently) {
+  const std::string dir = (std::filesystem::temp_directory_path() / ("duet_sim_driver_" + std::to_string(getpid()))).string();
+  std::filesystem::create_directories(dir);
+  std::ifstream in(source_path("config/components/kuka_arm.yaml"));
+  std::string arm((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::ofstream(dir + "/arm.yaml") << "robot: " << source_path("config/robots/kuka_lwr4.yaml") << "\ninstance: arm\nrobot_name: kuka\n"
+                                   << "driver: fri\n";
+  std::ofstream(dir + "/d.yaml") << "name: d\nhosts:\n  - name: h\n    components:\n      - {kind: arm, config: arm.yaml}\n";
+  const auto r = run_process({binary_path("tools/duet/duet"), "sim", dir + "/d.yaml"}, "", 30);
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("driver"), std::string::npos) << r.err;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Lockstep, TheSeedDrivesTheNoiseAndNothingElse) {
+  const std::string dir = (std::filesystem::temp_directory_path() / ("duet_sim_seed_" + std::to_string(getpid()))).string();
+  std::filesystem::create_directories(dir);
+  std::ifstream in(source_path("config/components/kuka_arm.yaml"));
+  std::string arm((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  arm = std::regex_replace(arm, std::regex("\\.\\./robots/"), source_path("config/robots/"));
+  std::ofstream(dir + "/arm.yaml") << arm << "sim: {noise_std: 0.0005}\n";
+  std::ofstream(dir + "/d.yaml") << "name: d\nhosts:\n  - name: h\n    components:\n      - {kind: arm, config: arm.yaml}\n"
+                                 << "      - {kind: planner, config: " << source_path("config/planner/kuka_setpoint.yaml") << ", after: [arm]}\n";
+  const auto one = duet::testing::run_sim(dir + "/d.yaml", "seed1", {"--seed", "1"});
+  const auto again = duet::testing::run_sim(dir + "/d.yaml", "seed1b", {"--seed", "1"});
+  const auto two = duet::testing::run_sim(dir + "/d.yaml", "seed2", {"--seed", "2"});
+  ASSERT_EQ(one.process.exit_code, 0) << one.process.out << one.process.err;
+  EXPECT_EQ(slurp(one.out_dir + "/planner_status.csv"), slurp(again.out_dir + "/planner_status.csv"));
+  EXPECT_NE(slurp(one.out_dir + "/planner_status.csv"), slurp(two.out_dir + "/planner_status.csv"));
+  for (const auto* r : {&one, &again, &two}) std::filesystem::remove_all(r->out_dir);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Lockstep, RealtimeModePacesToTheWallClockAndPublishesOnDds) {
+  duet::mw::ParticipantOptions o;
+  o.domain = 227;
+  o.backend = duet::mw::Backend::kCycloneDds;
+  auto p = duet::mw::Participant::create(o);
+  duet::mw::Subscriber<duet::mw::TaskStatus> status(*p, "duet/kuka/planner/status", duet::mw::Qos{duet::mw::Reliability::kReliable, duet::mw::Durability::kVolatile, 1000, 0, 0});
+  duet::mw::Subscriber<duet::mw::KinematicState> state(*p, "duet/kuka/arm/state", duet::mw::Qos{duet::mw::Reliability::kBestEffort, duet::mw::Durability::kVolatile, 1000, 0, 0});
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = run_process({binary_path("tools/duet/duet"), "sim", source_path("deployments/kuka_setpoint.yaml"), "--until-task-done",
+                              "--realtime", "--domain", "227", "--backend", "cyclonedds"},
+                             "", 60);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_GT(wall, 2.0) << "the task takes 2.1 s of simulated time: paced, it cannot end sooner";
+  std::size_t statuses = 0, states = 0;
+  duet::mw::TaskStatus s;
+  duet::mw::KinematicState k;
+  while (status.take(s)) ++statuses;
+  while (state.take(k)) ++states;
+  EXPECT_GT(statuses, 20u);
+  EXPECT_GT(states, 500u);
+}
+
+}  // namespace
