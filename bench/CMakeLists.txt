@@ -2,7 +2,7 @@
 # Google Benchmark with KDL in the same binary (same LWR 4, same random configurations), printing ratios.
 find_package(benchmark REQUIRED)
 add_executable(duet_bench_kinematics kinematics_bench.cpp)
-target_link_libraries(duet_bench_kinematics PRIVATE duet::control duet::kinematics benchmark::benchmark
+target_link_libraries(duet_bench_kinematics PRIVATE duet::control duet::kinematics duet::plan duet_arm_component duet_base_component benchmark::benchmark
                       ${orocos_kdl_LIBRARIES})
 target_include_directories(duet_bench_kinematics SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_compile_definitions(duet_bench_kinematics PRIVATE DUET_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
