@@ -1,31 +1,48 @@
 # SPDX-License-Identifier: Apache-2.0
-# Builds Duet on Debian 12 and runs any `duet` verb or component (the compose files of `duet deploy render` use it
-# with host networking).
-#   docker build -f docker/Dockerfile -t duet:latest .
-#   docker run --rm --network host -v $PWD/out:/out duet:latest demo mobile_pouring --out /out/mobile_pouring
+# Duet on Debian 12: every `duet` verb and component, as a non-root user. The compose files of
+# `duet deploy render --image duet:latest` run it with host networking (DDS discovery as on bare metal).
+#
+#   docker build -f docker/Dockerfile -t duet:latest .          # or: podman build -f docker/Dockerfile -t duet:latest .
+#   docker run --rm --network host duet:latest sim /usr/share/duet/deployments/mobile_pouring.yaml --until-task-done
 #   docker run --rm --network host -v $PWD/bags:/bags duet:latest record -a -o /bags/run.mcap
-#   docker run --rm --network host --entrypoint duet_arm -v /opt/duet:/opt/duet:ro duet:latest /opt/duet/config/components/assist/arm_left.yaml
-# NOTE: not built on the development machine (it has no Docker engine); the same steps run there through
-# scripts/bootstrap, which installs the packages listed in scripts/packages.txt.
+#   docker run --rm --network host --entrypoint duet_arm duet:latest /usr/share/duet/config/components/assist/arm_left.yaml
+#
+# The build stage compiles from source (tests and benchmarks off). With --build-arg DUET_PREBUILT=build-minimal it
+# instead takes the binaries of a tests-off build already made on a Debian 12 host (`scripts/bootstrap minimal`):
+# the same binaries, without installing the toolchain again — what CI does (scripts/container image).
 FROM debian:12 AS build
+ARG DUET_PREBUILT=
 WORKDIR /src
 COPY scripts/packages.txt scripts/packages.txt
-RUN apt-get update \
- && grep -v -E '^\s*(#|$)' scripts/packages.txt | xargs apt-get install -y --no-install-recommends \
- && rm -rf /var/lib/apt/lists/*
+RUN if [ -z "$DUET_PREBUILT" ]; then \
+      apt-get update \
+      && grep -v -E '^\s*(#|$)' scripts/packages.txt | grep -v -E '^(clang|libclang-rt-14-dev|podman|podman-compose|runc|debootstrap)$' \
+         | xargs apt-get install -y --no-install-recommends \
+      && rm -rf /var/lib/apt/lists/*; \
+    fi
 COPY . .
-RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release -DDUET_BUILD_TESTS=OFF -DDUET_BUILD_BENCH=OFF \
- && cmake --build /build -j"$(nproc)"
+RUN mkdir -p /out \
+ && if [ -z "$DUET_PREBUILT" ]; then \
+      cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release -DDUET_BUILD_TESTS=OFF -DDUET_BUILD_BENCH=OFF \
+      && cmake --build /build -j"$(nproc)" && src=/build; \
+    else src="$DUET_PREBUILT"; fi \
+ && for b in tools/duet/duet components/arm/duet_arm components/base_odometry/duet_base_odometry \
+             components/human_perception/duet_human_perception components/planner/duet_planner; do \
+      install -m 0755 -s "$src/$b" /out/; \
+    done
 
 FROM debian:12
+# Only what the binaries link (ldd → dpkg -S); gnuplot (the demo's plots) and ddsperf are left out to keep the
+# image small: the demo then writes its CSV and gnuplot script without the PNGs.
 RUN apt-get update && apt-get install -y --no-install-recommends \
       libprotobuf32 libyaml-cpp0.7 liburdfdom-model3.0 libconsole-bridge1.0 libtinyxml2-9 \
-      libfastrtps2.9 libfastcdr1 libddsc0debian cyclonedds-tools gnuplot-nox libzstd1 liblz4-1 \
- && rm -rf /var/lib/apt/lists/*
-COPY --from=build /build/tools/duet/duet /build/components/arm/duet_arm \
-     /build/components/base_odometry/duet_base_odometry \
-     /build/components/human_perception/duet_human_perception /build/components/planner/duet_planner /usr/local/bin/
+      libfastrtps2.9 libfastcdr1 libddsc0debian libzstd1 liblz4-1 \
+ && rm -rf /var/lib/apt/lists/* /var/cache/apt/* /var/log/* \
+ && useradd --create-home --uid 1000 --shell /usr/sbin/nologin duet
+COPY --from=build /out/ /usr/local/bin/
 COPY config /usr/share/duet/config
 COPY deployments /usr/share/duet/deployments
 ENV DUET_SOURCE_DIR=/usr/share/duet
+USER duet
+WORKDIR /home/duet
 ENTRYPOINT ["duet"]

@@ -9,3 +9,4 @@ if(DUET_BUILD_TESTS)
   # Alone: a fuzzer keeps a core busy, which would disturb the timing checks of the DDS tests beside it.
   set_tests_properties(fuzz_smoke PROPERTIES LABELS fuzz TIMEOUT 600 RUN_SERIAL TRUE)
 endif()
+add_subdirectory(container)
