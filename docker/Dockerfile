@@ -28,8 +28,9 @@ RUN mkdir -p /out \
     else src="$DUET_PREBUILT"; fi \
  && for b in tools/duet/duet components/arm/duet_arm components/base_odometry/duet_base_odometry \
              components/human_perception/duet_human_perception components/planner/duet_planner; do \
-      install -m 0755 -s "$src/$b" /out/; \
-    done
+      install -m 0755 "$src/$b" /out/; \
+    done \
+ && if command -v strip >/dev/null; then strip /out/*; fi
 
 FROM debian:12
 # Only what the binaries link (ldd → dpkg -S); gnuplot (the demo's plots) and ddsperf are left out to keep the

@@ -2,8 +2,8 @@
 // The container image (issue #18), with podman as a Docker user would use Docker: the image builds from
 // docker/Dockerfile (scripts/container image), runs as a non-root user, answers every verb and component, computes
 // `duet kinematics` exactly as the host does, and runs the mobile_pouring deployment from the compose file `duet
-// deploy render --image duet:latest` writes — under podman-compose, host networking — until the planner's container
-// exits 0, while a Cyclone recorder on the host records it (containers and host talk DDS as machines would).
+// deploy render --image duet:latest` writes — its containers.sh (Debian 12's podman-compose cannot run host-network
+// services), host networking — until the planner's container exits 0, while a Cyclone recorder on the host records it (containers and host talk DDS as machines would).
 // Label `container`; .ci/run runs it after the tests-off build (scripts/bootstrap container). Domain 228.
 #include <gtest/gtest.h>
 
@@ -98,24 +98,21 @@ TEST_F(Container, TheRenderedComposeFileRunsMobilePouringToCompletionWithAHostRe
   const std::string bag = root + "/pouring.mcap";
   ChildProcess recorder({binary_path("tools/duet/duet"), "record", "-a", "--backend", "cyclonedds", "--domain", "228", "-o", bag});
   ASSERT_TRUE(recorder.wait_for_output("record:", 30)) << recorder.output();
-  const std::string project = "duetpouring" + std::to_string(getpid());
-  const auto up = run_process({"podman-compose", "-p", project, "-f", compose, "up", "-d"}, "", 300);
+  // Debian 12's podman-compose (1.0.3) cannot start `network_mode: host` services (it adds --net
+  // <project>_default, which podman refuses); the rendered containers.sh runs the same services.
+  const std::string runner = root + "/rendered/robot/containers.sh";
+  run_process({runner, "down"}, "", 120);  // a leftover of an interrupted run
+  const auto up = run_process({runner, "up"}, "", 300);
   ASSERT_EQ(up.exit_code, 0) << up.out << up.err;
+  const std::string planner = "duet-mobile_pouring-robot-planner";
+  const auto ps = run_process({runner, "ps"});
+  EXPECT_NE(ps.out.find(planner), std::string::npos) << ps.out << ps.err;
   // The planner's container ends the task: its exit status is the verdict (as under duet launch).
-  const auto ps = podman({"ps", "-a", "--filter", "label=io.podman.compose.project=" + project, "--format", "{{.Names}}"});
-  std::string planner;
-  for (std::size_t a = 0, b; a < ps.out.size(); a = b + 1) {
-    b = ps.out.find('\n', a);
-    if (b == std::string::npos) b = ps.out.size();
-    const std::string name = ps.out.substr(a, b - a);
-    if (name.find("planner") != std::string::npos) planner = name;
-  }
-  ASSERT_FALSE(planner.empty()) << ps.out << ps.err;
   const auto wait = podman({"wait", planner}, "", 240);
   const auto logs = podman({"logs", planner});
   EXPECT_EQ(wait.out, "0\n") << wait.err << logs.out << logs.err;
   EXPECT_NE(logs.err.find("phase 'filling the glass' done"), std::string::npos) << logs.out << logs.err;
-  const auto down = run_process({"podman-compose", "-p", project, "-f", compose, "down", "-t", "5"}, "", 120);
+  const auto down = run_process({runner, "down"}, "", 120);
   EXPECT_EQ(down.exit_code, 0) << down.out << down.err;
   recorder.send_signal(SIGINT);
   EXPECT_EQ(recorder.wait(30), 0) << recorder.output();

@@ -18,7 +18,7 @@ struct RenderOptions {
 };
 
 /// Writes <out>/<host>/{duet-<deployment>-<instance>.service, duet-<deployment>.target, env/<instance>.env,
-/// compose.yaml}; returns the files written. Config paths are rewritten relative to `root` (the parent of the
+/// compose.yaml, containers.sh}; returns the files written. Config paths are rewritten relative to `root` (the parent of the
 /// deployments/ folder maps to root).
 std::vector<std::string> render(const ResolvedDeployment& d, const RenderOptions& o);
 
