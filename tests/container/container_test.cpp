@@ -10,6 +10,7 @@
 #include <sys/stat.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -35,11 +36,20 @@ duet::testing::ProcessResult podman(const std::vector<std::string>& args, const 
 class Container : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
+    if (!std::getenv("DUET_CONTAINER_TEST") && (std::system("command -v podman >/dev/null 2>&1") != 0 ||
+                                               !std::filesystem::exists(source_path("build-minimal/tools/duet/duet"))))
+      return;
     const auto t0 = std::chrono::steady_clock::now();
     built_ = run_process({source_path("scripts/container"), "image"}, "", 1200);
     build_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
-  void SetUp() override { ASSERT_EQ(built_.exit_code, 0) << built_.out << built_.err; }
+  void SetUp() override {
+    // `scripts/bootstrap container` (and so .ci/run) sets DUET_CONTAINER_TEST=required: there, nothing is skipped.
+    if (!std::getenv("DUET_CONTAINER_TEST") && (std::system("command -v podman >/dev/null 2>&1") != 0 ||
+                                               !std::filesystem::exists(source_path("build-minimal/tools/duet/duet"))))
+      GTEST_SKIP() << "no podman or no build-minimal/: run scripts/bootstrap container";
+    ASSERT_EQ(built_.exit_code, 0) << built_.out << built_.err;
+  }
   static duet::testing::ProcessResult built_;
   static double build_s_;
 };

@@ -167,6 +167,22 @@ TEST(Deploy, RenderedSystemdUnitsVerifyAndComposeFilesUseHostNetworking) {
     std::ifstream compose(out + "/" + host + "/compose.yaml");
     const std::string text((std::istreambuf_iterator<char>(compose)), std::istreambuf_iterator<char>());
     EXPECT_NE(text.find("network_mode: host"), std::string::npos) << text;
+    // containers.sh: valid sh, and each run's arguments arrive as words (a fake engine records them).
+    const std::string runner = out + "/" + host + "/containers.sh";
+    EXPECT_EQ(run_process({"sh", "-n", runner}).exit_code, 0) << runner;
+    const std::string engine = t.path + "/engine.sh", calls = t.path + "/calls_" + host;
+    std::ofstream(engine) << "#!/bin/sh\nfor a in \"$@\"; do printf '%s\\n' \"$a\"; done >> \"$CALLS\"\necho ---- >> \"$CALLS\"\n";
+    std::filesystem::permissions(engine, std::filesystem::perms::owner_all);
+    const auto up = run_process({"env", "DUET_ENGINE=" + engine, "CALLS=" + calls, runner, "up"});
+    EXPECT_EQ(up.exit_code, 0) << up.err;
+    std::ifstream c(calls);
+    const std::string words((std::istreambuf_iterator<char>(c)), std::istreambuf_iterator<char>());
+    EXPECT_NE(words.find("run\n-d\n--name\nduet-assist_test-" + host + "-"), std::string::npos) << words;
+    EXPECT_NE(words.find("--network\nhost\n--ipc\nhost\n"), std::string::npos) << words;
+    EXPECT_NE(words.find("\nduet:latest\n" + t.path + "/"), std::string::npos) << words;  // the config, under --root
+    if (host == "trunk") {
+      EXPECT_LT(words.find("trunk-base"), words.find("trunk-torso")) << "dependency order: " << words;
+    }
   }
   std::ifstream unit(out + "/arms/duet-assist_test-arm_left.service");
   const std::string u((std::istreambuf_iterator<char>(unit)), std::istreambuf_iterator<char>());
