@@ -254,6 +254,56 @@ TEST(Planner, AFramePartTheTrackerLacksIsNamed) {
   EXPECT_EQ(r.out.status.reason, "frame 'human.wrist' is not provided by its tracker: all commands zero");
 }
 
+TEST(Planner, OrientationAndDistancePrimitivesReachTheirOwnValueOnly) {
+  // Orientation of the target pose; squared distance of the target's origin — each from another start, each
+  // must converge on its own quantity (what the others are is free).
+  const dq::DualQuaternion goal = pose_at(kQTarget);
+  for (const char* kind : {"orientation", "distance"}) {
+    const std::string task = "name: t\nphases:\n  - name: p\n    levels:\n      - primitives:\n          - {variable: arm, kind: " +
+                             std::string(kind) + ", target: " + pose_yaml(goal) + ", gain: 4}\n    tolerance: 1.0e-4\n    timeout_s: 30\n";
+    Rig r(write_setup(kOneArm, task), {Arm("arm", kQ0)});
+    ASSERT_EQ(r.run(30), 0) << kind << ": " << r.statuses.back().reason;
+    dq::DualQuaternion x;
+    Jacobian8 J;
+    r.arms[0].chain.fkm_and_jacobian(r.arms[0].q, x, J);
+    if (std::string(kind) == "orientation") {
+      EXPECT_LT((x.p.vec4() - goal.p.vec4()).norm(), 2e-4) << kind;
+    } else {
+      const double d = dq::translation(x).vec3().squaredNorm(), dg = dq::translation(goal).vec3().squaredNorm();
+      EXPECT_NEAR(d, dg, 2e-4) << kind;
+    }
+    EXPECT_EQ(r.statuses.back().errors.at(0).name, std::string("arm:") + kind);
+    EXPECT_EQ(r.statuses.back().errors.at(0).value.size(), std::string(kind) == "orientation" ? 4u : 1u);
+  }
+}
+
+TEST(Planner, FeedforwardFollowsAMovingFrameCloserThanFeedbackAlone) {
+  // The hand moves at 5 cm/s along y; tracked with and without u̇_d of (3.53): the lag shrinks with feed-forward.
+  const auto lag = [](bool ff) {
+    const std::string task = "name: t\nphases:\n  - name: follow\n    levels:\n      - primitives:\n          - {variable: arm, kind: position, "
+                             "from: {instance: human}, gain: 2, feedforward: " + std::string(ff ? "true" : "false") + "}\n    timeout_s: 60\n";
+    Rig r(write_setup(kOneArm, task), {Arm("arm", kQ0)});
+    const dq::DualQuaternion start = pose_at(kQ0);
+    double worst_late = 0;
+    for (int i = 0; i < 1500; ++i) {  // 3 s at 500 Hz, a tracker sample every 10 ms
+      const double t = 1e-9 * static_cast<double>(r.now - 1000000000);
+      if (i % 5 == 0) {
+        mw::HumanState h;
+        h.hand = mw::DualQuaternion::from(dq::from_translation(Vector3d(0, 0.05 * t, 0)) * start);
+        h.header.stamp_ns = r.now;
+        r.in.offer_frame(0, h, r.now);
+      }
+      r.step();
+      if (i > 1000) worst_late = std::max(worst_late, r.statuses.empty() ? 0.0 : r.statuses.back().errors.at(0).error_norm);
+    }
+    return worst_late;
+  };
+  const double without = lag(false), with = lag(true);
+  EXPECT_GT(without, 0.01) << "feedback alone lags by v/K = 2.5 cm";
+  std::printf("position error 2-3 s into a 5 cm/s motion: feedback only %.4f m, with feed-forward %.5f m\n", without, with);
+  EXPECT_LT(with, 0.3 * without);
+}
+
 TEST(Planner, TheSameInputsGiveBitIdenticalOutputs) {
   Rig a(write_setup(kOneArm, setpoint_task()), {Arm("arm", kQ0)});
   Rig b(write_setup(kOneArm, setpoint_task()), {Arm("arm", kQ0)});
