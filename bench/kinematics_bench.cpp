@@ -208,7 +208,7 @@ void BM_Duet_PlannerStep17(benchmark::State& s) {
     duet::mw::KinematicState k = base.state();
     in.offer_state(0, k, "base", now);
     for (std::size_t i = 0; i < arms.size(); ++i) {
-      k = arms[i]->step(now, now);
+      k = *arms[i]->step(now, now);
       in.offer_state(i + 1, k, first.subsystems()[i + 1], now);
     }
   }

@@ -34,8 +34,14 @@ void ArmComponent::run(const std::atomic<bool>& stop) {
   mw::SampleInfo cmd_info;
   rt::SoleWriterGuard<mw::KinematicState> sole(*participant_, topics_.state, rt::mono_ns());
   std::string refusal;
+  // Health at 2 Hz, and at once when the driver's level changes (a fault is on the health topic in the cycle
+  // that finds it, with the driver's reason).
+  const auto report = [&](std::int64_t at) {
+    health.report_driver(at, loop, core_.driver_health(), core_.health_changed(), gate.accepted(), core_.rejected(),
+                         gate.last_rejection(), me);
+  };
 
-  core_.activate();
+  core_.activate(rt::mono_ns());
   rt::log_info(me, "active: " + core_.chain().name() + " (" + std::to_string(core_.chain().dof()) + " joints) at " +
                        std::to_string(cfg.rate_hz()) + " Hz, driver " + (cfg.driver().empty() ? "sim" : cfg.driver()) + ", " +
                        mw::backend_name(participant_->backend()) + " domain " + std::to_string(participant_->domain()) +
@@ -48,16 +54,16 @@ void ArmComponent::run(const std::atomic<bool>& stop) {
     // One publisher per instance: a newcomer refuses, an established component reports the intruder.
     refusal = sole.component_poll(loop.cycles(), wake, me, participant_->domain());
     if (!refusal.empty()) break;
-    state_pub.publish(core_.step(wake, now));
-    health.maybe_publish(wake, loop, gate.accepted(), gate.rejected(), "active", gate.last_rejection());
+    if (const mw::KinematicState* s = core_.step(wake, now)) state_pub.publish(*s);
+    report(wake);
     loop.end_cycle(rt::mono_ns());
   }
   core_.deactivate(rt::mono_ns());
   if (!refusal.empty()) {
-    health.maybe_publish(rt::mono_ns() + 1000000000, loop, gate.accepted(), gate.rejected(), "error", refusal);
+    health.publish(rt::mono_ns(), loop, gate.accepted(), core_.rejected(), "error", refusal);
     throw ConfigError(refusal);
   }
-  health.maybe_publish(rt::mono_ns() + 1000000000, loop, gate.accepted(), gate.rejected(), "stopped", gate.last_rejection());
+  health.publish(rt::mono_ns(), loop, gate.accepted(), core_.rejected(), "stopped", gate.last_rejection());
   const rt::LoopStats st = loop.stats();
   rt::log_info(me, "stopped after " + std::to_string(st.cycles) + " cycles: rate " + std::to_string(st.measured_rate_hz) +
                        " Hz, period p50 " + std::to_string(st.period_p50_us) + " us, p99 " + std::to_string(st.period_p99_us) +

@@ -67,10 +67,39 @@ ArmCore::ArmCore(const config::ArmComponentConfig& c, const std::string& origin,
   qdot_ = VectorXq::Zero(n);
 }
 
-const mw::KinematicState& ArmCore::step(std::int64_t now, std::int64_t stamp_ns) {
+void ArmCore::activate(std::int64_t now) { health_changed_ = health_.report(driver_->activate(now), now); }
+
+void ArmCore::offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, std::uint64_t writer) {
+  if (health_.in_fault()) {
+    ++refused_in_fault_;  // nothing moves a subsystem in fault; the gate keeps no command for after it
+    return;
+  }
+  gate_.offer(c, stamp_ns, writer);
+}
+
+const mw::KinematicState* ArmCore::step(std::int64_t now, std::int64_t stamp_ns) {
   const int n = chain_.dof();
-  driver_->write(now, gate_.output(stamp_ns));
-  driver_->read(now, q_, qdot_);
+  health_changed_ = false;
+  if (health_.in_fault()) {
+    if (!health_.retry_due(now)) return nullptr;
+    health_.retried(now);
+    const rt::DriverStatus a = driver_->activate(now);
+    if (a.is_fault()) {
+      health_.report(a, now);  // still in fault, with the activation's reason
+      return nullptr;
+    }
+    health_changed_ = health_.report(a, now);
+    gate_.reset();  // nothing from before the fault is executed after it
+  }
+  const rt::DriverStatus w = driver_->write(now, gate_.output(stamp_ns));
+  const rt::DriverStatus rd = driver_->read(now, q_, qdot_);
+  const rt::DriverStatus st = w.worst(rd);
+  health_changed_ = health_.report(st, now) || health_changed_;
+  if (st.is_fault()) {
+    driver_->deactivate();  // at rest by the driver's own means
+    gate_.reset();
+    return nullptr;
+  }
   dq::DualQuaternion x;
   Jacobian8 J;
   chain_.fkm_and_jacobian(q_, x, J);
@@ -81,7 +110,7 @@ const mw::KinematicState& ArmCore::step(std::int64_t now, std::int64_t stamp_ns)
     for (int c = 0; c < n; ++c) state_.jacobian[static_cast<std::size_t>(r * n + c)] = J(r, c);
   assign(state_.q, q_);
   assign(state_.qdot, qdot_);
-  return state_;
+  return &state_;
 }
 
 void ArmCore::deactivate(std::int64_t now) {

@@ -10,6 +10,7 @@
 #include "duet/kin/serial_chain.hpp"
 #include "duet/mw/messages.hpp"
 #include "duet/rt/command_gate.hpp"
+#include "duet/rt/driver_status.hpp"
 
 namespace duet::components {
 
@@ -20,12 +21,19 @@ class ArmCore {
  public:
   /// configure: load the robot (relative to `dir`), check initial_q, create and configure the driver.
   ArmCore(const config::ArmComponentConfig& c, const std::string& origin, const std::string& dir);
-  void activate() { driver_->activate(); }
-  /// A received command (the gate checks target, size, limits, validity and its single owner).
-  void offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, std::uint64_t writer) { gate_.offer(c, stamp_ns, writer); }
+  /// Enables motion (rt::DriverStatus contract); a failed activation puts the core in fault, retried by step.
+  void activate(std::int64_t now);
+  /// A received command (the gate checks target, size, limits, validity and its single owner); refused in fault.
+  void offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, std::uint64_t writer);
   /// One cycle at `now` (the driver's clock) stamped `stamp_ns`: the gate's output to the driver, the measured
-  /// state read back, x_i and J_i computed. Allocation-free.
-  const mw::KinematicState& step(std::int64_t now, std::int64_t stamp_ns);
+  /// state read back, x_i and J_i computed — or, in fault, the subsystem held at rest and nullptr (no measurement
+  /// to publish). Allocation-free.
+  const mw::KinematicState* step(std::int64_t now, std::int64_t stamp_ns);
+  /// Whether the last step or offer changed the driver's level (ok / degraded / fault): report it at once.
+  bool health_changed() const { return health_changed_; }
+  const rt::DriverHealth& driver_health() const { return health_; }
+  /// Commands refused (gate rejections plus those refused in fault).
+  std::uint64_t rejected() const { return gate_.rejected() + refused_in_fault_; }
   /// Brings the subsystem to rest.
   void deactivate(std::int64_t now);
 
@@ -41,6 +49,9 @@ class ArmCore {
   rt::CommandGate gate_;
   mw::KinematicState state_;
   VectorXq q_, qdot_;
+  rt::DriverHealth health_;
+  bool health_changed_{false};
+  std::uint64_t refused_in_fault_{0};
 };
 
 }  // namespace duet::components

@@ -65,11 +65,40 @@ BaseCore::BaseCore(const config::BaseComponentConfig& c, const std::string& orig
   u_ = VectorXq::Zero(n);
 }
 
-void BaseCore::step(std::int64_t now, std::int64_t stamp_ns) {
+void BaseCore::activate(std::int64_t now) { health_changed_ = health_.report(driver_->activate(now), now); }
+
+void BaseCore::offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, std::uint64_t writer) {
+  if (health_.in_fault()) {
+    ++refused_in_fault_;
+    return;
+  }
+  gate_->offer(c, stamp_ns, writer);
+}
+
+bool BaseCore::step(std::int64_t now, std::int64_t stamp_ns) {
   const int n = inputs();
-  driver_->write(now, gate_->output(stamp_ns));
+  health_changed_ = false;
+  if (health_.in_fault()) {
+    if (!health_.retry_due(now)) return false;
+    health_.retried(now);
+    const rt::DriverStatus a = driver_->activate(now);
+    if (a.is_fault()) {
+      health_.report(a, now);
+      return false;
+    }
+    health_changed_ = health_.report(a, now);
+    gate_->reset();
+  }
+  const rt::DriverStatus w = driver_->write(now, gate_->output(stamp_ns));
   Vector3d pose;
-  driver_->read(now, pose, u_);
+  const rt::DriverStatus rd = driver_->read(now, pose, u_);
+  const rt::DriverStatus st = w.worst(rd);
+  health_changed_ = health_.report(st, now) || health_changed_;
+  if (st.is_fault()) {
+    driver_->deactivate(now);
+    gate_->reset();
+    return false;
+  }
   dq::DualQuaternion x;
   Jacobian8 J;
   std::visit(
@@ -93,8 +122,9 @@ void BaseCore::step(std::int64_t now, std::int64_t stamp_ns) {
   odom_.vx = rates[0], odom_.vy = rates[1], odom_.omega = rates[2];
   if (holonomic_) odom_.wheel_rates.clear();
   else odom_.wheel_rates.assign(u_.data(), u_.data() + 2);
+  return true;
 }
 
-void BaseCore::deactivate(std::int64_t now) { driver_->write(now, VectorXq::Zero(inputs())); }
+void BaseCore::deactivate(std::int64_t now) { driver_->deactivate(now); }
 
 }  // namespace duet::components

@@ -11,16 +11,21 @@
 #include "duet/kin/mobile_base.hpp"
 #include "duet/mw/messages.hpp"
 #include "duet/rt/command_gate.hpp"
+#include "duet/rt/driver_status.hpp"
 
 namespace duet::components {
 
-/// Driver of a base: inputs in, configuration [x y φ] and input rates out. `sim` is built in; hardware drivers
-/// implement the same interface.
+/// Driver of a base: inputs in, configuration [x y φ] and input rates out, with the status of rt::DriverStatus
+/// (the contract of components/arm/drivers/arm_driver.hpp). `sim` is built in; hardware drivers implement the
+/// same interface. read/write: no allocation, no throw.
 class BaseDriver {
  public:
   virtual ~BaseDriver() = default;
-  virtual void read(std::int64_t now_ns, Vector3d& pose, VectorXq& inputs) noexcept = 0;
-  virtual void write(std::int64_t now_ns, const VectorXq& inputs) noexcept = 0;
+  virtual rt::DriverStatus activate(std::int64_t /*now_ns*/) noexcept { return rt::DriverStatus::ok(); }
+  virtual rt::DriverStatus read(std::int64_t now_ns, Vector3d& pose, VectorXq& inputs) noexcept = 0;
+  virtual rt::DriverStatus write(std::int64_t now_ns, const VectorXq& inputs) noexcept = 0;
+  /// Brings the base to rest.
+  virtual void deactivate(std::int64_t now_ns) noexcept = 0;
 };
 
 /// Loads and validates a base component file. Throws ConfigError naming the file and field.
@@ -29,9 +34,15 @@ config::BaseComponentConfig load_base_config(const std::string& path);
 class BaseCore {
  public:
   BaseCore(const config::BaseComponentConfig& c, const std::string& origin);
-  void offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, std::uint64_t writer) { gate_->offer(c, stamp_ns, writer); }
-  /// One cycle at `now` (the driver's clock) stamped `stamp_ns`; then state() and odometry() hold the result.
-  void step(std::int64_t now, std::int64_t stamp_ns);
+  void activate(std::int64_t now);
+  /// A received command (the gate's checks); refused in fault.
+  void offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, std::uint64_t writer);
+  /// One cycle at `now` (the driver's clock) stamped `stamp_ns`: true when state() and odometry() hold a new
+  /// measurement, false in fault (the base held at rest, nothing to publish).
+  bool step(std::int64_t now, std::int64_t stamp_ns);
+  bool health_changed() const { return health_changed_; }
+  const rt::DriverHealth& driver_health() const { return health_; }
+  std::uint64_t rejected() const { return gate_->rejected() + refused_in_fault_; }
   void deactivate(std::int64_t now);
   int inputs() const { return holonomic_ ? 3 : 2; }
   const config::BaseComponentConfig& config() const { return cfg_; }
@@ -48,6 +59,9 @@ class BaseCore {
   std::unique_ptr<rt::CommandGate> gate_;
   mw::KinematicState state_;
   mw::BaseOdometry odom_;
+  rt::DriverHealth health_;
+  bool health_changed_{false};
+  std::uint64_t refused_in_fault_{0};
 };
 
 }  // namespace duet::components

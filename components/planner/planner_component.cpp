@@ -22,6 +22,7 @@ struct Link {  // one subsystem's topics
   std::unique_ptr<mw::Subscriber<mw::KinematicState>> state;
   std::unique_ptr<mw::Publisher<mw::JointVelocityCommand>> command;
   std::unique_ptr<rt::SoleWriterGuard<mw::JointVelocityCommand>> commanders;  // one commander per subsystem
+  std::unique_ptr<mw::Subscriber<mw::ComponentHealth>> health;  // its `fault` makes it stale
 };
 
 void emit(const plan::Outputs& out, std::vector<Link>& links, mw::Publisher<mw::TaskStatus>& status, const std::string& me) {
@@ -76,6 +77,7 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
     cq.liveliness_lease_ns = rt::kCommandLeaseNs;
     links[i].command = std::make_unique<mw::Publisher<mw::JointVelocityCommand>>(*participant, base + "command", cq);
     links[i].commanders = std::make_unique<rt::SoleWriterGuard<mw::JointVelocityCommand>>(*participant, base + "command", rt::mono_ns());
+    links[i].health = std::make_unique<mw::Subscriber<mw::ComponentHealth>>(*participant, base + "health", mw::command_qos());
   }
   // Frames named by `from` references. No deadline or lease: a tracker's rate is its own (10 Hz here), and the age
   // check is the planner's.
@@ -89,6 +91,7 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
   plan::Outputs out = planner.make_outputs();
   mw::KinematicState state_in;
   mw::HumanState frame_in;
+  mw::ComponentHealth health_in;
   const auto take_all = [&](std::int64_t now) {
     for (std::size_t i = 0; i < links.size(); ++i)
       while (links[i].state->take(state_in)) {
@@ -97,6 +100,8 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
       }
     for (std::size_t f = 0; f < frames.size(); ++f)
       while (frames[f]->take(frame_in)) in.offer_frame(f, frame_in, now);
+    for (std::size_t i = 0; i < links.size(); ++i)
+      while (links[i].health->take(health_in)) in.offer_health(i, health_in);
   };
   rt::log_info(me, "waiting for " + std::to_string(links.size()) + " subsystem(s); task '" + setup.task.name() + "' with " +
                        std::to_string(setup.task.phases_size()) + " phase(s); cycle on " + pc.trigger());

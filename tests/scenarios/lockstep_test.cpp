@@ -147,6 +147,47 @@ TEST(Lockstep, TheSeedDrivesTheNoiseAndNothingElse) {
   std::filesystem::remove_all(dir);
 }
 
+// The driver contract (rt::DriverStatus) end to end in lockstep: the arm's driver faults 0.5 s in for 0.8 s; the
+// arm stops publishing, says `fault` on its health topic, the planner zeroes every command naming the fault, and
+// the task resumes and completes once re-activation succeeds (at most a second after the fault, then each second).
+TEST(Lockstep, AnArmFaultStopsTheTaskAndItResumesWhenTheDriverRecovers) {
+  const std::string dir = (std::filesystem::temp_directory_path() / ("duet_sim_faultcfg_" + std::to_string(getpid()))).string();
+  std::filesystem::create_directories(dir);
+  std::ifstream in(source_path("config/components/kuka_arm.yaml"));
+  std::string arm((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  arm = std::regex_replace(arm, std::regex("\\.\\./robots/"), source_path("config/robots/"));
+  const auto deployment = [&](const std::string& name, const std::string& fault) {
+    std::ofstream(dir + "/" + name + "_arm.yaml") << arm << "sim: {" << fault << "}\n";
+    std::ofstream(dir + "/" + name + ".yaml") << "name: " << name << "\nhosts:\n  - name: h\n    components:\n"
+                                              << "      - {kind: arm, config: " << name << "_arm.yaml}\n"
+                                              << "      - {kind: planner, config: " << source_path("config/planner/kuka_setpoint.yaml")
+                                              << ", after: [arm]}\n";
+    return dir + "/" + name + ".yaml";
+  };
+  const auto r = duet::testing::run_sim(deployment("recovers", "fault_at_s: 0.5, fault_for_s: 0.8"), "fault", {"--record", dir + "/f.mcap"});
+  ASSERT_EQ(r.process.exit_code, 0) << r.process.out << r.process.err;
+  EXPECT_NE(r.process.out.find("stale: 'arm' reports a fault (simulated fault"), std::string::npos) << r.process.out;
+  EXPECT_NE(r.process.out.find("states fresh again"), std::string::npos) << r.process.out;
+  double first_fault = -1, last_fault = -1;
+  for (std::size_t i = 1; i < r.status.size(); ++i)
+    if (r.status[i].back().find("reports a fault") != std::string::npos) {
+      if (first_fault < 0) first_fault = std::stod(r.status[i][0]);
+      last_fault = std::stod(r.status[i][0]);
+    }
+  EXPECT_NEAR(first_fault, 0.5, 0.01) << "the planner names the fault in the cycle its health arrives";
+  EXPECT_GT(last_fault, 1.2);  // until the re-activation after the condition ended (1.5 s: one second after the fault)
+  EXPECT_LT(last_fault, 1.6);
+  const auto info = run_process({binary_path("tools/duet/duet"), "bag", "export", dir + "/f.mcap", "--topics", "duet/kuka/arm/health"});
+  EXPECT_NE(info.out.find("\"fault\""), std::string::npos) << info.out.substr(0, 1000);
+  // A fault for good: the task cannot end (exit 1, the verdict says why).
+  const auto stuck = duet::testing::run_sim(deployment("stuck", "fault_at_s: 0.5"), "stuck", {"--duration", "5"});
+  EXPECT_EQ(stuck.process.exit_code, 1) << stuck.process.out;
+  EXPECT_NE(stuck.process.out.find("did not end within 5 s"), std::string::npos) << stuck.process.out;
+  EXPECT_NE(stuck.status.back().back().find("reports a fault"), std::string::npos);
+  for (const auto* x : {&r, &stuck}) std::filesystem::remove_all(x->out_dir);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Lockstep, RealtimeModePacesToTheWallClockAndPublishesOnDds) {
   duet::mw::ParticipantOptions o;
   o.domain = 227;

@@ -208,6 +208,60 @@ TEST(ArmSafety, BadCommandsAreRejectedCountedAndTheArmHoldsStill) {
   EXPECT_TRUE(arm.proc->wait_for_output("holding still", 10)) << arm.proc->output();
 }
 
+// The driver contract (rt::DriverStatus): the sim driver faults 4 s after activation for 1 s. The arm says `fault`
+// on its health topic in the cycle that finds it (within 3 of its cycles of its last state), publishes no state
+// and refuses commands while in fault, does not move, and is active again — states, commands — once the
+// re-activation (one second after the fault) succeeds. Domain 144.
+TEST(ArmFault, AFaultIsReportedAtOnceCommandsAreRefusedAndReactivationRecovers) {
+  ArmUnderTest arm("fault", "kuka_lwr4.yaml", "cyclonedds", "cyclonedds", 144, "sim: {fault_at_s: 4.0, fault_for_s: 1.0}\n");
+  ASSERT_TRUE(arm.wait_command_match());
+  const std::vector<double> move(7, 0.1);
+  mw::KinematicState last_before, s;
+  mw::ComponentHealth h;
+  std::uint64_t seq = 5000;
+  // Command motion and watch until the health says fault.
+  bool fault = false;
+  for (int i = 0; i < 600 && !fault; ++i) {
+    arm.send(move, 100000000, seq++);
+    while (arm.state->take(s)) last_before = s;
+    while (arm.health->take(h))
+      if (h.state == "fault") fault = true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(fault) << arm.proc->output();
+  EXPECT_NE(h.last_error.find("simulated fault"), std::string::npos) << h.last_error;
+  EXPECT_LE(h.header.stamp_ns - last_before.header.stamp_ns, 3 * 2000000 + 1000000) << "3 cycles at 500 Hz";
+  const std::uint64_t rejected_at_fault = h.commands_rejected;
+  // In fault: commands refused (counted), no state; then recovery.
+  std::size_t states_in_fault = 0;
+  bool recovered = false;
+  mw::KinematicState first_after;
+  for (int i = 0; i < 300 && !recovered; ++i) {
+    arm.send(move, 100000000, seq++);
+    while (arm.health->take(h))
+      if (h.state == "active") recovered = true;
+    while (arm.state->take(s)) {
+      if (!recovered) ++states_in_fault;
+      else if (first_after.q.empty()) first_after = s;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(recovered) << arm.proc->output();
+  EXPECT_LE(states_in_fault, 1u) << "no state is published while in fault (one may be in flight)";
+  EXPECT_GT(h.commands_rejected, rejected_at_fault + 20) << "commands sent in fault are refused and counted";
+  EXPECT_TRUE(arm.proc->wait_for_output("fault: simulated fault", 5)) << arm.proc->output();
+  EXPECT_TRUE(arm.proc->wait_for_output("driver ok: active", 5)) << arm.proc->output();
+  // It did not move in fault (from where it stopped) and moves again afterwards.
+  first_after = arm.latest();
+  for (std::size_t j = 0; j < 7; ++j) EXPECT_NEAR(first_after.q[j], last_before.q[j], 0.1 * 0.05 + 1e-9) << j;
+  for (int i = 0; i < 50; ++i) {
+    arm.send(move, 100000000, seq++);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  const mw::KinematicState moved = arm.latest();
+  EXPECT_GT(moved.q[0], first_after.q[0] + 0.02) << "commands are executed again";
+}
+
 // Issue #11, class 5: at the slowest rate (1 Hz) a SIGTERM during the loop's sleep stops the component at once,
 // not at the next cycle. Domain 199.
 TEST(ArmSignals, StopWithinAFractionOfThePeriodAtTheSlowestRate) {

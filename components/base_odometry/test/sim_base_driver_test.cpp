@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
+#include "duet/error.hpp"
 #include "duet/testing/alloc_counter.hpp"
 #include "duet/testing/compare.hpp"
 
@@ -24,6 +26,34 @@ TEST(SimBaseDriver, DifferentialBaseFollowsAnArcAndNeverSlides) {
   EXPECT_NEAR(pose[0], 0.0, 1e-6);
   EXPECT_NEAR(pose[1], 0.8, 1e-6);
   EXPECT_NEAR(pose[2], M_PI, 1e-6);
+}
+
+// The fault knob of the driver contract: faults from fault_at_s after the first activation for fault_for_s;
+// activation is refused inside the window and succeeds after it, from the measured pose at rest; bad values refused.
+TEST(SimBaseDriver, TheFaultKnobFaultsReadWriteAndActivationInItsWindowOnly) {
+  config::SimBaseSettings s;
+  s.set_fault_at_s(1.0);
+  s.set_fault_for_s(0.5);
+  SimBaseDriver d(s, Vector3d::Zero(), nullptr, VectorXq(Vector3d(1, 1, 1)));
+  Vector3d pose;
+  VectorXq u;
+  EXPECT_TRUE(d.activate(100 * kMs).is_ok());
+  EXPECT_TRUE(d.write(100 * kMs, VectorXq(Vector3d(0.5, 0, 0))).is_ok());
+  EXPECT_TRUE(d.read(900 * kMs, pose, u).is_ok());
+  const rt::DriverStatus f = d.read(1100 * kMs, pose, u);
+  EXPECT_TRUE(f.is_fault());
+  EXPECT_NE(std::string(f.reason).find("simulated fault"), std::string::npos) << f.reason;
+  EXPECT_TRUE(d.write(1100 * kMs, VectorXq(Vector3d(0.5, 0, 0))).is_fault());
+  d.deactivate(1100 * kMs);
+  const double x_stopped = pose[0];
+  EXPECT_TRUE(d.activate(1400 * kMs).is_fault());
+  EXPECT_TRUE(d.activate(1600 * kMs).is_ok());
+  EXPECT_TRUE(d.read(2000 * kMs, pose, u).is_ok());
+  EXPECT_NEAR(pose[0], x_stopped, 1e-9) << "at rest since the fault";
+  EXPECT_EQ(u.norm(), 0.0);
+  config::SimBaseSettings bad;
+  bad.set_fault_at_s(std::nan(""));
+  EXPECT_THROW(SimBaseDriver(bad, Vector3d::Zero(), nullptr, VectorXq(Vector3d(1, 1, 1))), ConfigError);
 }
 
 TEST(SimBaseDriver, LimitsLatencyAndDropsAct) {

@@ -62,18 +62,40 @@ void publish(Topic<T>& t, const T& v, std::int64_t now, std::int64_t wall, const
   if (t.tap >= 0) c.taps->publish(t.tap, v, wall);
 }
 
+// A subsystem's ComponentHealth in the simulation: at once when its driver's level changes, else every 0.5 s of
+// simulated time (as the processes report).
+struct HealthOut {
+  Topic<mw::ComponentHealth>* topic{nullptr};
+  mw::ComponentHealth msg;
+  std::int64_t last{-1};
+  void maybe(bool changed, const rt::DriverHealth& d, std::uint64_t accepted, std::uint64_t rejected, std::int64_t now,
+             std::int64_t wall, const Clock& c) {
+    if (!changed && last >= 0 && now - last < 500000000) return;
+    last = now;
+    msg.header.stamp_ns = wall;
+    ++msg.header.seq;
+    msg.state = d.state();
+    msg.last_error = d.status().is_ok() ? "" : d.status().reason;
+    msg.commands_accepted = accepted;
+    msg.commands_rejected = rejected;
+    publish(*topic, msg, now, wall, c);
+  }
+};
+
 struct ArmNode final : Node {
   components::ArmCore core;
   Pipe<mw::JointVelocityCommand> commands;
   Topic<mw::KinematicState>* state{nullptr};
   const Clock* clock{nullptr};
+  HealthOut health;
+  bool activated{false};
   ArmNode(const config::ArmComponentConfig& c, const std::string& path)
-      : core(c, path, std::filesystem::path(path).parent_path().string()) {
-    core.activate();
-  }
+      : core(c, path, std::filesystem::path(path).parent_path().string()) {}
   void cycle(std::int64_t now, std::int64_t wall) override {
+    if (!activated) core.activate(now), activated = true;
     while (const auto* c = commands.pop_due(now)) core.offer(*c, wall, kSimWriter);
-    publish(*state, core.step(now, wall), now, wall, *clock);
+    if (const mw::KinematicState* s = core.step(now, wall)) publish(*state, *s, now, wall, *clock);
+    health.maybe(core.health_changed(), core.driver_health(), core.gate().accepted(), core.rejected(), now, wall, *clock);
   }
 };
 
@@ -83,12 +105,17 @@ struct BaseNode final : Node {
   Topic<mw::KinematicState>* state{nullptr};
   Topic<mw::BaseOdometry>* odometry{nullptr};
   const Clock* clock{nullptr};
+  HealthOut health;
+  bool activated{false};
   BaseNode(const config::BaseComponentConfig& c, const std::string& path) : core(c, path) {}
   void cycle(std::int64_t now, std::int64_t wall) override {
+    if (!activated) core.activate(now), activated = true;
     while (const auto* c = commands.pop_due(now)) core.offer(*c, wall, kSimWriter);
-    core.step(now, wall);
-    publish(*state, core.state(), now, wall, *clock);
-    publish(*odometry, core.odometry(), now, wall, *clock);
+    if (core.step(now, wall)) {
+      publish(*state, core.state(), now, wall, *clock);
+      publish(*odometry, core.odometry(), now, wall, *clock);
+    }
+    health.maybe(core.health_changed(), core.driver_health(), core.gate().accepted(), core.rejected(), now, wall, *clock);
   }
 };
 
@@ -109,6 +136,7 @@ struct PlannerNode final : Node {
   plan::Outputs out;
   std::vector<Pipe<mw::KinematicState>> states;
   std::vector<Pipe<mw::HumanState>> frames;
+  std::vector<Pipe<mw::ComponentHealth>> health;
   std::vector<Topic<mw::JointVelocityCommand>*> commands;
   Topic<mw::TaskStatus>* status{nullptr};
   const Clock* clock{nullptr};
@@ -118,7 +146,7 @@ struct PlannerNode final : Node {
   mw::HumanState scratch_frame;
   explicit PlannerNode(plan::PlannerSetup s)
       : planner(std::move(s)), in(planner.make_inputs()), out(planner.make_outputs()),
-        states(planner.subsystems().size()), frames(planner.frame_sources().size()) {}
+        states(planner.subsystems().size()), frames(planner.frame_sources().size()), health(planner.subsystems().size()) {}
   void cycle(std::int64_t now, std::int64_t wall) override {
     if (planner.verdict() >= 0) return;
     for (std::size_t i = 0; i < states.size(); ++i)
@@ -126,6 +154,8 @@ struct PlannerNode final : Node {
         scratch_state = *s;
         in.offer_state(i, scratch_state, planner.subsystems()[i], now);
       }
+    for (std::size_t i = 0; i < health.size(); ++i)
+      while (const auto* h = health[i].pop_due(now)) in.offer_health(i, *h);
     for (std::size_t f = 0; f < frames.size(); ++f)
       while (const auto* s = frames[f].pop_due(now)) {
         scratch_frame = *s;
@@ -189,6 +219,7 @@ SimResult run_simulation(const launch::ResolvedDeployment& d, const SimOptions& 
   TopicTable<mw::JointVelocityCommand> command_topics;
   TopicTable<mw::BaseOdometry> odom_topics;
   TopicTable<mw::TaskStatus> status_topics;
+  TopicTable<mw::ComponentHealth> health_topics;
   std::vector<std::unique_ptr<Node>> nodes;
   std::map<std::string, Pipe<mw::JointVelocityCommand>*> command_inputs;  // topic → the subsystem's pipe
   std::vector<PlannerNode*> planners;
@@ -210,6 +241,10 @@ SimResult run_simulation(const launch::ResolvedDeployment& d, const SimOptions& 
       rate = cfg.rate_hz();
       auto a = std::make_unique<ArmNode>(cfg, c.config_path);
       a->state = &state_topics.get(topic(c, "state"), &taps, mw::state_qos(period_of(rate)));
+      a->health.topic = &health_topics.get(topic(c, "health"), &taps, mw::command_qos());
+      a->health.msg.instance = c.instance;
+      a->health.msg.kind = c.kind;
+      a->health.msg.rate_hz = rate;
       a->clock = &clock;
       command_inputs[topic(c, "command")] = &a->commands;
       n = std::move(a);
@@ -220,6 +255,10 @@ SimResult run_simulation(const launch::ResolvedDeployment& d, const SimOptions& 
       auto b = std::make_unique<BaseNode>(cfg, c.config_path);
       b->state = &state_topics.get(topic(c, "state"), &taps, mw::state_qos(period_of(rate)));
       b->odometry = &odom_topics.get(topic(c, "odometry"), &taps, mw::state_qos(period_of(rate)));
+      b->health.topic = &health_topics.get(topic(c, "health"), &taps, mw::command_qos());
+      b->health.msg.instance = c.instance;
+      b->health.msg.kind = c.kind;
+      b->health.msg.rate_hz = rate;
       b->clock = &clock;
       command_inputs[topic(c, "command")] = &b->commands;
       n = std::move(b);
@@ -260,6 +299,7 @@ SimResult run_simulation(const launch::ResolvedDeployment& d, const SimOptions& 
       DUET_THROW_UNLESS(ConfigError, it != state_topics.topics.end(), p->planner.setup().origin, ": subsystems[", i, "]: '", s,
                         "' is not a component of ", d.path, " (nothing would publish ", base + s + "/state)");
       it->second->subscribers.push_back(&p->states[i]);
+      health_topics.topics.at(base + s + "/health")->subscribers.push_back(&p->health[i]);
       auto& cmd = command_topics.get(base + s + "/command", &taps, mw::command_qos());
       p->commands.push_back(&cmd);
       if (cmd.subscribers.empty()) cmd.subscribers.push_back(command_inputs.at(base + s + "/command"));

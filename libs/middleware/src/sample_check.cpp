@@ -209,7 +209,7 @@ SampleProblem check_sample(const ComponentHealth& h) {
   SampleProblem p;
   if (header_ok(p, h.header) || string_ok(p, "instance", h.instance) || string_ok(p, "kind", h.kind) ||
       string_ok(p, "last_error", h.last_error) ||
-      one_of(p, "state", h.state, {"configured", "active", "stopped", "error", "fault"}))
+      one_of(p, "state", h.state, {"configured", "active", "degraded", "stopped", "error", "fault"}))
     return p;
   if (finite_scalar(p, "rate_hz", h.rate_hz, true) || finite_scalar(p, "measured_rate_hz", h.measured_rate_hz, true) ||
       finite_scalar(p, "period_p50_us", h.period_p50_us, true) || finite_scalar(p, "period_p99_us", h.period_p99_us, true) ||

@@ -20,6 +20,13 @@ void Inputs::offer_state(std::size_t i, mw::KinematicState& sample, const std::s
   s.received_ns = received;
 }
 
+void Inputs::offer_health(std::size_t i, const mw::ComponentHealth& h) {
+  StateInput& s = states.at(i);
+  if (mw::check_sample(h)) return;  // a malformed report proves nothing either way
+  s.fault = h.state == "fault";
+  if (s.fault && s.fault_reason != h.last_error) s.fault_reason = h.last_error;
+}
+
 void Inputs::offer_frame(std::size_t i, mw::HumanState& sample, std::int64_t received) {
   FrameInput& f = frames.at(i);
   const mw::SampleProblem problem = mw::check_sample(sample);

@@ -188,7 +188,8 @@ void Planner::fail(const std::string& reason, std::int64_t stamp_ns, Outputs& ou
 void Planner::hold_stale(Cause cause, int which, const Inputs& in, Outputs& out) {
   const config::PlannerConfig& pc = setup_.planner;
   // A rejection names the sample's own problem, which may differ from one sample to the next.
-  if (cause != cause_ || which != cause_which_ || cause == Cause::kRejectedState || cause == Cause::kRejectedFrame) {
+  if (cause != cause_ || which != cause_which_ || cause == Cause::kRejectedState || cause == Cause::kRejectedFrame ||
+      (cause == Cause::kFault && reason_.find(in.states[static_cast<std::size_t>(which)].fault_reason) == std::string::npos)) {
     cause_ = cause;
     cause_which_ = which;
     reason_.clear();
@@ -203,6 +204,9 @@ void Planner::hold_stale(Cause cause, int which, const Inputs& in, Outputs& out)
       case Cause::kDuplicate:
         reason_ = std::to_string(in.states[w].live_writers) + " live writers publish the state of '" + subsystem_names_[w] +
                   "' (two processes of one instance, or a replay onto a live domain): all commands zero";
+        break;
+      case Cause::kFault:
+        reason_ = "'" + subsystem_names_[w] + "' reports a fault (" + in.states[w].fault_reason + "): all commands zero";
         break;
       case Cause::kStaleState:
         reason_ = "state of '" + subsystem_names_[w] + "' is missing or older than " + std::to_string(pc.stale_after_periods()) +
@@ -258,6 +262,9 @@ void Planner::step(const Inputs& in, Outputs& out) {
   const PhasePlan& plan = plans_[phase_];
   for (std::size_t f = 0; f < frame_names_.size(); ++f)
     if (plan.needs_frame[f] && in.frames[f].problem) return hold_stale(Cause::kRejectedFrame, static_cast<int>(f), in, out);
+  // A subsystem in fault is stale whatever its last state says (the driver's own verdict comes first).
+  for (std::size_t i = 0; i < slots_.size(); ++i)
+    if (in.states[i].fault) return hold_stale(Cause::kFault, static_cast<int>(i), in, out);
   const double state_stale_s = pc.stale_after_periods() * period_s_ + 0.002;
   for (std::size_t i = 0; i < slots_.size(); ++i) {
     const StateInput& s = in.states[i];

@@ -160,6 +160,36 @@ TEST(Planner, ARejectedStateIsNamedCountedAndStopsTheRobot) {
   EXPECT_EQ(r.out.status_due ? r.out.status.state : "running", "running");
 }
 
+TEST(Planner, ASubsystemInFaultStopsTheRobotWithItsReasonAndTheTaskResumesWhenItRecovers) {
+  Rig r(write_setup(kOneArm, setpoint_task()), {Arm("arm", kQ0)});
+  for (int i = 0; i < 20; ++i) r.step();
+  mw::ComponentHealth h;
+  h.instance = "arm";
+  h.kind = "arm";
+  h.state = "fault";
+  h.last_error = "FRI quality BAD";
+  r.in.offer_health(0, h);
+  r.step();  // the state is still fresh: the fault alone stops it
+  ASSERT_TRUE(r.out.status_due);
+  EXPECT_EQ(r.out.status.state, "stale");
+  EXPECT_EQ(r.out.status.reason, "'arm' reports a fault (FRI quality BAD): all commands zero");
+  for (double v : r.out.commands[0].msg.qdot) EXPECT_EQ(v, 0.0);
+  h.last_error = "FRI power off";  // a new reason is shown
+  r.in.offer_health(0, h);
+  r.step();
+  EXPECT_EQ(r.out.status.reason, "'arm' reports a fault (FRI power off): all commands zero");
+  h.state = "bogus";  // a malformed report changes nothing
+  r.in.offer_health(0, h);
+  EXPECT_TRUE(r.in.states[0].fault);
+  h.state = "active";
+  h.last_error.clear();
+  r.in.offer_health(0, h);
+  EXPECT_FALSE(r.in.states[0].fault);
+  EXPECT_EQ(r.run(40), 0);
+  EXPECT_TRUE(r.logged("stale: 'arm' reports a fault (FRI quality BAD)"));
+  EXPECT_TRUE(r.logged("states fresh again"));
+}
+
 TEST(Planner, TwoWritersOfOneStateTopicStopTheRobot) {
   Rig r(write_setup(kOneArm, setpoint_task()), {Arm("arm", kQ0)});
   r.step();

@@ -2,6 +2,7 @@
 #include "duet/rt/health_reporter.hpp"
 
 #include "duet/rt/clock.hpp"
+#include "duet/rt/log.hpp"
 
 namespace duet::rt {
 
@@ -15,7 +16,12 @@ HealthReporter::HealthReporter(mw::Participant& p, const std::string& topic, std
 
 void HealthReporter::maybe_publish(std::int64_t now, const PeriodicLoop& loop, std::uint64_t accepted,
                                    std::uint64_t rejected, const std::string& state, const std::string& last_error) {
-  if (last_ != 0 && now - last_ < 500000000) return;
+  if (!due(now)) return;
+  publish(now, loop, accepted, rejected, state, last_error);
+}
+
+void HealthReporter::publish(std::int64_t now, const PeriodicLoop& loop, std::uint64_t accepted, std::uint64_t rejected,
+                             const std::string& state, const std::string& last_error) {
   last_ = now;
   const LoopStats s = loop.stats();
   msg_.header.stamp_ns = wall_ns();
@@ -31,6 +37,17 @@ void HealthReporter::maybe_publish(std::int64_t now, const PeriodicLoop& loop, s
   msg_.commands_rejected = rejected;
   msg_.last_error = last_error;
   pub_.publish(msg_);
+}
+
+void HealthReporter::report_driver(std::int64_t now, const PeriodicLoop& loop, const DriverHealth& d, bool changed,
+                                   std::uint64_t accepted, std::uint64_t rejected, const std::string& last_rejection,
+                                   const std::string& me) {
+  if (!changed && !due(now)) return;
+  publish(now, loop, accepted, rejected, d.state(), d.status().is_ok() ? last_rejection : std::string(d.status().reason));
+  if (!changed) return;
+  if (d.in_fault()) log_error(me, std::string("fault: ") + d.status().reason + " — at rest, commands refused");
+  else if (d.status().is_ok()) log_info(me, "driver ok: active");
+  else log_warn(me, std::string("degraded: ") + d.status().reason);
 }
 
 }  // namespace duet::rt

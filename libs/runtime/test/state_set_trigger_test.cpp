@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
 namespace duet::rt {
 namespace {
 
@@ -30,6 +32,47 @@ TEST(StateSetTrigger, AStragglerWaitsAQuarterPeriodAndASilentSetFallsBackToTheTi
   EXPECT_EQ(t.deadline(), 900000 + kP / 4);  // one of two: a quarter period for the other
   t.started(t.deadline());
   EXPECT_EQ(t.deadline(), 1150000 + kP * 3 / 2);  // nothing new: the timer fallback, 1.5 periods
+}
+
+}  // namespace
+}  // namespace duet::rt
+
+#include "duet/rt/driver_status.hpp"
+
+namespace duet::rt {
+namespace {
+
+TEST(DriverHealth, AFaultIsATransitionRetriedOnceASecondUntilActivationSucceeds) {
+  DriverHealth h;
+  EXPECT_STREQ(h.state(), "active");
+  EXPECT_FALSE(h.report(DriverStatus::ok(), 0));  // ok → ok: no news
+  EXPECT_TRUE(h.report(DriverStatus::degraded("late by %d us", 300), 1000));
+  EXPECT_STREQ(h.state(), "degraded");
+  EXPECT_FALSE(h.report(DriverStatus::degraded("late by %d us", 400), 2000));  // a new reason, same level
+  EXPECT_STREQ(h.status().reason, "late by 400 us");
+  EXPECT_TRUE(h.report(DriverStatus::fault("power off"), 10 * kP));
+  EXPECT_TRUE(h.in_fault());
+  EXPECT_STREQ(h.state(), "fault");
+  EXPECT_EQ(h.faults(), 1u);
+  EXPECT_FALSE(h.retry_due(10 * kP + 999 * kP));  // the first attempt one second after the fault
+  EXPECT_TRUE(h.retry_due(10 * kP + 1000 * kP));
+  h.retried(1010 * kP);
+  EXPECT_FALSE(h.report(DriverStatus::fault("power off: activation refused"), 1010 * kP));  // still in fault
+  EXPECT_FALSE(h.retry_due(1010 * kP + 999 * kP));
+  EXPECT_TRUE(h.retry_due(2010 * kP));
+  h.retried(2010 * kP);
+  EXPECT_TRUE(h.report(DriverStatus::ok(), 2010 * kP));
+  EXPECT_STREQ(h.state(), "active");
+  EXPECT_TRUE(h.report(DriverStatus::fault("again"), 3000 * kP));
+  EXPECT_EQ(h.faults(), 2u);
+}
+
+TEST(DriverStatus, TheWorseOfTwoWinsAndReasonsAreBounded) {
+  const DriverStatus a = DriverStatus::degraded("a"), f = DriverStatus::fault("%s", std::string(500, 'x').c_str());
+  EXPECT_TRUE(a.worst(f).is_fault());
+  EXPECT_TRUE(f.worst(a).is_fault());
+  EXPECT_EQ(std::string(f.reason).size(), sizeof(f.reason) - 1);  // cut, terminated
+  EXPECT_TRUE(DriverStatus::ok().worst(DriverStatus::ok()).is_ok());
 }
 
 }  // namespace

@@ -8,7 +8,7 @@
 
 namespace duet::components {
 
-SimArmDriver::SimArmDriver(const config::SimArmSettings& s) : s_(s), rng_(s.seed()) {
+SimArmDriver::SimArmDriver(const config::SimArmSettings& s) : s_(s), fault_(s.fault_at_s(), s.fault_for_s()), rng_(s.seed()) {
   DUET_THROW_UNLESS(ConfigError, s.latency_s() >= 0 && s.latency_s() <= 1.0, "sim.latency_s: ", s.latency_s(),
                     ", expected 0..1 s");
   // Bounded: a huge noise (1e308) turns joint angles into inf/NaN downstream.
@@ -16,6 +16,16 @@ SimArmDriver::SimArmDriver(const config::SimArmSettings& s) : s_(s), rng_(s.seed
                     ", expected 0..0.1 rad");
   DUET_THROW_UNLESS(ConfigError, s.drop_probability() >= 0 && s.drop_probability() <= 1, "sim.drop_probability: ",
                     s.drop_probability(), ", expected 0..1");
+}
+
+rt::DriverStatus SimArmDriver::activate(std::int64_t now) noexcept {
+  fault_.activated(now);
+  if (fault_.active(now)) return rt::DriverStatus::fault("simulated fault (sim.fault_at_s %g s, for %g s): activation refused",
+                                                   s_.fault_at_s(), s_.fault_for_s());
+  integrate_to(now);
+  qdot_.setZero();  // from the measured position, at rest
+  head_ = tail_;
+  return rt::DriverStatus::ok();
 }
 
 void SimArmDriver::configure(const kin::SerialChain& chain, const VectorXq& q0) {
@@ -47,23 +57,27 @@ void SimArmDriver::integrate_to(std::int64_t now) noexcept {
   }
 }
 
-void SimArmDriver::write(std::int64_t now, const VectorXq& qdot) noexcept {
+rt::DriverStatus SimArmDriver::write(std::int64_t now, const VectorXq& qdot) noexcept {
   integrate_to(now);
-  if (s_.drop_probability() > 0 && uniform_(rng_) < s_.drop_probability()) return;  // lost on the way
+  if (fault_.active(now)) return rt::DriverStatus::fault("simulated fault (sim.fault_at_s %g s)", s_.fault_at_s());
+  if (s_.drop_probability() > 0 && uniform_(rng_) < s_.drop_probability()) return rt::DriverStatus::ok();  // lost on the way
   const std::size_t next = (tail_ + 1) % kQueue;
   if (next == head_) head_ = (head_ + 1) % kQueue;  // full: drop the oldest
   queue_[tail_].apply_at = now + static_cast<std::int64_t>(s_.latency_s() * 1e9);
   queue_[tail_].qdot = qdot;
   tail_ = next;
   integrate_to(now);
+  return rt::DriverStatus::ok();
 }
 
-void SimArmDriver::read(std::int64_t now, VectorXq& q, VectorXq& qdot) noexcept {
+rt::DriverStatus SimArmDriver::read(std::int64_t now, VectorXq& q, VectorXq& qdot) noexcept {
   integrate_to(now);
   q = q_;
   if (s_.noise_std() > 0)
     for (Eigen::Index i = 0; i < q.size(); ++i) q[i] += s_.noise_std() * noise_(rng_);
   qdot = qdot_;
+  if (fault_.active(now)) return rt::DriverStatus::fault("simulated fault (sim.fault_at_s %g s)", s_.fault_at_s());
+  return rt::DriverStatus::ok();
 }
 
 void SimArmDriver::deactivate() noexcept {

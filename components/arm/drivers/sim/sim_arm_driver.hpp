@@ -6,6 +6,7 @@
 #include <random>
 
 #include "../arm_driver.hpp"
+#include "duet/rt/sim_fault.hpp"
 
 namespace duet::components {
 
@@ -13,12 +14,14 @@ class SimArmDriver final : public ArmDriver {
  public:
   explicit SimArmDriver(const config::SimArmSettings& s);
   void configure(const kin::SerialChain& chain, const VectorXq& q0) override;
-  void read(std::int64_t now_ns, VectorXq& q, VectorXq& qdot) noexcept override;
-  void write(std::int64_t now_ns, const VectorXq& qdot) noexcept override;
+  rt::DriverStatus activate(std::int64_t now_ns) noexcept override;
+  rt::DriverStatus read(std::int64_t now_ns, VectorXq& q, VectorXq& qdot) noexcept override;
+  rt::DriverStatus write(std::int64_t now_ns, const VectorXq& qdot) noexcept override;
   void deactivate() noexcept override;
 
  private:
   void integrate_to(std::int64_t now_ns) noexcept;
+  rt::SimFault fault_;
   config::SimArmSettings s_;
   VectorXq q_, qdot_, lower_, upper_, vmax_;
   std::int64_t t_{0};

@@ -9,7 +9,7 @@ namespace duet::components {
 
 SimBaseDriver::SimBaseDriver(const config::SimBaseSettings& s, const Vector3d& pose0, const kin::DifferentialDriveBase* diff,
                              VectorXq limits)
-    : s_(s), pose_(pose0), diff_(diff), limits_(std::move(limits)), rng_(s.seed()) {
+    : s_(s), fault_(s.fault_at_s(), s.fault_for_s()), pose_(pose0), diff_(diff), limits_(std::move(limits)), rng_(s.seed()) {
   DUET_THROW_UNLESS(ConfigError, s.latency_s() >= 0 && s.latency_s() <= 1.0, "sim.latency_s: ", s.latency_s(), ", expected 0..1 s");
   // Bounded: a huge noise (1e308) turns the pose into inf/NaN downstream.
   DUET_THROW_UNLESS(ConfigError, s.noise_std() >= 0 && s.noise_std() <= 0.1, "sim.noise_std: ", s.noise_std(),
@@ -55,20 +55,38 @@ void SimBaseDriver::integrate_to(std::int64_t now) noexcept {
   }
 }
 
-void SimBaseDriver::write(std::int64_t now, const VectorXq& inputs) noexcept {
+rt::DriverStatus SimBaseDriver::activate(std::int64_t now) noexcept {
+  fault_.activated(now);
+  if (fault_.active(now))
+    return rt::DriverStatus::fault("simulated fault (sim.fault_at_s %g s, for %g s): activation refused", fault_.at_s(), fault_.for_s());
+  deactivate(now);  // from the measured pose, at rest
+  return rt::DriverStatus::ok();
+}
+
+void SimBaseDriver::deactivate(std::int64_t now) noexcept {
   integrate_to(now);
-  if (s_.drop_probability() > 0 && uniform_(rng_) < s_.drop_probability()) return;
+  u_.setZero();
+  pending_at_ = -1;
+}
+
+rt::DriverStatus SimBaseDriver::write(std::int64_t now, const VectorXq& inputs) noexcept {
+  integrate_to(now);
+  if (fault_.active(now)) return rt::DriverStatus::fault("simulated fault (sim.fault_at_s %g s)", fault_.at_s());
+  if (s_.drop_probability() > 0 && uniform_(rng_) < s_.drop_probability()) return rt::DriverStatus::ok();
   pending_ = inputs;
   pending_at_ = now + static_cast<std::int64_t>(s_.latency_s() * 1e9);
   integrate_to(now);
+  return rt::DriverStatus::ok();
 }
 
-void SimBaseDriver::read(std::int64_t now, Vector3d& pose, VectorXq& inputs) noexcept {
+rt::DriverStatus SimBaseDriver::read(std::int64_t now, Vector3d& pose, VectorXq& inputs) noexcept {
   integrate_to(now);
   pose = pose_;
   if (s_.noise_std() > 0)
     for (int i = 0; i < 3; ++i) pose[i] += s_.noise_std() * noise_(rng_);
   inputs = u_;
+  if (fault_.active(now)) return rt::DriverStatus::fault("simulated fault (sim.fault_at_s %g s)", fault_.at_s());
+  return rt::DriverStatus::ok();
 }
 
 }  // namespace duet::components

@@ -3,6 +3,7 @@
 #include <random>
 
 #include "../../base_core.hpp"
+#include "duet/rt/sim_fault.hpp"
 
 namespace duet::components {
 
@@ -12,12 +13,15 @@ class SimBaseDriver final : public BaseDriver {
  public:
   SimBaseDriver(const config::SimBaseSettings& s, const Vector3d& pose0, const kin::DifferentialDriveBase* diff,
                 VectorXq limits);
-  void read(std::int64_t now_ns, Vector3d& pose, VectorXq& inputs) noexcept override;
-  void write(std::int64_t now_ns, const VectorXq& inputs) noexcept override;
+  rt::DriverStatus activate(std::int64_t now_ns) noexcept override;
+  rt::DriverStatus read(std::int64_t now_ns, Vector3d& pose, VectorXq& inputs) noexcept override;
+  rt::DriverStatus write(std::int64_t now_ns, const VectorXq& inputs) noexcept override;
+  void deactivate(std::int64_t now_ns) noexcept override;
 
  private:
   void integrate_to(std::int64_t now) noexcept;
   config::SimBaseSettings s_;
+  rt::SimFault fault_;
   Vector3d pose_;
   const kin::DifferentialDriveBase* diff_;  // null: holonomic
   VectorXq limits_, u_, pending_;

@@ -53,7 +53,7 @@ SampleProblem check_sample(const BaseOdometry& o);
 /// state one of running|done|failed|stale, at most kMaxStatusErrors errors of at most 8 numbers each, all finite
 /// (a NaN error never reads as success) and non-negative norms.
 SampleProblem check_sample(const TaskStatus& s);
-/// state one of configured|active|stopped|error|fault, rates and periods finite and non-negative.
+/// state one of configured|active|degraded|stopped|error|fault, rates and periods finite and non-negative.
 SampleProblem check_sample(const ComponentHealth& h);
 
 }  // namespace duet::mw

@@ -22,6 +22,10 @@ struct StateInput {
   mw::SampleProblem problem;    ///< of the newest sample when it was rejected (then `have` is false)
   std::uint64_t rejected{0};
   int live_writers{1};  ///< publishers of the state topic, when the transport knows (> 1: two instances)
+  /// The subsystem's own health says `fault` (its driver cannot be trusted or commanded): treated like a stale
+  /// state, with this reason. Set from its ComponentHealth (offer_health).
+  bool fault{false};
+  std::string fault_reason;
 };
 
 /// The newest and the previous accepted sample of a frame source (the person's hand...): the reference and its
@@ -44,6 +48,9 @@ struct Inputs {
   /// state of subsystem `i`; a bad one is counted and makes the subsystem stale until a good one arrives.
   /// `sample` is left holding the buffers of the previous state (swap: no allocation).
   void offer_state(std::size_t i, mw::KinematicState& sample, const std::string& subsystem, std::int64_t received_ns);
+  /// The subsystem's ComponentHealth: a valid one (mw::check_sample) sets `fault` from its state; the reason is
+  /// copied only when it changes.
+  void offer_health(std::size_t i, const mw::ComponentHealth& h);
   /// The same for frame source `i`; the previous good sample is kept for the feed-forward estimate.
   void offer_frame(std::size_t i, mw::HumanState& sample, std::int64_t received_ns);
 };

@@ -90,7 +90,7 @@ class Planner {
   };
   // Why the commands are zero this step: the status reason is rebuilt only when this changes (no allocation in a
   // long stale spell).
-  enum class Cause { kNone, kRejectedState, kRejectedFrame, kDuplicate, kStaleState, kStaleFrame, kMissingPart, kNotFinite };
+  enum class Cause { kNone, kRejectedState, kRejectedFrame, kDuplicate, kFault, kStaleState, kStaleFrame, kMissingPart, kNotFinite };
   void zero_commands(std::int64_t stamp_ns, Outputs& out);  // within a step: replaces this step's commands
   void publish_status(const char* state, const std::string& reason, std::int64_t stamp_ns, Outputs& out, const char* detail = "");
   void hold_stale(Cause cause, int which, const Inputs& in, Outputs& out);

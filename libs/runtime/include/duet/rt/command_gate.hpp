@@ -31,6 +31,8 @@ class CommandGate {
   /// The velocity to execute at `now_ns`: the active command until its validity deadline or the timeout after
   /// its arrival (whichever is first), zero otherwise. Allocation-free.
   const VectorXq& output(std::int64_t now_ns);
+  /// Drops the active command (a driver fault: nothing from before it is executed after it). The owner stays.
+  void reset() { active_until_ = 0; }
 
   std::uint64_t accepted() const { return accepted_; }
   std::uint64_t rejected() const { return rejected_; }
