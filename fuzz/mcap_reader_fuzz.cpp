@@ -5,12 +5,27 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "duet/bag/mcap_reader.hpp"
 
+namespace {
+// The reader takes a path: each input goes through one file in /dev/shm, removed when the fuzzer exits (it used to
+// stay behind, one per run).
+const std::string& scratch_path() {
+  static const std::string path = [] {
+    std::string p = "/dev/shm/duet_fuzz_mcap_" + std::to_string(getpid()) + ".mcap";
+    static std::string at_exit_copy = p;
+    std::atexit([] { std::remove(at_exit_copy.c_str()); });
+    return p;
+  }();
+  return path;
+}
+}  // namespace
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const std::string path = "/dev/shm/duet_fuzz_mcap_" + std::to_string(getpid()) + ".mcap";
+  const std::string& path = scratch_path();
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (f == nullptr) return 0;
   std::fwrite(data, 1, size, f);

@@ -342,11 +342,23 @@ TEST(RecordDeployment, EveryComponentAtFullRateIsRecordedWithoutLoss) {
 // numbered per published sample (class 10), has no gap. Domain 86.
 TEST(RecordDoesNotDisturb, BothVendorsRecordersRecordAMixedDeploymentWhileItsTaskCompletes) {
   const std::string dir = temp_dir("no_disturb");
+  // kuka_setpoint with a 5 s hold after the set-point: a Fast DDS participant that missed the initial
+  // announcements of another is found at the next periodic one (3 s in Fast DDS 2.9) — the plain task (~2.5 s) could
+  // end before the Fast DDS recorder ever saw the planner (1 clean-clone CI run in 3).
+  std::ifstream task_in(source_path("config/tasks/kuka_setpoint.yaml"));
+  const std::string task((std::istreambuf_iterator<char>(task_in)), std::istreambuf_iterator<char>());
+  std::ofstream(dir + "/task.yaml") << task << "  - name: hold\n    levels:\n      - primitives:\n"
+                                    << "          - {variable: arm, hold: true, gain: 3.0}\n    duration_s: 5\n";
+  std::ofstream(dir + "/planner.yaml") << "robot_name: kuka\nsubsystems:\n  - {instance: arm}\nrate_hz: 500\ntask: task.yaml\n";
+  std::ofstream(dir + "/deployment.yaml")
+      << "name: kuka_setpoint_hold\ndds: {domain: 86, backend: cyclonedds}\nhosts:\n  - name: robot\n    components:\n"
+      << "      - {kind: arm, config: " << source_path("config/components/kuka_arm.yaml") << "}\n"
+      << "      - {kind: planner, config: " << dir << "/planner.yaml, backend: fastdds, after: [arm], restart: \"no\"}\n";
   ChildProcess cyc(record_cmd("cyclonedds", 86, dir + "/cyclone.mcap", {}, false));
   ChildProcess fast(record_cmd("fastdds", 86, dir + "/fast.mcap", {}, false));
   ASSERT_TRUE(cyc.wait_for_output("record: 0.5 s", 30)) << cyc.output();  // both are on the domain, discovering
   ASSERT_TRUE(fast.wait_for_output("record: 0.5 s", 30)) << fast.output();
-  const auto launch = run_process({binary_path("tools/duet/duet"), "launch", source_path("deployments/kuka_setpoint.yaml"),
+  const auto launch = run_process({binary_path("tools/duet/duet"), "launch", dir + "/deployment.yaml",
                                    "--all-hosts", "--until-task-done", "--domain", "86"},
                                   "", 120);
   EXPECT_EQ(launch.exit_code, 0) << launch.out << launch.err;
