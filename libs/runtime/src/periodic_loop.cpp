@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "duet/rt/periodic_loop.hpp"
 
+#include <execinfo.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -95,6 +97,18 @@ std::atomic<bool> g_stop{false};
 std::atomic<bool>& install_stop_signals() {
   std::signal(SIGINT, [](int) { g_stop = true; });
   std::signal(SIGTERM, [](int) { g_stop = true; });
+  // A crash says where (a component killed by a signal in CI otherwise leaves nothing to read): the backtrace goes
+  // to stderr, which `duet launch` prefixes and keeps, then the default action ends the process as before.
+  for (const int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT})
+    std::signal(sig, [](int s) {
+      void* frames[64];
+      const int n = backtrace(frames, 64);
+      const char msg[] = "duet: fatal signal, backtrace:\n";
+      [[maybe_unused]] const auto w = write(2, msg, sizeof msg - 1);
+      backtrace_symbols_fd(frames, n, 2);
+      std::signal(s, SIG_DFL);
+      std::raise(s);
+    });
   return g_stop;
 }
 

@@ -21,8 +21,8 @@ class SimArmDriver final : public ArmDriver {
 
  private:
   void integrate_to(std::int64_t now_ns) noexcept;
-  rt::SimFault fault_;
   config::SimArmSettings s_;
+  rt::SimFault fault_;
   VectorXq q_, qdot_, lower_, upper_, vmax_;
   std::int64_t t_{0};
   // Commands in flight (latency knob): a fixed ring, no allocation.

@@ -265,10 +265,14 @@ class CycloneReader final : public detail::ReaderImpl {
     return s;
   }
   void set_on_data(std::function<void()> cb) override {
-    on_data_ = std::move(cb);
+    {
+      std::lock_guard<std::mutex> lock(cb_mutex_);  // a second call replaces the callback while it may run
+      on_data_ = std::move(cb);
+    }
     dds_listener_t* l = dds_create_listener(this);
     dds_lset_data_available(l, [](dds_entity_t, void* self) {
       auto* r = static_cast<CycloneReader*>(self);
+      std::lock_guard<std::mutex> lock(r->cb_mutex_);
       if (r->on_data_) r->on_data_();
     });
     dds_set_listener(reader_, l);
@@ -279,7 +283,7 @@ class CycloneReader final : public detail::ReaderImpl {
   TypeOps ops_;
   std::vector<unsigned char> sample_;  // reused C sample: Cyclone keeps its buffers when large enough
   bool serialized_;
-  std::mutex mutex_, status_mutex_;
+  std::mutex mutex_, status_mutex_, cb_mutex_;
   std::uint64_t liveliness_lost_{0};
   std::function<void()> on_data_;
   dds_entity_t topic_{0}, reader_{0}, condition_{0}, waitset_{0};

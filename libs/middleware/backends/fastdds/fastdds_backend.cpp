@@ -252,10 +252,17 @@ class FastReader final : public detail::ReaderImpl, public fdds::DataReaderListe
     apply(q, rq);
     rq.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
     rq.data_sharing().off();
-    reader_ = subscriber_->create_datareader(topic, rq);
+    // The listener is given at creation, never set on a live reader: Fast DDS may deliver on its threads from the
+    // first match on, and on_data_ (below) is read under cb_mutex_ — a planner crashed (SIGSEGV at start-up, once
+    // in a CI run) when the listener was installed on a reader already receiving 4 kHz of states.
+    reader_ = subscriber_->create_datareader(topic, rq, this, fdds::StatusMask::data_available());
     if (!reader_) throw MiddlewareError("fastdds: create_datareader(" + topic->get_name() + ") failed");
   }
   ~FastReader() override {
+    {
+      std::lock_guard<std::mutex> lock(cb_mutex_);
+      on_data_ = nullptr;
+    }
     reader_->set_listener(nullptr);
     subscriber_->delete_datareader(reader_);
     participant_->delete_subscriber(subscriber_);
@@ -295,16 +302,17 @@ class FastReader final : public detail::ReaderImpl, public fdds::DataReaderListe
     return s;
   }
   void set_on_data(std::function<void()> cb) override {
+    std::lock_guard<std::mutex> lock(cb_mutex_);
     on_data_ = std::move(cb);
-    reader_->set_listener(this, fdds::StatusMask::data_available());
   }
   void on_data_available(fdds::DataReader*) override {
+    std::lock_guard<std::mutex> lock(cb_mutex_);  // (callbacks are short: a wake-up, or taking into a queue)
     if (on_data_) on_data_();
   }
 
  private:
   std::unique_ptr<SampleSlot> slot_;
-  std::mutex mutex_, status_mutex_;
+  std::mutex mutex_, status_mutex_, cb_mutex_;
   std::uint64_t liveliness_lost_{0};
   std::function<void()> on_data_;
   fdds::DomainParticipant* participant_{nullptr};
