@@ -79,18 +79,8 @@ void ArmCore::offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, st
 
 const mw::KinematicState* ArmCore::step(std::int64_t now, std::int64_t stamp_ns) {
   const int n = chain_.dof();
-  health_changed_ = false;
-  if (health_.in_fault()) {
-    if (!health_.retry_due(now)) return nullptr;
-    health_.retried(now);
-    const rt::DriverStatus a = driver_->activate(now);
-    if (a.is_fault()) {
-      health_.report(a, now);  // still in fault, with the activation's reason
-      return nullptr;
-    }
-    health_changed_ = health_.report(a, now);
-    gate_.reset();  // nothing from before the fault is executed after it
-  }
+  if (!health_.ready(now, [&] { return driver_->activate(now); }, health_changed_)) return nullptr;
+  if (health_changed_) gate_.reset();  // nothing from before the fault is executed after it
   const rt::DriverStatus w = driver_->write(now, gate_.output(stamp_ns));
   const rt::DriverStatus rd = driver_->read(now, q_, qdot_);
   const rt::DriverStatus st = w.worst(rd);

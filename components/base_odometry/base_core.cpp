@@ -77,18 +77,8 @@ void BaseCore::offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, s
 
 bool BaseCore::step(std::int64_t now, std::int64_t stamp_ns) {
   const int n = inputs();
-  health_changed_ = false;
-  if (health_.in_fault()) {
-    if (!health_.retry_due(now)) return false;
-    health_.retried(now);
-    const rt::DriverStatus a = driver_->activate(now);
-    if (a.is_fault()) {
-      health_.report(a, now);
-      return false;
-    }
-    health_changed_ = health_.report(a, now);
-    gate_->reset();
-  }
+  if (!health_.ready(now, [&] { return driver_->activate(now); }, health_changed_)) return false;
+  if (health_changed_) gate_->reset();  // nothing from before the fault is executed after it
   const rt::DriverStatus w = driver_->write(now, gate_->output(stamp_ns));
   Vector3d pose;
   const rt::DriverStatus rd = driver_->read(now, pose, u_);

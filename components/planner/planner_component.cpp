@@ -130,8 +130,6 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
     loop.end_cycle(rt::mono_ns());
   }
   planner.zero(rt::wall_ns(), out);
-  out.status_due = false;
-  out.log_count = 0;
   emit(out, links, status_pub, me);
   return planner.verdict() < 0 ? 0 : planner.verdict();
 }

@@ -129,6 +129,8 @@ void Planner::log(Outputs& out, LogLevel level, const std::string& text) const {
 }
 
 void Planner::zero(std::int64_t stamp_ns, Outputs& out) {
+  out.status_due = false;
+  out.log_count = 0;
   for (CommandOutput& c : out.commands) c.send = false;  // outside a step: nothing of this step to replace
   zero_commands(stamp_ns, out);
 }
@@ -175,8 +177,6 @@ void Planner::publish_status(const char* state, const std::string& reason, std::
 }
 
 void Planner::fail(const std::string& reason, std::int64_t stamp_ns, Outputs& out) {
-  out.status_due = false;
-  out.log_count = 0;
   zero(stamp_ns, out);
   publish_status("failed", reason, stamp_ns, out);
   verdict_ = 1;

@@ -37,7 +37,8 @@ class Planner {
 
   /// One cycle. Does nothing once the task has ended (outputs.verdict >= 0).
   void step(const Inputs& in, Outputs& out);
-  /// Zero velocity to every subsystem whose size is known (the safe stop), e.g. when the process stops.
+  /// Zero velocity to every subsystem whose size is known (the safe stop), e.g. when the process stops; `out` then
+  /// holds only those commands (no status, no log line).
   void zero(std::int64_t stamp_ns, Outputs& out);
   /// Ends the task as failed for a reason found outside (another commander on the command topics): zero commands
   /// and a "failed" status with `reason`.
@@ -52,8 +53,11 @@ class Planner {
   /// A command is valid for this long after its step (the subsystem stops when it expires).
   static constexpr std::int64_t kCommandValidityNs = 50000000;
 
-  // Parsed once (the loop must not parse configuration at 1 kHz); public for the unit tests' readability only.
+  /// The part of a tracked person a `from` reference follows.
   enum class Part { kHand, kWrist, kElbow };
+
+ private:
+  // Parsed once (the loop must not parse configuration at 1 kHz).
   struct PrimitivePlan {
     ctrl::PrimitiveKind kind{ctrl::PrimitiveKind::kDualPosition};
     int variable{-1};  ///< slot index, or kRelative / kAbsolute
@@ -77,7 +81,6 @@ class Planner {
   };
   static constexpr int kRelative = -1, kAbsolute = -2;
 
- private:
   struct Slot {
     int parent{-1};
     dq::DualQuaternion mount{dq::DualQuaternion::identity()};

@@ -41,6 +41,19 @@ class DriverHealth {
   bool retry_due(std::int64_t now) const { return in_fault() && now - fault_since_ >= next_retry_; }
   /// Records an activate attempt at `now` (its result goes to report()).
   void retried(std::int64_t now) { next_retry_ = now - fault_since_ + kRetryNs; }
+  /// The start of a component's cycle: true when it may run. Out of fault, at once; in fault, only when a
+  /// re-activation is due and `activate()` (returning the driver's DriverStatus) succeeds — then `recovered` is set
+  /// (a transition to report, and the component drops what it held from before the fault).
+  template <typename Activate>
+  bool ready(std::int64_t now, Activate&& activate, bool& recovered) {
+    recovered = false;
+    if (!in_fault()) return true;
+    if (!retry_due(now)) return false;
+    retried(now);
+    const DriverStatus a = activate();
+    recovered = report(a, now) && !a.is_fault();  // a refused activation stays in fault, with its reason
+    return !a.is_fault();
+  }
   /// "active" | "degraded" | "fault" — the ComponentHealth state.
   const char* state() const { return status_.is_fault() ? "fault" : status_.is_ok() ? "active" : "degraded"; }
   const DriverStatus& status() const { return status_; }

@@ -37,8 +37,6 @@ class PeriodicLoop {
   /// For a cycle started by an event instead of the timer (Wakeup): records the wake-up at `wake` like
   /// wait_next() does, and makes the next deadline one period after it. Allocation-free.
   void mark_wake(std::int64_t wake);
-  /// The deadline of the next cycle (0 before the first).
-  std::int64_t next_deadline() const { return next_ == 0 ? 0 : next_ + period_ns_; }
   /// Records that the work of this cycle ended at `end_ns` (to count overruns).
   void end_cycle(std::int64_t end_ns);
   /// Statistics over the recent window (sorts a copy: call at a low rate, e.g. for the health topic).
