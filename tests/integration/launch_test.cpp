@@ -100,6 +100,36 @@ TEST(Launch, ARequiredComponentThatKeepsFailingStopsTheDeploymentWithTheReason) 
   EXPECT_NE(r.out.find("FAILED: arm_bad exited with status"), std::string::npos) << r.out;
 }
 
+// A flag's number is all of the word, finite and in range: `--duration nan` used to mean "no limit" (NaN fails every
+// comparison), `--max-restarts 1e300` overflowed an int. Nothing starts.
+TEST(Launch, BadNumbersInFlagsAreRejectedBeforeAnythingStarts) {
+  const std::string file = source_path("deployments/kuka_setpoint.yaml");
+  const struct {
+    std::vector<std::string> args;
+    std::string says;
+  } cases[] = {
+      {{"--duration", "nan"}, "--duration: expected a number, got 'nan'"},
+      {{"--duration", "inf"}, "--duration: expected a number, got 'inf'"},
+      {{"--duration", "-1"}, "--duration: -1, expected 0.."},
+      {{"--duration", "5s"}, "--duration: expected a number, got '5s'"},
+      {{"--max-restarts", "1e300"}, "--max-restarts: 1e300, expected 0..1000"},
+      {{"--max-restarts", "1.5"}, "--max-restarts: 1.5, expected a whole number"},
+      {{"--up-timeout", "0"}, "--up-timeout: 0, expected 0.001..3600"},
+      {{"--domain", "231"}, "--domain: 231, expected 0..230"},
+  };
+  for (const auto& c : cases) {
+    std::vector<std::string> argv = {duet(), "launch", file, "--all-hosts"};
+    argv.insert(argv.end(), c.args.begin(), c.args.end());
+    const auto r = run_process(argv, "", 30);
+    EXPECT_EQ(r.exit_code, 2) << c.says << '\n' << r.out << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
+    EXPECT_EQ(r.out.find("started"), std::string::npos) << r.out;
+  }
+  const auto status = run_process({duet(), "deploy", "status", file, "--wait", "nan"}, "", 30);
+  EXPECT_EQ(status.exit_code, 2) << status.err;
+  EXPECT_NE(status.err.find("--wait: expected a number, got 'nan'"), std::string::npos) << status.err;
+}
+
 TEST(Launch, BadDeploymentsAreRejectedBeforeAnythingStarts) {
   TempDir t("bad");
   const std::string c = source_path("config/components/assist/");
