@@ -108,14 +108,14 @@ TEST(Launch, BadNumbersInFlagsAreRejectedBeforeAnythingStarts) {
     std::vector<std::string> args;
     std::string says;
   } cases[] = {
-      {{"--duration", "nan"}, "--duration: expected a number, got 'nan'"},
-      {{"--duration", "inf"}, "--duration: expected a number, got 'inf'"},
+      {{"--duration", "nan"}, "--duration: expected a finite number, got 'nan'"},
+      {{"--duration", "inf"}, "--duration: expected a finite number, got 'inf'"},
       {{"--duration", "-1"}, "--duration: -1, expected 0.."},
-      {{"--duration", "5s"}, "--duration: expected a number, got '5s'"},
-      {{"--max-restarts", "1e300"}, "--max-restarts: 1e300, expected 0..1000"},
-      {{"--max-restarts", "1.5"}, "--max-restarts: 1.5, expected a whole number"},
+      {{"--duration", "5s"}, "--duration: expected a finite number, got '5s'"},
+      {{"--max-restarts", "1e300"}, "--max-restarts: 1e300, expected an integer 0..1000"},
+      {{"--max-restarts", "1.5"}, "--max-restarts: 1.5, expected an integer 0..1000"},
       {{"--up-timeout", "0"}, "--up-timeout: 0, expected 0.001..3600"},
-      {{"--domain", "231"}, "--domain: 231, expected 0..230"},
+      {{"--domain", "231"}, "--domain: 231, expected an integer 0..230"},
   };
   for (const auto& c : cases) {
     std::vector<std::string> argv = {duet(), "launch", file, "--all-hosts"};
@@ -127,7 +127,7 @@ TEST(Launch, BadNumbersInFlagsAreRejectedBeforeAnythingStarts) {
   }
   const auto status = run_process({duet(), "deploy", "status", file, "--wait", "nan"}, "", 30);
   EXPECT_EQ(status.exit_code, 2) << status.err;
-  EXPECT_NE(status.err.find("--wait: expected a number, got 'nan'"), std::string::npos) << status.err;
+  EXPECT_NE(status.err.find("--wait: expected a finite number, got 'nan'"), std::string::npos) << status.err;
 }
 
 TEST(Launch, BadDeploymentsAreRejectedBeforeAnythingStarts) {

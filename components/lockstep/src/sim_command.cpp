@@ -5,31 +5,11 @@
 #include <iterator>
 #include <ostream>
 
+#include "duet/cfg/number.hpp"
 #include "duet/error.hpp"
 #include "duet/lockstep/simulation.hpp"
 
 namespace duet::lockstep {
-namespace {
-
-double number(const std::string& flag, const std::string& v) {
-  std::size_t used = 0;
-  double x = 0;
-  try {
-    x = std::stod(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  DUET_THROW_UNLESS(ConfigError, used == v.size() && !v.empty() && std::isfinite(x), flag, ": expected a finite number, got '", v, "'");
-  return x;
-}
-
-int integer(const std::string& flag, const std::string& v, double lo, double hi) {
-  const double x = number(flag, v);
-  DUET_THROW_UNLESS(ConfigError, x == std::floor(x) && x >= lo && x <= hi, flag, ": ", v, ", expected an integer ", lo, "..", hi);
-  return static_cast<int>(x);
-}
-
-}  // namespace
 
 int sim_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   try {
@@ -50,12 +30,12 @@ int sim_command(const std::vector<std::string>& args, std::ostream& out, std::os
                           "--delay-ticks, --realtime, --domain, --backend)");
         DUET_THROW_UNLESS(ConfigError, i + 1 < args.size(), a, ": missing value");
         const std::string& v = args[++i];
-        if (a == "--duration") o.duration_s = number(a, v);
+        if (a == "--duration") o.duration_s = cfg::parse_number(a, v, -1e300, 1e300);  // (range: run_simulation says why)
         else if (a == "--out") o.out_dir = v;
         else if (a == "--record") o.record = v;
-        else if (a == "--seed") o.has_seed = true, o.seed = static_cast<std::uint32_t>(integer(a, v, 0, 2147483647));
-        else if (a == "--delay-ticks") o.delay_ticks = integer(a, v, 0, 1000);
-        else if (a == "--domain") domain = integer(a, v, 0, 230);
+        else if (a == "--seed") o.has_seed = true, o.seed = static_cast<std::uint32_t>(cfg::parse_integer(a, v, 0, 2147483647));
+        else if (a == "--delay-ticks") o.delay_ticks = cfg::parse_integer(a, v, 0, 1000);
+        else if (a == "--domain") domain = cfg::parse_integer(a, v, 0, 230);
         else backend = v;
       }
     }

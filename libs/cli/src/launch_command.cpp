@@ -8,6 +8,7 @@
 #include <ostream>
 #include <thread>
 
+#include "duet/cfg/number.hpp"
 #include "duet/cli/commands.hpp"
 #include "duet/error.hpp"
 #include "duet/launch/render.hpp"
@@ -19,25 +20,6 @@ namespace duet::cli {
 namespace {
 std::atomic<bool> g_stop{false};
 
-// A flag's number: all of the word, finite, within [lo, hi] — `--duration nan` used to mean "no limit" (NaN fails
-// every comparison) and `--max-restarts 1e300` overflowed the int it went into.
-double number(const std::string& flag, const std::string& v, double lo, double hi) {
-  std::size_t used = 0;
-  double x = 0;
-  try {
-    x = std::stod(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  DUET_THROW_UNLESS(ConfigError, !v.empty() && used == v.size() && std::isfinite(x), flag, ": expected a number, got '", v, "'");
-  DUET_THROW_UNLESS(ConfigError, x >= lo && x <= hi, flag, ": ", v, ", expected ", lo, "..", hi);
-  return x;
-}
-int integer(const std::string& flag, const std::string& v, int lo, int hi) {
-  const double x = number(flag, v, lo, hi);
-  DUET_THROW_UNLESS(ConfigError, x == std::floor(x), flag, ": ", v, ", expected a whole number");
-  return static_cast<int>(x);
-}
 }  // namespace
 
 int launch_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -59,11 +41,11 @@ int launch_command(const std::vector<std::string>& args, std::ostream& out, std:
       DUET_THROW_UNLESS(ConfigError, i + 1 < args.size(), a, ": missing value");
       const std::string& v = args[++i];
       if (a == "--host") o.host = v;
-      else if (a == "--duration") o.duration_s = number(a, v, 0, 365 * 86400.0);
+      else if (a == "--duration") o.duration_s = cfg::parse_number(a, v, 0, 365 * 86400.0);
       else if (a == "--bin-dir") o.bin_dir = v;
-      else if (a == "--max-restarts") o.max_restarts = integer(a, v, 0, 1000);
-      else if (a == "--up-timeout") o.up_timeout_s = number(a, v, 0.001, 3600);
-      else if (a == "--domain") domain = integer(a, v, 0, 230);
+      else if (a == "--max-restarts") o.max_restarts = cfg::parse_integer(a, v, 0, 1000);
+      else if (a == "--up-timeout") o.up_timeout_s = cfg::parse_number(a, v, 0.001, 3600);
+      else if (a == "--domain") domain = cfg::parse_integer(a, v, 0, 230);
       else if (a == "--backend") backend = v;
       else throw ConfigError("unknown option '" + a + "' (expected --host, --all-hosts, --until-task-done, --duration, --bin-dir, "
                              "--max-restarts, --up-timeout, --domain, --backend)");
@@ -105,7 +87,7 @@ int deploy_command(const std::vector<std::string>& args, std::ostream& out, std:
     // status: every component's health, read over DDS from any machine of the network.
     double wait_s = 3;
     for (std::size_t i = 2; i + 1 < args.size(); i += 2)
-      if (args[i] == "--wait") wait_s = number(args[i], args[i + 1], 0, 3600);
+      if (args[i] == "--wait") wait_s = cfg::parse_number(args[i], args[i + 1], 0, 3600);
     launch::ParticipantPool pool;
     std::vector<std::unique_ptr<mw::Subscriber<mw::ComponentHealth>>> subs;
     for (const auto& c : d.components)
