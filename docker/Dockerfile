@@ -27,7 +27,9 @@ RUN mkdir -p /out \
       && cmake --build /build -j"$(nproc)" && src=/build; \
     else src="$DUET_PREBUILT"; fi \
  && for b in tools/duet/duet components/arm/duet_arm components/base_odometry/duet_base_odometry \
-             components/human_perception/duet_human_perception components/planner/duet_planner; do \
+             components/human_perception/duet_human_perception components/planner/duet_planner \
+             components/emulators/duet_fri_emulator components/emulators/duet_kobuki_emulator \
+             components/emulators/duet_natnet_emulator; do \
       install -m 0755 "$src/$b" /out/; \
     done \
  && if command -v strip >/dev/null; then strip /out/*; fi

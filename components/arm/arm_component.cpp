@@ -37,6 +37,7 @@ void ArmComponent::run(const std::atomic<bool>& stop) {
   // Health at 2 Hz, and at once when the driver's level changes (a fault is on the health topic in the cycle
   // that finds it, with the driver's reason).
   const auto report = [&](std::int64_t at) {
+    if (core_.health_changed() || health.due(at)) health.set_device_rejected(core_.device_rejected());
     health.report_driver(at, loop, core_.driver_health(), core_.health_changed(), gate.accepted(), core_.rejected(),
                          gate.last_rejection(), me);
   };

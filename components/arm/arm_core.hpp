@@ -36,6 +36,8 @@ class ArmCore {
   std::uint64_t rejected() const { return gate_.rejected() + refused_in_fault_; }
   /// Brings the subsystem to rest.
   void deactivate(std::int64_t now);
+  std::uint64_t device_rejected() const { return driver_->device_rejected(); }
+  ArmDriver& driver() { return *driver_; }
 
   const config::ArmComponentConfig& config() const { return cfg_; }
   const kin::SerialChain& chain() const { return chain_; }

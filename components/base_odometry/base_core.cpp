@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "drivers/kobuki/kobuki_base_driver.hpp"
 #include "drivers/sim/sim_base_driver.hpp"
 #include "duet/cfg/yaml_proto.hpp"
 #include "duet/error.hpp"
@@ -32,8 +33,15 @@ config::BaseComponentConfig load_base_config(const std::string& path) {
     DUET_THROW_UNLESS(ConfigError, c.input_limits(i) > 0, path, ": input_limits[", i, "]: ", c.input_limits(i), ", expected > 0");
   c.set_rate_hz(rt::resolve_rate_hz(c.has_rate_hz(), c.rate_hz(), 1000, path));
   if (c.command_timeout_s() == 0) c.set_command_timeout_s(0.05);
-  DUET_THROW_UNLESS(ConfigError, c.driver().empty() || c.driver() == "sim", path, ": driver: unknown driver '", c.driver(),
-                    "' (known: sim)");
+  DUET_THROW_UNLESS(ConfigError, c.driver().empty() || c.driver() == "sim" || c.driver() == "kobuki", path,
+                    ": driver: unknown driver '", c.driver(), "' (known: sim, kobuki)");
+  if (c.driver() == "kobuki") {
+    // The driver speaks in the Kobuki's own constants; a component file that says otherwise is a mistake.
+    DUET_THROW_UNLESS(ConfigError, c.kind() == "differential", path, ": kind: '", c.kind(), "', a Kobuki is differential");
+    DUET_THROW_UNLESS(ConfigError, std::abs(c.wheel_radius() - 0.035) < 1e-9 && std::abs(c.half_track() - 0.115) < 1e-9,
+                      path, ": wheel_radius ", c.wheel_radius(), " / half_track ", c.half_track(),
+                      ": the Kobuki's are 0.035 m and 0.115 m (wheelbase 0.23 m)");
+  }
   return c;
 }
 
@@ -45,8 +53,11 @@ BaseCore::BaseCore(const config::BaseComponentConfig& c, const std::string& orig
   Vector3d pose0 = Vector3d::Zero();
   for (int i = 0; i < c.initial_pose_size(); ++i) pose0[i] = c.initial_pose(i);
   try {
-    driver_ = std::make_unique<SimBaseDriver>(c.sim(), pose0,
-                                              holonomic_ ? nullptr : &std::get<kin::DifferentialDriveBase>(model_), limits_);
+    if (c.driver() == "kobuki")
+      driver_ = std::make_unique<KobukiBaseDriver>(c.kobuki(), pose0, origin);
+    else
+      driver_ = std::make_unique<SimBaseDriver>(c.sim(), pose0,
+                                                holonomic_ ? nullptr : &std::get<kin::DifferentialDriveBase>(model_), limits_);
   } catch (const ConfigError& e) {
     throw ConfigError(origin + ": " + e.what());
   }

@@ -26,6 +26,8 @@ class BaseDriver {
   virtual rt::DriverStatus write(std::int64_t now_ns, const VectorXq& inputs) noexcept = 0;
   /// Brings the base to rest.
   virtual void deactivate(std::int64_t now_ns) noexcept = 0;
+  /// Frames refused from the device so far (bad checksum, bad sub-payload): on the health topic.
+  virtual std::uint64_t device_rejected() const noexcept { return 0; }
 };
 
 /// Loads and validates a base component file. Throws ConfigError naming the file and field.
@@ -44,6 +46,8 @@ class BaseCore {
   const rt::DriverHealth& driver_health() const { return health_; }
   std::uint64_t rejected() const { return gate_->rejected() + refused_in_fault_; }
   void deactivate(std::int64_t now);
+  std::uint64_t device_rejected() const { return driver_->device_rejected(); }
+  BaseDriver& driver() { return *driver_; }
   int inputs() const { return holonomic_ ? 3 : 2; }
   const config::BaseComponentConfig& config() const { return cfg_; }
   rt::CommandGate& gate() { return *gate_; }

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
-add_library(duet_human_component STATIC human_core.cpp drivers/human_drivers.cpp)
+add_library(duet_human_component STATIC human_core.cpp drivers/human_drivers.cpp drivers/natnet_human_driver.cpp)
 target_include_directories(duet_human_component PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(duet_human_component PUBLIC duet::rt duet::kinematics duet::config duet::proto)
+target_link_libraries(duet_human_component PUBLIC duet::rt duet::kinematics duet::config duet::proto duet::devices)
 duet_target_defaults(duet_human_component)
 add_executable(duet_human_perception human_component.cpp)
 target_link_libraries(duet_human_perception PRIVATE duet_human_component)

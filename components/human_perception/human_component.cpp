@@ -46,7 +46,9 @@ int run_human(const std::string& path) {
       if (!warning.empty()) rt::log_warn(c.instance(), warning);
     }
     if (core.step(t, now)) pub.publish(core.state());
-    health.maybe_publish(wake, loop, core.accepted(), core.rejected(), "active", core.last_error());
+    if (core.health_changed() || health.due(wake)) health.set_device_rejected(core.device_rejected());
+    health.report_driver(wake, loop, core.driver_health(), core.health_changed(), core.accepted(), core.rejected(),
+                         core.last_error(), c.instance());
     loop.end_cycle(rt::mono_ns());
   }
   return 0;

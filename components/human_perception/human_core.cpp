@@ -55,7 +55,9 @@ std::string HumanCore::offer_fes(const mw::FesCommand& c, std::int64_t now, std:
 
 bool HumanCore::step(double t, std::int64_t stamp_ns) {
   driver_->command(t, cmd_, stamp_ns <= cmd_until_);
-  if (!driver_->read(t, state_)) return false;
+  const bool fresh = driver_->read(t, state_);
+  health_changed_ = health_.report(driver_->status(), stamp_ns);
+  if (!fresh) return false;
   state_.header.stamp_ns = stamp_ns;
   ++state_.header.seq;
   return true;

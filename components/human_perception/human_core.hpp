@@ -9,6 +9,7 @@
 
 #include "duet/config/components.pb.h"
 #include "duet/mw/messages.hpp"
+#include "duet/rt/driver_status.hpp"
 #include "human_driver.hpp"
 
 namespace duet::components {
@@ -29,6 +30,10 @@ class HumanCore {
   std::uint64_t accepted() const { return accepted_; }
   std::uint64_t rejected() const { return rejected_; }
   const std::string& last_error() const { return last_error_; }
+  /// The tracker's health across cycles, and whether the last step changed its level.
+  const rt::DriverHealth& driver_health() const { return health_; }
+  bool health_changed() const { return health_changed_; }
+  std::uint64_t device_rejected() const { return driver_->device_rejected(); }
 
  private:
   config::HumanComponentConfig cfg_;
@@ -40,6 +45,8 @@ class HumanCore {
   std::int64_t owner_last_{0}, cmd_until_{0}, now_{0};
   std::uint64_t accepted_{0}, rejected_{0};
   std::string last_error_;
+  rt::DriverHealth health_;
+  bool health_changed_{false};
 };
 
 }  // namespace duet::components

@@ -8,6 +8,7 @@
 
 #include "duet/config/components.pb.h"
 #include "duet/mw/messages.hpp"
+#include "duet/rt/driver_status.hpp"
 
 namespace duet::components {
 
@@ -19,6 +20,11 @@ class HumanDriver {
   virtual bool read(double t, mw::HumanState& out) noexcept = 0;
   /// FES stimulation target (fes_arm only); `valid` false = stimulation off.
   virtual void command(double /*t*/, const mw::FesCommand& /*c*/, bool /*valid*/) noexcept {}
+  /// The tracker's state after the last read (the contract of rt::DriverStatus: a silent tracker is a fault, an
+  /// occluded hand degraded). Simulated and replayed people are always ok.
+  virtual rt::DriverStatus status() const noexcept { return rt::DriverStatus::ok(); }
+  /// Datagrams refused from the tracker so far.
+  virtual std::uint64_t device_rejected() const noexcept { return 0; }
 };
 
 /// Builds the configured driver. Throws ConfigError naming `origin` and the field.

@@ -104,6 +104,9 @@ TEST(Lockstep, BadOptionsAndUnsimulatableDeploymentsAreRefusedWithTheReason) {
       {{"sim", d, "--frobnicate"}, "unknown option '--frobnicate'"},
       {{"sim", source_path("deployments/assist_components.yaml"), "--until-task-done"}, "--until-task-done needs a planner"},
       {{"sim", "/nonexistent.yaml"}, "/nonexistent.yaml"},
+      // Deployments of real drivers and their device emulators run only on the wall clock.
+      {{"sim", source_path("deployments/kuka_setpoint_fri.yaml")}, "kind 'fri_emulator' cannot be simulated"},
+      {{"sim", source_path("deployments/mobile_pouring_real_drivers.yaml")}, "kind 'kobuki_emulator' cannot be simulated"},
   };
   for (const auto& c : cases) {
     std::vector<std::string> argv = {duet};

@@ -27,6 +27,8 @@ class ArmDriver {
   virtual rt::DriverStatus write(std::int64_t now_ns, const VectorXq& qdot) noexcept = 0;
   /// Brings the subsystem to rest.
   virtual void deactivate() noexcept {}
+  /// Datagrams/frames refused from the device so far (malformed, out of order): on the health topic.
+  virtual std::uint64_t device_rejected() const noexcept { return 0; }
 };
 
 /// Names of the registered drivers ("sim", ...).

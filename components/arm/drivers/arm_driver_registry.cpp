@@ -5,6 +5,7 @@
 
 #include "arm_driver.hpp"
 #include "duet/error.hpp"
+#include "fri/fri_arm_driver.hpp"
 #include "sim/sim_arm_driver.hpp"
 
 namespace duet::components {
@@ -13,6 +14,7 @@ using Factory = std::function<std::unique_ptr<ArmDriver>(const config::ArmCompon
 const std::map<std::string, Factory>& registry() {
   static const std::map<std::string, Factory> r = {
       {"sim", [](const config::ArmComponentConfig& c) { return std::make_unique<SimArmDriver>(c.sim()); }},
+      {"fri", [](const config::ArmComponentConfig& c) { return std::make_unique<FriArmDriver>(c.fri(), c.rate_hz()); }},
   };
   return r;
 }

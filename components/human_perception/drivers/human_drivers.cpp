@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "../human_driver.hpp"
+#include "natnet_human_driver.hpp"
 #include "duet/error.hpp"
 #include "duet/kin/robot_description.hpp"
 #include "duet/kin/serial_chain.hpp"
@@ -211,7 +212,8 @@ std::unique_ptr<HumanDriver> make_human_driver(const config::HumanComponentConfi
   if (d == "sim") return std::make_unique<SimHuman>(c.sim(), origin);
   if (d == "replay") return std::make_unique<ReplayHuman>(c.replay(), origin, dir);
   if (d == "fes_arm") return std::make_unique<FesArm>(c.fes_arm(), origin);
-  throw ConfigError(origin + ": driver: unknown driver '" + d + "' (known: sim, replay, fes_arm)");
+  if (d == "natnet") return make_natnet_driver(c.natnet(), origin, c.rate_hz());
+  throw ConfigError(origin + ": driver: unknown driver '" + d + "' (known: sim, replay, fes_arm, natnet)");
 }
 
 }  // namespace duet::components

@@ -250,6 +250,8 @@ SimResult run_simulation(const launch::ResolvedDeployment& d, const SimOptions& 
       n = std::move(a);
     } else if (c.kind == "base_odometry") {
       config::BaseComponentConfig cfg = components::load_base_config(c.config_path);
+      DUET_THROW_UNLESS(ConfigError, cfg.driver().empty() || cfg.driver() == "sim", c.config_path, ": driver: '", cfg.driver(),
+                        "': duet sim runs simulated drivers only (driver: sim)");
       reseed(*cfg.mutable_sim());
       rate = cfg.rate_hz();
       auto b = std::make_unique<BaseNode>(cfg, c.config_path);
@@ -264,6 +266,8 @@ SimResult run_simulation(const launch::ResolvedDeployment& d, const SimOptions& 
       n = std::move(b);
     } else if (c.kind == "human_perception") {
       config::HumanComponentConfig cfg = components::load_human_config(c.config_path);
+      DUET_THROW_UNLESS(ConfigError, cfg.driver() != "natnet", c.config_path, ": driver: 'natnet': a live tracker cannot "
+                        "run on simulated time (duet sim runs the sim, replay and fes_arm people)");
       reseed(*cfg.mutable_sim());
       rate = cfg.rate_hz();
       auto h = std::make_unique<HumanNode>(cfg, c.config_path);

@@ -6,6 +6,7 @@
 
 #include "duet/cfg/yaml_proto.hpp"
 #include "duet/config/components.pb.h"
+#include "duet/config/emulators.pb.h"
 #include "duet/config/planner.pb.h"
 #include "duet/error.hpp"
 
@@ -20,7 +21,10 @@ const std::map<std::string, KindInfo>& kinds() {
                                                     {"torso", {"duet_arm"}},
                                                     {"base_odometry", {"duet_base_odometry"}},
                                                     {"human_perception", {"duet_human_perception"}},
-                                                    {"planner", {"duet_planner"}}};
+                                                    {"planner", {"duet_planner"}},
+                                                    {"fri_emulator", {"duet_fri_emulator"}},
+                                                    {"kobuki_emulator", {"duet_kobuki_emulator"}},
+                                                    {"natnet_emulator", {"duet_natnet_emulator"}}};
   return k;
 }
 
@@ -51,6 +55,14 @@ std::pair<std::string, std::string> read_names(const std::string& kind, const st
     cfg::load_yaml_file(file, c);
     return {c.instance().empty() ? "planner" : c.instance(), c.robot_name()};
   }
+  // The device emulators (the hardware's side of the real drivers' protocols) report health like components.
+  const auto emulator = [&](auto c, const char* fallback) -> std::pair<std::string, std::string> {
+    cfg::load_yaml_file(file, c);
+    return {c.instance().empty() ? fallback : c.instance(), c.robot_name()};
+  };
+  if (kind == "fri_emulator") return emulator(config::FriEmulatorConfig{}, "krc");
+  if (kind == "kobuki_emulator") return emulator(config::KobukiEmulatorConfig{}, "kobuki");
+  if (kind == "natnet_emulator") return emulator(config::NatNetEmulatorConfig{}, "motive");
   config::HumanComponentConfig c;
   cfg::load_yaml_file(file, c);
   return {c.instance().empty() ? "human" : c.instance(), c.robot_name()};

@@ -28,7 +28,10 @@ using Clock = std::chrono::steady_clock;
 const std::map<std::string, std::string> kBuildDirs = {{"duet_arm", "components/arm"},
                                                        {"duet_planner", "components/planner"},
                                                        {"duet_base_odometry", "components/base_odometry"},
-                                                       {"duet_human_perception", "components/human_perception"}};
+                                                       {"duet_human_perception", "components/human_perception"},
+                                                       {"duet_fri_emulator", "components/emulators"},
+                                                       {"duet_kobuki_emulator", "components/emulators"},
+                                                       {"duet_natnet_emulator", "components/emulators"}};
 
 struct Child {
   const ResolvedComponent* spec{nullptr};

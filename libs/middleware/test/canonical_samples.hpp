@@ -102,7 +102,7 @@ inline ComponentHealth component_health(std::uint64_t seq) {
   h.state = seq % 2 ? "active" : "configured";
   const auto v = doubles(seq, 5, 1000.0);
   h.rate_hz = v[0], h.measured_rate_hz = v[1], h.period_p50_us = v[2], h.period_p99_us = v[3], h.period_max_us = v[4];
-  h.overruns = seq, h.cycles = 1000 * seq, h.commands_accepted = 7 * seq, h.commands_rejected = seq % 3;
+  h.overruns = seq, h.cycles = 1000 * seq, h.commands_accepted = 7 * seq, h.commands_rejected = seq % 3, h.device_rejected = seq % 5;
   h.last_error = seq % 4 == 2 ? "arm_left: command rejected: qdot has 6 entries, expected 7" : "";
   return h;
 }

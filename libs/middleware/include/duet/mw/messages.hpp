@@ -91,7 +91,7 @@ struct ComponentHealth {
   Header header;
   std::string instance, kind, state;
   double rate_hz{0}, measured_rate_hz{0}, period_p50_us{0}, period_p99_us{0}, period_max_us{0};
-  std::uint64_t overruns{0}, cycles{0}, commands_accepted{0}, commands_rejected{0};
+  std::uint64_t overruns{0}, cycles{0}, commands_accepted{0}, commands_rejected{0}, device_rejected{0};
   std::string last_error;
   bool operator==(const ComponentHealth&) const = default;
 };
@@ -142,7 +142,7 @@ bool type_from_name(const std::string& name, TypeId& id);
 #define DUET_FIELDS_PrimitiveError(X) X(name) X(error_norm) X(value) X(reference)
 #define DUET_FIELDS_ComponentHealth(X)                                                                            \
   X(header) X(instance) X(kind) X(state) X(rate_hz) X(measured_rate_hz) X(period_p50_us) X(period_p99_us)        \
-      X(period_max_us) X(overruns) X(cycles) X(commands_accepted) X(commands_rejected) X(last_error)
+      X(period_max_us) X(overruns) X(cycles) X(commands_accepted) X(commands_rejected) X(device_rejected) X(last_error)
 #define DUET_FIELDS_TaskStatus(X) \
   X(header) X(task) X(phase) X(phase_index) X(state) X(reason) X(errors) X(x_a) X(x_r) X(compute_time_us)
 

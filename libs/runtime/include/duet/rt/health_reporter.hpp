@@ -21,6 +21,8 @@ class HealthReporter {
   /// Publishes now (a state change: a fault, stopping), and counts the next 0.5 s from here.
   void publish(std::int64_t now_mono_ns, const PeriodicLoop& loop, std::uint64_t accepted, std::uint64_t rejected,
                const std::string& state, const std::string& last_error);
+  /// Datagrams or frames the driver refused from its device (carried by every later report).
+  void set_device_rejected(std::uint64_t n) { msg_.device_rejected = n; }
   /// A subsystem component's report: at 2 Hz, and at once when `changed` (its driver's level changed), with the
   /// driver's state and reason — or the last command rejection while the driver is ok; logs the transitions as
   /// `me`. Builds no string in the cycles where it does not publish.
