@@ -21,7 +21,7 @@ add_dependencies(lockstep_test duet)
 set_tests_properties(lockstep_test PROPERTIES LABELS "scenarios;lockstep")
 # Real drivers against their device emulators (issue #13). The deployments' fixed FRI/NatNet ports and Kobuki
 # device link are one resource: its tests never run at the same time.
-duet_add_test(NAME real_drivers_test SRCS real_drivers_test.cpp DEPS duet::mw duet::testing TIMEOUT 900)
+duet_add_test(NAME real_drivers_test SRCS real_drivers_test.cpp DEPS duet::mw duet::devices duet::testing TIMEOUT 900)
 add_dependencies(real_drivers_test duet duet_arm duet_base_odometry duet_human_perception duet_planner duet_fri_emulator
   duet_kobuki_emulator duet_natnet_emulator)
 set_tests_properties(real_drivers_test PROPERTIES LABELS "dds;scenarios;drivers" RESOURCE_LOCK "device_ports")

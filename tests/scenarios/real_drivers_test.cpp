@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <regex>
 
+#include "duet/dev/udp_socket.hpp"
 #include "duet/mw/participant.hpp"
 #include "duet/testing/paths.hpp"
 #include "duet/testing/process.hpp"
@@ -87,6 +88,16 @@ TEST(KukaSetpointFri, AKilledKrcFaultsTheArmTheCommandsGoToZeroAndTheTaskResumes
   ASSERT_EQ(wait_health(health, [](const auto& h) { return h.state == "active"; }, 60).state, "active") << arm->output() << krc->output();
   auto planner = start("components/planner/duet_planner", "config/planner/kuka_setpoint.yaml", domain, "fastdds");
   ASSERT_TRUE(planner->wait_for_output("phase 1/1", 60)) << planner->output();
+  // Junk on the driver's port (a short datagram, a command-sized one, a measurement with the command's id) is
+  // refused, counted on the health topic, and moves nothing.
+  {
+    duet::dev::UdpSocket junk(duet::dev::Endpoint::parse("127.0.0.1", 0, "junk"));
+    const auto to = duet::dev::Endpoint::parse("127.0.0.1", 49938, "arm");
+    std::vector<std::uint8_t> a(10, 0xAB), b(376, 0), c(916, 0);
+    c[4] = 916 & 0xff, c[5] = 916 >> 8, c[6] = 0x05, c[7] = 0x10;
+    for (const auto* d : {&a, &b, &c}) junk.send(d->data(), d->size(), to);
+    EXPECT_GE(wait_health(health, [](const auto& h) { return h.device_rejected >= 3; }, 10).device_rejected, 3u) << arm->output();
+  }
   const std::int64_t killed = wall_ns();
   krc->send_signal(SIGKILL);
   const duet::mw::ComponentHealth f = wait_health(health, [](const auto& h) { return h.state == "fault"; }, 10);

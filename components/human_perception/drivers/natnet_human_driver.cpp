@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "natnet_human_driver.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <mutex>
@@ -111,7 +112,12 @@ class NatNetHuman final : public HumanDriver {
     std::int64_t last_hello = 0;
     while (running_) {
       const std::int64_t now = rt::mono_ns();
-      if (command_ && now - last_hello > 1000000000) {
+      {
+        // A server that went quiet may have restarted and forgotten us: connect again (unicast).
+        std::lock_guard<std::mutex> lock(m_);
+        if (connected_ && now - std::max(frame_at_, connected_at_) > 1000000000) connected_ = false;
+      }
+      if (command_ && now - last_hello > (connected_ ? 1000000000 : 250000000)) {
         // Unicast: NAT_CONNECT until the server answers, then a keep-alive every second.
         std::uint8_t out[512];
         const std::size_t n = connected_ ? nn::build_keep_alive(out, sizeof out) : nn::build_connect(version_, out, sizeof out);
@@ -126,6 +132,7 @@ class NatNetHuman final : public HumanDriver {
           std::lock_guard<std::mutex> lock(m_);
           version_ = v;  // the server's version wins over the file's
           connected_ = true;
+          connected_at_ = rt::mono_ns();
         }
       }
       const long n = data_->receive(buf, sizeof buf, 10);
@@ -161,7 +168,7 @@ class NatNetHuman final : public HumanDriver {
   mutable std::mutex m_;
   nn::Frame frame_;
   bool have_frame_{false}, connected_{false}, hand_valid_{false};
-  std::int64_t frame_at_{0}, now_{0};
+  std::int64_t frame_at_{0}, now_{0}, connected_at_{0};
   std::int32_t published_{-1};
   std::uint64_t refused_{0};
 };

@@ -80,7 +80,7 @@ void FriArmDriver::answer(const fri::MsrData& m, const dev::Endpoint& krc, std::
   const double T = std::clamp(static_cast<double>(m.intf.desired_cmd_sample_time), 0.0005, 0.1);
   if (have_msr_ && static_cast<double>(t_rx - last_rx_) > 2e9 * std::max(T, static_cast<double>(m.intf.desired_msr_sample_time))) {
     ++counters_.late;
-    late_ = true;
+    ++late_in_window_;
   }
   const double dt_meas = have_msr_ ? std::clamp(seconds(t_rx - last_rx_), 1e-4, 0.2) : 0.0;
   for (int i = 0; i < fri::kJoints; ++i) {
@@ -132,7 +132,9 @@ rt::DriverStatus FriArmDriver::status_locked(std::int64_t now) const noexcept {
                                    100.0 * msr_.intf.stat.answer_rate, 1e3 * msr_.intf.stat.latency);
   if (msr_.intf.quality == static_cast<std::uint16_t>(fri::Quality::kBad))
     return rt::DriverStatus::degraded("FRI quality BAD (answer rate %.1f %%)", 100.0 * msr_.intf.stat.answer_rate);
-  if (late_) return rt::DriverStatus::degraded("a measurement came later than twice the sample time");
+  if (late_last_window_ >= kLateDegraded)
+    return rt::DriverStatus::degraded("%u measurements came later than twice the sample time in the last second",
+                                      static_cast<unsigned>(late_last_window_));
   if (active_ && msr_.intf.state != static_cast<std::uint16_t>(fri::State::kCmd))
     return rt::DriverStatus::degraded("monitor mode: command mode requested (quality %s)", quality_name(msr_.intf.quality));
   return rt::DriverStatus::ok();
@@ -157,8 +159,13 @@ rt::DriverStatus FriArmDriver::activate(std::int64_t) noexcept {
 
 rt::DriverStatus FriArmDriver::read(std::int64_t, VectorXq& q, VectorXq& qdot) noexcept {
   std::lock_guard<std::mutex> lock(m_);
-  const rt::DriverStatus st = status_locked(rt::mono_ns());
-  late_ = false;  // reported once per read
+  const std::int64_t now = rt::mono_ns();
+  if (now - window_start_ >= 1000000000) {  // one late datagram is scheduling noise; several a second are a problem
+    late_last_window_ = late_in_window_;
+    late_in_window_ = 0;
+    window_start_ = now;
+  }
+  const rt::DriverStatus st = status_locked(now);
   if (!have_msr_) return st;
   for (int i = 0; i < fri::kJoints; ++i) {
     q[i] = msr_.data.msr_jnt_pos[i];

@@ -15,7 +15,7 @@
 // is at least OK.
 //
 // Status: fault on silence (no valid measurement for timeout_s), drives off, or quality UNACCEPTABLE; degraded on
-// quality BAD, a measurement later than twice the sample time (a missed cycle budget), or monitor mode while the
+// quality BAD, 5 or more measurements a second later than twice the sample time (missed cycle budgets), or monitor mode while the
 // component wants to move. Refused datagrams (wrong size or id, packetSize mismatch, bad enum, NaN, a
 // sendSeqCount that is not newer than the last) are counted per cause.
 #include <array>
@@ -65,8 +65,10 @@ class FriArmDriver final : public ArmDriver {
 
   mutable std::mutex m_;  // guards everything below
   dev::fri::MsrData msr_{};
-  bool have_msr_{false}, active_{false}, late_{false};
-  std::int64_t last_rx_{0}, qdot_at_{0};
+  bool have_msr_{false}, active_{false};
+  static constexpr std::uint32_t kLateDegraded = 5;  // late measurements per second that make the link degraded
+  std::uint32_t late_in_window_{0}, late_last_window_{0};
+  std::int64_t last_rx_{0}, qdot_at_{0}, window_start_{0};
   std::uint16_t send_seq_{0}, last_seq_{0};
   std::array<float, dev::fri::kJoints> target_{};
   std::array<double, dev::fri::kJoints> qdot_cmd_{}, q_prev_{}, qdot_meas_{};
