@@ -44,3 +44,13 @@ if(DUET_BUILD_TESTS)
            --out ${CMAKE_CURRENT_BINARY_DIR}/bench_record_smoke)
   set_tests_properties(bench_record_smoke PROPERTIES LABELS "bench;dds" TIMEOUT 300)
 endif()
+
+# duet bench fri: the FRI driver's answer latency at 1 kHz on loopback, beside a bare UDP echo.
+add_executable(duet_bench_fri fri/main.cpp)
+target_link_libraries(duet_bench_fri PRIVATE duet_arm_component)
+target_compile_definitions(duet_bench_fri PRIVATE DUET_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
+duet_target_defaults(duet_bench_fri)
+if(DUET_BUILD_TESTS)
+  add_test(NAME bench_fri_smoke COMMAND duet_bench_fri --seconds 1)
+  set_tests_properties(bench_fri_smoke PROPERTIES LABELS bench ENVIRONMENT "DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()

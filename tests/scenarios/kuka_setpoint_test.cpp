@@ -127,12 +127,19 @@ TEST(TwoCommanders, ASecondPlannerRefusesAndTheArmRefusesAnyOtherWriter) {
     duet::mw::JointVelocityCommand c;
     c.target = "arm";
     c.qdot.assign(7, 0.3);
-    for (int i = 0; i < 300 && arm->output().find("from a second commander") == std::string::npos; ++i) {
+    // Published until both have seen it: the rogue's liveliness lasts 1 s after its last sample, and a loaded planner
+    // polls its guard every 50th cycle — stopping at the arm's first rejection left it too short a window.
+    const auto both_saw = [&] {
+      return arm->output().find("from a second commander") != std::string::npos &&
+             first.output().find("a second commander appeared on duet/kuka/arm/command") != std::string::npos;
+    };
+    for (int i = 0; i < 3000 && !both_saw(); ++i) {
       c.header.seq = static_cast<std::uint64_t>(i + 1);
       c.valid_until_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                              std::chrono::system_clock::now().time_since_epoch()).count() + 50000000;
       rogue.publish(c);
-      arm->wait_for_output("from a second commander", 0.01);  // the rogue's rate, and reading the arm's log
+      arm->wait_for_output("from a second commander", 0.005);  // the rogue's rate, and reading both logs
+      first.wait_for_output("a second commander appeared", 0.005);
     }
     EXPECT_NE(arm->output().find("rejected: from a second commander"), std::string::npos) << arm->output();
     EXPECT_TRUE(first.wait_for_output("a second commander appeared on duet/kuka/arm/command", 10)) << first.output();

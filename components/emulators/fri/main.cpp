@@ -11,6 +11,7 @@
 #include "duet/config/emulators.pb.h"
 #include "duet/dev/udp_socket.hpp"
 #include "duet/error.hpp"
+#include "emulator_main.hpp"
 #include "duet/kin/robot_description.hpp"
 #include "duet/mw/participant.hpp"
 #include "duet/rt/clock.hpp"
@@ -145,20 +146,5 @@ int run(const std::string& path) {
 }  // namespace duet::emulators
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::cerr << "usage: duet_fri_emulator CONFIG.yaml   (the KRC side of KUKA FRI 1.0; DUET_DDS/DUET_DOMAIN for its health)\n";
-    return 2;
-  }
-  try {
-    return duet::emulators::run(argv[1]);
-  } catch (const duet::ConfigError& e) {
-    std::cerr << "duet_fri_emulator: " << e.what() << '\n';
-    return 2;
-  } catch (const duet::ModelError& e) {
-    std::cerr << "duet_fri_emulator: " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "duet_fri_emulator: " << e.what() << '\n';
-    return 1;
-  }
+  return duet::emulators::emulator_main(argc, argv, "duet_fri_emulator", "the KRC side of KUKA FRI 1.0", duet::emulators::run);
 }

@@ -17,6 +17,7 @@
 #include "duet/dev/kobuki.hpp"
 #include "duet/dev/serial_port.hpp"
 #include "duet/error.hpp"
+#include "emulator_main.hpp"
 #include "duet/mw/participant.hpp"
 #include "duet/rt/clock.hpp"
 #include "duet/rt/dds_settings.hpp"
@@ -151,17 +152,5 @@ int run(const std::string& path) {
 }  // namespace duet::emulators
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::cerr << "usage: duet_kobuki_emulator CONFIG.yaml   (a Kobuki base on a pseudo-terminal; DUET_DDS/DUET_DOMAIN for its health)\n";
-    return 2;
-  }
-  try {
-    return duet::emulators::run(argv[1]);
-  } catch (const duet::ConfigError& e) {
-    std::cerr << "duet_kobuki_emulator: " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "duet_kobuki_emulator: " << e.what() << '\n';
-    return 1;
-  }
+  return duet::emulators::emulator_main(argc, argv, "duet_kobuki_emulator", "a Kobuki base on a pseudo-terminal", duet::emulators::run);
 }

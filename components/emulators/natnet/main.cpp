@@ -17,6 +17,7 @@
 #include "duet/dev/udp_socket.hpp"
 #include "duet/dq/dual_quaternion.hpp"
 #include "duet/error.hpp"
+#include "emulator_main.hpp"
 #include "duet/mw/participant.hpp"
 #include "duet/rt/clock.hpp"
 #include "duet/rt/dds_settings.hpp"
@@ -149,17 +150,5 @@ int run(const std::string& path) {
 }  // namespace duet::emulators
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::cerr << "usage: duet_natnet_emulator CONFIG.yaml   (an OptiTrack Motive NatNet server; DUET_DDS/DUET_DOMAIN for its health)\n";
-    return 2;
-  }
-  try {
-    return duet::emulators::run(argv[1]);
-  } catch (const duet::ConfigError& e) {
-    std::cerr << "duet_natnet_emulator: " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "duet_natnet_emulator: " << e.what() << '\n';
-    return 1;
-  }
+  return duet::emulators::emulator_main(argc, argv, "duet_natnet_emulator", "an OptiTrack Motive NatNet server", duet::emulators::run);
 }
