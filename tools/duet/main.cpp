@@ -32,6 +32,8 @@ constexpr const char* kUsage =
     "  sim FILE [--until-task-done] [--duration S] [--out DIR] [--record F.mcap] [--seed N] [--delay-ticks K] [--realtime]\n"
     "        the same components in one process on simulated time, in lockstep (deterministic; fast)\n"    "  deploy render FILE --out DIR [--bin-dir D] [--root R]   systemd units + compose files per host\n"
     "  deploy status FILE [--wait S]                  every component's health, over DDS\n"
+    "  view [--port 8765] [--domain D] [--backend B] [--topics REGEX] [--throttle TOPIC=HZ]\n"
+    "        a Foxglove WebSocket server for every Duet topic, and the built-in 3D page on http://host:port/\n"
     "  bench latency [--seconds S] [--rate HZ]     ping-pong through Duet vs raw vendor APIs vs ddsperf\n"
     "  bench kinematics [google-benchmark flags]   fkm/Jacobians/CDTS/whole-body step vs KDL\n"
     "  bench fri [--seconds S] [--rate HZ]         the FRI driver's answer latency on loopback vs a bare UDP echo\n";
@@ -85,6 +87,7 @@ int dispatch(const std::string& verb, const std::vector<std::string>& args) {
   if (verb == "demo") return duet::cli::demo_command(args, std::cout, std::cerr);
   if (verb == "record") return duet::cli::record_command(args, std::cout, std::cerr);
   if (verb == "replay") return duet::cli::replay_command(args, std::cout, std::cerr);
+  if (verb == "view") return duet::cli::view_command(args, std::cout, std::cerr);
   if (verb == "bag") return duet::cli::bag_command(args, std::cout, std::cerr);
   if (verb == "topic") return duet::cli::topic_command(args, std::cout, std::cerr);
   if (verb == "bench") return run_bench(args);

@@ -11,60 +11,12 @@
 #include "duet/bag/bag_tools.hpp"
 #include "duet/bag/player.hpp"
 #include "duet/bag/recorder.hpp"
+#include "dds_verb.hpp"
 #include "duet/cli/commands.hpp"
 #include "duet/error.hpp"
 
 namespace duet::cli {
-namespace {
-
-std::atomic<bool> g_stop{false};
-
-void install_signals() {
-  g_stop = false;
-  std::signal(SIGINT, [](int) { g_stop = true; });
-  std::signal(SIGTERM, [](int) { g_stop = true; });
-}
-
-double number(const std::string& flag, const std::string& v) {
-  try {
-    std::size_t used = 0;
-    const double d = std::stod(v, &used);
-    if (used == v.size()) return d;
-  } catch (const std::exception&) {
-  }
-  throw ConfigError(flag + ": expected a number, got '" + v + "'");
-}
-
-mw::ParticipantOptions dds_defaults() {
-  mw::ParticipantOptions p;
-  p.backend = mw::backend_from_env();
-  if (const char* d = std::getenv("DUET_DOMAIN")) p.domain = std::atoi(d);
-  return p;
-}
-
-// --backend/--domain/--interface/--peer; true when `a` was one of them.
-bool dds_flag(const std::string& a, const std::string& v, mw::ParticipantOptions& p) {
-  if (a == "--backend") p.backend = mw::parse_backend(v);
-  else if (a == "--domain") p.domain = static_cast<int>(number(a, v));
-  else if (a == "--interface") p.interface = v;
-  else if (a == "--peer") p.peers.push_back(v);
-  else return false;
-  return true;
-}
-
-int guarded(std::ostream& err, const char* verb, const std::function<int()>& f) {
-  try {
-    return f();
-  } catch (const ConfigError& e) {
-    err << "duet " << verb << ": " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    err << "duet " << verb << ": " << e.what() << '\n';
-    return 1;
-  }
-}
-
-}  // namespace
+using namespace detail;
 
 int record_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   return guarded(err, "record", [&] {

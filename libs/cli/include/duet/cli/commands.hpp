@@ -30,6 +30,8 @@ int demo_command(const std::vector<std::string>& args, std::ostream& out, std::o
 int record_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 /// `duet replay FILE [--rate R] [--loop] [--start-offset S] [--topics A,B] [--remap FROM:=TO] [DDS flags]`.
 int replay_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+/// `duet view`: the Foxglove WebSocket bridge (libs/view).
+int view_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 /// `duet bag info FILE | export FILE [--topics T] [-o OUT.jsonl] | recover FILE [-o OUT.mcap]`.
 int bag_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 

@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// The Foxglove WebSocket protocol v1 (subprotocol `foxglove.websocket.v1`, also accepted as `foxglove.sdk.v1`), the
+// parts `duet view` speaks, from the published specification: JSON text messages with an `op`, binary messages with
+// a 1-byte opcode and little-endian integers.
+//   server → client  serverInfo, status, advertise, unadvertise, parameterValues (JSON); Message Data 0x01
+//                    (u32 subscription id, u64 receive time ns, payload), Time 0x02 (u64 ns) (binary)
+//   client → server  subscribe, unsubscribe, getParameters, subscribeParameterUpdates, unsubscribeParameterUpdates
+// parse_client() never throws: a malformed message is a ClientOp of kind kInvalid with the reason, answered with a
+// status message by the server.
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace duet::view {
+
+inline constexpr const char* kSubprotocol = "foxglove.websocket.v1";
+inline constexpr const char* kSubprotocolSdk = "foxglove.sdk.v1";
+
+struct Channel {
+  std::uint32_t id{0};
+  std::string topic, encoding, schema_name, schema, schema_encoding;
+};
+
+std::string server_info(const std::string& name, const std::vector<std::string>& capabilities, const std::string& session_id);
+std::string advertise(const std::vector<Channel>& channels);
+std::string unadvertise(const std::vector<std::uint32_t>& ids);
+/// level 0 info, 1 warning, 2 error.
+std::string status(int level, const std::string& message);
+/// Parameters as (name, JSON-encoded value); `id` empty = none.
+std::string parameter_values(const std::vector<std::pair<std::string, std::string>>& params, const std::string& id);
+
+/// Message Data: 0x01 | u32 subscription | u64 receive time ns | payload.
+void message_data(std::uint32_t subscription, std::uint64_t receive_ns, const std::uint8_t* payload, std::size_t n,
+                  std::string& out);
+/// Time: 0x02 | u64 ns.
+std::string time_message(std::uint64_t ns);
+
+struct ClientOp {
+  enum class Kind { kSubscribe, kUnsubscribe, kGetParameters, kSubscribeParameters, kUnsubscribeParameters, kUnknown, kInvalid };
+  Kind kind{Kind::kInvalid};
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> subscriptions;  ///< (subscription id, channel id)
+  std::vector<std::uint32_t> subscription_ids;
+  std::vector<std::string> parameter_names;
+  std::string request_id;  ///< getParameters' id
+  std::string op;          ///< as sent (for kUnknown)
+  std::string error;       ///< for kInvalid
+};
+/// A text message from a client. Sizes and types of every field are checked; ids must be 32-bit unsigned.
+ClientOp parse_client(const std::string& text);
+
+}  // namespace duet::view
