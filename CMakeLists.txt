@@ -20,6 +20,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Protobuf REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(urdfdom REQUIRED)
+find_package(nlohmann_json REQUIRED)  # duet view (Foxglove bridge), with websocketpp + standalone asio
 find_package(orocos_kdl REQUIRED)  # the peer of the kinematics tests and benchmarks
 if(DUET_BUILD_TESTS)
   enable_testing()

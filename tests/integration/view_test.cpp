@@ -12,11 +12,13 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <map>
 #include <regex>
 #include <sstream>
 #include <thread>
 
+#include "duet/kin/robot_description.hpp"
 #include "duet/mw/introspection.hpp"
 #include "duet/mw/participant.hpp"
 #include "duet/testing/paths.hpp"
@@ -135,6 +137,73 @@ TEST(View, EightClientsOneNeverReadingTheOthersLoseNoStateAndMemoryStaysBounded)
   std::printf("[ measured ] bridge RSS %ld kB -> %ld kB with a stalled client\n", rss0, rss1);
   EXPECT_LT(rss1 - rss0, 64 * 1024) << "the stalled client's backlog is bounded by its send budget";
   clients[0]->wait(30);
+}
+
+duet::dq::DualQuaternion from_json(const nlohmann::json& t) {
+  const auto& r = t["rotation"];
+  const auto& p = t["translation"];
+  return duet::dq::from_rotation_translation(
+      {r["w"].get<double>(), r["x"].get<double>(), r["y"].get<double>(), r["z"].get<double>()},
+      {0, p["x"].get<double>(), p["y"].get<double>(), p["z"].get<double>()});
+}
+
+duet::dq::DualQuaternion from_urdf(const urdf::Pose& p) {
+  return duet::dq::from_rotation_translation({p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z},
+                                             {0, p.position.x, p.position.y, p.position.z});
+}
+
+TEST(View, DerivedFramesAndTheGeneratedUrdfAgreeWithTheKinematics) {
+  Bridge s(165, {"--deployment", source_path("deployments/kuka_setpoint.yaml"), "--tf-hz", "50"});
+  const std::string urdf_file = ::testing::TempDir() + "/view_gen_urdf_" + std::to_string(getpid()) + ".xml";
+  const auto js = run_process({"node", source_path("tests/js/view_client.mjs"), s.url(), "2", "decode", urdf_file}, "", 60);
+  ASSERT_EQ(js.exit_code, 0) << js.err;
+  // The arm holds q0 (no planner): every /tf message has the same frames.
+  Eigen::VectorXd q0(7);
+  q0 << 0.2, 0.5, -0.3, -1.2, 0.4, 0.8, 0.1;
+  const auto arm = duet::kin::load_robot(source_path("config/robots/kuka_lwr4.yaml"));
+  const duet::dq::DualQuaternion expected = arm.fkm(q0);
+  std::istringstream lines(js.out);
+  int checked = 0;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("json	/tf	", 0) != 0) continue;
+    const nlohmann::json j = nlohmann::json::parse(line.substr(std::strlen("json	/tf	")));
+    std::map<std::string, std::pair<std::string, duet::dq::DualQuaternion>> parent;
+    for (const auto& t : j["transforms"]) parent[t["child_frame_id"]] = {t["parent_frame_id"], from_json(t)};
+    duet::dq::DualQuaternion x = duet::dq::DualQuaternion::identity();
+    for (std::string f = "arm/tool"; f != "world";) {
+      ASSERT_TRUE(parent.count(f)) << "frame " << f << " missing: " << line.substr(0, 400);
+      x = parent[f].second * x;
+      f = parent[f].first;
+    }
+    EXPECT_LT((x.vec8() - expected.vec8()).norm(), 1e-9);
+    ++checked;
+  }
+  EXPECT_GE(checked, 20) << js.out.substr(0, 1000);
+  // The generated URDF parses, has the arm's seven revolute joints with their limits, and its own kinematics at q0
+  // (origins and axes composed from the parsed model) is the robot file's.
+  std::ifstream in(urdf_file);
+  std::stringstream u;
+  u << in.rdbuf();
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(u.str());
+  ASSERT_TRUE(model) << u.str().substr(0, 800);
+  duet::dq::DualQuaternion x = duet::dq::DualQuaternion::identity();
+  int revolute = 0;
+  for (urdf::LinkConstSharedPtr l = model->getLink("arm/tool"); l && l->parent_joint;) {
+    const urdf::JointSharedPtr jn = l->parent_joint;
+    duet::dq::DualQuaternion m = duet::dq::DualQuaternion::identity();
+    if (jn->type == urdf::Joint::REVOLUTE) {
+      const int i = std::stoi(l->name.substr(std::strlen("arm/link_"))) - 1;
+      m = duet::dq::from_rotation_translation(duet::dq::rotation(q0[i], Eigen::Vector3d(jn->axis.x, jn->axis.y, jn->axis.z)), {});
+      EXPECT_NEAR(jn->limits->upper, arm.upper_limits()[i], 1e-12);
+      EXPECT_NEAR(jn->limits->velocity, arm.velocity_limits()[i], 1e-12);
+      ++revolute;
+    }
+    x = from_urdf(jn->parent_to_joint_origin_transform) * m * x;
+    l = model->getLink(jn->parent_link_name);
+  }
+  EXPECT_EQ(revolute, 7);
+  EXPECT_LT((x.vec8() - expected.vec8()).norm(), 1e-9) << "URDF FK at q0 vs libs/kinematics";
+  std::remove(urdf_file.c_str());
 }
 
 TEST(View, RefusesBadOptionsAndClientsWithoutTheSubprotocol) {

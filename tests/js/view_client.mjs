@@ -73,6 +73,12 @@ client.on("serverInfo", (info) => { serverInfo = info; });
 client.on("error", (e) => { process.stderr.write(`view_client: ${e?.message ?? e}\n`); });
 client.on("advertise", (list) => {
   for (const ch of list) {
+    if (ch.encoding === "json") {  // a derived channel (foxglove.FrameTransforms): JSON text
+      const c = { topic: ch.topic, schemaName: ch.schemaName, json: true, count: 0, lost: 0n };
+      channels.set(ch.id, c);
+      bySub.set(client.subscribe(ch.id), c);
+      continue;
+    }
     if (ch.encoding !== "cdr" || ch.schemaEncoding !== "omgidl") throw new Error(`channel ${ch.topic}: ${ch.encoding}/${ch.schemaEncoding}`);
     const defs = parseIDL(ch.schema);
     const byName = new Map(defs.map((d) => [d.name, d]));
@@ -87,6 +93,13 @@ client.on("message", ({ subscriptionId, data }) => {
   const c = bySub.get(subscriptionId);
   if (!c) throw new Error(`message for unknown subscription ${subscriptionId}`);
   const bytes = new Uint8Array(data.buffer, data.byteOffset, data.byteLength);
+  if (c.json) {
+    const text = new TextDecoder().decode(bytes);
+    JSON.parse(text);  // must be valid JSON
+    if (mode === "decode" && c.count < 20) lines.push(`json\t${c.topic}\t${text}`);
+    c.count++;
+    return;
+  }
   const value = c.reader.readMessage(bytes);
   const seq = BigInt(value.header.seq);
   if (c.lastSeq >= 0n && seq > c.lastSeq + 1n) c.lost += seq - c.lastSeq - 1n;

@@ -32,7 +32,7 @@ constexpr const char* kUsage =
     "  sim FILE [--until-task-done] [--duration S] [--out DIR] [--record F.mcap] [--seed N] [--delay-ticks K] [--realtime]\n"
     "        the same components in one process on simulated time, in lockstep (deterministic; fast)\n"    "  deploy render FILE --out DIR [--bin-dir D] [--root R]   systemd units + compose files per host\n"
     "  deploy status FILE [--wait S]                  every component's health, over DDS\n"
-    "  view [--port 8765] [--domain D] [--backend B] [--topics REGEX] [--throttle TOPIC=HZ]\n"
+    "  view [--deployment FILE] [--port 8765] [--domain D] [--backend B] [--topics REGEX] [--throttle TOPIC=HZ]\n"
     "        a Foxglove WebSocket server for every Duet topic, and the built-in 3D page on http://host:port/\n"
     "  bench latency [--seconds S] [--rate HZ]     ping-pong through Duet vs raw vendor APIs vs ddsperf\n"
     "  bench kinematics [google-benchmark flags]   fkm/Jacobians/CDTS/whole-body step vs KDL\n"

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // duet view [--port 8765] [--bind ADDR] [--domain D] [--backend B] [--topics REGEX] [--throttle TOPIC=HZ ...]
-//           [--robot-description FILE.urdf] [--www DIR] [--duration S] [--send-buffer MB]
+//           [--deployment FILE] [--tf-hz HZ] [--robot-description FILE.urdf] [--www DIR] [--duration S] [--send-buffer MB]
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -40,11 +40,13 @@ int view_command(const std::vector<std::string>& args, std::ostream& out, std::o
         b << in.rdbuf();
         o.robot_description = b.str();
       } else if (a == "--www") o.www_dir = v;
+      else if (a == "--deployment") o.deployment = v;
+      else if (a == "--tf-hz") o.tf_hz = cfg::parse_number(a, v, 1, 1000);
       else if (a == "--duration") o.duration_s = cfg::parse_number(a, v, 0.001, 1e7);
       else if (a == "--send-buffer") o.send_buffer_bytes = static_cast<std::size_t>(cfg::parse_number(a, v, 0.01, 1024) * 1e6);
       else if (a == "--status-period") o.status_period_s = cfg::parse_number(a, v, 0, 3600);
       else throw ConfigError("unknown option '" + a + "' (expected --port, --bind, --domain, --backend, --interface, --peer, "
-                             "--topics, --throttle, --robot-description, --www, --duration, --send-buffer, --status-period)");
+                             "--topics, --throttle, --deployment, --tf-hz, --robot-description, --www, --duration, --send-buffer, --status-period)");
     }
     install_signals();
     const view::ViewSummary s = view::run_view(o, g_stop, err);

@@ -9,13 +9,17 @@
 #include <ostream>
 #include <regex>
 #include <set>
+#include <cmath>
 #include <cstring>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "duet/bag/schema.hpp"
 #include "duet/error.hpp"
 #include "duet/view/fair_queue.hpp"
 #include "duet/view/protocol.hpp"
+#include "duet/launch/deployment.hpp"
+#include "duet/view/robot_model.hpp"
 #include "duet/view/ws_server.hpp"
 
 namespace duet::view {
@@ -27,6 +31,29 @@ std::int64_t mono_ns() {
 std::uint64_t wall_ns() {
   return static_cast<std::uint64_t>(
       std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+}
+
+// The JSON schema of foxglove.FrameTransforms as Duet sends it (Foxglove's published schema, the fields used).
+const char* const kFrameTransformsSchema = R"({"title":"foxglove.FrameTransforms","type":"object","properties":{"transforms":{"type":"array","items":{"type":"object","properties":{"timestamp":{"type":"object","properties":{"sec":{"type":"integer"},"nsec":{"type":"integer"}}},"parent_frame_id":{"type":"string"},"child_frame_id":{"type":"string"},"translation":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}}},"rotation":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"},"w":{"type":"number"}}}}}}}})";
+
+std::string frame_transforms_json(const std::vector<Transform>& ts, std::uint64_t stamp_ns) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const Transform& t : ts) {
+    const dq::Quaternion p = dq::translation(t.pose);
+    a.push_back({{"timestamp", {{"sec", stamp_ns / 1000000000}, {"nsec", stamp_ns % 1000000000}}},
+                 {"parent_frame_id", t.parent},
+                 {"child_frame_id", t.child},
+                 {"translation", {{"x", p.x}, {"y", p.y}, {"z", p.z}}},
+                 {"rotation", {{"x", t.pose.p.x}, {"y", t.pose.p.y}, {"z", t.pose.p.z}, {"w", t.pose.p.w}}}});
+  }
+  return nlohmann::json{{"transforms", a}}.dump();
+}
+
+/// (kind, instance) of every component of a deployment.
+std::vector<std::pair<std::string, std::string>> launch_components(const std::string& path) {
+  std::vector<std::pair<std::string, std::string>> v;
+  for (const auto& c : launch::load_deployment(path).components) v.emplace_back(c.kind, c.instance);
+  return v;
 }
 
 struct Client {
@@ -58,6 +85,27 @@ class Bridge {
       }
     }
     participant_ = mw::Participant::create(o.dds);
+    if (!o.deployment.empty()) {
+      model_ = load_robot_model(o.deployment);
+      urdf_ = o.robot_description.empty() ? urdf_of(model_) : o.robot_description;
+      typed_ = mw::Participant::create(o.dds);  // typed readers need their own participant (Fast DDS: typed or serialized)
+      const std::string base = "duet/" + model_.robot_name + "/";
+      for (const SubsystemModel& sm : model_.subsystems) {
+        auto& st = states_[sm.instance];
+        st.model = &sm;
+        st.sub = std::make_unique<mw::Subscriber<mw::KinematicState>>(*typed_, base + sm.instance + "/state", mw::state_qos(1000000000));
+      }
+      for (const auto& c : launch_components(o.deployment)) {
+        if (c.first == "human_perception")
+          humans_.push_back({c.second, std::make_unique<mw::Subscriber<mw::HumanState>>(*typed_, base + c.second + "/state",
+                                                                                        mw::state_qos(1000000000))});
+        if (c.first == "planner")
+          status_ = std::make_unique<mw::Subscriber<mw::TaskStatus>>(*typed_, base + c.second + "/status", mw::command_qos());
+      }
+      tf_channel_ = {next_channel_++, "/tf", "json", "foxglove.FrameTransforms", kFrameTransformsSchema, "jsonschema"};
+    } else {
+      urdf_ = o.robot_description;
+    }
     WsServer::Handlers h;
     h.on_open = [this](std::uint64_t c) { open(c); };
     h.on_close = [this](std::uint64_t c) { clients_.erase(c); };
@@ -77,7 +125,7 @@ class Bridge {
                                                                                        std::to_string(o_.port) + "/")
          << std::endl;
     const std::int64_t t0 = mono_ns();
-    std::int64_t last_discovery = 0, last_time = 0, last_status = t0, last_ping = t0;
+    std::int64_t last_discovery = 0, last_time = 0, last_status = t0, last_ping = t0, last_tf = 0;
     std::uint64_t last_sent = 0;
     while (!stop && (o_.duration_s < 0 || static_cast<double>(mono_ns() - t0) * 1e-9 < o_.duration_s)) {
       server_->poll_for(std::chrono::milliseconds(2));
@@ -89,6 +137,10 @@ class Bridge {
       if (now - last_discovery > 100000000) {
         last_discovery = now;
         discover(now);
+      }
+      if (tf_channel_.id && now - last_tf > static_cast<std::int64_t>(1e9 / o_.tf_hz)) {
+        last_tf = now;
+        publish_tf();
       }
       if (now - last_time > 100000000) {  // the `time` capability: the clock the receive stamps come from
         last_time = now;
@@ -136,6 +188,7 @@ class Bridge {
     send(*c, server_info("duet view", caps, session_), false);
     std::vector<Channel> chans;
     for (const auto& [t, topic] : topics_) chans.push_back(topic.channel);
+    if (tf_channel_.id) chans.push_back(tf_channel_);
     send(*c, advertise(chans), false);
     clients_[id] = std::move(c);
     summary_.clients_max = std::max(summary_.clients_max, clients_.size());
@@ -159,7 +212,8 @@ class Bridge {
     switch (op.kind) {
       case ClientOp::Kind::kSubscribe:
         for (const auto& [sub, channel] : op.subscriptions) {
-          const bool known = std::any_of(topics_.begin(), topics_.end(), [&](const auto& t) { return t.second.channel.id == channel; });
+          const bool known = (tf_channel_.id && channel == tf_channel_.id) ||
+                             std::any_of(topics_.begin(), topics_.end(), [&](const auto& t) { return t.second.channel.id == channel; });
           if (!known || c.channel_of_sub.count(sub) || c.sub_of_channel.count(channel)) {
             send(c, status(1, "subscription " + std::to_string(sub) + " to channel " + std::to_string(channel) +
                                   (known ? ": id or channel already subscribed" : ": no such channel")),
@@ -202,7 +256,7 @@ class Bridge {
     std::vector<std::pair<std::string, std::string>> out;
     const bool all = names.empty();
     const bool want = all || std::find(names.begin(), names.end(), "/robot_description") != names.end();
-    if (want && !o_.robot_description.empty()) out.emplace_back("/robot_description", nlohmann_quote(o_.robot_description));
+    if (want && !urdf_.empty()) out.emplace_back("/robot_description", nlohmann_quote(urdf_));
     return out;
   }
   static std::string nlohmann_quote(const std::string& s) {
@@ -322,6 +376,48 @@ class Bridge {
       }
   }
 
+  // The derived /tf: every frame of the robot from the newest state of each subsystem, the person's tracked
+  // frames, the task's x_a (world) and x_r (in the second arm's tool frame, x_r = x_2* x_1).
+  void publish_tf() {
+    std::vector<Transform> ts;
+    mw::KinematicState k;
+    for (auto& [name, st] : states_) {
+      while (st.sub->take(k)) {
+        st.last = k;
+        st.have = true;
+      }
+      if (st.have) {
+        Eigen::VectorXd q(static_cast<Eigen::Index>(st.last.q.size()));
+        for (std::size_t i = 0; i < st.last.q.size(); ++i) q[static_cast<Eigen::Index>(i)] = st.last.q[i];
+        frames_of(*st.model, q, ts);
+      }
+    }
+    mw::HumanState h;
+    for (auto& hu : humans_)
+      if (hu.sub->take_latest(h)) hu.last = h, hu.have = true;
+    for (auto& hu : humans_)
+      if (hu.have) {
+        const std::string parent = hu.last.header.frame_id.empty() ? "world" : hu.last.header.frame_id;
+        ts.push_back({parent, hu.instance + "/hand", hu.last.hand.to_dq()});
+        if (hu.last.has_wrist) ts.push_back({parent, hu.instance + "/wrist", hu.last.wrist.to_dq()});
+        if (hu.last.has_elbow) ts.push_back({parent, hu.instance + "/elbow", hu.last.elbow.to_dq()});
+      }
+    mw::TaskStatus t;
+    if (status_ && status_->take_latest(t)) task_ = t, have_task_ = true;
+    if (have_task_ && !model_.left_arm.empty()) {
+      const auto valid = [](const mw::DualQuaternion& x) { return std::abs(x.w) + std::abs(x.x) + std::abs(x.y) + std::abs(x.z) > 0.5; };
+      if (valid(task_.x_a)) ts.push_back({"world", "task/absolute", task_.x_a.to_dq()});
+      if (valid(task_.x_r)) ts.push_back({model_.right_arm + "/tool", "task/relative", task_.x_r.to_dq()});
+    }
+    if (ts.empty()) return;
+    auto msg = std::make_shared<Message>();
+    msg->channel = tf_channel_.id;
+    msg->receive_wall_ns = wall_ns();
+    msg->receive_mono_ns = mono_ns();
+    msg->bytes = frame_transforms_json(ts, msg->receive_wall_ns);
+    dispatch(msg);
+  }
+
   void flush(Client& c) {
     std::string frame;
     while (!c.queue.empty() && server_->buffered(c.id) < o_.send_buffer_bytes) {
@@ -339,7 +435,27 @@ class Bridge {
   const ViewOptions& o_;
   std::ostream& log_;
   std::regex regex_;
-  std::unique_ptr<mw::Participant> participant_;
+  std::unique_ptr<mw::Participant> participant_, typed_;
+  RobotModel model_;
+  std::string urdf_;
+  Channel tf_channel_;
+  struct State {
+    const SubsystemModel* model{nullptr};
+    std::unique_ptr<mw::Subscriber<mw::KinematicState>> sub;
+    mw::KinematicState last;
+    bool have{false};
+  };
+  std::map<std::string, State> states_;
+  struct Human {
+    std::string instance;
+    std::unique_ptr<mw::Subscriber<mw::HumanState>> sub;
+    mw::HumanState last{};
+    bool have{false};
+  };
+  std::vector<Human> humans_;
+  std::unique_ptr<mw::Subscriber<mw::TaskStatus>> status_;
+  mw::TaskStatus task_;
+  bool have_task_{false};
   std::unique_ptr<WsServer> server_;
   std::string session_;
   std::map<std::uint64_t, std::unique_ptr<Client>> clients_;

@@ -6,7 +6,9 @@
 // received — the serialized bytes, never re-encoded — in Message Data frames stamped with the receive time.
 // Each client has a send budget and one bounded queue per channel drained round-robin (FairQueue): a slow or dead
 // client loses its own oldest messages and never slows DDS or the other clients. The same port serves the
-// built-in page over HTTP.
+// built-in page over HTTP. With a deployment, a derived channel `/tf` (foxglove.FrameTransforms, JSON) carries every
+// frame of its robot (robot_model.hpp) from the latest states, the person's hand, wrist and elbow, and the task's
+// x_a and x_r; and /robot_description is its URDF.
 #include <atomic>
 #include <cstdint>
 #include <iosfwd>
@@ -26,6 +28,9 @@ struct ViewOptions {
   std::size_t send_buffer_bytes{4u << 20};    ///< per client: beyond this much unsent, its queues wait
   std::size_t queue_per_channel{64};          ///< per client and channel: beyond this, the oldest is dropped
   std::string robot_description;              ///< URDF served as the /robot_description parameter (empty: none)
+  std::string deployment;                     ///< a deployment file: its robot as URDF (robot_model.hpp) and the
+                                              ///< derived channel /tf (foxglove.FrameTransforms) from the live states
+  double tf_hz{50};                           ///< rate of /tf
   std::string www_dir;                        ///< the built-in page's files (empty: no HTTP)
   double duration_s{-1};                      ///< stop after this long (< 0: until stopped)
   double status_period_s{1.0};
