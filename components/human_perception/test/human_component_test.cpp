@@ -189,7 +189,7 @@ TEST(HumanPerception, BadConfigurationNamesTheField) {
   std::filesystem::create_directories(dir);
   std::ofstream(dir + "/bad.csv") << "0,1,0,0,0,0,0,0\n";
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"robot_name: r\ndriver: kinect\n", "driver: unknown driver 'kinect' (known: sim, replay, fes_arm)"},
+      {"robot_name: r\ndriver: kinect\n", "driver: unknown driver 'kinect' (known: sim, replay, fes_arm, natnet)"},
       {"robot_name: r\nsim: {start: [1, 2]}\n", "sim.start: has 2 entries, expected 3"},
       {"robot_name: r\ndriver: replay\nreplay: {file: bad.csv}\n", "bad.csv:1: has 8 values, expected 9"},
       {"robot_name: r\ndriver: replay\nreplay: {file: none.csv}\n", "none.csv: cannot open"},
