@@ -16,7 +16,7 @@ WORKDIR /src
 COPY scripts/packages.txt scripts/packages.txt
 RUN if [ -z "$DUET_PREBUILT" ]; then \
       apt-get update \
-      && grep -v -E '^\s*(#|$)' scripts/packages.txt | grep -v -E '^(clang|libclang-rt-14-dev|podman|podman-compose|runc|debootstrap)$' \
+      && grep -v -E '^\s*(#|$)' scripts/packages.txt | grep -v -E '^(clang|libclang-rt-14-dev|podman|podman-compose|runc|debootstrap|chromium)$' \
          | xargs apt-get install -y --no-install-recommends \
       && rm -rf /var/lib/apt/lists/*; \
     fi
@@ -45,6 +45,7 @@ RUN apt-get update && apt-get install -y --no-install-recommends \
 COPY --from=build /out/ /usr/local/bin/
 COPY config /usr/share/duet/config
 COPY deployments /usr/share/duet/deployments
+COPY tools/view/www /usr/share/duet/www
 ENV DUET_SOURCE_DIR=/usr/share/duet
 USER duet
 WORKDIR /home/duet

@@ -16,6 +16,7 @@
 #include <map>
 #include <regex>
 #include <sstream>
+#include <chrono>
 #include <thread>
 
 #include "duet/kin/robot_description.hpp"
@@ -204,6 +205,48 @@ TEST(View, DerivedFramesAndTheGeneratedUrdfAgreeWithTheKinematics) {
   EXPECT_EQ(revolute, 7);
   EXPECT_LT((x.vec8() - expected.vec8()).norm(), 1e-9) << "URDF FK at q0 vs libs/kinematics";
   std::remove(urdf_file.c_str());
+}
+
+std::int64_t now_wall_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+TEST(View, ThePageDrawsTheMovingRobotInHeadlessChromium) {
+  Bridge s(166, {"--deployment", source_path("deployments/kuka_setpoint.yaml")});
+  // The arm moves while the page is watched: this test commands it (two joints swinging) at 100 Hz.
+  duet::mw::ParticipantOptions o;
+  o.domain = s.domain;
+  auto p = duet::mw::Participant::create(o);
+  duet::mw::Publisher<duet::mw::JointVelocityCommand> cmd(*p, "duet/kuka/arm/command", duet::mw::command_qos());
+  std::atomic<bool> done{false};
+  std::thread mover([&] {
+    duet::mw::JointVelocityCommand c;
+    c.target = "arm";
+    c.qdot.assign(7, 0.0);
+    const auto t0 = std::chrono::steady_clock::now();
+    while (!done) {
+      const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      c.qdot[0] = 0.8 * std::cos(1.5 * t);
+      c.qdot[1] = 0.4 * std::sin(1.5 * t);
+      ++c.header.seq;
+      c.header.stamp_ns = now_wall_ns();
+      c.valid_until_ns = c.header.stamp_ns + 100000000;
+      cmd.publish(c);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));  // the command rate, not a synchronisation
+    }
+  });
+  const std::string out = ::testing::TempDir();
+  const auto r = run_process({"node", source_path("tests/js/view_page.mjs"), "http://127.0.0.1:" + std::to_string(s.port) + "/", out}, "", 120);
+  done = true;
+  mover.join();
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.out, m, std::regex("page\t([0-9]+)\t([0-9]+)\t([0-9]+)\t([0-9]+)"))) << r.out;
+  const long lit_a = std::stol(m[1].str()), lit_b = std::stol(m[2].str()), changed = std::stol(m[3].str());
+  std::printf("[ measured ] page: %ld / %ld lit pixels, %ld changed in 1 s, %s frames of /tf\n", lit_a, lit_b, changed, m[4].str().c_str());
+  EXPECT_GT(lit_a, 5000) << "the canvas shows the robot and the grid, not a blank";
+  EXPECT_GT(lit_b, 5000);
+  EXPECT_GT(changed, 200) << "two screenshots a second apart differ while the robot moves";
 }
 
 TEST(View, RefusesBadOptionsAndClientsWithoutTheSubprotocol) {

@@ -36,6 +36,8 @@ std::uint64_t wall_ns() {
 // The JSON schema of foxglove.FrameTransforms as Duet sends it (Foxglove's published schema, the fields used).
 const char* const kFrameTransformsSchema = R"({"title":"foxglove.FrameTransforms","type":"object","properties":{"transforms":{"type":"array","items":{"type":"object","properties":{"timestamp":{"type":"object","properties":{"sec":{"type":"integer"},"nsec":{"type":"integer"}}},"parent_frame_id":{"type":"string"},"child_frame_id":{"type":"string"},"translation":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}}},"rotation":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"},"w":{"type":"number"}}}}}}}})";
 
+const char* const kTaskSummarySchema = R"({"title":"duet.TaskSummary","type":"object","properties":{"task":{"type":"string"},"phase":{"type":"string"},"phase_index":{"type":"integer"},"state":{"type":"string"},"reason":{"type":"string"},"errors":{"type":"array","items":{"type":"object","properties":{"name":{"type":"string"},"error_norm":{"type":"number"}}}}}})";
+
 std::string frame_transforms_json(const std::vector<Transform>& ts, std::uint64_t stamp_ns) {
   nlohmann::json a = nlohmann::json::array();
   for (const Transform& t : ts) {
@@ -103,6 +105,7 @@ class Bridge {
           status_ = std::make_unique<mw::Subscriber<mw::TaskStatus>>(*typed_, base + c.second + "/status", mw::command_qos());
       }
       tf_channel_ = {next_channel_++, "/tf", "json", "foxglove.FrameTransforms", kFrameTransformsSchema, "jsonschema"};
+      task_channel_ = {next_channel_++, "/task", "json", "duet.TaskSummary", kTaskSummarySchema, "jsonschema"};
     } else {
       urdf_ = o.robot_description;
     }
@@ -188,7 +191,7 @@ class Bridge {
     send(*c, server_info("duet view", caps, session_), false);
     std::vector<Channel> chans;
     for (const auto& [t, topic] : topics_) chans.push_back(topic.channel);
-    if (tf_channel_.id) chans.push_back(tf_channel_);
+    if (tf_channel_.id) chans.push_back(tf_channel_), chans.push_back(task_channel_);
     send(*c, advertise(chans), false);
     clients_[id] = std::move(c);
     summary_.clients_max = std::max(summary_.clients_max, clients_.size());
@@ -212,7 +215,7 @@ class Bridge {
     switch (op.kind) {
       case ClientOp::Kind::kSubscribe:
         for (const auto& [sub, channel] : op.subscriptions) {
-          const bool known = (tf_channel_.id && channel == tf_channel_.id) ||
+          const bool known = (tf_channel_.id && (channel == tf_channel_.id || channel == task_channel_.id)) ||
                              std::any_of(topics_.begin(), topics_.end(), [&](const auto& t) { return t.second.channel.id == channel; });
           if (!known || c.channel_of_sub.count(sub) || c.sub_of_channel.count(channel)) {
             send(c, status(1, "subscription " + std::to_string(sub) + " to channel " + std::to_string(channel) +
@@ -409,6 +412,18 @@ class Bridge {
       if (valid(task_.x_a)) ts.push_back({"world", "task/absolute", task_.x_a.to_dq()});
       if (valid(task_.x_r)) ts.push_back({model_.right_arm + "/tool", "task/relative", task_.x_r.to_dq()});
     }
+    if (have_task_) {  // the phase and its errors as plain numbers (plots, the page's overlay)
+      nlohmann::json e = nlohmann::json::array();
+      for (const auto& pe : task_.errors) e.push_back({{"name", pe.name}, {"error_norm", pe.error_norm}});
+      auto tm = std::make_shared<Message>();
+      tm->channel = task_channel_.id;
+      tm->receive_wall_ns = wall_ns();
+      tm->receive_mono_ns = mono_ns();
+      tm->bytes = nlohmann::json{{"task", task_.task}, {"phase", task_.phase}, {"phase_index", task_.phase_index},
+                                 {"state", task_.state}, {"reason", task_.reason}, {"errors", e}}
+                      .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+      dispatch(tm);
+    }
     if (ts.empty()) return;
     auto msg = std::make_shared<Message>();
     msg->channel = tf_channel_.id;
@@ -438,7 +453,7 @@ class Bridge {
   std::unique_ptr<mw::Participant> participant_, typed_;
   RobotModel model_;
   std::string urdf_;
-  Channel tf_channel_;
+  Channel tf_channel_, task_channel_;
   struct State {
     const SubsystemModel* model{nullptr};
     std::unique_ptr<mw::Subscriber<mw::KinematicState>> sub;
