@@ -4,7 +4,7 @@
 // every channel decodes to exactly the values the component published (bit-exact dumps matched by header.seq);
 // /robot_description comes back as a URDF that urdfdom parses; eight clients at once with one that never reads —
 // the seven others lose no 1 kHz state and the bridge's memory stays bounded; bad clients and options are refused.
-// Domains 162-164.
+// Domains 162-168.
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -180,6 +180,15 @@ TEST(View, DerivedFramesAndTheGeneratedUrdfAgreeWithTheKinematics) {
     ++checked;
   }
   EXPECT_GE(checked, 20) << js.out.substr(0, 1000);
+  // /scene (foxglove.SceneUpdate): axis arrows locked to the arm's tool frame.
+  const auto at = js.out.find("json\t/scene\t");
+  ASSERT_NE(at, std::string::npos) << js.out.substr(0, 1000);
+  const std::size_t head = std::strlen("json\t/scene\t");
+  const nlohmann::json scene = nlohmann::json::parse(js.out.substr(at + head, js.out.find('\n', at) - at - head));
+  bool tool_arrows = false;
+  for (const auto& e : scene["entities"])
+    if (e["id"] == "frame/arm/tool" && e["frame_id"] == "arm/tool" && e["arrows"].size() == 3) tool_arrows = true;
+  EXPECT_TRUE(tool_arrows) << scene.dump().substr(0, 500);
   // The generated URDF parses, has the arm's seven revolute joints with their limits, and its own kinematics at q0
   // (origins and axes composed from the parsed model) is the robot file's.
   std::ifstream in(urdf_file);
@@ -247,6 +256,17 @@ TEST(View, ThePageDrawsTheMovingRobotInHeadlessChromium) {
   EXPECT_GT(lit_a, 5000) << "the canvas shows the robot and the grid, not a blank";
   EXPECT_GT(lit_b, 5000);
   EXPECT_GT(changed, 200) << "two screenshots a second apart differ while the robot moves";
+}
+
+TEST(View, AThrottledTopicReachesClientsAtItsConfiguredRate) {
+  Bridge s(168, {"--throttle", "duet/kuka/arm/state=50"});
+  const auto js = run_process({"node", source_path("tests/js/view_client.mjs"), s.url(), "3", "count"}, "", 60);
+  ASSERT_EQ(js.exit_code, 0) << js.err;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(js.out, m, std::regex("summary\tduet/kuka/arm/state\t[^\t]+\t([0-9]+)\t"))) << js.out;
+  const long n = std::stol(m[1].str());
+  EXPECT_GT(n, 60) << "50 Hz for most of 3 s";
+  EXPECT_LT(n, 160) << "not the arm's 1 kHz";
 }
 
 TEST(View, RefusesBadOptionsAndClientsWithoutTheSubprotocol) {

@@ -9,6 +9,7 @@
 #include <ostream>
 #include <regex>
 #include <set>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstring>
 #include <nlohmann/json.hpp>
@@ -37,6 +38,27 @@ std::uint64_t wall_ns() {
 const char* const kFrameTransformsSchema = R"({"title":"foxglove.FrameTransforms","type":"object","properties":{"transforms":{"type":"array","items":{"type":"object","properties":{"timestamp":{"type":"object","properties":{"sec":{"type":"integer"},"nsec":{"type":"integer"}}},"parent_frame_id":{"type":"string"},"child_frame_id":{"type":"string"},"translation":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}}},"rotation":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"},"w":{"type":"number"}}}}}}}})";
 
 const char* const kTaskSummarySchema = R"({"title":"duet.TaskSummary","type":"object","properties":{"task":{"type":"string"},"phase":{"type":"string"},"phase_index":{"type":"integer"},"state":{"type":"string"},"reason":{"type":"string"},"errors":{"type":"array","items":{"type":"object","properties":{"name":{"type":"string"},"error_norm":{"type":"number"}}}}}})";
+
+const char* const kSceneUpdateSchema = R"({"title":"foxglove.SceneUpdate","type":"object","properties":{"deletions":{"type":"array"},"entities":{"type":"array","items":{"type":"object","properties":{"timestamp":{"type":"object"},"frame_id":{"type":"string"},"id":{"type":"string"},"lifetime":{"type":"object"},"frame_locked":{"type":"boolean"},"arrows":{"type":"array"},"spheres":{"type":"array"}}}}}})";
+
+nlohmann::json pose_json(const Vector3d& p, const Eigen::Quaterniond& q) {
+  return {{"position", {{"x", p.x()}, {"y", p.y()}, {"z", p.z()}}}, {"orientation", {{"x", q.x()}, {"y", q.y()}, {"z", q.z()}, {"w", q.w()}}}};
+}
+nlohmann::json color_json(double r, double g, double b, double a = 1.0) { return {{"r", r}, {"g", g}, {"b", b}, {"a", a}}; }
+/// Three arrows (x red, y green, z blue; a foxglove arrow points along its pose's +x) for a frame at `x`.
+nlohmann::json axis_arrows(const dq::DualQuaternion& x, double length) {
+  const Vector3d p = dq::translation(x).vec3();
+  const Eigen::Quaterniond r(x.p.w, x.p.x, x.p.y, x.p.z);
+  const Eigen::Quaterniond to_y(Eigen::AngleAxisd(M_PI / 2, Vector3d::UnitZ())), to_z(Eigen::AngleAxisd(-M_PI / 2, Vector3d::UnitY()));
+  nlohmann::json a = nlohmann::json::array();
+  const std::pair<Eigen::Quaterniond, nlohmann::json> axes[] = {{r, color_json(0.9, 0.2, 0.2)}, {r * to_y, color_json(0.2, 0.8, 0.3)},
+                                                                  {r * to_z, color_json(0.25, 0.45, 0.95)}};
+  for (const auto& [q, c] : axes)
+    a.push_back({{"pose", pose_json(p, q)}, {"shaft_length", 0.8 * length}, {"shaft_diameter", 0.012}, {"head_length", 0.2 * length},
+                 {"head_diameter", 0.03}, {"color", c}});
+  return a;
+}
+nlohmann::json stamp_json(std::uint64_t ns) { return {{"sec", ns / 1000000000}, {"nsec", ns % 1000000000}}; }
 
 std::string frame_transforms_json(const std::vector<Transform>& ts, std::uint64_t stamp_ns) {
   nlohmann::json a = nlohmann::json::array();
@@ -106,6 +128,7 @@ class Bridge {
       }
       tf_channel_ = {next_channel_++, "/tf", "json", "foxglove.FrameTransforms", kFrameTransformsSchema, "jsonschema"};
       task_channel_ = {next_channel_++, "/task", "json", "duet.TaskSummary", kTaskSummarySchema, "jsonschema"};
+      scene_channel_ = {next_channel_++, "/scene", "json", "foxglove.SceneUpdate", kSceneUpdateSchema, "jsonschema"};
     } else {
       urdf_ = o.robot_description;
     }
@@ -191,7 +214,7 @@ class Bridge {
     send(*c, server_info("duet view", caps, session_), false);
     std::vector<Channel> chans;
     for (const auto& [t, topic] : topics_) chans.push_back(topic.channel);
-    if (tf_channel_.id) chans.push_back(tf_channel_), chans.push_back(task_channel_);
+    if (tf_channel_.id) chans.push_back(tf_channel_), chans.push_back(task_channel_), chans.push_back(scene_channel_);
     send(*c, advertise(chans), false);
     clients_[id] = std::move(c);
     summary_.clients_max = std::max(summary_.clients_max, clients_.size());
@@ -215,7 +238,7 @@ class Bridge {
     switch (op.kind) {
       case ClientOp::Kind::kSubscribe:
         for (const auto& [sub, channel] : op.subscriptions) {
-          const bool known = (tf_channel_.id && (channel == tf_channel_.id || channel == task_channel_.id)) ||
+          const bool known = (tf_channel_.id && (channel == tf_channel_.id || channel == task_channel_.id || channel == scene_channel_.id)) ||
                              std::any_of(topics_.begin(), topics_.end(), [&](const auto& t) { return t.second.channel.id == channel; });
           if (!known || c.channel_of_sub.count(sub) || c.sub_of_channel.count(channel)) {
             send(c, status(1, "subscription " + std::to_string(sub) + " to channel " + std::to_string(channel) +
@@ -425,11 +448,64 @@ class Bridge {
       dispatch(tm);
     }
     if (ts.empty()) return;
+    publish_scene(ts);
     auto msg = std::make_shared<Message>();
     msg->channel = tf_channel_.id;
     msg->receive_wall_ns = wall_ns();
     msg->receive_mono_ns = mono_ns();
     msg->bytes = frame_transforms_json(ts, msg->receive_wall_ns);
+    dispatch(msg);
+  }
+
+  // The derived /scene (foxglove.SceneUpdate): axis arrows on every subsystem's tool frame and on x_a / x_r, a
+  // sphere on the person's hand, and the reference of each primitive of the active phase (a dual position as axis
+  // arrows, a position as a sphere) in the frame its variable lives in. Entities live 0.5 s: what the task no
+  // longer asks for disappears.
+  void publish_scene(const std::vector<Transform>& ts) {
+    const std::uint64_t now = wall_ns();
+    nlohmann::json entities = nlohmann::json::array();
+    const auto entity = [&](const std::string& id, const std::string& frame, bool locked) {
+      return nlohmann::json{{"timestamp", stamp_json(now)}, {"frame_id", frame}, {"id", id}, {"lifetime", {{"sec", 0}, {"nsec", 500000000}}},
+                            {"frame_locked", locked}, {"arrows", nlohmann::json::array()}, {"spheres", nlohmann::json::array()}};
+    };
+    for (const Transform& t : ts) {
+      const bool tool = t.child.size() > 5 && t.child.compare(t.child.size() - 5, 5, "/tool") == 0;
+      if (tool || t.child.rfind("task/", 0) == 0) {
+        nlohmann::json e = entity("frame/" + t.child, t.child, true);
+        e["arrows"] = axis_arrows(dq::DualQuaternion::identity(), t.child.rfind("task/", 0) == 0 ? 0.2 : 0.12);
+        entities.push_back(e);
+      } else if (t.child.size() > 5 && t.child.compare(t.child.size() - 5, 5, "/hand") == 0) {
+        nlohmann::json e = entity("person/" + t.child, t.child, true);
+        e["spheres"].push_back({{"pose", pose_json(Vector3d::Zero(), Eigen::Quaterniond::Identity())},
+                                {"size", {{"x", 0.08}, {"y", 0.08}, {"z", 0.08}}}, {"color", color_json(0.3, 0.6, 1.0, 0.9)}});
+        entities.push_back(e);
+      }
+    }
+    if (have_task_)
+      for (const mw::PrimitiveError& pe : task_.errors) {
+        const auto colon = pe.name.find(':');
+        const std::string variable = pe.name.substr(0, colon), kind = colon == std::string::npos ? "" : pe.name.substr(colon + 1);
+        const std::string frame = variable == "relative" ? model_.right_arm + "/tool" : "world";
+        nlohmann::json e = entity("reference/" + pe.name, frame, false);
+        if (kind == "dual_position" && pe.reference.size() == 8) {
+          const dq::DualQuaternion x{{pe.reference[0], pe.reference[1], pe.reference[2], pe.reference[3]},
+                                     {pe.reference[4], pe.reference[5], pe.reference[6], pe.reference[7]}};
+          e["arrows"] = axis_arrows(x, 0.15);
+        } else if (kind == "position" && (pe.reference.size() == 3 || pe.reference.size() == 4)) {
+          const std::size_t o = pe.reference.size() - 3;
+          e["spheres"].push_back({{"pose", pose_json(Vector3d(pe.reference[o], pe.reference[o + 1], pe.reference[o + 2]),
+                                                     Eigen::Quaterniond::Identity())},
+                                  {"size", {{"x", 0.05}, {"y", 0.05}, {"z", 0.05}}}, {"color", color_json(1.0, 0.8, 0.1, 0.9)}});
+        } else {
+          continue;
+        }
+        entities.push_back(e);
+      }
+    auto msg = std::make_shared<Message>();
+    msg->channel = scene_channel_.id;
+    msg->receive_wall_ns = now;
+    msg->receive_mono_ns = mono_ns();
+    msg->bytes = nlohmann::json{{"deletions", nlohmann::json::array()}, {"entities", entities}}.dump();
     dispatch(msg);
   }
 
@@ -453,7 +529,7 @@ class Bridge {
   std::unique_ptr<mw::Participant> participant_, typed_;
   RobotModel model_;
   std::string urdf_;
-  Channel tf_channel_, task_channel_;
+  Channel tf_channel_, task_channel_, scene_channel_;
   struct State {
     const SubsystemModel* model{nullptr};
     std::unique_ptr<mw::Subscriber<mw::KinematicState>> sub;
