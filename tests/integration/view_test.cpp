@@ -4,14 +4,16 @@
 // every channel decodes to exactly the values the component published (bit-exact dumps matched by header.seq);
 // /robot_description comes back as a URDF that urdfdom parses; eight clients at once with one that never reads —
 // the seven others lose no 1 kHz state and the bridge's memory stays bounded; bad clients and options are refused.
-// Domains 162-168.
+// Domains 162-170.
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <csignal>
 #include <fstream>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <map>
 #include <regex>
@@ -114,6 +116,8 @@ TEST(View, EveryChannelDecodesToThePublishedValuesAndTheRobotDescriptionParses) 
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(urdf.str());
   ASSERT_TRUE(model) << urdf.str().substr(0, 500);
   EXPECT_GE(model->joints_.size(), 7u);
+  EXPECT_NE(js.out.find("asset\tpackage://duet/robot.urdf\t" + std::to_string(urdf.str().size())), std::string::npos)
+      << "fetchAsset returns the same URDF: " << js.out.substr(js.out.size() > 300 ? js.out.size() - 300 : 0);
   std::remove(urdf_file.c_str());
 }
 
@@ -267,6 +271,55 @@ TEST(View, AThrottledTopicReachesClientsAtItsConfiguredRate) {
   const long n = std::stol(m[1].str());
   EXPECT_GT(n, 60) << "50 Hz for most of 3 s";
   EXPECT_LT(n, 160) << "not the arm's 1 kHz";
+}
+
+TEST(View, TopicsThatAppearLaterAreAdvertisedAndGoneOnesUnadvertised) {
+  const int port = free_tcp_port();
+  setenv("DUET_DOMAIN", "169", 1);
+  setenv("DUET_DDS", "cyclonedds", 1);
+  ChildProcess view({binary_path("tools/duet/duet"), "view", "--port", std::to_string(port), "--bind", "127.0.0.1", "--status-period", "0.2"});
+  ASSERT_TRUE(view.wait_for_output("Foxglove WebSocket on", 30)) << view.output();
+  ChildProcess client({"node", source_path("tests/js/view_client.mjs"), "ws://127.0.0.1:" + std::to_string(port), "15", "watch"});
+  ASSERT_TRUE(view.wait_for_output("1 client(s)", 30)) << view.output();
+  auto arm = std::make_unique<ChildProcess>(std::vector<std::string>{binary_path("components/arm/duet_arm"), source_path("config/components/kuka_arm.yaml")});
+  ASSERT_TRUE(view.wait_for_output("+ duet/kuka/arm/state", 30)) << view.output();
+  arm->send_signal(SIGKILL);
+  ASSERT_TRUE(view.wait_for_output("- duet/kuka/arm/state", 30)) << view.output();
+  ASSERT_EQ(client.wait(60), 0) << client.output();
+  EXPECT_NE(client.output().find("event\tadvertise\tduet/kuka/arm/state"), std::string::npos) << client.output();
+  EXPECT_NE(client.output().find("event\tunadvertise\tduet/kuka/arm/state"), std::string::npos) << client.output();
+}
+
+TEST(View, ARecordingReplayedIsShownTheSameWay) {
+  const std::string file = ::testing::TempDir() + "/view_rec_" + std::to_string(getpid()) + ".mcap";
+  setenv("DUET_DOMAIN", "170", 1);
+  setenv("DUET_DDS", "cyclonedds", 1);
+  {
+    ChildProcess arm({binary_path("components/arm/duet_arm"), source_path("config/components/kuka_arm.yaml")});
+    const auto rec = run_process({binary_path("tools/duet/duet"), "record", "duet/kuka/arm/state", "-o", file, "--duration", "4"}, "", 60);
+    ASSERT_EQ(rec.exit_code, 0) << rec.out << rec.err;
+  }
+  const auto truth = run_process({"node", source_path("tests/js/verify_mcap.mjs"), file}, "", 60);
+  ASSERT_EQ(truth.exit_code, 0) << truth.err;
+  std::set<std::string> recorded;
+  std::istringstream tl(truth.out);
+  for (std::string line; std::getline(tl, line);) recorded.insert(line);
+  const int port = free_tcp_port();
+  ChildProcess view({binary_path("tools/duet/duet"), "view", "--port", std::to_string(port), "--bind", "127.0.0.1", "--status-period", "0"});
+  ChildProcess replay({binary_path("tools/duet/duet"), "replay", file, "--no-keys", "--loop"});
+  ASSERT_TRUE(view.wait_for_output("+ duet/kuka/arm/state", 30)) << view.output() << replay.output();
+  const auto js = run_process({"node", source_path("tests/js/view_client.mjs"), "ws://127.0.0.1:" + std::to_string(port), "3", "decode"}, "", 60);
+  ASSERT_EQ(js.exit_code, 0) << js.err;
+  int shown = 0;
+  std::istringstream jl(js.out);
+  for (std::string line; std::getline(jl, line);) {
+    if (line.rfind("msg\t", 0) != 0) continue;
+    EXPECT_TRUE(recorded.count(line.substr(4))) << "not a recorded sample: " << line.substr(0, 200);
+    ++shown;
+  }
+  EXPECT_GE(shown, 100) << js.out.substr(0, 500);
+  replay.send_signal(SIGINT);
+  std::remove(file.c_str());
 }
 
 TEST(View, RefusesBadOptionsAndClientsWithoutTheSubprotocol) {

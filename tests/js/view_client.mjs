@@ -7,6 +7,7 @@
 //           URDF_OUT), then per channel "summary\t<topic>\t<schemaName>\t<count>\t<lost>" (lost: gaps in header.seq)
 //   count   the same without the message lines
 //   stall   subscribes to everything and then never reads again (the socket is paused): a dead client
+//   watch   the same as count; every mode also prints "event\t(un)advertise\t<topic>" as channels come and go
 import { writeFileSync } from "node:fs";
 import wsProtocol from "@foxglove/ws-protocol";
 import { parseIDL } from "@foxglove/omgidl-parser";
@@ -71,8 +72,13 @@ const bySub = new Map();
 const lines = [];
 client.on("serverInfo", (info) => { serverInfo = info; });
 client.on("error", (e) => { process.stderr.write(`view_client: ${e?.message ?? e}\n`); });
+const events = [];
+client.on("unadvertise", (ids) => { for (const id of ids) events.push(`event\tunadvertise\t${channels.get(id)?.topic ?? id}`); });
+let asset = -1;
+client.on("fetchAssetResponse", (r) => { asset = r.status === 0 ? r.data.byteLength : -2; });
 client.on("advertise", (list) => {
   for (const ch of list) {
+    events.push(`event\tadvertise\t${ch.topic}`);
     if (ch.encoding === "json") {  // a derived channel (foxglove.FrameTransforms): JSON text
       const c = { topic: ch.topic, schemaName: ch.schemaName, json: true, count: 0, lost: 0n };
       channels.set(ch.id, c);
@@ -111,15 +117,23 @@ let urdf = null;
 client.on("parameterValues", (p) => {
   for (const x of p.parameters) if (x.name === "/robot_description") urdf = x.value;
 });
-ws.on("open", () => { if (mode === "decode") setTimeout(() => client.getParameters(["/robot_description"], "urdf"), 300); });
+ws.on("open", () => {
+  if (mode === "decode")
+    setTimeout(() => {
+      client.getParameters(["/robot_description"], "urdf");
+      client.fetchAsset("package://duet/robot.urdf", 1);
+    }, 300);
+});
 
 setTimeout(() => {
   if (!serverInfo) { process.stderr.write("view_client: no serverInfo\n"); process.exit(1); }
   let out = `serverInfo\t${serverInfo.name}\t${serverInfo.capabilities.join(",")}\n`;
   if (lines.length) out += lines.join("\n") + "\n";
+  if (events.length) out += events.join("\n") + "\n";
   for (const c of channels.values()) out += `summary\t${c.topic}\t${c.schemaName}\t${c.count}\t${c.lost}\n`;
   if (mode === "decode") {
     out += `param\t/robot_description\t${urdf === null ? -1 : urdf.length}\n`;
+    out += `asset\tpackage://duet/robot.urdf\t${asset}\n`;
     if (urdfOut && urdf !== null) writeFileSync(urdfOut, urdf);
   }
   // Exit only once the pipe has taken everything (stdout to a pipe is asynchronous in Node).

@@ -269,6 +269,13 @@ class Bridge {
         for (const auto& n : op.parameter_names) c.parameter_updates.erase(n);
         if (op.parameter_names.empty()) c.parameter_updates.clear();
         break;
+      case ClientOp::Kind::kFetchAsset:
+        // The one asset Duet has: the robot description (its URDF uses primitive shapes, no mesh files).
+        if ((op.uri == "package://duet/robot.urdf" || op.uri == "/robot_description") && !urdf_.empty())
+          send(c, fetch_asset_response(op.asset_request, true, "", urdf_), true);
+        else
+          send(c, fetch_asset_response(op.asset_request, false, "no such asset: " + op.uri, ""), true);
+        break;
       case ClientOp::Kind::kUnknown:
         send(c, status(1, "operation '" + op.op + "' is not supported by duet view"), false);
         break;

@@ -82,6 +82,16 @@ std::string time_message(std::uint64_t ns) {
   return s;
 }
 
+std::string fetch_asset_response(std::uint32_t request_id, bool ok, const std::string& error, const std::string& data) {
+  std::string s(1, '\x04');
+  put_u32(s, request_id);
+  s.push_back(ok ? 0 : 1);
+  put_u32(s, static_cast<std::uint32_t>(ok ? 0 : error.size()));
+  if (!ok) s += error;
+  else s += data;
+  return s;
+}
+
 ClientOp parse_client(const std::string& text) {
   ClientOp op;
   const json j = json::parse(text, nullptr, false);
@@ -117,6 +127,11 @@ ClientOp parse_client(const std::string& text) {
     op.kind = op.op == "getParameters" ? ClientOp::Kind::kGetParameters
               : op.op == "subscribeParameterUpdates" ? ClientOp::Kind::kSubscribeParameters
                                                      : ClientOp::Kind::kUnsubscribeParameters;
+  } else if (op.op == "fetchAsset") {
+    if (!j.contains("uri") || !j.at("uri").is_string() || !j.contains("requestId") || !u32_of(j.at("requestId"), op.asset_request))
+      return op.error = "fetchAsset: needs a string 'uri' and a 32-bit unsigned 'requestId'", op;
+    op.uri = j.at("uri").get<std::string>();
+    op.kind = ClientOp::Kind::kFetchAsset;
   } else {
     op.kind = ClientOp::Kind::kUnknown;
   }

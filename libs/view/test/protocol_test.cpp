@@ -30,6 +30,23 @@ TEST(FoxgloveProtocol, MessageDataAndTimeAreLittleEndianAtTheDocumentedOffsets) 
   EXPECT_EQ(static_cast<std::uint8_t>(t[8]), 0x01);
 }
 
+TEST(FoxgloveProtocol, FetchAssetResponseHasTheDocumentedLayout) {
+  const std::string ok = fetch_asset_response(0x01020304u, true, "", "<robot/>");
+  ASSERT_EQ(ok.size(), 1u + 4 + 1 + 4 + 8);
+  EXPECT_EQ(ok[0], 0x04);
+  EXPECT_EQ(static_cast<std::uint8_t>(ok[1]), 0x04);
+  EXPECT_EQ(ok[5], 0);
+  EXPECT_EQ(ok.substr(10), "<robot/>");
+  const std::string bad = fetch_asset_response(7, false, "nope", "");
+  EXPECT_EQ(bad[5], 1);
+  EXPECT_EQ(static_cast<std::uint8_t>(bad[6]), 4);
+  EXPECT_EQ(bad.substr(10), "nope");
+  const ClientOp f = parse_client(R"({"op":"fetchAsset","uri":"package://duet/robot.urdf","requestId":9})");
+  EXPECT_EQ(f.kind, ClientOp::Kind::kFetchAsset);
+  EXPECT_EQ(f.asset_request, 9u);
+  EXPECT_EQ(parse_client(R"({"op":"fetchAsset","uri":3,"requestId":9})").kind, ClientOp::Kind::kInvalid);
+}
+
 TEST(FoxgloveProtocol, ServerMessagesCarryTheDocumentedFields) {
   const json info = json::parse(server_info("duet view", {"time", "parameters"}, "42"));
   EXPECT_EQ(info["op"], "serverInfo");

@@ -5,7 +5,8 @@
 // a 1-byte opcode and little-endian integers.
 //   server → client  serverInfo, status, advertise, unadvertise, parameterValues (JSON); Message Data 0x01
 //                    (u32 subscription id, u64 receive time ns, payload), Time 0x02 (u64 ns) (binary)
-//   client → server  subscribe, unsubscribe, getParameters, subscribeParameterUpdates, unsubscribeParameterUpdates
+//   client → server  subscribe, unsubscribe, getParameters, subscribeParameterUpdates, unsubscribeParameterUpdates,
+//                    fetchAsset (answered by Fetch Asset Response 0x04)
 // parse_client() never throws: a malformed message is a ClientOp of kind kInvalid with the reason, answered with a
 // status message by the server.
 #include <cstdint>
@@ -36,14 +37,18 @@ void message_data(std::uint32_t subscription, std::uint64_t receive_ns, const st
                   std::string& out);
 /// Time: 0x02 | u64 ns.
 std::string time_message(std::uint64_t ns);
+/// Fetch Asset Response: 0x04 | u32 request id | u8 status (0 ok, 1 error) | u32 error length | error | data.
+std::string fetch_asset_response(std::uint32_t request_id, bool ok, const std::string& error, const std::string& data);
 
 struct ClientOp {
-  enum class Kind { kSubscribe, kUnsubscribe, kGetParameters, kSubscribeParameters, kUnsubscribeParameters, kUnknown, kInvalid };
+  enum class Kind { kSubscribe, kUnsubscribe, kGetParameters, kSubscribeParameters, kUnsubscribeParameters, kFetchAsset, kUnknown, kInvalid };
   Kind kind{Kind::kInvalid};
   std::vector<std::pair<std::uint32_t, std::uint32_t>> subscriptions;  ///< (subscription id, channel id)
   std::vector<std::uint32_t> subscription_ids;
   std::vector<std::string> parameter_names;
   std::string request_id;  ///< getParameters' id
+  std::string uri;         ///< fetchAsset
+  std::uint32_t asset_request{0};
   std::string op;          ///< as sent (for kUnknown)
   std::string error;       ///< for kInvalid
 };
