@@ -13,58 +13,13 @@ import wsProtocol from "@foxglove/ws-protocol";
 import { parseIDL } from "@foxglove/omgidl-parser";
 import { MessageReader } from "@foxglove/omgidl-serialization";
 import WebSocket from "ws";
+import { dump } from "./duet_dump.mjs";
 
 const { FoxgloveClient } = wsProtocol;
 
 const [url, seconds, mode, urdfOut] = process.argv.slice(2);
 const ws = new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
 const client = new FoxgloveClient({ ws });
-
-const hex64 = (x) => {
-  const dv = new DataView(new ArrayBuffer(8));
-  dv.setFloat64(0, x, true);
-  return dv.getBigUint64(0, true).toString(16).padStart(16, "0");
-};
-const jsonString = (s) => {  // Duet's escaping (duet::mw::dump), not JSON.stringify's
-  let out = '"';
-  for (const ch of s) {
-    const c = ch.codePointAt(0);
-    if (ch === '"') out += '\\"';
-    else if (ch === "\\") out += "\\\\";
-    else if (ch === "\n") out += "\\n";
-    else if (ch === "\t") out += "\\t";
-    else if (ch === "\r") out += "\\r";
-    else if (c < 0x20) out += "\\u" + c.toString(16).padStart(4, "0");
-    else out += ch;
-  }
-  return out + '"';
-};
-function dump(value, type, defs) {
-  switch (type) {
-    case "float64": case "double": return hex64(value);
-    case "bool": case "boolean": return value ? "1" : "0";
-    case "string": return jsonString(value);
-    case "int8": case "uint8": case "int16": case "uint16": case "int32": case "uint32": case "int64": case "uint64":
-      return BigInt(value).toString();
-  }
-  const def = defs.get(type);
-  if (!def) throw new Error(`unknown type ${type}`);
-  let out = "{";
-  for (const f of def.definitions) {
-    if (f.isConstant) continue;
-    const v = value[f.name];
-    out += f.name + "=";
-    if (f.isArray) {
-      out += "[";
-      for (const e of v) out += dump(e, f.type, defs) + " ";
-      out += "]";
-    } else {
-      out += dump(v, f.type, defs);
-    }
-    out += " ";
-  }
-  return out + "}";
-}
 
 let serverInfo = null;
 const channels = new Map(); // channel id → {topic, schemaName, reader, defs, count, lost, lastSeq}
