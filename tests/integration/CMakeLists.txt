@@ -19,7 +19,7 @@ add_dependencies(record_replay_test duet duet_mw_peer duet_arm duet_base_odometr
 # scenario test beside it on 2 cores pushed to 1.2 ms in a clean-clone CI run.
 set_tests_properties(record_replay_test PROPERTIES LABELS "dds;bag" RUN_SERIAL TRUE)
 # duet view (issue #16): Foxglove's client and decoder against the bridge beside a live arm.
-duet_add_test(NAME view_test SRCS view_test.cpp DEPS duet::mw duet::kinematics duet::testing nlohmann_json::nlohmann_json ${urdfdom_LIBRARIES} TIMEOUT 300)
+duet_add_test(NAME view_test SRCS view_test.cpp DEPS duet::mw duet::kinematics duet::testing nlohmann_json::nlohmann_json ${urdfdom_LIBRARIES} TIMEOUT 900)
 target_include_directories(view_test SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 add_dependencies(view_test duet duet_arm)
 set_tests_properties(view_test PROPERTIES LABELS "dds;view")

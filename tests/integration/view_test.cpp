@@ -249,7 +249,7 @@ TEST(View, ThePageDrawsTheMovingRobotInHeadlessChromium) {
     }
   });
   const std::string out = ::testing::TempDir();
-  const auto r = run_process({"node", source_path("tests/js/view_page.mjs"), "http://127.0.0.1:" + std::to_string(s.port) + "/", out}, "", 120);
+  const auto r = run_process({"node", source_path("tests/js/view_page.mjs"), "http://127.0.0.1:" + std::to_string(s.port) + "/", out}, "", 300);
   done = true;
   mover.join();
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;

@@ -15,8 +15,10 @@ try {
   const logs = [];
   page.on("console", (m) => logs.push(m.text()));
   page.on("pageerror", (e) => logs.push("pageerror: " + e.message));
-  await page.goto(url);
-  await page.waitForFunction(() => window.duetReady === true, null, { timeout: 60000 }).catch((e) => {
+  // SwiftShader renders on the CPU: on a loaded 2-core machine loading three.js and the first frames take tens of
+  // seconds (20 s measured idle, most of it Chromium's start and WebGL set-up), hence the generous limits.
+  await page.goto(url, { timeout: 120000 });
+  await page.waitForFunction(() => window.duetReady === true, null, { timeout: 120000 }).catch((e) => {
     throw new Error(`the robot never appeared: ${e.message}; page log: ${logs.join(" | ")}`);
   });
   await page.waitForTimeout(300);  // a few rendered frames
