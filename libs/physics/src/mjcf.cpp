@@ -84,4 +84,49 @@ std::string mjcf_model(const kin::SerialChain& chain, const MjcfOptions& o, cons
   return u.str();
 }
 
+std::string mjcf_held_object_scene(const std::vector<SceneArm>& arms, const HeldObject& object, const std::string& model_name) {
+  DUET_THROW_UNLESS(ModelError, std::isfinite(object.mass) && object.mass > 0, "mjcf: ", object.name, " mass ", object.mass, ", expected > 0 kg");
+  std::ostringstream u;
+  u.precision(17);
+  u << "<mujoco model=\"" << model_name << "\">\n  <compiler angle=\"radian\"/>\n"
+    << "  <option timestep=\"0.001\" gravity=\"0 0 -9.81\" integrator=\"implicit\" jacobian=\"dense\"/>\n  <worldbody>\n";
+  for (const SceneArm& a : arms) {
+    DUET_THROW_UNLESS(ModelError, a.q0.size() == a.chain.dof(), "mjcf: ", a.options.prefix, " q0 has ", a.q0.size(), " values for ",
+                      a.chain.dof(), " joints");
+    u << "  <body name=\"" << a.options.prefix << "mount\" " << pos_quat(a.mount) << ">\n" << mjcf_body_tree(a.chain, a.options) << "  </body>\n";
+  }
+  u << "  <body name=\"" << object.name << "\" " << pos_quat(object.pose) << "><freejoint name=\"" << object.name << "\"/>"
+    << "<geom type=\"capsule\" fromto=\"" << object.from.x() << ' ' << object.from.y() << ' ' << object.from.z() << ' ' << object.to.x()
+    << ' ' << object.to.y() << ' ' << object.to.z() << "\" size=\"" << object.radius << "\" mass=\"" << object.mass
+    << "\" contype=\"2\" conaffinity=\"1\"/></body>\n  </worldbody>\n  <contact>\n";
+  for (const SceneArm& a : arms)
+    for (int k = 1; k <= a.chain.dof(); ++k)  // every link of a holding arm: a grasp is a weld, and a capsule model's
+                                             // forearm overlaps what the hand holds
+      u << "    <exclude body1=\"" << a.options.prefix << "link_" << k << "\" body2=\"" << object.name << "\"/>\n";
+  u << "  </contact>\n  <equality>\n";
+  for (const SceneArm& a : arms) {
+    const auto& js = a.chain.joints();
+    const DualQuaternion hand = a.mount * a.chain.fkm(a.q0) * dq::conj(js.back().post * a.chain.effector());  // link_n in the world
+    const DualQuaternion rel = dq::conj(hand) * object.pose;
+    const dq::Quaternion t = dq::translation(rel);
+    u << "    <weld name=\"" << a.options.prefix << "grasp\" body1=\"" << a.options.prefix << "link_" << js.size() << "\" body2=\""
+      << object.name << "\" relpose=\"" << t.x << ' ' << t.y << ' ' << t.z << ' ' << rel.p.w << ' ' << rel.p.x << ' ' << rel.p.y << ' '
+      << rel.p.z << "\"/>\n";
+  }
+  u << "  </equality>\n";
+  bool servos = false;
+  for (const SceneArm& a : arms) servos = servos || a.options.servo_kp > 0;
+  if (servos) {
+    u << "  <actuator>\n";
+    for (const SceneArm& a : arms)
+      if (a.options.servo_kp > 0)
+        for (const kin::Joint& j : a.chain.joints())
+          u << "    <position name=\"" << a.options.prefix << j.name << "/servo\" joint=\"" << a.options.prefix << j.name << "\" kp=\""
+            << a.options.servo_kp << "\"/>\n";
+    u << "  </actuator>\n";
+  }
+  u << "</mujoco>\n";
+  return u.str();
+}
+
 }  // namespace duet::physics

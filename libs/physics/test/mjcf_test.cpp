@@ -113,19 +113,6 @@ TEST(Mjcf, AServoedLwr4TracksAVelocityCommandWithAMeasuredLag) {
   EXPECT_NEAR(model.d->qvel[1], v, 0.02) << "in steady state it moves at the commanded rate";
 }
 
-std::string pose_attr(const duet::dq::DualQuaternion& x) {
-  const Eigen::Vector3d p = duet::dq::translation(x).vec3();
-  char b[256];
-  std::snprintf(b, sizeof b, "pos=\"%.17g %.17g %.17g\" quat=\"%.17g %.17g %.17g %.17g\"", p.x(), p.y(), p.z(), x.p.w, x.p.x, x.p.y, x.p.z);
-  return b;
-}
-std::string relpose_attr(const duet::dq::DualQuaternion& x) {
-  const Eigen::Vector3d p = duet::dq::translation(x).vec3();
-  char b[256];
-  std::snprintf(b, sizeof b, "relpose=\"%.17g %.17g %.17g %.17g %.17g %.17g %.17g\"", p.x(), p.y(), p.z(), x.p.w, x.p.x, x.p.y, x.p.z);
-  return b;
-}
-
 // Examples 3.4-3.5 under physics: the two LWR 4 of the broom scenario hold a 0.5 kg broom through two welds, servoed
 // at the broom configuration with gravity compensation. At rest the welds carry exactly the broom's weight.
 TEST(Mjcf, TheWeldsOfAStaticHeldBroomCarryItsWeight) {
@@ -135,36 +122,22 @@ TEST(Mjcf, TheWeldsOfAStaticHeldBroomCarryItsWeight) {
   Eigen::VectorXd ql(7), qr(7);
   ql << 0.46, 1.08, 0.0, -1.01, 0.26, 0.78, 0.27;
   qr << -0.35, 0.21, -0.43, -1.74, 0.04, 1.16, -0.20;  // config/components/broom/arm_*.yaml
-  const duet::dq::DualQuaternion tool_in_link7 = arm.joints().back().post * arm.effector();
   const duet::dq::DualQuaternion xl = mount_l * arm.fkm(ql), xr = mount_r * arm.fkm(qr);
-  const duet::dq::DualQuaternion broom = xl;  // the broom's frame at the left hand
-  const Eigen::Vector3d to_right = duet::dq::translation(duet::dq::conj(broom) * xr).vec3();
+  const Eigen::Vector3d to_right = duet::dq::translation(duet::dq::conj(xl) * xr).vec3();
   duet::physics::MjcfOptions o;
   o.link_masses = {2.7, 2.7, 2.7, 2.7, 1.7, 1.6, 0.3};
   o.servo_kp = 3000;
   o.joint_damping = 60;
-  std::string xml = "<mujoco model=\"broom\">\n  <compiler angle=\"radian\"/>\n"
-                    "  <option timestep=\"0.001\" gravity=\"0 0 -9.81\" integrator=\"implicit\" jacobian=\"dense\"/>\n  <worldbody>\n";
-  for (const auto& [name, mount] : {std::pair{"arm_left/", mount_l}, std::pair{"arm_right/", mount_r}}) {
-    duet::physics::MjcfOptions oo = o;
-    oo.prefix = name;
-    xml += std::string("  <body name=\"") + name + "mount\" " + pose_attr(mount) + ">\n" + duet::physics::mjcf_body_tree(arm, oo) + "  </body>\n";
-  }
-  char geom[256];
-  const Eigen::Vector3d tip = to_right * (1.0 / std::max(1e-9, to_right.norm()));
-  std::snprintf(geom, sizeof geom, "<geom type=\"capsule\" fromto=\"%.6f %.6f %.6f %.6f %.6f %.6f\" size=\"0.015\" mass=\"0.5\" contype=\"0\" conaffinity=\"0\"/>",
-                -0.3 * tip.x(), -0.3 * tip.y(), -0.3 * tip.z(), (to_right.norm() + 0.3) * tip.x(), (to_right.norm() + 0.3) * tip.y(),
-                (to_right.norm() + 0.3) * tip.z());
-  xml += "  <body name=\"broom\" " + pose_attr(broom) + "><freejoint name=\"broom\"/>" + geom + "</body>\n  </worldbody>\n";
-  // The welds: the broom's pose in each hand's last link at the grasp.
-  const duet::dq::DualQuaternion link7_l = xl * duet::dq::conj(tool_in_link7), link7_r = xr * duet::dq::conj(tool_in_link7);
-  xml += "  <equality>\n    <weld name=\"grasp_left\" body1=\"arm_left/link_7\" body2=\"broom\" " +
-         relpose_attr(duet::dq::conj(link7_l) * broom) + "/>\n    <weld name=\"grasp_right\" body1=\"arm_right/link_7\" body2=\"broom\" " +
-         relpose_attr(duet::dq::conj(link7_r) * broom) + "/>\n  </equality>\n  <actuator>\n";
-  for (const char* name : {"arm_left/", "arm_right/"})
-    for (const auto& j : arm.joints())
-      xml += std::string("    <position joint=\"") + name + j.name + "\" kp=\"3000\"/>\n";
-  xml += "  </actuator>\n</mujoco>\n";
+  std::vector<duet::physics::SceneArm> arms = {{arm, mount_l, ql, o}, {arm, mount_r, qr, o}};
+  arms[0].options.prefix = "arm_left/";
+  arms[1].options.prefix = "arm_right/";
+  duet::physics::HeldObject broom;  // 1 m along the line through both hands, its frame at the left hand
+  broom.name = "broom";
+  broom.pose = xl;
+  const Eigen::Vector3d along = to_right.normalized();
+  broom.from = -0.3 * along;
+  broom.to = (to_right.norm() + 0.3) * along;
+  const std::string xml = duet::physics::mjcf_held_object_scene(arms, broom, "broom");
   Model model(xml);
   ASSERT_NE(model.m, nullptr);
   for (int i = 0; i < 7; ++i) {

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "duet/kin/serial_chain.hpp"
 
 namespace duet::physics {
@@ -32,5 +34,27 @@ std::string mjcf_body_tree(const kin::SerialChain& chain, const MjcfOptions& o);
 /// and with servo_kp a position actuator per joint (ctrl = the joint set-point; gravity compensation is the driver's,
 /// through qfrc_applied, as real arm controllers do).
 std::string mjcf_model(const kin::SerialChain& chain, const MjcfOptions& o, const std::string& model_name);
+
+/// An arm of a scene: its chain on a mount (pose in the world), its starting configuration, its MJCF options (the
+/// prefix names its bodies and joints, e.g. "arm_left/").
+struct SceneArm {
+  kin::SerialChain chain;
+  dq::DualQuaternion mount{dq::DualQuaternion::identity()};
+  Eigen::VectorXd q0;
+  MjcfOptions options;
+};
+/// A rigid object held by arms' hands (a broom, a bottle): a free body at `pose`, a capsule from `from` to `to` in its
+/// frame, welded to the last link of every arm at the grasp that q0 gives.
+struct HeldObject {
+  std::string name{"object"};
+  dq::DualQuaternion pose{dq::DualQuaternion::identity()};
+  Vector3d from{Vector3d::Zero()}, to{Vector3d::UnitX()};
+  double radius{0.015}, mass{0.5};
+};
+/// The scene of examples 3.4-3.5 and its kin: arms on their mounts, the held object as a free body, one weld per arm
+/// (`<arm prefix>grasp`, the object's pose in the hand's last link at q0), the object excluded from contact with the
+/// arms holding it (a grasp is a weld, not a collision; with other objects it collides), and position servos when the arms' options ask for them.
+/// Call set_configuration() on the loaded model's data before the first step.
+std::string mjcf_held_object_scene(const std::vector<SceneArm>& arms, const HeldObject& object, const std::string& model_name);
 
 }  // namespace duet::physics
