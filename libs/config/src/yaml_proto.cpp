@@ -193,7 +193,9 @@ void yaml_to_message(const YAML::Node& node, pb::Message& msg, const std::string
         fail(origin, it->first, sub, "'" + key + "' and '" + set->name() + "' are alternatives (" + o->name() +
                                          "); give only one");
     }
-    const YAML::Node& value = it->second;
+    // A copy: yaml-cpp's iterator hands out a temporary pair, so a reference to it->second dangles (found by the
+    // config_yaml fuzzer: stack-use-after-scope on the first robot file it read).
+    const YAML::Node value = it->second;
     if (f->is_repeated()) {
       if (!value.IsSequence()) fail(origin, value, sub, "expected a list of " + type_name(f) + ", got " + shown(value));
       for (std::size_t i = 0; i < value.size(); ++i)
