@@ -19,7 +19,7 @@ int view_command(const std::vector<std::string>& args, std::ostream& out, std::o
     o.dds = dds_defaults();
     const char* src = std::getenv("DUET_SOURCE_DIR");
     // The page: from the source tree (a build), else where the container image and an install put it.
-    for (const std::string www : {std::string(src ? src : DUET_SOURCE_DIR_FALLBACK) + "/tools/view/www", std::string("/usr/share/duet/www")})
+    for (const std::string& www : {std::string(src ? src : DUET_SOURCE_DIR_FALLBACK) + "/tools/view/www", std::string("/usr/share/duet/www")})
       if (o.www_dir.empty() && std::ifstream(www + "/index.html")) o.www_dir = www;
     for (std::size_t i = 0; i < args.size(); ++i) {
       const std::string& a = args[i];
