@@ -259,4 +259,14 @@ std::vector<std::string> SerialChain::joint_names() const {
   return n;
 }
 
+DualQuaternion SerialChain::joint_motion(const Joint& j, double v) {
+  return j.type == JointType::kRevolute ? dq::from_rotation_translation(dq::rotation(v, j.axis), Quaternion{})
+                                        : dq::from_translation(Vector3d(v * j.axis));
+}
+
+DualQuaternion SerialChain::joint_origin(std::size_t i) const {
+  const Joint& j = joints_.at(i);
+  return (i == 0 ? base_ : joints_[i - 1].post) * j.pre * joint_motion(j, j.offset);
+}
+
 }  // namespace duet::kin

@@ -11,14 +11,6 @@ namespace {
 
 using dq::DualQuaternion;
 
-DualQuaternion motion(const kin::Joint& j, double v) {
-  return j.type == kin::JointType::kRevolute ? dq::from_rotation_translation(dq::rotation(v, j.axis), dq::Quaternion{})
-                                             : dq::from_translation(Vector3d(v * j.axis));
-}
-DualQuaternion origin_of(const kin::SerialChain& c, std::size_t i) {
-  const auto& js = c.joints();
-  return (i == 0 ? c.base() : js[i - 1].post) * js[i].pre * motion(js[i], js[i].offset);
-}
 std::string pos_quat(const DualQuaternion& x) {
   const dq::Quaternion t = dq::translation(x);
   std::ostringstream s;
@@ -40,10 +32,10 @@ std::string mjcf_body_tree(const kin::SerialChain& chain, const MjcfOptions& o) 
   const std::string p = o.prefix;
   for (std::size_t i = 0; i < js.size(); ++i) {
     const kin::Joint& j = js[i];
-    const DualQuaternion next = i + 1 < js.size() ? origin_of(chain, i + 1) : j.post * chain.effector();
+    const DualQuaternion next = i + 1 < js.size() ? chain.joint_origin(i + 1) : j.post * chain.effector();
     const Vector3d to = dq::translation(next).vec3();
     const double mass = o.link_masses.empty() ? o.total_mass / static_cast<double>(js.size()) : o.link_masses[i];
-    u << std::string(2 * i, ' ') << "<body name=\"" << p << "link_" << (i + 1) << "\" " << pos_quat(origin_of(chain, i)) << ">\n";
+    u << std::string(2 * i, ' ') << "<body name=\"" << p << "link_" << (i + 1) << "\" " << pos_quat(chain.joint_origin(i)) << ">\n";
     u << std::string(2 * i + 2, ' ') << "<joint name=\"" << p << j.name << "\" type=\"" << (j.type == kin::JointType::kRevolute ? "hinge" : "slide")
       << "\" axis=\"" << j.axis.x() << ' ' << j.axis.y() << ' ' << j.axis.z() << "\" damping=\"" << o.joint_damping << "\" armature=\""
       << o.armature << "\"";

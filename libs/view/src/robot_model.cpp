@@ -19,18 +19,6 @@ namespace {
 
 using dq::DualQuaternion;
 
-DualQuaternion motion(const kin::Joint& j, double v) {
-  return j.type == kin::JointType::kRevolute ? dq::from_rotation_translation(dq::rotation(v, j.axis), dq::Quaternion{})
-                                             : dq::from_translation(Vector3d(v * j.axis));
-}
-
-/// The fixed transform in front of joint i (from the previous link's URDF frame to joint i's frame at q = 0).
-DualQuaternion origin_of(const kin::SerialChain& c, std::size_t i) {
-  const auto& js = c.joints();
-  const DualQuaternion before = i == 0 ? c.base() : js[i - 1].post;
-  return before * js[i].pre * motion(js[i], js[i].offset);
-}
-
 std::string xyz_rpy(const DualQuaternion& x) {
   const dq::Quaternion t = dq::translation(x);
   const Eigen::Matrix3d R = Eigen::Quaterniond(x.p.w, x.p.x, x.p.y, x.p.z).normalized().toRotationMatrix();
@@ -145,13 +133,13 @@ std::string urdf_of(const RobotModel& m) {
       continue;
     }
     const auto& js = s.chain.joints();
-    link(u, p + "mount", js.empty() ? "" : segment(dq::translation(origin_of(s.chain, 0)).vec3(), 0.035));
+    link(u, p + "mount", js.empty() ? "" : segment(dq::translation(s.chain.joint_origin(0)).vec3(), 0.035));
     joint(u, p + "mount", "fixed", tool_of(s.parent), p + "mount", s.mount);
     for (std::size_t i = 0; i < js.size(); ++i) {
-      const DualQuaternion next = i + 1 < js.size() ? origin_of(s.chain, i + 1) : js[i].post * s.chain.effector();
+      const DualQuaternion next = i + 1 < js.size() ? s.chain.joint_origin(i + 1) : js[i].post * s.chain.effector();
       link(u, p + "link_" + std::to_string(i + 1), ball + segment(dq::translation(next).vec3(), 0.035));
       joint(u, p + js[i].name, js[i].type == kin::JointType::kRevolute ? "revolute" : "prismatic",
-            i == 0 ? p + "mount" : p + "link_" + std::to_string(i), p + "link_" + std::to_string(i + 1), origin_of(s.chain, i),
+            i == 0 ? p + "mount" : p + "link_" + std::to_string(i), p + "link_" + std::to_string(i + 1), s.chain.joint_origin(i),
             js[i].axis, &js[i].limits);
     }
     link(u, p + "tool", "    <visual><geometry><sphere radius=\"0.03\"/></geometry><material name=\"duet_joint\"/></visual>\n");
@@ -176,7 +164,7 @@ void frames_of(const SubsystemModel& s, const Eigen::Ref<const Eigen::VectorXd>&
   if (q.size() != static_cast<Eigen::Index>(js.size())) return;
   for (std::size_t i = 0; i < js.size(); ++i)
     out.push_back({i == 0 ? p + "mount" : p + "link_" + std::to_string(i), p + "link_" + std::to_string(i + 1),
-                   origin_of(s.chain, i) * motion(js[i], q[static_cast<Eigen::Index>(i)])});
+                   s.chain.joint_origin(i) * kin::SerialChain::joint_motion(js[i], q[static_cast<Eigen::Index>(i)])});
   out.push_back({js.empty() ? p + "mount" : p + "link_" + std::to_string(js.size()), p + "tool",
                  js.empty() ? s.chain.base() * s.chain.effector() : js.back().post * s.chain.effector()});
 }

@@ -63,6 +63,13 @@ class SerialChain {
   void set_base(const dq::DualQuaternion& base);
   void set_effector(const dq::DualQuaternion& effector);
 
+  /// The motion of joint `j` at variable v: a rotation about (revolute) or a translation along (prismatic) its axis.
+  static dq::DualQuaternion joint_motion(const Joint& j, double v);
+  /// The fixed transform in front of joint i, offset included: from the previous link's frame (the reference frame
+  /// with base() for i = 0) to joint i's frame at q_i = 0, so that link_i(q) = joint_origin(i) · joint_motion(q_i) ·
+  /// (the next origin's fixed part). Model exporters (URDF, MJCF) write it as the joint's origin.
+  dq::DualQuaternion joint_origin(std::size_t i) const;
+
   /// Pose of the effector w.r.t. the reference frame (2.20). q: (dof). Throws ArgumentError on a wrong size.
   dq::DualQuaternion fkm(const Eigen::Ref<const Eigen::VectorXd>& q) const;
   /// Pose of link frame `to_link` (0 = reference frame, dof() = last link; the effector frame is *not*
