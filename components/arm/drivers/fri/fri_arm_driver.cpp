@@ -65,8 +65,7 @@ void FriArmDriver::receive_loop() noexcept {
     }
     // A duplicated or reordered datagram is not a new measurement: answering it twice would integrate twice. After
     // a silence longer than the timeout the KRC may have restarted its counter: take its sequence as it comes.
-    const double period = std::max(1.0 / rate_hz_, static_cast<double>(msr_.intf.desired_msr_sample_time));
-    const auto timeout_ns = static_cast<std::int64_t>(1e9 * (s_.timeout_s() > 0 ? s_.timeout_s() : 3.0 * period));
+    const auto timeout_ns = static_cast<std::int64_t>(1e9 * timeout_s_locked());
     if (have_msr_ && t - last_rx_ <= timeout_ns && !fri::newer(m.head.send_seq, last_seq_)) {
       ++counters_.out_of_order;
       continue;
@@ -117,9 +116,13 @@ void FriArmDriver::answer(const fri::MsrData& m, const dev::Endpoint& krc, std::
   (*latency_us_)[latency_n_++ % kLatencyRing] = static_cast<float>(static_cast<double>(rt::mono_ns() - t_rx) * 1e-3);
 }
 
+double FriArmDriver::timeout_s_locked() const noexcept {
+  if (s_.timeout_s() > 0) return s_.timeout_s();
+  return 3.0 * std::max(1.0 / rate_hz_, static_cast<double>(msr_.intf.desired_msr_sample_time));
+}
+
 rt::DriverStatus FriArmDriver::status_locked(std::int64_t now) const noexcept {
-  const double period = std::max(1.0 / rate_hz_, static_cast<double>(msr_.intf.desired_msr_sample_time));
-  const double timeout = s_.timeout_s() > 0 ? s_.timeout_s() : 3.0 * period;
+  const double timeout = timeout_s_locked();
   if (!have_msr_)
     return rt::DriverStatus::fault("no FRI measurement received on UDP port %u (is the KRC's FRI program running?)",
                                    static_cast<unsigned>(s_.port()));

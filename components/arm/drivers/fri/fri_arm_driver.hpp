@@ -55,6 +55,8 @@ class FriArmDriver final : public ArmDriver {
   void receive_loop() noexcept;
   void answer(const dev::fri::MsrData& m, const dev::Endpoint& krc, std::int64_t t_rx) noexcept;
   rt::DriverStatus status_locked(std::int64_t now) const noexcept;
+  /// The silence limit: fri.timeout_s, or 3 cycles of the component (at least 3 KRC sample times).
+  double timeout_s_locked() const noexcept;
 
   config::FriSettings s_;
   double rate_hz_;
