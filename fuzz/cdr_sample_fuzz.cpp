@@ -34,5 +34,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   one<duet::mw::FesCommand>(data, size);
   one<duet::mw::TaskStatus>(data, size);
   one<duet::mw::ComponentHealth>(data, size);
+  one<duet::mw::Wrench>(data, size);
   return 0;
 }

@@ -1,8 +1,9 @@
 # SPDX-License-Identifier: Apache-2.0
 add_library(duet_arm_component STATIC arm_core.cpp arm_component.cpp drivers/arm_driver_registry.cpp drivers/sim/sim_arm_driver.cpp
-  drivers/fri/fri_arm_driver.cpp)
+  drivers/fri/fri_arm_driver.cpp drivers/mujoco/mujoco_arm_driver.cpp)
 target_include_directories(duet_arm_component PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(duet_arm_component PUBLIC duet::rt duet::kinematics duet::config duet::proto duet::devices Threads::Threads)
+target_link_libraries(duet_arm_component PUBLIC duet::rt duet::kinematics duet::config duet::proto duet::devices duet::physics
+  Threads::Threads)
 duet_target_defaults(duet_arm_component)
 add_executable(duet_arm main.cpp)
 target_link_libraries(duet_arm PRIVATE duet_arm_component)

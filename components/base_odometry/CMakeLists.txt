@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: Apache-2.0
 add_library(duet_base_component STATIC base_core.cpp base_component.cpp drivers/sim/sim_base_driver.cpp
-  drivers/kobuki/kobuki_base_driver.cpp)
+  drivers/kobuki/kobuki_base_driver.cpp drivers/mujoco/mujoco_base_driver.cpp)
 target_include_directories(duet_base_component PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(duet_base_component PUBLIC duet::rt duet::kinematics duet::config duet::proto duet::devices)
+target_link_libraries(duet_base_component PUBLIC duet::rt duet::kinematics duet::config duet::proto duet::devices duet::physics)
 duet_target_defaults(duet_base_component)
 add_executable(duet_base_odometry main.cpp)
 target_link_libraries(duet_base_odometry PRIVATE duet_base_component)

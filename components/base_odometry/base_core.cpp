@@ -4,7 +4,9 @@
 #include <cmath>
 
 #include "drivers/kobuki/kobuki_base_driver.hpp"
+#include "drivers/mujoco/mujoco_base_driver.hpp"
 #include "drivers/sim/sim_base_driver.hpp"
+#include "duet/rt/dds_settings.hpp"
 #include "duet/cfg/yaml_proto.hpp"
 #include "duet/error.hpp"
 #include "duet/rt/rate.hpp"
@@ -33,8 +35,8 @@ config::BaseComponentConfig load_base_config(const std::string& path) {
     DUET_THROW_UNLESS(ConfigError, c.input_limits(i) > 0, path, ": input_limits[", i, "]: ", c.input_limits(i), ", expected > 0");
   c.set_rate_hz(rt::resolve_rate_hz(c.has_rate_hz(), c.rate_hz(), 1000, path));
   if (c.command_timeout_s() == 0) c.set_command_timeout_s(0.05);
-  DUET_THROW_UNLESS(ConfigError, c.driver().empty() || c.driver() == "sim" || c.driver() == "kobuki", path,
-                    ": driver: unknown driver '", c.driver(), "' (known: sim, kobuki)");
+  DUET_THROW_UNLESS(ConfigError, c.driver().empty() || c.driver() == "sim" || c.driver() == "kobuki" || c.driver() == "mujoco",
+                    path, ": driver: unknown driver '", c.driver(), "' (known: sim, kobuki, mujoco)");
   if (c.driver() == "kobuki") {
     // The driver speaks in the Kobuki's own constants; a component file that says otherwise is a mistake.
     DUET_THROW_UNLESS(ConfigError, c.kind() == "differential", path, ": kind: '", c.kind(), "', a Kobuki is differential");
@@ -55,6 +57,9 @@ BaseCore::BaseCore(const config::BaseComponentConfig& c, const std::string& orig
   try {
     if (c.driver() == "kobuki")
       driver_ = std::make_unique<KobukiBaseDriver>(c.kobuki(), pose0, origin);
+    else if (c.driver() == "mujoco")
+      driver_ = std::make_unique<MujocoBaseDriver>(c.mujoco(), c.instance(), rt::participant_options(c.dds(), origin).domain, c.rate_hz(),
+                                                   holonomic_ ? nullptr : &std::get<kin::DifferentialDriveBase>(model_));
     else
       driver_ = std::make_unique<SimBaseDriver>(c.sim(), pose0,
                                                 holonomic_ ? nullptr : &std::get<kin::DifferentialDriveBase>(model_), limits_);

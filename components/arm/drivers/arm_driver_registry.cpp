@@ -5,7 +5,9 @@
 
 #include "arm_driver.hpp"
 #include "duet/error.hpp"
+#include "duet/rt/dds_settings.hpp"
 #include "fri/fri_arm_driver.hpp"
+#include "mujoco/mujoco_arm_driver.hpp"
 #include "sim/sim_arm_driver.hpp"
 
 namespace duet::components {
@@ -15,6 +17,11 @@ const std::map<std::string, Factory>& registry() {
   static const std::map<std::string, Factory> r = {
       {"sim", [](const config::ArmComponentConfig& c) { return std::make_unique<SimArmDriver>(c.sim()); }},
       {"fri", [](const config::ArmComponentConfig& c) { return std::make_unique<FriArmDriver>(c.fri(), c.rate_hz()); }},
+      {"mujoco",
+       [](const config::ArmComponentConfig& c) {
+         const int domain = rt::participant_options(c.dds(), c.instance()).domain;
+         return std::make_unique<MujocoArmDriver>(c.mujoco(), c.instance(), domain, c.rate_hz());
+       }},
   };
   return r;
 }

@@ -7,6 +7,7 @@
 #include "duet/cli/commands.hpp"
 #include "duet/error.hpp"
 #include "duet/scenarios/broom.hpp"
+#include "broom_physics_demo.hpp"
 #include "mobile_pouring_demo.hpp"
 
 namespace duet::cli {
@@ -26,12 +27,29 @@ int broom(const std::vector<std::string>& args, std::ostream& out) {
   scen::BroomOptions o;
   o.body_file = find_config("config/robots/broom_two_lwr4.yaml");
   std::string dir = "out/broom";
+  // --physics mujoco: the deployments under MuJoCo instead of the kinematic loop (issue #14).
+  for (std::size_t i = 0; i + 1 < args.size(); ++i)
+    if (args[i] == "--physics") {
+      DUET_THROW_UNLESS(ConfigError, args[i + 1] == "mujoco", "--physics: '", args[i + 1], "', expected mujoco");
+      BroomPhysicsOptions p;
+      p.source_dir = std::filesystem::path(find_config("deployments/broom_mujoco_augmented.yaml")).parent_path().parent_path().string();
+      for (std::size_t k = 0; k < args.size(); ++k) {
+        DUET_THROW_UNLESS(ConfigError, k + 1 < args.size(), args[k], ": missing value");
+        if (args[k] == "--physics") ++k;
+        else if (args[k] == "--out") p.out_dir = args[++k];
+        else if (args[k] == "--domain") p.domain = std::stoi(args[++k]);
+        else if (args[k] == "--backend") p.backend = args[++k];
+        else if (args[k] == "--timeout") p.timeout_s = std::stod(args[++k]);
+        else throw ConfigError("unknown argument '" + args[k] + "' with --physics (expected --out, --domain, --backend, --timeout)");
+      }
+      return broom_physics_demo(p, out);
+    }
   for (std::size_t i = 0; i < args.size(); ++i) {
     DUET_THROW_UNLESS(ConfigError, i + 1 < args.size(), args[i], ": missing value");
     if (args[i] == "--out") dir = args[++i];
     else if (args[i] == "--gain") o.gain = std::stod(args[++i]);
     else if (args[i] == "--steps") o.steps_per_phase = std::stoi(args[++i]);
-    else throw ConfigError("unknown argument '" + args[i] + "' (expected --out, --gain, --steps)");
+    else throw ConfigError("unknown argument '" + args[i] + "' (expected --out, --gain, --steps, --physics mujoco)");
   }
   DUET_THROW_UNLESS(ConfigError, o.gain > 0 && o.gain <= 1 && o.steps_per_phase > 0, "--gain must be in (0, 1] and --steps > 0");
   const double deg = 180.0 / std::numbers::pi;

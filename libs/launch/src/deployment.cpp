@@ -8,6 +8,7 @@
 #include "duet/config/components.pb.h"
 #include "duet/config/emulators.pb.h"
 #include "duet/config/planner.pb.h"
+#include "duet/config/world.pb.h"
 #include "duet/error.hpp"
 
 namespace duet::launch {
@@ -24,7 +25,8 @@ const std::map<std::string, KindInfo>& kinds() {
                                                     {"planner", {"duet_planner"}},
                                                     {"fri_emulator", {"duet_fri_emulator"}},
                                                     {"kobuki_emulator", {"duet_kobuki_emulator"}},
-                                                    {"natnet_emulator", {"duet_natnet_emulator"}}};
+                                                    {"natnet_emulator", {"duet_natnet_emulator"}},
+                                                    {"mujoco_world", {"duet_mujoco_world"}}};
   return k;
 }
 
@@ -63,6 +65,7 @@ std::pair<std::string, std::string> read_names(const std::string& kind, const st
   if (kind == "fri_emulator") return emulator(config::FriEmulatorConfig{}, "krc");
   if (kind == "kobuki_emulator") return emulator(config::KobukiEmulatorConfig{}, "kobuki");
   if (kind == "natnet_emulator") return emulator(config::NatNetEmulatorConfig{}, "motive");
+  if (kind == "mujoco_world") return emulator(config::WorldConfig{}, "world");
   config::HumanComponentConfig c;
   cfg::load_yaml_file(file, c);
   return {c.instance().empty() ? "human" : c.instance(), c.robot_name()};

@@ -31,7 +31,8 @@ const std::map<std::string, std::string> kBuildDirs = {{"duet_arm", "components/
                                                        {"duet_human_perception", "components/human_perception"},
                                                        {"duet_fri_emulator", "components/emulators"},
                                                        {"duet_kobuki_emulator", "components/emulators"},
-                                                       {"duet_natnet_emulator", "components/emulators"}};
+                                                       {"duet_natnet_emulator", "components/emulators"},
+                                                       {"duet_mujoco_world", "components/mujoco_world"}};
 
 struct Child {
   const ResolvedComponent* spec{nullptr};

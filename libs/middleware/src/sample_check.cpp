@@ -218,4 +218,21 @@ SampleProblem check_sample(const ComponentHealth& h) {
   return p;
 }
 
+SampleProblem check_sample(const Wrench& w) {
+  SampleProblem p;
+  if (header_ok(p, w.header) || string_ok(p, "object", w.object) || unit_pose(p, "object_pose", w.object_pose)) return p;
+  if (w.grasps.size() > kMaxWrenchGrasps) {
+    p.set("grasps: %zu entries, expected at most %zu", w.grasps.size(), kMaxWrenchGrasps);
+    return p;
+  }
+  for (const std::string& g : w.grasps)
+    if (string_ok(p, "grasps[]", g)) return p;
+  if (size_is(p, "grasp_wrenches", w.grasp_wrenches.size(), 6 * w.grasps.size(), "6 per grasp") ||
+      finite_all(p, "grasp_wrenches", w.grasp_wrenches) || size_is(p, "net", w.net.size(), 6, "[f τ]") ||
+      finite_all(p, "net", w.net) || finite_all(p, "internal", w.internal))
+    return p;
+  if (!w.internal.empty() && size_is(p, "internal", w.internal.size(), 6, "[f τ] or empty")) return p;
+  return p;
+}
+
 }  // namespace duet::mw

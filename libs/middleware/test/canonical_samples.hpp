@@ -107,4 +107,17 @@ inline ComponentHealth component_health(std::uint64_t seq) {
   return h;
 }
 
+inline Wrench wrench(std::uint64_t seq) {
+  Wrench w;
+  w.header = header(seq);
+  w.object = "broom";
+  w.object_pose = dq(seq);
+  const std::size_t n = seq % 3;  // 0, 1 or 2 grasps
+  for (std::size_t i = 0; i < n; ++i) w.grasps.push_back(i ? "arm_right" : "arm_left");
+  w.grasp_wrenches = doubles(seq, 6 * n, 20.0);
+  w.internal = doubles(seq + 1, n == 2 ? 6 : 0, 5.0);
+  w.net = doubles(seq + 2, 6, 10.0);
+  return w;
+}
+
 }  // namespace duet::mw::test

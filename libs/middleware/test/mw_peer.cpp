@@ -170,6 +170,7 @@ int main(int argc, char** argv) {
     if (a.type == "FesCommand") return run<FesCommand>(a, *p, &t::fes_command);
     if (a.type == "TaskStatus") return run<TaskStatus>(a, *p, &t::task_status);
     if (a.type == "ComponentHealth") return run<ComponentHealth>(a, *p, &t::component_health);
+    if (a.type == "Wrench") return run<Wrench>(a, *p, &t::wrench);
     std::fprintf(stderr, "unknown type %s\n", a.type.c_str());
     return 2;
   } catch (const std::exception& e) {

@@ -11,7 +11,9 @@ namespace {
 
 using dq::DualQuaternion;
 
-std::string pos_quat(const DualQuaternion& x) {
+}  // namespace
+
+std::string mjcf_pos_quat(const DualQuaternion& x) {
   const dq::Quaternion t = dq::translation(x);
   std::ostringstream s;
   s.precision(17);
@@ -19,9 +21,11 @@ std::string pos_quat(const DualQuaternion& x) {
   return s.str();
 }
 
+namespace {
+const auto& pos_quat = mjcf_pos_quat;
 }  // namespace
 
-std::string mjcf_body_tree(const kin::SerialChain& chain, const MjcfOptions& o) {
+std::string mjcf_body_tree(const kin::SerialChain& chain, const MjcfOptions& o, const std::string& inner) {
   const auto& js = chain.joints();
   DUET_THROW_UNLESS(ModelError, o.link_masses.empty() || o.link_masses.size() == js.size(), "mjcf: ", o.link_masses.size(),
                     " link masses for the ", js.size(), " joints of ", chain.name());
@@ -53,7 +57,7 @@ std::string mjcf_body_tree(const kin::SerialChain& chain, const MjcfOptions& o) 
         << "\" contype=\"1\" conaffinity=\"2\"/>\n";
   }
   const DualQuaternion tool = js.empty() ? chain.base() * chain.effector() : js.back().post * chain.effector();
-  u << std::string(2 * js.size(), ' ') << "<site name=\"" << p << "tool\" " << pos_quat(tool) << " size=\"0.01\"/>\n";
+  u << std::string(2 * js.size(), ' ') << "<site name=\"" << p << "tool\" " << pos_quat(tool) << " size=\"0.01\"/>\n" << inner;
   for (std::size_t i = js.size(); i-- > 0;) u << std::string(2 * i, ' ') << "</body>\n";
   return u.str();
 }

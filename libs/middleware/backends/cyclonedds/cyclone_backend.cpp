@@ -92,6 +92,7 @@ DUET_CONVERT(HumanState)
 DUET_CONVERT(FesCommand)
 DUET_CONVERT(TaskStatus)
 DUET_CONVERT(ComponentHealth)
+DUET_CONVERT(Wrench)
 
 // ---- per-type glue ----
 struct TypeOps {
@@ -117,6 +118,7 @@ TypeOps type_ops(TypeId id) {
     case TypeId::kFesCommand: return ops<FesCommand, duet_msg_FesCommand>(&duet_msg_FesCommand_desc);
     case TypeId::kTaskStatus: return ops<TaskStatus, duet_msg_TaskStatus>(&duet_msg_TaskStatus_desc);
     case TypeId::kComponentHealth: return ops<ComponentHealth, duet_msg_ComponentHealth>(&duet_msg_ComponentHealth_desc);
+    case TypeId::kWrench: return ops<Wrench, duet_msg_Wrench>(&duet_msg_Wrench_desc);
   }
   throw MiddlewareError("cyclonedds: unknown type id");
 }

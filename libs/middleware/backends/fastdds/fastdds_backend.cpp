@@ -77,6 +77,7 @@ DUET_CONVERT(HumanState)
 DUET_CONVERT(FesCommand)
 DUET_CONVERT(TaskStatus)
 DUET_CONVERT(ComponentHealth)
+DUET_CONVERT(Wrench)
 
 // A generated sample plus its converters, behind one small interface.
 struct SampleSlot {
@@ -103,6 +104,7 @@ std::unique_ptr<SampleSlot> make_slot(TypeId id) {
     case TypeId::kFesCommand: return std::make_unique<Slot<FesCommand, duet::msg::FesCommand>>();
     case TypeId::kTaskStatus: return std::make_unique<Slot<TaskStatus, duet::msg::TaskStatus>>();
     case TypeId::kComponentHealth: return std::make_unique<Slot<ComponentHealth, duet::msg::ComponentHealth>>();
+    case TypeId::kWrench: return std::make_unique<Slot<Wrench, duet::msg::Wrench>>();
   }
   throw MiddlewareError("fastdds: unknown type id");
 }
@@ -162,6 +164,7 @@ fdds::TypeSupport make_type(TypeId id) {
     case TypeId::kFesCommand: return fdds::TypeSupport(new duet::msg::FesCommandPubSubType());
     case TypeId::kTaskStatus: return fdds::TypeSupport(new duet::msg::TaskStatusPubSubType());
     case TypeId::kComponentHealth: return fdds::TypeSupport(new duet::msg::ComponentHealthPubSubType());
+    case TypeId::kWrench: return fdds::TypeSupport(new duet::msg::WrenchPubSubType());
   }
   throw MiddlewareError("fastdds: unknown type id");
 }

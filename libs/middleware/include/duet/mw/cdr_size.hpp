@@ -50,6 +50,7 @@ decltype(auto) with_type(TypeId id, F&& f) {
     case TypeId::kFesCommand: return f.template operator()<FesCommand>();
     case TypeId::kTaskStatus: return f.template operator()<TaskStatus>();
     case TypeId::kComponentHealth: return f.template operator()<ComponentHealth>();
+    case TypeId::kWrench: return f.template operator()<Wrench>();
   }
   return f.template operator()<KinematicState>();
 }

@@ -29,6 +29,7 @@ DUET_DEFINE_VISIT(HumanState)
 DUET_DEFINE_VISIT(FesCommand)
 DUET_DEFINE_VISIT(TaskStatus)
 DUET_DEFINE_VISIT(ComponentHealth)
+DUET_DEFINE_VISIT(Wrench)
 #undef DUET_DEFINE_VISIT
 
 template <typename T>

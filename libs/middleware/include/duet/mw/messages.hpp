@@ -96,6 +96,16 @@ struct ComponentHealth {
   bool operator==(const ComponentHealth&) const = default;
 };
 
+struct Wrench {
+  Header header;
+  std::string object;
+  DualQuaternion object_pose;
+  std::vector<std::string> grasps;
+  std::vector<double> grasp_wrenches;  ///< 6 per grasp [f τ], on the object about its origin, world axes
+  std::vector<double> internal, net;   ///< 6 each (internal empty unless two grasps)
+  bool operator==(const Wrench&) const = default;
+};
+
 /// Identifies a wire type across the backends.
 enum class TypeId {
   kKinematicState,
@@ -104,7 +114,8 @@ enum class TypeId {
   kHumanState,
   kFesCommand,
   kTaskStatus,
-  kComponentHealth
+  kComponentHealth,
+  kWrench
 };
 
 template <typename T>
@@ -122,6 +133,7 @@ DUET_MW_TYPE(HumanState)
 DUET_MW_TYPE(FesCommand)
 DUET_MW_TYPE(TaskStatus)
 DUET_MW_TYPE(ComponentHealth)
+DUET_MW_TYPE(Wrench)
 #undef DUET_MW_TYPE
 
 /// "duet::msg::KinematicState" etc.
@@ -143,6 +155,7 @@ bool type_from_name(const std::string& name, TypeId& id);
 #define DUET_FIELDS_ComponentHealth(X)                                                                            \
   X(header) X(instance) X(kind) X(state) X(rate_hz) X(measured_rate_hz) X(period_p50_us) X(period_p99_us)        \
       X(period_max_us) X(overruns) X(cycles) X(commands_accepted) X(commands_rejected) X(device_rejected) X(last_error)
+#define DUET_FIELDS_Wrench(X) X(header) X(object) X(object_pose) X(grasps) X(grasp_wrenches) X(internal) X(net)
 #define DUET_FIELDS_TaskStatus(X) \
   X(header) X(task) X(phase) X(phase_index) X(state) X(reason) X(errors) X(x_a) X(x_r) X(compute_time_us)
 

@@ -55,5 +55,9 @@ SampleProblem check_sample(const BaseOdometry& o);
 SampleProblem check_sample(const TaskStatus& s);
 /// state one of configured|active|degraded|stopped|error|fault, rates and periods finite and non-negative.
 SampleProblem check_sample(const ComponentHealth& h);
+/// object_pose unit; grasp_wrenches 6 per grasp (at most kMaxWrenchGrasps grasps); internal 6 or empty, net 6; every
+/// number finite.
+SampleProblem check_sample(const Wrench& w);
+inline constexpr std::size_t kMaxWrenchGrasps = 8;
 
 }  // namespace duet::mw

@@ -29,7 +29,10 @@ struct MjcfOptions {
 
 /// The chain as an MJCF <body> tree (to be placed inside a <worldbody> or another body). Throws ModelError when a
 /// mass is not finite and positive or the sizes disagree.
-std::string mjcf_body_tree(const kin::SerialChain& chain, const MjcfOptions& o);
+/// `inner` is placed inside the last link's body (bodies mounted on the chain's tip: a torso's arms).
+std::string mjcf_body_tree(const kin::SerialChain& chain, const MjcfOptions& o, const std::string& inner = "");
+/// `pos="…" quat="…"` of a pose, at full precision.
+std::string mjcf_pos_quat(const dq::DualQuaternion& x);
 /// A complete model: the tree on the world body, gravity, a 1 ms step (implicit integrator for the joint damping),
 /// and with servo_kp a position actuator per joint (ctrl = the joint set-point; gravity compensation is the driver's,
 /// through qfrc_applied, as real arm controllers do).

@@ -1,0 +1,9 @@
+# Broom task under physics (config/worlds/broom.yaml simulates it): left KUKA LWR 4, upright 0.15 m left of the torso, in the two-handed grasp of
+# `duet demo broom` (libs/scenarios/src/broom.cpp, default_broom_configuration).
+instance: arm_left
+robot_name: broom
+robot: ../../robots/kuka_lwr4.yaml
+mount_frame: torso
+rate_hz: 1000
+initial_q: [0.46, 1.08, 0.0, -1.01, 0.26, 0.78, 0.27]
+driver: mujoco

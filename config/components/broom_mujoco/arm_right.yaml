@@ -1,0 +1,8 @@
+# Broom task under physics (config/worlds/broom.yaml simulates it): right KUKA LWR 4, upright 0.15 m right of the torso.
+instance: arm_right
+robot_name: broom
+robot: ../../robots/kuka_lwr4.yaml
+mount_frame: torso
+rate_hz: 1000
+initial_q: [-0.35, 0.21, -0.43, -1.74, 0.04, 1.16, -0.20]
+driver: mujoco
