@@ -25,3 +25,7 @@ duet_add_test(NAME real_drivers_test SRCS real_drivers_test.cpp DEPS duet::mw du
 add_dependencies(real_drivers_test duet duet_arm duet_base_odometry duet_human_perception duet_planner duet_fri_emulator
   duet_kobuki_emulator duet_natnet_emulator)
 set_tests_properties(real_drivers_test PROPERTIES LABELS "dds;scenarios;drivers" RESOURCE_LOCK "device_ports")
+# Physics (issue #14): the four MuJoCo scenarios on both vendors, the world killed and restarted, bad scenes.
+duet_add_test(NAME physics_scenarios_test SRCS physics_scenarios_test.cpp DEPS duet::mw duet::testing TIMEOUT 900)
+add_dependencies(physics_scenarios_test duet duet_arm duet_base_odometry duet_human_perception duet_planner duet_mujoco_world)
+set_tests_properties(physics_scenarios_test PROPERTIES LABELS "dds;scenarios;physics")

@@ -40,6 +40,7 @@ struct LawResult {
   std::vector<WrenchSample> wrench;
   std::vector<PoseSample> pose;
   double peak_f{0}, rms_f{0}, peak_tau{0}, rms_tau{0}, peak_dev{0}, peak_angle{0};
+  double peak_f_late{0};  // after the first 0.5 s: without the start transient (the rate command steps from 0)
 };
 
 double norm3(const double* v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
@@ -113,6 +114,7 @@ LawResult run_law(const BroomPhysicsOptions& o, const std::string& law, int doma
   double sf = 0, st = 0;
   for (const WrenchSample& s : r.wrench) {
     r.peak_f = std::max(r.peak_f, s.f_norm), r.peak_tau = std::max(r.peak_tau, s.tau_norm);
+    if (s.t >= 0.5) r.peak_f_late = std::max(r.peak_f_late, s.f_norm);
     sf += s.f_norm * s.f_norm, st += s.tau_norm * s.tau_norm;
   }
   const double n = static_cast<double>(r.wrench.size());
@@ -167,6 +169,7 @@ std::string law_json(const LawResult& r) {
   j.add("wrench_samples", static_cast<double>(r.wrench.size()));
   j.add("peak_internal_force_N", r.peak_f);
   j.add("rms_internal_force_N", r.rms_f);
+  j.add("peak_internal_force_after_0_5_s_N", r.peak_f_late);
   j.add("peak_internal_torque_Nm", r.peak_tau);
   j.add("rms_internal_torque_Nm", r.rms_tau);
   j.add("peak_relative_translation_deviation_m", r.peak_dev);
@@ -188,10 +191,12 @@ int broom_physics_demo(const BroomPhysicsOptions& o, std::ostream& out) {
   std::signal(SIGINT, old_int);
   std::signal(SIGTERM, old_term);
   char line[256];
-  out << "\nlaw           done  samples  peak |f_int| [N]  RMS |f_int| [N]  peak |tau_int| [Nm]  RMS |tau_int| [Nm]  peak |dp_r| [mm]\n";
+  out << "\nlaw           done  samples  peak |f_int| [N]  (after 0.5 s)  RMS |f_int| [N]  peak |tau_int| [Nm]  RMS |tau_int| [Nm]  "
+         "peak |dp_r| [mm]\n";
   for (const LawResult* r : {&aug, &pri}) {
-    std::snprintf(line, sizeof line, "%-13s %-5s %7zu  %16.3f  %15.3f  %19.4f  %18.4f  %16.3f\n", r->law.c_str(), r->verdict == 0 ? "yes" : "NO",
-                  r->wrench.size(), r->peak_f, r->rms_f, r->peak_tau, r->rms_tau, 1e3 * r->peak_dev);
+    std::snprintf(line, sizeof line, "%-13s %-5s %7zu  %16.3f  %13.3f  %15.3f  %19.4f  %18.4f  %16.3f\n", r->law.c_str(),
+                  r->verdict == 0 ? "yes" : "NO", r->wrench.size(), r->peak_f, r->peak_f_late, r->rms_f, r->peak_tau, r->rms_tau,
+                  1e3 * r->peak_dev);
     out << line;
   }
   const double ratio_f = pri.peak_f > 0 ? aug.peak_f / pri.peak_f : 0, ratio_rms = pri.rms_f > 0 ? aug.rms_f / pri.rms_f : 0;

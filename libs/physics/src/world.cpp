@@ -221,11 +221,12 @@ World::World(const std::string& path, const std::string& bus_name) : cfg_(load_w
     u.precision(17);
     u << "<body name=\"" << p << "mount\" " << mjcf_pos_quat(place) << ">\n";
     if (b.base) {
-      // The planar base: x, y slides and a yaw hinge on the mount (the world origin), its mass in a low box.
+      // The planar base: x, y slides and a yaw hinge on the mount (the world origin), its mass in a low box that
+      // touches nothing (the wheels' contact is not modelled: the servo on x, y, φ stands for the wheel drives).
       for (const char* j : {"x", "y", "phi"})
         u << "<joint name=\"" << p << j << "\" type=\"" << (j[0] == 'p' ? "hinge" : "slide") << "\" axis=\"" << (j[0] == 'x' ? "1 0 0" : j[0] == 'y' ? "0 1 0" : "0 0 1")
           << "\" damping=\"" << ws.damping() << "\" armature=\"" << ws.armature() << "\"/>\n";
-      u << "<geom type=\"box\" size=\"0.25 0.2 0.05\" pos=\"0 0 0.05\" mass=\"" << ws.total_mass() << "\" contype=\"1\" conaffinity=\"2\"/>\n";
+      u << "<geom type=\"box\" size=\"0.25 0.2 0.05\" pos=\"0 0 0.05\" mass=\"" << ws.total_mass() << "\" contype=\"0\" conaffinity=\"0\"/>\n";
       u << "<site name=\"" << p << "tool\" size=\"0.01\"/>\n" << inner;
     } else {
       MjcfOptions o;

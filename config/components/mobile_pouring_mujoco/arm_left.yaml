@@ -1,0 +1,8 @@
+# Under physics (config/worlds/mobile_pouring.yaml simulates it). Chapter-4 robot: left Hoap-3 arm (table 9). Hand 0.23 m ahead of the chest, 0.09 m to the left.
+instance: arm_left
+robot_name: chapter4
+robot: ../../robots/hoap3_left_arm.yaml
+mount_frame: torso
+rate_hz: 1000
+initial_q: [0.5, -0.1, 0.0, -1.2]
+driver: mujoco
