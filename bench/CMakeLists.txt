@@ -54,3 +54,16 @@ if(DUET_BUILD_TESTS)
   add_test(NAME bench_fri_smoke COMMAND duet_bench_fri --seconds 1)
   set_tests_properties(bench_fri_smoke PROPERTIES LABELS bench ENVIRONMENT "DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
+
+# duet bench mujoco: the physics step's real-time factor (ASSIST-like robot + broom), the world bus against DDS
+# topics for the world <-> driver handoff, and a whole physics deployment's component rates.
+add_executable(duet_bench_mujoco mujoco/main.cpp)
+target_link_libraries(duet_bench_mujoco PRIVATE duet::physics_world duet::mw duet::launch)
+target_include_directories(duet_bench_mujoco SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
+target_compile_definitions(duet_bench_mujoco PRIVATE DUET_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}"
+                           DUET_BINARY_DIR_FALLBACK="${PROJECT_BINARY_DIR}")
+duet_target_defaults(duet_bench_mujoco)
+if(DUET_BUILD_TESTS)
+  add_test(NAME bench_mujoco_smoke COMMAND duet_bench_mujoco --seconds 0.2 --rounds 200 --domain 98 --skip-deployment)
+  set_tests_properties(bench_mujoco_smoke PROPERTIES LABELS "bench;dds" ENVIRONMENT "DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()
