@@ -60,7 +60,8 @@ TEST_P(EveryDeployment, CompletesInLockstepWithIdenticalOutputsOnEveryRun) {
 
 INSTANTIATE_TEST_SUITE_P(Deployments, EveryDeployment,
                          ::testing::Values("kuka_setpoint", "broom_augmented", "broom_prioritized", "balloon", "pouring_two_arm",
-                                           "handover", "assist_reach", "mobile_pouring"));
+                                           "handover", "assist_reach", "mobile_pouring", "kuka_setpoint_mujoco",
+                                           "broom_mujoco_augmented", "broom_mujoco_prioritized", "mobile_pouring_mujoco"));
 
 // Examples 3.4-3.5 in lockstep: the prioritized law keeps the grasp at least ten times better.
 double peak_relative_drift(const duet::testing::SimRun& r) {
@@ -122,12 +123,15 @@ TEST(Lockstep, ARealDriverIsNotSimulatedSilently) {
   std::filesystem::create_directories(dir);
   std::ifstream in(source_path("config/components/kuka_arm.yaml"));
   std::string arm((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::ofstream(dir + "/arm.yaml") << "robot: " << source_path("config/robots/kuka_lwr4.yaml") << "\ninstance: arm\nrobot_name: kuka\n"
-                                   << "driver: fri\n";
-  std::ofstream(dir + "/d.yaml") << "name: d\nhosts:\n  - name: h\n    components:\n      - {kind: arm, config: arm.yaml}\n";
-  const auto r = run_process({binary_path("tools/duet/duet"), "sim", dir + "/d.yaml"}, "", 30);
-  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
-  EXPECT_NE(r.err.find("driver"), std::string::npos) << r.err;
+  // fri: a real device; mujoco without a mujoco_world in the deployment: nothing would simulate the arm.
+  for (const char* driver : {"fri", "mujoco"}) {
+    std::ofstream(dir + "/arm.yaml") << "robot: " << source_path("config/robots/kuka_lwr4.yaml") << "\ninstance: arm\nrobot_name: kuka\n"
+                                     << "driver: " << driver << "\n";
+    std::ofstream(dir + "/d.yaml") << "name: d\nhosts:\n  - name: h\n    components:\n      - {kind: arm, config: arm.yaml}\n";
+    const auto r = run_process({binary_path("tools/duet/duet"), "sim", dir + "/d.yaml"}, "", 30);
+    EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+    EXPECT_NE(r.err.find(std::string("driver: '") + driver + "'"), std::string::npos) << r.err;
+  }
   std::filesystem::remove_all(dir);
 }
 

@@ -2,6 +2,7 @@
 #include "duet/lockstep/simulation.hpp"
 
 #include <time.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -15,6 +16,7 @@
 #include "arm_core.hpp"
 #include "base_core.hpp"
 #include "duet/error.hpp"
+#include "duet/physics/world.hpp"
 #include "duet/plan/planner.hpp"
 #include "duet/rt/clock.hpp"
 #include "duet/rt/dds_settings.hpp"
@@ -119,6 +121,24 @@ struct BaseNode final : Node {
   }
 };
 
+// The physics world (issue #14) stepped in lockstep: its bus is a segment of this process's own (the `mujoco`
+// drivers of the simulated components are pointed at it), its clock the simulated one — deterministic physics.
+struct WorldNode final : Node {
+  physics::World world;
+  std::vector<mw::Wrench> wrenches;
+  std::vector<Topic<mw::Wrench>*> topics;
+  std::int64_t publish_period{0}, next_publish{0};
+  const Clock* clock{nullptr};
+  WorldNode(const std::string& path, const std::string& bus) : world(path, bus) {}
+  void cycle(std::int64_t now, std::int64_t wall) override {
+    world.step(now);
+    if (now < next_publish || topics.empty()) return;
+    next_publish = now + publish_period;
+    world.wrenches(wall, wrenches);
+    for (std::size_t i = 0; i < topics.size(); ++i) publish(*topics[i], wrenches[i], now, wall, *clock);
+  }
+};
+
 struct HumanNode final : Node {
   components::HumanCore core;
   Topic<mw::HumanState>* state{nullptr};
@@ -220,6 +240,18 @@ SimResult run_simulation(const launch::ResolvedDeployment& d, const SimOptions& 
   TopicTable<mw::BaseOdometry> odom_topics;
   TopicTable<mw::TaskStatus> status_topics;
   TopicTable<mw::ComponentHealth> health_topics;
+  TopicTable<mw::Wrench> wrench_topics;
+  // The world's segment name in this process (one world per deployment): never a live deployment's or another sim's.
+  std::string world_bus;
+  for (const launch::ResolvedComponent& c : d.components)
+    if (c.kind == "mujoco_world") {
+      DUET_THROW_UNLESS(ConfigError, world_bus.empty(), d.path, ": two mujoco_world components: duet sim runs one world");
+      world_bus = "/duet.sim." + std::to_string(::getpid()) + "." + c.instance;
+    }
+  const auto check_driver = [&](const std::string& driver, const std::string& path) {
+    DUET_THROW_UNLESS(ConfigError, driver.empty() || driver == "sim" || (driver == "mujoco" && !world_bus.empty()), path, ": driver: '",
+                      driver, "': duet sim runs simulated drivers only (driver: sim, or mujoco with a mujoco_world in the deployment)");
+  };
   std::vector<std::unique_ptr<Node>> nodes;
   std::map<std::string, Pipe<mw::JointVelocityCommand>*> command_inputs;  // topic → the subsystem's pipe
   std::vector<PlannerNode*> planners;
@@ -235,8 +267,8 @@ SimResult run_simulation(const launch::ResolvedDeployment& d, const SimOptions& 
     double rate = 0;
     if (c.kind == "arm" || c.kind == "torso") {
       config::ArmComponentConfig cfg = components::load_arm_config(c.config_path);
-      DUET_THROW_UNLESS(ConfigError, cfg.driver().empty() || cfg.driver() == "sim", c.config_path, ": driver: '", cfg.driver(),
-                        "': duet sim runs simulated drivers only (driver: sim)");
+      check_driver(cfg.driver(), c.config_path);
+      if (cfg.driver() == "mujoco") cfg.mutable_mujoco()->set_bus(world_bus);
       reseed(*cfg.mutable_sim());
       rate = cfg.rate_hz();
       auto a = std::make_unique<ArmNode>(cfg, c.config_path);
@@ -250,8 +282,8 @@ SimResult run_simulation(const launch::ResolvedDeployment& d, const SimOptions& 
       n = std::move(a);
     } else if (c.kind == "base_odometry") {
       config::BaseComponentConfig cfg = components::load_base_config(c.config_path);
-      DUET_THROW_UNLESS(ConfigError, cfg.driver().empty() || cfg.driver() == "sim", c.config_path, ": driver: '", cfg.driver(),
-                        "': duet sim runs simulated drivers only (driver: sim)");
+      check_driver(cfg.driver(), c.config_path);
+      if (cfg.driver() == "mujoco") cfg.mutable_mujoco()->set_bus(world_bus);
       reseed(*cfg.mutable_sim());
       rate = cfg.rate_hz();
       auto b = std::make_unique<BaseNode>(cfg, c.config_path);
@@ -264,6 +296,15 @@ SimResult run_simulation(const launch::ResolvedDeployment& d, const SimOptions& 
       b->clock = &clock;
       command_inputs[topic(c, "command")] = &b->commands;
       n = std::move(b);
+    } else if (c.kind == "mujoco_world") {
+      auto w = std::make_unique<WorldNode>(c.config_path, world_bus);
+      rate = 1.0 / w->world.timestep();
+      w->publish_period = period_of(w->world.config().publish_rate_hz());
+      w->world.wrenches(0, w->wrenches);
+      for (const mw::Wrench& x : w->wrenches)
+        w->topics.push_back(&wrench_topics.get(topic(c, (x.object + "/wrench").c_str()), &taps, mw::state_qos(w->publish_period)));
+      w->clock = &clock;
+      n = std::move(w);
     } else if (c.kind == "human_perception") {
       config::HumanComponentConfig cfg = components::load_human_config(c.config_path);
       DUET_THROW_UNLESS(ConfigError, cfg.driver() != "natnet", c.config_path, ": driver: 'natnet': a live tracker cannot "

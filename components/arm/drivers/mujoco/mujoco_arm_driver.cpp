@@ -6,7 +6,7 @@
 namespace duet::components {
 
 MujocoArmDriver::MujocoArmDriver(const config::MujocoDriverSettings& s, const std::string& instance, int domain, double rate_hz)
-    : bus_(physics::bus_name(domain, s.world().empty() ? "world" : s.world())), instance_(instance),
+    : bus_(!s.bus().empty() ? s.bus() : physics::bus_name(domain, s.world().empty() ? "world" : s.world())), instance_(instance),
       timeout_ns_(physics::link_timeout_ns(s.timeout_s(), rate_hz)) {}
 
 void MujocoArmDriver::configure(const kin::SerialChain& chain, const VectorXq& /*q0: the world's, from the same file*/) {

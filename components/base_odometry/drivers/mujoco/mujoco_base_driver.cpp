@@ -8,7 +8,8 @@ namespace duet::components {
 
 MujocoBaseDriver::MujocoBaseDriver(const config::MujocoDriverSettings& s, const std::string& instance, int domain, double rate_hz,
                                    const kin::DifferentialDriveBase* diff)
-    : link_(physics::bus_name(domain, s.world().empty() ? "world" : s.world()), instance, physics::SlotKind::kPlanarBase, 3,
+    : link_(!s.bus().empty() ? s.bus() : physics::bus_name(domain, s.world().empty() ? "world" : s.world()), instance,
+            physics::SlotKind::kPlanarBase, 3,
             physics::link_timeout_ns(s.timeout_s(), rate_hz)),
       diff_(diff) {}
 
