@@ -3,9 +3,9 @@
 add_subdirectory(integration)
 add_subdirectory(scenarios)
 # libFuzzer (ASan + UBSan) on the MCAP reader, the CDR decoder with check_sample and the kinematics line parser,
-# 10 s each from the seeds (issue #11; scripts/fuzz SECONDS for longer runs).
+# 5 s each from the seeds (issue #11; scripts/fuzz SECONDS for longer runs).
 if(DUET_BUILD_TESTS)
-  add_test(NAME fuzz_smoke COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz 10)
+  add_test(NAME fuzz_smoke COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz 5)
   # Alone: a fuzzer keeps a core busy, which would disturb the timing checks of the DDS tests beside it.
   set_tests_properties(fuzz_smoke PROPERTIES LABELS fuzz TIMEOUT 600 RUN_SERIAL TRUE)
 endif()

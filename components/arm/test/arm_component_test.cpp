@@ -289,7 +289,7 @@ TEST(ArmConfig, BadConfigurationNamesTheFieldPath) {
       {"instance: a\nrobot_name: r\nrobot: " + lwr + "\nrate_hzz: 100\n", "arm.yaml:4:1: rate_hzz: unknown key"},
       {"instance: a\nrobot_name: r\nrobot: " + lwr + "\ninitial_q: [0, 0]\n", "initial_q: has 2 entries, expected 7"},
       {"instance: a\nrobot_name: r\nrobot: " + lwr + "\ninitial_q: [0, 9, 0, 0, 0, 0, 0]\n", "initial_q[1]: 9 is outside"},
-      {"instance: a\nrobot_name: r\nrobot: " + lwr + "\ndriver: kuka_fri\n", "driver: unknown driver 'kuka_fri' (known: fri, sim)"},
+      {"instance: a\nrobot_name: r\nrobot: " + lwr + "\ndriver: kuka_fri\n", "driver: unknown driver 'kuka_fri' (known: fri, mujoco, sim)"},
       {"instance: a\nrobot_name: r\nrobot: " + lwr + "\nsim: {latency_s: -1}\n", "sim.latency_s: -1"},
       {"instance: a\nrobot_name: r\nrobot: " + lwr + "\ndds: {backend: opendds}\n", "'opendds'"},
       {"instance: a\nrobot_name: r\nrobot: nothere.yaml\n", "nothere.yaml: cannot open"},

@@ -66,10 +66,13 @@ TEST(World, ATrackedRateLagsItsSetPointByAMeasuredAmount) {
   for (int k = 0; k < 1000; ++k) w.step(t += 1000000);
   const double moved = w.q(arm)[1] - q0;
   const double lag_s = (0.3 * 1.0 - moved) / 0.3;
-  std::printf("[ measured ] LWR 4 joint 2 at 0.3 rad/s for 1 s: moved %.4f rad, lag %.1f ms\n", moved, 1e3 * lag_s);
+  // The servo has the commanded rate as velocity feed-forward: it tracks a ramp with (almost) no steady lag, unlike
+  // the position-only servo of Mjcf.AServoedLwr4TracksAVelocityCommandWithAMeasuredLag.
+  std::printf("[ measured ] LWR 4 joint 2 at 0.3 rad/s for 1 s (world servo: PD + rate feed-forward + gravity comp.): moved %.4f rad "
+              "of 0.3, i.e. %.1f ms behind (negative: ahead)\n", moved, 1e3 * lag_s);
   EXPECT_GT(moved, 0.25);
   EXPECT_LT(moved, 0.3 + 1e-3);
-  EXPECT_LT(lag_s, 0.15);
+  EXPECT_LT(std::abs(lag_s), 0.05);
 }
 
 TEST(World, SqueezingTheBroomIsInternalForce) {
