@@ -67,3 +67,10 @@ if(DUET_BUILD_TESTS)
   add_test(NAME bench_mujoco_smoke COMMAND duet_bench_mujoco --seconds 0.2 --rounds 200 --domain 98 --skip-deployment)
   set_tests_properties(bench_mujoco_smoke PROPERTIES LABELS "bench;dds" ENVIRONMENT "DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
+
+# duet bench load (issue #17): N ASSIST-like robots on one domain, both vendors: discovery, rates, latency, CPU/RSS.
+add_executable(duet_bench_load load/main.cpp)
+target_link_libraries(duet_bench_load PRIVATE duet::mw)
+target_compile_definitions(duet_bench_load PRIVATE DUET_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}"
+                           DUET_BINARY_DIR_FALLBACK="${PROJECT_BINARY_DIR}")
+duet_target_defaults(duet_bench_load)

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // libFuzzer target: any bytes as the text of every YAML schema Duet reads — robot, body, component (arm, base,
-// human), planner, task, deployment, emulator files. Parsing must end in a value or a duet::Error (a ConfigError
+// human), planner, task, deployment, emulator and physics world files. Parsing must end in a value or a duet::Error (a ConfigError
 // naming file, line and field); any other exception, a crash, a leak or UB is a bug (issue #17, fuzzed parsers).
 // Built by scripts/fuzz.
 #include <cstdint>
@@ -13,6 +13,7 @@
 #include "duet/config/emulators.pb.h"
 #include "duet/config/planner.pb.h"
 #include "duet/config/robot.pb.h"
+#include "duet/config/world.pb.h"
 #include "duet/error.hpp"
 
 namespace {
@@ -38,5 +39,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   parse<duet::config::Task>(text);
   parse<duet::config::Deployment>(text);
   parse<duet::config::FriEmulatorConfig>(text);
+  parse<duet::config::KobukiEmulatorConfig>(text);
+  parse<duet::config::NatNetEmulatorConfig>(text);
+  parse<duet::config::WorldConfig>(text);
   return 0;
 }

@@ -22,6 +22,8 @@
 #include "duet/dev/udp_socket.hpp"
 #include "duet/kin/robot_description.hpp"
 
+#include "../common/stats.hpp"
+
 namespace {
 
 namespace fri = duet::dev::fri;
@@ -34,20 +36,8 @@ std::int64_t now_ns() {
   return static_cast<std::int64_t>(t.tv_sec) * 1000000000 + t.tv_nsec;
 }
 
-struct Stats {
-  double p50{0}, p99{0}, max{0};
-  std::size_t n{0};
-};
-Stats stats(std::vector<double> v) {
-  Stats s;
-  s.n = v.size();
-  if (v.empty()) return s;
-  std::sort(v.begin(), v.end());
-  s.p50 = v[v.size() / 2];
-  s.p99 = v[std::min(v.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(v.size())))];
-  s.max = v.back();
-  return s;
-}
+using duet::bench::Stats;
+using duet::bench::stats;
 
 /// Round trips at `rate` for `seconds` against `to`; µs each; `late` counts answers that missed the period.
 std::vector<double> krc_rounds(UdpSocket& krc, const Endpoint& to, double rate, double seconds, std::size_t& late) {

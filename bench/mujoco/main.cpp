@@ -27,6 +27,8 @@
 #include "duet/physics/world.hpp"
 #include "duet/physics/world_bus.hpp"
 
+#include "../common/stats.hpp"
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -38,18 +40,8 @@ std::string source(const std::string& rel) {
   return DUET_SOURCE_DIR_FALLBACK "/" + rel;
 }
 
-struct Stats {
-  double p50{0}, p99{0}, max{0};
-};
-Stats stats(std::vector<double> v) {
-  Stats s;
-  if (v.empty()) return s;
-  std::sort(v.begin(), v.end());
-  s.p50 = v[v.size() / 2];
-  s.p99 = v[std::min(v.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(v.size())))];
-  s.max = v.back();
-  return s;
-}
+using duet::bench::Stats;
+using duet::bench::stats;
 
 // ---- transport ----
 std::vector<double> bus_rounds(int rounds) {

@@ -163,6 +163,12 @@ TEST(Launch, BadDeploymentsAreRejectedBeforeAnythingStarts) {
       {"hosts:\n  - name: h\n    components:\n      - {kind: arm, config: " +
            t.write("bell.yaml", "instance: \"arm\\x07\"\nrobot_name: r\nrobot: x.yaml\n") + "}\n",
        "bell.yaml: instance: 'arm\\x07', expected a name"},
+      // Issue #14: a `mujoco` arm without its world, and with its world on another host.
+      {"hosts:\n  - name: h\n    components:\n      - {kind: arm, config: " + source_path("config/components/kuka_mujoco/arm.yaml") + "}\n",
+       "arm has driver: mujoco (" + source_path("config/components/kuka_mujoco/arm.yaml") + "), but the deployment has no mujoco_world component 'world'"},
+      {"hosts:\n  - name: h\n    components:\n      - {kind: arm, config: " + source_path("config/components/kuka_mujoco/arm.yaml") +
+           "}\n  - name: g\n    components:\n      - {kind: mujoco_world, config: " + source_path("config/worlds/kuka_setpoint.yaml") + "}\n",
+       "arm (host h, domain 0) drives world 'world' on host g, domain 0: a MuJoCo world and its drivers share a host"},
   };
   for (const Case& k : cases) {
     const std::string file = t.write("deployments/fail.yaml", k.yaml);

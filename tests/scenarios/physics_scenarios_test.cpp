@@ -18,6 +18,7 @@
 #include <sstream>
 
 #include "duet/mw/participant.hpp"
+#include "duet/testing/eventually.hpp"
 #include "duet/testing/paths.hpp"
 #include "duet/testing/process.hpp"
 
@@ -95,12 +96,7 @@ std::unique_ptr<ChildProcess> start(const std::string& exe, const std::string& c
 
 template <typename F>
 duet::mw::ComponentHealth wait_health(duet::mw::Subscriber<duet::mw::ComponentHealth>& sub, F&& done, double timeout_s) {
-  duet::mw::ComponentHealth h;
-  const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
-  while (Clock::now() < end)
-    while (sub.wait_for_data(20000000) && sub.take(h))
-      if (done(h)) return h;
-  return {};
+  return duet::testing::wait_for_sample<duet::mw::ComponentHealth>(sub, done, timeout_s);
 }
 
 TEST(PhysicsFaults, AKilledWorldFaultsTheArmAndARestartedOneIsTakenBack) {

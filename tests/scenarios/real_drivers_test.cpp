@@ -15,6 +15,7 @@
 
 #include "duet/dev/udp_socket.hpp"
 #include "duet/mw/participant.hpp"
+#include "duet/testing/eventually.hpp"
 #include "duet/testing/paths.hpp"
 #include "duet/testing/process.hpp"
 
@@ -46,12 +47,7 @@ std::unique_ptr<ChildProcess> launch(const std::string& deployment, int domain, 
 /// Waits for a health sample of `topic` satisfying `done`; returns it (state empty on timeout).
 template <typename F>
 duet::mw::ComponentHealth wait_health(duet::mw::Subscriber<duet::mw::ComponentHealth>& sub, F&& done, double timeout_s) {
-  duet::mw::ComponentHealth h;
-  const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
-  while (Clock::now() < end)
-    while (sub.wait_for_data(20000000) && sub.take(h))
-      if (done(h)) return h;
-  return {};
+  return duet::testing::wait_for_sample<duet::mw::ComponentHealth>(sub, done, timeout_s);
 }
 
 /// Waits until a command stamped at or after `since_ns` with every rate zero arrives; true when one did.

@@ -37,15 +37,16 @@ constexpr const char* kUsage =
     "  bench latency [--seconds S] [--rate HZ]     ping-pong through Duet vs raw vendor APIs vs ddsperf\n"
     "  bench kinematics [google-benchmark flags]   fkm/Jacobians/CDTS/whole-body step vs KDL\n"
     "  bench fri [--seconds S] [--rate HZ]         the FRI driver's answer latency on loopback vs a bare UDP echo\n"
-    "  bench mujoco [--seconds S] [--rounds N]     physics real-time factor vs bare mj_step; world bus vs DDS; rates\n";
+    "  bench mujoco [--seconds S] [--rounds N]     physics real-time factor vs bare mj_step; world bus vs DDS; rates\n"
+    "  bench load [--robots 1,2,4,8] [--backend B]   N ASSIST-like robots on one domain: discovery, rates, latency, CPU\n";
 
 // `duet bench <what>` runs the benchmark binary duet_bench_<what>, found beside this binary (installed) or in
 // the build tree (bench/), else on the PATH. Benchmarks are separate binaries so that `duet` itself does not
 // link the raw vendor baselines.
 int run_bench(const std::vector<std::string>& args) {
   if (args.empty() || (args[0] != "latency" && args[0] != "kinematics" && args[0] != "components" && args[0] != "record" &&
-                        args[0] != "fri" && args[0] != "mujoco")) {
-    std::cerr << "duet bench: expected latency, kinematics, components, record, fri or mujoco\n";
+                        args[0] != "fri" && args[0] != "mujoco" && args[0] != "load")) {
+    std::cerr << "duet bench: expected latency, kinematics, components, record, fri, mujoco or load\n";
     return 2;
   }
   const std::string exe = "duet_bench_" + args[0];

@@ -6,6 +6,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -57,19 +58,31 @@ SerialChain urdf_chain_from_string(const std::string& xml, const std::string& or
                     "' is not a link of robot '", model->getName(), "'");
   // Walk from the tip up to the base.
   std::vector<urdf::JointConstSharedPtr> path;
+  // Bounded by the number of links: a cycle of parent joints (which urdfdom lets through when the cycle is apart
+  // from the root's tree) would otherwise loop for ever — found by fuzz/urdf_chain_fuzz.cpp.
+  std::vector<urdf::LinkSharedPtr> links;
+  model->getLinks(links);
   for (urdf::LinkConstSharedPtr link = model->getLink(tip_link); link->name != base_link;) {
     const urdf::JointConstSharedPtr j = link->parent_joint;
     DUET_THROW_UNLESS(ModelError, j != nullptr, origin, ": base_link '", base_link,
                       "' is not an ancestor of tip_link '", tip_link, "'");
+    DUET_THROW_UNLESS(ModelError, path.size() < links.size(), origin, ": the parent joints above tip_link '", tip_link,
+                      "' form a cycle (through joint '", j->name, "')");
     path.push_back(j);
     link = model->getLink(j->parent_link_name);
+    DUET_THROW_UNLESS(ModelError, link != nullptr, origin, ": joint '", j->name, "' names parent link '", j->parent_link_name,
+                      "', which does not exist");
   }
   std::reverse(path.begin(), path.end());
 
   std::vector<Joint> joints;
   DualQuaternion fixed = DualQuaternion::identity();  // fixed joints since the last moving one
   for (const urdf::JointConstSharedPtr& uj : path) {
-    const DualQuaternion o = to_dq(uj->parent_to_joint_origin_transform);
+    const urdf::Pose& pose = uj->parent_to_joint_origin_transform;
+    for (double v : {pose.position.x, pose.position.y, pose.position.z, pose.rotation.x, pose.rotation.y, pose.rotation.z,
+                     pose.rotation.w, uj->axis.x, uj->axis.y, uj->axis.z})
+      DUET_THROW_UNLESS(ModelError, std::isfinite(v), origin, ": joint '", uj->name, "': origin or axis ", v, ", expected finite numbers");
+    const DualQuaternion o = to_dq(pose);
     if (uj->type == urdf::Joint::FIXED) {
       fixed = fixed * o;
       continue;
@@ -95,6 +108,10 @@ SerialChain urdf_chain_from_string(const std::string& xml, const std::string& or
     DUET_THROW_UNLESS(ModelError, j.axis.norm() > 1e-9, origin, ": joint '", uj->name, "' has a zero axis");
     j.axis.normalize();
     if (uj->limits) {
+      DUET_THROW_UNLESS(ModelError, !std::isnan(uj->limits->lower) && !std::isnan(uj->limits->upper) && !std::isnan(uj->limits->velocity),
+                        origin, ": joint '", uj->name, "': limit NaN");
+      DUET_THROW_UNLESS(ModelError, uj->type == urdf::Joint::CONTINUOUS || uj->limits->lower <= uj->limits->upper, origin, ": joint '",
+                        uj->name, "': lower limit ", uj->limits->lower, " above upper ", uj->limits->upper);
       if (uj->type != urdf::Joint::CONTINUOUS) {
         j.limits.lower = uj->limits->lower;
         j.limits.upper = uj->limits->upper;

@@ -88,5 +88,25 @@ TEST(UrdfChain, ErrorsNameTheFileAndTheLink) {
                              "floating or planar");
 }
 
+// Found by fuzz/urdf_chain_fuzz.cpp (issue #17): urdfdom accepts a joint whose parent is its own child when the
+// robot's root tree is elsewhere; walking up from the tip then looped for ever.
+TEST(UrdfChain, AJointThatIsItsOwnParentIsACycleNotAHang) {
+  const std::string loop = R"(<robot name="l"><link name="base"/><link name="a"/><link name="b"/><link name="tip"/>
+    <joint name="j1" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/>
+      <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+    <joint name="j2" type="revolute"><parent link="b"/><child link="b"/><axis xyz="0 0 1"/>
+      <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+    <joint name="j3" type="revolute"><parent link="b"/><child link="tip"/><axis xyz="0 0 1"/>
+      <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>)";
+  DUET_EXPECT_THROWS_MESSAGE(urdf_chain_from_string(loop, "loop.urdf", "base", "tip"), ModelError, "loop.urdf", "cycle");
+}
+
+TEST(UrdfChain, LimitsOutOfOrderAreRefused) {
+  const std::string bad = R"(<robot name="r"><link name="base"/><link name="tip"/>
+    <joint name="j" type="revolute"><parent link="base"/><child link="tip"/><axis xyz="0 0 1"/>
+      <limit lower="1" upper="-1" effort="1" velocity="1"/></joint></robot>)";
+  DUET_EXPECT_THROWS_MESSAGE(urdf_chain_from_string(bad, "bad.urdf", "base", "tip"), ModelError, "joint 'j'", "above upper");
+}
+
 }  // namespace
 }  // namespace duet::kin

@@ -153,6 +153,29 @@ ResolvedDeployment load_deployment(const std::string& path) {
   for (const auto& c : all)
     for (const auto& a : c.after)
       DUET_THROW_UNLESS(ConfigError, index.count(a), path, ": ", c.instance, ".after: unknown instance '", a, "'");
+  // A `mujoco` driver reaches its world through shared memory named by the DDS domain: the world must be a component
+  // of this deployment on the same host and domain (a world elsewhere would leave the subsystem in fault forever).
+  for (const auto& c : all) {
+    std::string driver, world, bus;
+    if (c.kind == "arm" || c.kind == "torso") {
+      config::ArmComponentConfig a;
+      cfg::load_yaml_file(c.config_path, a);
+      driver = a.driver(), world = a.mujoco().world(), bus = a.mujoco().bus();
+    } else if (c.kind == "base_odometry") {
+      config::BaseComponentConfig b;
+      cfg::load_yaml_file(c.config_path, b);
+      driver = b.driver(), world = b.mujoco().world(), bus = b.mujoco().bus();
+    }
+    if (driver != "mujoco" || !bus.empty()) continue;  // an explicit bus is the user's to place
+    if (world.empty()) world = "world";
+    const auto w = index.find(world);
+    DUET_THROW_UNLESS(ConfigError, w != index.end() && all[w->second].kind == "mujoco_world", path, ": ", c.instance,
+                      " has driver: mujoco (", c.config_path, "), but the deployment has no mujoco_world component '", world, "'");
+    const ResolvedComponent& wc = all[w->second];
+    DUET_THROW_UNLESS(ConfigError, wc.host == c.host && wc.domain == c.domain, path, ": ", c.instance, " (host ", c.host, ", domain ",
+                      c.domain, ") drives world '", world, "' on host ", wc.host, ", domain ", wc.domain,
+                      ": a MuJoCo world and its drivers share a host and a domain (shared memory)");
+  }
   std::vector<int> state(all.size(), 0);  // 0 new, 1 visiting, 2 done
   std::function<void(std::size_t)> visit = [&](std::size_t i) {
     DUET_THROW_UNLESS(ConfigError, state[i] != 1, path, ": dependency cycle through '", all[i].instance, "'");
