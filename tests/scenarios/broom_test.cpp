@@ -63,8 +63,10 @@ TEST_P(Broom, PrioritizedKeepsTheGraspTenTimesBetterThanAugmented_Examples3_4_3_
   const auto [backend, domain] = GetParam();
   const Peak aug = run("augmented", backend, domain);
   const Peak pri = run("prioritized", backend, domain + 1);
-  ASSERT_GT(aug.samples, 50u);
-  ASSERT_GT(pri.samples, 50u);
+  // TaskStatus is reliable keep-last 1: a loaded machine delivers fewer of the ~100 statuses of the 4 s sweep (43
+  // seen once under ctest -j2); 20 still show a 58 mm against a 0.1 mm peak.
+  ASSERT_GT(aug.samples, 20u);
+  ASSERT_GT(pri.samples, 20u);
   std::printf("%s: peak relative-translation deviation augmented %.2f mm (%zu samples), prioritized %.3f mm (%zu samples, %.0fx)\n",
               backend, 1e3 * aug.translation_m, aug.samples, 1e3 * pri.translation_m, pri.samples,
               aug.translation_m / pri.translation_m);

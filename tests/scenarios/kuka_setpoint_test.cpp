@@ -101,10 +101,11 @@ duet::mw::ComponentHealth wait_health(duet::mw::Subscriber<duet::mw::ComponentHe
 TEST(TwoCommanders, ASecondPlannerRefusesAndTheArmRefusesAnyOtherWriter) {
   const std::string dir = (std::filesystem::temp_directory_path() / ("duet_two_cmd_" + std::to_string(getpid()))).string();
   std::filesystem::create_directories(dir);
-  // A timed phase holding the pose for 20 s: the first planner is still commanding when the others arrive, even
-  // on a loaded 2-core machine (8 s was not always enough under ctest -j2).
+  // A timed phase holding the pose for 120 s — the first planner must still be commanding when the others arrive,
+  // however loaded the machine (20 s was not always enough under ctest -j2 beside real_drivers_test) — ended by
+  // SIGTERM once everything is shown, so the test takes no longer than the checks.
   std::ofstream(dir + "/task.yaml") << "name: hold\nphases:\n  - name: hold still\n    levels:\n      - primitives:\n"
-                                       "          - {variable: arm, kind: dual_position, hold: true, gain: 1}\n    duration_s: 20\n";
+                                       "          - {variable: arm, kind: dual_position, hold: true, gain: 1}\n    duration_s: 120\n";
   std::ofstream(dir + "/planner.yaml") << "robot_name: kuka\nsubsystems: [{instance: arm}]\nrate_hz: 200\ntask: task.yaml\n";
   Env env(222, "fastdds");
   auto arm = env.arm();
@@ -149,8 +150,11 @@ TEST(TwoCommanders, ASecondPlannerRefusesAndTheArmRefusesAnyOtherWriter) {
   ChildProcess second({binary_path("components/planner/duet_planner"), dir + "/planner.yaml"});
   EXPECT_EQ(second.wait(30), 1) << second.output();
   EXPECT_NE(second.output().find("another commander writes duet/kuka/arm/command"), std::string::npos) << second.output();
-  // The first is undisturbed and completes its task.
-  EXPECT_EQ(first.wait(60), 0) << first.output();
+  // The first is undisturbed: still running its task, and it stops cleanly when asked.
+  EXPECT_EQ(first.wait(0.2), -1) << "the first planner ended early: " << first.output();
+  EXPECT_EQ(first.output().find("failed"), std::string::npos) << first.output();
+  first.send_signal(SIGTERM);
+  EXPECT_EQ(first.wait(30), 0) << first.output();
   std::filesystem::remove_all(dir);
 }
 
