@@ -38,11 +38,41 @@ class CapturedUrdfLog final : public console_bridge::OutputHandler {
   std::string first_error;
 };
 
+// Offset of the first byte that is not part of well-formed UTF-8 (RFC 3629: no overlongs, no surrogates, at most
+// U+10FFFF) or is a NUL, or npos. Debian's TinyXML 2.6.2, which urdfdom parses with, trusts a UTF-8 lead byte's
+// length and reads past the end of the text when the sequence is cut short (a heap-buffer-overflow found by
+// fuzz/urdf_chain_fuzz.cpp, issue #17): such text never reaches it.
+std::size_t first_invalid_utf8(const std::string& s) {
+  const auto* b = reinterpret_cast<const unsigned char*>(s.data());
+  const std::size_t n = s.size();
+  for (std::size_t i = 0; i < n;) {
+    const unsigned c = b[i];
+    if (c == 0) return i;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    std::size_t len = 0;
+    unsigned lo = 0x80, hi = 0xBF;  // the allowed range of the second byte
+    if (c >= 0xC2 && c <= 0xDF) len = 2;
+    else if (c >= 0xE0 && c <= 0xEF) len = 3, lo = c == 0xE0 ? 0xA0 : 0x80, hi = c == 0xED ? 0x9F : 0xBF;
+    else if (c >= 0xF0 && c <= 0xF4) len = 4, lo = c == 0xF0 ? 0x90 : 0x80, hi = c == 0xF4 ? 0x8F : 0xBF;
+    else return i;
+    if (i + len > n || b[i + 1] < lo || b[i + 1] > hi) return i;
+    for (std::size_t k = 2; k < len; ++k)
+      if (b[i + k] < 0x80 || b[i + k] > 0xBF) return i;
+    i += len;
+  }
+  return std::string::npos;
+}
+
 }  // namespace
 
 SerialChain urdf_chain_from_string(const std::string& xml, const std::string& origin, const std::string& base_link,
                                    const std::string& tip_link, const DualQuaternion& reference_frame,
                                    const DualQuaternion& effector) {
+  const std::size_t bad = first_invalid_utf8(xml);
+  DUET_THROW_UNLESS(ModelError, bad == std::string::npos, origin, ": not valid UTF-8 at byte ", bad, " (a URDF is UTF-8 text)");
   urdf::ModelInterfaceSharedPtr model;
   std::string urdf_error;
   {

@@ -101,6 +101,20 @@ TEST(UrdfChain, AJointThatIsItsOwnParentIsACycleNotAHang) {
   DUET_EXPECT_THROWS_MESSAGE(urdf_chain_from_string(loop, "loop.urdf", "base", "tip"), ModelError, "loop.urdf", "cycle");
 }
 
+// Found by fuzz/urdf_chain_fuzz.cpp (issue #17): a UTF-8 sequence cut short at the end made TinyXML 2.6.2 (under
+// urdfdom) read past the text — a heap-buffer-overflow. Invalid UTF-8 and NUL bytes are refused before parsing.
+TEST(UrdfChain, TextThatIsNotUtf8IsRefusedBeforeTheXmlParserSeesIt) {
+  const std::string good = R"(<robot name="r"><link name="base"/><link name="tip"/>
+    <joint name="j" type="revolute"><parent link="base"/><child link="tip"/><axis xyz="0 0 1"/>
+      <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>)";
+  EXPECT_EQ(urdf_chain_from_string(good + "<!-- caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\xa4\x96 -->", "ok.urdf", "base", "tip").dof(), 1);
+  for (const std::string& tail : {std::string("\xff\x29\xdf"), std::string("\xdf"), std::string("\xe2\x82"), std::string("\xc0\xaf"),
+                                  std::string("\xed\xa0\x80"), std::string("\xf4\x90\x80\x80"), std::string("a\0b", 3)}) {
+    DUET_EXPECT_THROWS_MESSAGE(urdf_chain_from_string(good + tail, "bad.urdf", "base", "tip"), ModelError, "bad.urdf",
+                               "not valid UTF-8 at byte " + std::to_string(good.size() + (tail[0] == 'a' ? 1 : 0)));
+  }
+}
+
 TEST(UrdfChain, LimitsOutOfOrderAreRefused) {
   const std::string bad = R"(<robot name="r"><link name="base"/><link name="tip"/>
     <joint name="j" type="revolute"><parent link="base"/><child link="tip"/><axis xyz="0 0 1"/>
