@@ -6,7 +6,7 @@
 //   mobile_pouring_mujoco under `duet launch --until-task-done`;
 //   the world killed under a running arm: the arm reports `fault` naming the world, and takes a restarted world back;
 //   a bad scene exits 2 naming the file and the element.
-// Domains 84-85, 90-97.
+// Domains 84-85, 90-97 (98-99: bench_mujoco).
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -35,10 +35,15 @@ double json_number(const std::string& json, const std::string& path_regex) {
   return std::stod(m[1].str());
 }
 
-class Physics : public ::testing::TestWithParam<std::pair<const char*, int>> {};
+// Per vendor: the broom pair's domains (d, d + 1), kuka_setpoint's, mobile_pouring's.
+struct Vendor {
+  const char* backend;
+  int broom, kuka, mobile;
+};
+class Physics : public ::testing::TestWithParam<Vendor> {};
 
 TEST_P(Physics, BroomBothLawsCompleteAndThePrioritizedLawSqueezesTheBroomLess) {
-  const auto [backend, domain] = GetParam();
+  const auto [backend, domain, kuka, mobile] = GetParam();
   const std::string out = ::testing::TempDir() + "/duet_broom_mujoco_" + backend;
   std::filesystem::remove_all(out);
   const auto r = duet::testing::run_process({binary_path("tools/duet/duet"), "demo", "broom", "--physics", "mujoco", "--out", out,
@@ -68,25 +73,25 @@ TEST_P(Physics, BroomBothLawsCompleteAndThePrioritizedLawSqueezesTheBroomLess) {
 }
 
 TEST_P(Physics, KukaSetpointCompletesUnderMuJoCo) {
-  const auto [backend, domain] = GetParam();
+  const Vendor v = GetParam();
   const auto r = duet::testing::run_process({binary_path("tools/duet/duet"), "launch", source_path("deployments/kuka_setpoint_mujoco.yaml"),
-                                             "--all-hosts", "--until-task-done", "--domain", std::to_string(domain + 6), "--backend", backend},
+                                             "--all-hosts", "--until-task-done", "--domain", std::to_string(v.kuka), "--backend", v.backend},
                                             "", 120);
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("phase 'reach the set-point' done"), std::string::npos) << r.out;
 }
 
 TEST_P(Physics, MobilePouringCompletesUnderMuJoCo) {
-  const auto [backend, domain] = GetParam();
+  const Vendor v = GetParam();
   const auto r = duet::testing::run_process({binary_path("tools/duet/duet"), "launch", source_path("deployments/mobile_pouring_mujoco.yaml"),
-                                             "--all-hosts", "--until-task-done", "--domain", std::to_string(domain + 7), "--backend", backend},
+                                             "--all-hosts", "--until-task-done", "--domain", std::to_string(v.mobile), "--backend", v.backend},
                                             "", 240);
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("phase 'filling the glass' done"), std::string::npos) << r.out;
 }
 
-INSTANTIATE_TEST_SUITE_P(Vendors, Physics, ::testing::Values(std::make_pair("cyclonedds", 84), std::make_pair("fastdds", 90)),
-                         [](const auto& i) { return std::string(i.param.first); });
+INSTANTIATE_TEST_SUITE_P(Vendors, Physics, ::testing::Values(Vendor{"cyclonedds", 84, 90, 91}, Vendor{"fastdds", 92, 94, 95}),
+                         [](const auto& i) { return std::string(i.param.backend); });
 
 std::unique_ptr<ChildProcess> start(const std::string& exe, const std::string& config, int domain) {
   setenv("DUET_DOMAIN", std::to_string(domain).c_str(), 1);
@@ -129,6 +134,30 @@ TEST(PhysicsFaults, AKilledWorldFaultsTheArmAndARestartedOneIsTakenBack) {
   world->send_signal(SIGTERM);
   EXPECT_EQ(world->wait(10), 0) << world->output();
   EXPECT_FALSE(std::filesystem::exists("/dev/shm/duet.97.world")) << "a stopped world removes its segment";
+}
+
+// SIGSTOP for 0.5 s (a world process descheduled, a debugger, a VM pause): the arm reports fault while the world is
+// silent, and active again once it continues — the world's segment is the same, so the next re-activation takes it.
+TEST(PhysicsFaults, AStoppedWorldFaultsTheArmAndItsContinuationIsTakenBack) {
+  const int domain = 96;
+  auto world = start("components/mujoco_world/duet_mujoco_world", "config/worlds/kuka_setpoint.yaml", domain);
+  ASSERT_TRUE(world->wait_for_output("bus /duet.96.world", 30)) << world->output();
+  auto arm = start("components/arm/duet_arm", "config/components/kuka_mujoco/arm.yaml", domain);
+  duet::mw::ParticipantOptions o;
+  o.domain = domain;
+  auto p = duet::mw::Participant::create(o);
+  duet::mw::Subscriber<duet::mw::ComponentHealth> health(*p, "duet/kuka/arm/health", duet::mw::command_qos());
+  ASSERT_EQ(wait_health(health, [](const auto& h) { return h.state == "active"; }, 60).state, "active") << arm->output();
+  world->send_signal(SIGSTOP);
+  const auto f = wait_health(health, [](const auto& h) { return h.state == "fault"; }, 10);
+  EXPECT_EQ(f.state, "fault") << arm->output();
+  EXPECT_NE(f.last_error.find("silent"), std::string::npos) << f.last_error;
+  world->send_signal(SIGCONT);
+  EXPECT_EQ(wait_health(health, [](const auto& h) { return h.state == "active"; }, 30).state, "active") << arm->output();
+  arm->send_signal(SIGTERM);
+  EXPECT_EQ(arm->wait(10), 0);
+  world->send_signal(SIGTERM);
+  EXPECT_EQ(world->wait(10), 0) << world->output();
 }
 
 TEST(PhysicsFaults, ABadSceneOrWorldFileExits2NamingTheFileAndTheElement) {
