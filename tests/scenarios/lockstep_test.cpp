@@ -123,14 +123,15 @@ TEST(Lockstep, ARealDriverIsNotSimulatedSilently) {
   std::filesystem::create_directories(dir);
   std::ifstream in(source_path("config/components/kuka_arm.yaml"));
   std::string arm((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  // fri: a real device; mujoco without a mujoco_world in the deployment: nothing would simulate the arm.
-  for (const char* driver : {"fri", "mujoco"}) {
+  // fri: a real device; mujoco without a mujoco_world in the deployment: nothing would simulate the arm (refused
+  // when the deployment is read, as by duet launch).
+  for (const auto& [driver, says] : {std::pair{"fri", "driver: 'fri'"}, {"mujoco", "arm has driver: mujoco"}}) {
     std::ofstream(dir + "/arm.yaml") << "robot: " << source_path("config/robots/kuka_lwr4.yaml") << "\ninstance: arm\nrobot_name: kuka\n"
                                      << "driver: " << driver << "\n";
     std::ofstream(dir + "/d.yaml") << "name: d\nhosts:\n  - name: h\n    components:\n      - {kind: arm, config: arm.yaml}\n";
     const auto r = run_process({binary_path("tools/duet/duet"), "sim", dir + "/d.yaml"}, "", 30);
     EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
-    EXPECT_NE(r.err.find(std::string("driver: '") + driver + "'"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(says), std::string::npos) << r.err;
   }
   std::filesystem::remove_all(dir);
 }
