@@ -22,4 +22,6 @@ set_tests_properties(record_replay_test PROPERTIES LABELS "dds;bag" RUN_SERIAL T
 duet_add_test(NAME view_test SRCS view_test.cpp DEPS duet::mw duet::kinematics duet::testing nlohmann_json::nlohmann_json ${urdfdom_LIBRARIES} TIMEOUT 900)
 target_include_directories(view_test SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 add_dependencies(view_test duet duet_arm)
-set_tests_properties(view_test PROPERTIES LABELS "dds;view")
+# Alone: headless Chromium (software WebGL) beside a 1 kHz arm takes both cores; run beside kuka_setpoint_test it
+# starved that test's planners (TwoCommanders saw no rogue writer for 40 s) and lost its own samples (97 of 100).
+set_tests_properties(view_test PROPERTIES LABELS "dds;view" RUN_SERIAL TRUE)
