@@ -104,60 +104,70 @@ duet::mw::ComponentHealth wait_health(duet::mw::Subscriber<duet::mw::ComponentHe
   return duet::testing::wait_for_sample<duet::mw::ComponentHealth>(sub, done, timeout_s);
 }
 
+// The kuka_setpoint world and its arm (driver mujoco) as processes on `domain`, watched over DDS; ready when the arm
+// reports active.
+struct WorldAndArm {
+  int domain;
+  std::unique_ptr<ChildProcess> world, arm;
+  std::unique_ptr<duet::mw::Participant> p;
+  std::unique_ptr<duet::mw::Subscriber<duet::mw::ComponentHealth>> health;
+  explicit WorldAndArm(int d) : domain(d) {
+    start_world();
+    arm = start("components/arm/duet_arm", "config/components/kuka_mujoco/arm.yaml", domain);
+    duet::mw::ParticipantOptions o;
+    o.domain = domain;
+    p = duet::mw::Participant::create(o);
+    health = std::make_unique<duet::mw::Subscriber<duet::mw::ComponentHealth>>(*p, "duet/kuka/arm/health", duet::mw::command_qos());
+  }
+  void start_world() {
+    world = start("components/mujoco_world/duet_mujoco_world", "config/worlds/kuka_setpoint.yaml", domain);
+    ASSERT_TRUE(world->wait_for_output("bus /duet." + std::to_string(domain) + ".world", 30)) << world->output();
+  }
+  std::string arm_state(const char* want, double timeout_s) {
+    return wait_health(*health, [want](const auto& h) { return h.state == want; }, timeout_s).state;
+  }
+  void stop() {
+    arm->send_signal(SIGTERM);
+    EXPECT_EQ(arm->wait(10), 0);
+    world->send_signal(SIGTERM);
+    EXPECT_EQ(world->wait(10), 0) << world->output();
+  }
+};
+
 TEST(PhysicsFaults, AKilledWorldFaultsTheArmAndARestartedOneIsTakenBack) {
-  const int domain = 97;
-  auto world = start("components/mujoco_world/duet_mujoco_world", "config/worlds/kuka_setpoint.yaml", domain);
-  ASSERT_TRUE(world->wait_for_output("bus /duet.97.world", 30)) << world->output();
-  auto arm = start("components/arm/duet_arm", "config/components/kuka_mujoco/arm.yaml", domain);
-  duet::mw::ParticipantOptions o;
-  o.domain = domain;
-  auto p = duet::mw::Participant::create(o);
-  duet::mw::Subscriber<duet::mw::ComponentHealth> health(*p, "duet/kuka/arm/health", duet::mw::command_qos());
+  WorldAndArm w(97);
   duet::mw::Qos sq{duet::mw::Reliability::kBestEffort, duet::mw::Durability::kVolatile, 1, 0, 0};
-  duet::mw::Subscriber<duet::mw::KinematicState> state(*p, "duet/kuka/arm/state", sq);
-  ASSERT_EQ(wait_health(health, [](const auto& h) { return h.state == "active"; }, 60).state, "active") << arm->output() << world->output();
+  duet::mw::Subscriber<duet::mw::KinematicState> state(*w.p, "duet/kuka/arm/state", sq);
+  ASSERT_EQ(w.arm_state("active", 60), "active") << w.arm->output() << w.world->output();
   // The arm's state is the world's: the initial configuration of the component file, held by the servo.
   duet::mw::KinematicState s;
-  ASSERT_TRUE(state.wait_for_data(5000000000) && state.take(s)) << arm->output();
+  ASSERT_TRUE(state.wait_for_data(5000000000) && state.take(s)) << w.arm->output();
   ASSERT_EQ(s.q.size(), 7u);
   EXPECT_NEAR(s.q[1], 0.5, 0.01);  // config/components/kuka_mujoco/arm.yaml initial_q[1]
-  world->send_signal(SIGKILL);
-  world->wait(10);
-  const auto f = wait_health(health, [](const auto& h) { return h.state == "fault"; }, 10);
-  ASSERT_EQ(f.state, "fault") << arm->output();
+  w.world->send_signal(SIGKILL);
+  w.world->wait(10);
+  const auto f = wait_health(*w.health, [](const auto& h) { return h.state == "fault"; }, 10);
+  ASSERT_EQ(f.state, "fault") << w.arm->output();
   EXPECT_NE(f.last_error.find("world world silent"), std::string::npos) << f.last_error;
   std::printf("[ measured ] world killed -> arm health 'fault': %s\n", f.last_error.c_str());
-  world = start("components/mujoco_world/duet_mujoco_world", "config/worlds/kuka_setpoint.yaml", domain);
-  EXPECT_EQ(wait_health(health, [](const auto& h) { return h.state == "active"; }, 30).state, "active") << arm->output() << world->output();
-  arm->send_signal(SIGTERM);
-  EXPECT_EQ(arm->wait(10), 0);
-  world->send_signal(SIGTERM);
-  EXPECT_EQ(world->wait(10), 0) << world->output();
+  w.start_world();
+  EXPECT_EQ(w.arm_state("active", 30), "active") << w.arm->output() << w.world->output();
+  w.stop();
   EXPECT_FALSE(std::filesystem::exists("/dev/shm/duet.97.world")) << "a stopped world removes its segment";
 }
 
 // SIGSTOP for 0.5 s (a world process descheduled, a debugger, a VM pause): the arm reports fault while the world is
 // silent, and active again once it continues — the world's segment is the same, so the next re-activation takes it.
 TEST(PhysicsFaults, AStoppedWorldFaultsTheArmAndItsContinuationIsTakenBack) {
-  const int domain = 96;
-  auto world = start("components/mujoco_world/duet_mujoco_world", "config/worlds/kuka_setpoint.yaml", domain);
-  ASSERT_TRUE(world->wait_for_output("bus /duet.96.world", 30)) << world->output();
-  auto arm = start("components/arm/duet_arm", "config/components/kuka_mujoco/arm.yaml", domain);
-  duet::mw::ParticipantOptions o;
-  o.domain = domain;
-  auto p = duet::mw::Participant::create(o);
-  duet::mw::Subscriber<duet::mw::ComponentHealth> health(*p, "duet/kuka/arm/health", duet::mw::command_qos());
-  ASSERT_EQ(wait_health(health, [](const auto& h) { return h.state == "active"; }, 60).state, "active") << arm->output();
-  world->send_signal(SIGSTOP);
-  const auto f = wait_health(health, [](const auto& h) { return h.state == "fault"; }, 10);
-  EXPECT_EQ(f.state, "fault") << arm->output();
+  WorldAndArm w(96);
+  ASSERT_EQ(w.arm_state("active", 60), "active") << w.arm->output();
+  w.world->send_signal(SIGSTOP);
+  const auto f = wait_health(*w.health, [](const auto& h) { return h.state == "fault"; }, 10);
+  EXPECT_EQ(f.state, "fault") << w.arm->output();
   EXPECT_NE(f.last_error.find("silent"), std::string::npos) << f.last_error;
-  world->send_signal(SIGCONT);
-  EXPECT_EQ(wait_health(health, [](const auto& h) { return h.state == "active"; }, 30).state, "active") << arm->output();
-  arm->send_signal(SIGTERM);
-  EXPECT_EQ(arm->wait(10), 0);
-  world->send_signal(SIGTERM);
-  EXPECT_EQ(world->wait(10), 0) << world->output();
+  w.world->send_signal(SIGCONT);
+  EXPECT_EQ(w.arm_state("active", 30), "active") << w.arm->output();
+  w.stop();
 }
 
 TEST(PhysicsFaults, ABadSceneOrWorldFileExits2NamingTheFileAndTheElement) {

@@ -125,8 +125,6 @@ struct World::Subsystem {
   bool gravity{true};
   std::uint32_t hold_epoch{0};
   bool test_command{false};
-  std::string tool_site;  // its tip (site "<instance>/tool", or the base body)
-  int tip_body{-1};       // the body holding it (last link, or the base)
 };
 
 struct World::Held {
@@ -147,19 +145,15 @@ World::World(const std::string& path, const std::string& bus_name) : cfg_(load_w
     tree[s.instance()] = {s.parent(), pose_of(s.mount(), planner_path, "subsystems[" + std::to_string(i) + "].mount")};
   }
   struct Built {
-    std::string instance, parent, body_open, body_close, actuators;
+    std::string instance, parent;
     DualQuaternion mount;
     std::vector<double> q0;
-    std::string inner;  // children's bodies
     kin::SerialChain chain{"", {}};
     bool base{false};
     DualQuaternion tip_in_last{DualQuaternion::identity()};
-    double vmax_default{1};
     std::vector<double> vmax;
   };
   std::vector<Built> built(cfg_.subsystems_size());
-  std::ostringstream act;
-  act.precision(17);
   for (int i = 0; i < cfg_.subsystems_size(); ++i) {
     const config::WorldSubsystem& ws = cfg_.subsystems(i);
     const std::string f = "subsystems[" + std::to_string(i) + "].component";
@@ -199,6 +193,15 @@ World::World(const std::string& path, const std::string& bus_name) : cfg_(load_w
     b.parent = t->second.first;
     b.mount = t->second.second;
   }
+  // The MJCF joint names of a subsystem, in its state's order.
+  const auto joint_names = [](const Built& b) {
+    std::vector<std::string> joints;
+    if (b.base)
+      joints = {b.instance + "/x", b.instance + "/y", b.instance + "/phi"};
+    else
+      for (const kin::Joint& j : b.chain.joints()) joints.push_back(b.instance + "/" + j.name);
+    return joints;
+  };
   // Children's bodies inside their parent's tip body, from the leaves up.
   std::map<std::string, int> index;
   for (int i = 0; i < static_cast<int>(built.size()); ++i) {
@@ -207,7 +210,6 @@ World::World(const std::string& path, const std::string& bus_name) : cfg_(load_w
   for (const Built& b : built)
     DUET_THROW_UNLESS(ConfigError, b.parent.empty() || index.count(b.parent), path, ": subsystem '", b.instance, "' is mounted on '",
                       b.parent, "' (", planner_path, "), which the world does not simulate");
-  std::vector<std::string> body_xml(built.size());
   std::function<std::string(int)> emit = [&](int i) -> std::string {
     Built& b = built[i];
     const config::WorldSubsystem& ws = cfg_.subsystems(i);
@@ -253,11 +255,7 @@ World::World(const std::string& path, const std::string& bus_name) : cfg_(load_w
   for (int i = 0; i < static_cast<int>(built.size()); ++i) {
     const Built& b = built[i];
     const config::WorldSubsystem& ws = cfg_.subsystems(i);
-    std::vector<std::string> joints;
-    if (b.base)
-      joints = {b.instance + "/x", b.instance + "/y", b.instance + "/phi"};
-    else
-      for (const kin::Joint& j : b.chain.joints()) joints.push_back(b.instance + "/" + j.name);
+    const std::vector<std::string> joints = joint_names(b);
     for (const std::string& j : joints)
       robot << "    <general name=\"" << j << "/servo\" joint=\"" << j << "\" gainprm=\"" << ws.kp() << "\" biasprm=\"0 " << -ws.kp() << ' '
             << -ws.kv() << "\" biastype=\"affine\" forcelimited=\"true\" forcerange=\"" << -ws.max_effort() << ' ' << ws.max_effort()
@@ -309,11 +307,7 @@ World::World(const std::string& path, const std::string& bus_name) : cfg_(load_w
     Subsystem s;
     s.instance = b.instance;
     s.kind = b.base ? SlotKind::kPlanarBase : SlotKind::kSerial;
-    std::vector<std::string> joints;
-    if (b.base)
-      joints = {b.instance + "/x", b.instance + "/y", b.instance + "/phi"};
-    else
-      for (const kin::Joint& j : b.chain.joints()) joints.push_back(b.instance + "/" + j.name);
+    const std::vector<std::string> joints = joint_names(b);
     s.dof = static_cast<int>(joints.size());
     for (int k = 0; k < s.dof; ++k) {
       const int j = mj_name2id(m_, mjOBJ_JOINT, joints[k].c_str());
@@ -333,8 +327,6 @@ World::World(const std::string& path, const std::string& bus_name) : cfg_(load_w
     const config::WorldSubsystem& ws = cfg_.subsystems(i);
     s.kv_over_kp = ws.kp() > 0 ? ws.kv() / ws.kp() : 0;
     s.gravity = ws.gravity_compensation();
-    s.tool_site = b.instance + "/tool";
-    s.tip_body = m_->site_bodyid[mj_name2id(m_, mjOBJ_SITE, s.tool_site.c_str())];
     slots.push_back({s.instance, s.kind, s.dof});
     subs_.push_back(std::move(s));
   }
