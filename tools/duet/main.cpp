@@ -26,12 +26,16 @@ constexpr const char* kUsage =
     "  replay FILE [--rate R] [--loop] [--start-offset S] [--topics A,B] [--remap FROM:=TO] [DDS flags]\n"
     "  bag info FILE | export FILE [--topics T] [-o OUT.jsonl] | recover FILE [-o OUT.mcap]\n"
     "  topic list | echo T | hz T | bw T | info T  [--backend fastdds|cyclonedds] [--domain D] [--interface I]\n"
-    "        [--peer IP] [--wait S] [--count N] [--duration S] [--json]   (DUET_DDS, DUET_DOMAIN as defaults)\n"
+    "        [--peer IP] [--identity ENCLAVE] [--wait S] [--count N] [--duration S] [--json]   (DUET_DDS, DUET_DOMAIN,\n"
+    "        DUET_SECURITY as defaults; DDS flags of record, replay, view are the same)\n"
     "  launch FILE --all-hosts | --host NAME [--until-task-done] [--duration S] [--domain D] [--backend B]\n"
     "        supervise a deployment's components (a scenario: exit 0 when the planner completes its task)\n"
     "  sim FILE [--until-task-done] [--duration S] [--out DIR] [--record F.mcap] [--seed N] [--delay-ticks K] [--realtime]\n"
     "        the same components in one process on simulated time, in lockstep (deterministic; fast)\n"    "  deploy render FILE --out DIR [--bin-dir D] [--root R]   systemd units + compose files per host\n"
     "  deploy status FILE [--wait S]                  every component's health, over DDS\n"
+    "  keys init KEYSTORE [--days N]                  a DDS-Security CA (identity + permissions CA)\n"
+    "  keys issue KEYSTORE FILE [--days N] [--domain D]   an identity + permissions per component of a deployment\n"
+    "  keys check KEYSTORE FILE [--domain D]          every enclave present, valid, signed, for the domain\n"
     "  view [--deployment FILE] [--port 8765] [--domain D] [--backend B] [--topics REGEX] [--throttle TOPIC=HZ]\n"
     "        a Foxglove WebSocket server for every Duet topic, and the built-in 3D page on http://host:port/\n"
     "  bench latency [--seconds S] [--rate HZ]     ping-pong through Duet vs raw vendor APIs vs ddsperf\n"
@@ -96,6 +100,7 @@ int dispatch(const std::string& verb, const std::vector<std::string>& args) {
   if (verb == "launch") return duet::cli::launch_command(args, std::cout, std::cerr);
   if (verb == "sim") return duet::lockstep::sim_command(args, std::cout, std::cerr);
   if (verb == "deploy") return duet::cli::deploy_command(args, std::cout, std::cerr);
+  if (verb == "keys") return duet::cli::keys_command(args, std::cout, std::cerr);
   std::cerr << "duet: unknown verb '" << verb << "'\n" << kUsage;
   return 2;
 }

@@ -37,15 +37,18 @@ inline mw::ParticipantOptions dds_defaults() {
   mw::ParticipantOptions p;
   p.backend = mw::backend_from_env();
   if (const char* d = std::getenv("DUET_DOMAIN")) p.domain = std::atoi(d);
+  if (const char* s = std::getenv("DUET_SECURITY")) p.security_enclave = s;
   return p;
 }
 
-// --backend/--domain/--interface/--peer; true when `a` was one of them.
+// --backend/--domain/--interface/--peer/--identity; true when `a` was one of them. --identity is an enclave directory
+// of a keystore (`duet keys issue` writes KEYSTORE/enclaves/<deployment>/{recorder,view,...}) for a secure domain.
 inline bool dds_flag(const std::string& a, const std::string& v, mw::ParticipantOptions& p) {
   if (a == "--backend") p.backend = mw::parse_backend(v);
   else if (a == "--domain") p.domain = static_cast<int>(number(a, v));
   else if (a == "--interface") p.interface = v;
   else if (a == "--peer") p.peers.push_back(v);
+  else if (a == "--identity") p.security_enclave = v;
   else return false;
   return true;
 }

@@ -12,6 +12,7 @@
 #include "duet/cli/commands.hpp"
 #include "duet/error.hpp"
 #include "duet/launch/render.hpp"
+#include "duet/launch/security.hpp"
 #include "duet/launch/supervisor.hpp"
 #include "duet/mw/participant.hpp"
 #include "duet/mw/sample_check.hpp"
@@ -52,6 +53,7 @@ int launch_command(const std::vector<std::string>& args, std::ostream& out, std:
     }
     launch::ResolvedDeployment d = launch::load_deployment(args[0]);
     launch::override_dds(d, domain, backend);
+    launch::check_security(d);  // before anything starts: a bad enclave would leave a component unable to join
     std::signal(SIGINT, [](int) { g_stop = true; });
     std::signal(SIGTERM, [](int) { g_stop = true; });
     return launch::supervise(d, o, g_stop, out);
@@ -88,7 +90,7 @@ int deploy_command(const std::vector<std::string>& args, std::ostream& out, std:
     double wait_s = 3;
     for (std::size_t i = 2; i + 1 < args.size(); i += 2)
       if (args[i] == "--wait") wait_s = cfg::parse_number(args[i], args[i + 1], 0, 3600);
-    launch::ParticipantPool pool;
+    launch::ParticipantPool pool(d.enclave("launch"));
     std::vector<std::unique_ptr<mw::Subscriber<mw::ComponentHealth>>> subs;
     for (const auto& c : d.components)
       subs.push_back(std::make_unique<mw::Subscriber<mw::ComponentHealth>>(pool.get(c), c.health_topic, mw::command_qos()));

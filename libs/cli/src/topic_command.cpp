@@ -38,6 +38,7 @@ TopicOptions parse(const std::vector<std::string>& args) {
                     "unknown topic verb '", o.verb, "' (expected list, echo, hz, bw, info)");
   o.participant.backend = mw::backend_from_env();
   if (const char* d = std::getenv("DUET_DOMAIN")) o.participant.domain = std::atoi(d);
+  if (const char* s = std::getenv("DUET_SECURITY")) o.participant.security_enclave = s;
   std::size_t i = 1;
   if (o.verb != "list") {
     DUET_THROW_UNLESS(ConfigError, args.size() > 1 && args[1].rfind("--", 0) != 0, "topic ", o.verb, ": missing TOPIC");
@@ -57,6 +58,7 @@ TopicOptions parse(const std::vector<std::string>& args) {
       else if (a == "--domain") o.participant.domain = std::stoi(v);
       else if (a == "--interface") o.participant.interface = v;
       else if (a == "--peer") o.participant.peers.push_back(v);
+      else if (a == "--identity") o.participant.security_enclave = v;  // a keystore enclave (secure domains)
       else if (a == "--wait") o.wait_s = std::stod(v);
       else if (a == "--count") o.count = std::stol(v);
       else if (a == "--duration") o.duration_s = std::stod(v);

@@ -46,7 +46,7 @@ int view_command(const std::vector<std::string>& args, std::ostream& out, std::o
       else if (a == "--duration") o.duration_s = cfg::parse_number(a, v, 0.001, 1e7);
       else if (a == "--send-buffer") o.send_buffer_bytes = static_cast<std::size_t>(cfg::parse_number(a, v, 0.01, 1024) * 1e6);
       else if (a == "--status-period") o.status_period_s = cfg::parse_number(a, v, 0, 3600);
-      else throw ConfigError("unknown option '" + a + "' (expected --port, --bind, --domain, --backend, --interface, --peer, "
+      else throw ConfigError("unknown option '" + a + "' (expected --port, --bind, --domain, --backend, --interface, --peer, --identity, "
                              "--topics, --throttle, --deployment, --tf-hz, --robot-description, --www, --duration, --send-buffer, --status-period)");
     }
     install_signals();

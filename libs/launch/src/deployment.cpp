@@ -14,6 +14,8 @@
 namespace duet::launch {
 namespace {
 
+constexpr const char* kToolIdentities[] = {"launch", "recorder", "view", "replay"};
+
 struct KindInfo {
   const char* executable;
 };
@@ -145,6 +147,24 @@ ResolvedDeployment load_deployment(const std::string& path) {
       all.push_back(std::move(rc));
     }
   }
+  // A secure deployment: one vendor (cross-vendor secure handshakes fail when Fast DDS 2.9 initiates: DDS-NOTES.md §5),
+  // an enclave per component.
+  if (!d.security().keystore().empty()) {
+    const std::filesystem::path ks(d.security().keystore());
+    r.keystore = (ks.is_absolute() ? ks : dir / ks).lexically_normal().string();
+    for (const auto& c : all)
+      DUET_THROW_UNLESS(ConfigError, c.backend == all.front().backend, path, ": security: ", all.front().instance, " runs on ",
+                        all.front().backend, " but ", c.instance, " on ", c.backend,
+                        "; a secure deployment uses one DDS vendor (secure handshakes between Fast DDS 2.9 and Cyclone DDS "
+                        "0.10 fail when Fast DDS initiates: its DH public key is not ASN.1 encoded, upstream issues "
+                        "eProsima/Fast-DDS#3802, eclipse-cyclonedds/cyclonedds#1547)");
+    for (auto& c : all) {
+      for (const char* tool : kToolIdentities)
+        DUET_THROW_UNLESS(ConfigError, c.instance != tool, path, ": security: instance '", c.instance,
+                          "' is the name of a tool's identity in the keystore (launch, recorder, view, replay): rename it");
+      c.env.emplace_back("DUET_SECURITY", r.enclave(c.instance));
+    }
+  }
   // Unique instances, existing dependencies, start order by depth-first topological sort (cycles rejected).
   std::map<std::string, std::size_t> index;
   for (std::size_t i = 0; i < all.size(); ++i)
@@ -208,6 +228,7 @@ mw::Participant& ParticipantPool::get(const ResolvedComponent& c) {
     mw::ParticipantOptions o;
     o.backend = mw::parse_backend(c.backend);
     o.domain = c.domain;
+    o.security_enclave = enclave_;
     p = mw::Participant::create(o);
   }
   return *p;

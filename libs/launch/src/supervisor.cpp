@@ -119,7 +119,7 @@ int supervise(const ResolvedDeployment& d, const SupervisorOptions& o, const std
   const std::vector<ResolvedComponent> specs = components_of(d, o.all_hosts ? "" : o.host);
   // One participant per (backend, domain) to watch the health topics: that is how "up" is decided.
   // Health topics decide when a component is up.
-  ParticipantPool watchers;
+  ParticipantPool watchers(d.enclave("launch"));
   std::vector<Child> children(specs.size());
   for (std::size_t i = 0; i < specs.size(); ++i) {
     children[i].spec = &specs[i];

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <cstdlib>
+#include <filesystem>
 
 namespace duet::mw {
 
@@ -65,6 +66,19 @@ std::string incompatibility(const Qos& w, const Qos& r) {
   if (inf(w.deadline_ns) > inf(r.deadline_ns)) add("writer deadline longer than the reader's");
   if (inf(w.liveliness_lease_ns) > inf(r.liveliness_lease_ns)) add("writer liveliness lease longer than the reader's");
   return why;
+}
+
+SecurityFiles security_files(const std::string& enclave_dir) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::absolute(enclave_dir);
+  const auto file = [&](const char* name) {
+    const fs::path p = dir / name;
+    DUET_THROW_UNLESS(ConfigError, fs::is_regular_file(p), "DDS security enclave ", dir.string(), ": ", name,
+                      " missing (an enclave is what `duet keys issue` writes)");
+    return p.string();
+  };
+  return {file("identity_ca.cert.pem"), file("cert.pem"),       file("key.pem"),
+          file("permissions_ca.cert.pem"), file("governance.p7s"), file("permissions.p7s")};
 }
 
 std::unique_ptr<Participant> Participant::create(const ParticipantOptions& o) {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 
 namespace duet::rt {
 
@@ -25,6 +26,12 @@ mw::ParticipantOptions participant_options(const config::DdsSettings& d, const s
       if (comma > at) o.peers.push_back(s.substr(at, comma - at));
       at = comma + 1;
     }
+  }
+  if (!d.security().empty()) {
+    const std::filesystem::path p = d.security();
+    o.security_enclave = p.is_absolute() ? p.string() : (std::filesystem::absolute(origin).parent_path() / p).lexically_normal().string();
+  } else if (const char* env = std::getenv("DUET_SECURITY"); env && *env) {  // from `duet launch` of a secure deployment
+    o.security_enclave = env;
   }
   return o;
 }

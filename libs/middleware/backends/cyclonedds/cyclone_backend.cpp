@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cstring>
+#include <map>
 #include <mutex>
 
 #include "duet_msgs.h"  // idlc output (build/idl/cyclonedds)
@@ -326,17 +327,58 @@ std::string config_xml(const ParticipantOptions& o) {
   return x;
 }
 
+struct DomainUse {
+  dds_entity_t handle{0};  ///< from dds_create_domain; 0 when the domain existed before (not ours to delete)
+  int participants{0};
+};
+std::mutex& domains_mutex() {
+  static std::mutex m;
+  return m;
+}
+std::map<int, DomainUse>& domains() {
+  static std::map<int, DomainUse> d;
+  return d;
+}
+
 class CycloneParticipant final : public Participant {
  public:
   explicit CycloneParticipant(const ParticipantOptions& o) : domain_(o.domain) {
-    // One domain object per process and id: created by the first participant, shared by the others.
-    static std::mutex m;
-    std::lock_guard<std::mutex> lock(m);
+    // One domain object per process and id: created by the first participant, shared by the others, deleted with
+    // the last (below).
+    std::lock_guard<std::mutex> lock(domains_mutex());
     const std::string xml = config_xml(o);
     const dds_entity_t d = dds_create_domain(static_cast<dds_domainid_t>(o.domain), xml.c_str());
     if (d < 0 && d != DDS_RETCODE_PRECONDITION_NOT_MET) fail("dds_create_domain(" + std::to_string(o.domain) + ")", d);
-    participant_ = check(dds_create_participant(static_cast<dds_domainid_t>(o.domain), nullptr, nullptr),
-                         "dds_create_participant(domain " + std::to_string(o.domain) + ")");
+    DomainUse& use = domains()[o.domain];
+    if (d > 0) use.handle = d;
+    ++use.participants;
+    dds_qos_t* qos = nullptr;
+    if (!o.security_enclave.empty()) {
+      // DDS-Security builtin plugins (Debian's libddsc finds libdds_security_* by name: DDS-NOTES.md §5).
+      const SecurityFiles f = security_files(o.security_enclave);
+      qos = dds_create_qos();
+      const auto set = [&](const char* k, const std::string& v) { dds_qset_prop(qos, k, v.c_str()); };
+      set("dds.sec.auth.library.path", "dds_security_auth");
+      set("dds.sec.auth.library.init", "init_authentication");
+      set("dds.sec.auth.library.finalize", "finalize_authentication");
+      set("dds.sec.crypto.library.path", "dds_security_crypto");
+      set("dds.sec.crypto.library.init", "init_crypto");
+      set("dds.sec.crypto.library.finalize", "finalize_crypto");
+      set("dds.sec.access.library.path", "dds_security_ac");
+      set("dds.sec.access.library.init", "init_access_control");
+      set("dds.sec.access.library.finalize", "finalize_access_control");
+      set("dds.sec.auth.identity_ca", "file:" + f.identity_ca);
+      set("dds.sec.auth.identity_certificate", "file:" + f.certificate);
+      set("dds.sec.auth.private_key", "file:" + f.private_key);
+      set("dds.sec.access.permissions_ca", "file:" + f.permissions_ca);
+      set("dds.sec.access.governance", "file:" + f.governance);
+      set("dds.sec.access.permissions", "file:" + f.permissions);
+    }
+    const dds_entity_t p = dds_create_participant(static_cast<dds_domainid_t>(o.domain), qos, nullptr);
+    if (qos) dds_delete_qos(qos);
+    participant_ = check(p, "dds_create_participant(domain " + std::to_string(o.domain) + ")" +
+                                (o.security_enclave.empty() ? std::string()
+                                                            : " with security enclave " + o.security_enclave));
     // Built-in topic readers from the start, so that endpoints() sees everything discovered since.
     publications_ = check(dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr),
                           "dds_create_reader(DCPSPublication)");
@@ -382,7 +424,18 @@ class CycloneParticipant final : public Participant {
     }
     return out;
   }
-  ~CycloneParticipant() override { dds_delete(participant_); }
+  ~CycloneParticipant() override {
+    std::lock_guard<std::mutex> lock(domains_mutex());
+    dds_delete(participant_);
+    // The last participant of a domain deletes it, which joins its threads now. Left to the library's own exit
+    // handler, a secure domain's handshake threads ran on after OpenSSL's atexit cleanup had freed its locks, and
+    // segfaulted in 1 of ~5 exits (pthread_rwlock_rdlock on NULL, seen with DDS-Security on).
+    auto it = domains().find(domain_);
+    if (it != domains().end() && --it->second.participants == 0) {
+      if (it->second.handle > 0) dds_delete(it->second.handle);
+      domains().erase(it);
+    }
+  }
   Backend backend() const override { return Backend::kCycloneDds; }
   int domain() const override { return domain_; }
   std::unique_ptr<detail::WriterImpl> create_writer(TypeId t, const std::string& topic, const Qos& q) override {

@@ -406,9 +406,28 @@ class FastParticipant final : public Participant {
         if (auto* udp = dynamic_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(t.get()))
           udp->receiveBufferSize = udp->sendBufferSize = static_cast<uint32_t>(o.socket_buffer_bytes);
     }
+    if (!o.security_enclave.empty()) {
+      // DDS-Security builtin plugins (the Debian build has them: DDS-NOTES.md §5), files as file:// URIs.
+      const SecurityFiles f = security_files(o.security_enclave);
+      auto& props = pq.properties().properties();
+      const auto set = [&](const std::string& k, const std::string& v) { props.emplace_back(k, v); };
+      set("dds.sec.auth.plugin", "builtin.PKI-DH");
+      set("dds.sec.auth.builtin.PKI-DH.identity_ca", "file://" + f.identity_ca);
+      set("dds.sec.auth.builtin.PKI-DH.identity_certificate", "file://" + f.certificate);
+      set("dds.sec.auth.builtin.PKI-DH.private_key", "file://" + f.private_key);
+      set("dds.sec.access.plugin", "builtin.Access-Permissions");
+      set("dds.sec.access.builtin.Access-Permissions.permissions_ca", "file://" + f.permissions_ca);
+      set("dds.sec.access.builtin.Access-Permissions.governance", "file://" + f.governance);
+      set("dds.sec.access.builtin.Access-Permissions.permissions", "file://" + f.permissions);
+      set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+    }
     participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
         static_cast<fdds::DomainId_t>(o.domain), pq, &discovery_, fdds::StatusMask::none());
-    if (!participant_) throw MiddlewareError("fastdds: create_participant(domain " + std::to_string(o.domain) + ") failed");
+    if (!participant_)
+      throw MiddlewareError("fastdds: create_participant(domain " + std::to_string(o.domain) + ") failed" +
+                            (o.security_enclave.empty() ? std::string()
+                                                        : " (security enclave " + o.security_enclave +
+                                                              ": a certificate, key or signed document the plugins refused)"));
   }
   ~FastParticipant() override {
     participant_->set_listener(nullptr);

@@ -20,6 +20,9 @@ int topic_command(const std::vector<std::string>& args, std::ostream& out, std::
 /// [--domain D] [--backend B]` (the last two override the deployment's, for tests and side-by-side runs).
 int launch_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 /// `duet deploy render FILE --out DIR [...]` and `duet deploy status FILE [--wait S]`.
+/// `duet keys init|issue|check`: DDS-Security keystores and the per-component permissions of a deployment.
+int keys_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
 int deploy_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 /// `duet demo broom [--out DIR] [--gain G] [--steps N]` | `duet demo mobile_pouring [--out DIR] [--domain D] [--backend B]`.

@@ -28,6 +28,12 @@ struct ResolvedComponent {
 
 struct ResolvedDeployment {
   std::string name, path;
+  /// DDS-Security keystore (absolute) of a secure deployment, empty otherwise. Components get their enclave
+  /// through DUET_SECURITY; `duet launch` itself watches with the enclave named "launch".
+  std::string keystore;
+  std::string enclave(const std::string& identity) const {
+    return keystore.empty() ? std::string() : keystore + "/enclaves/" + name + "/" + identity;
+  }
   std::vector<std::string> hosts;
   std::vector<ResolvedComponent> components;  ///< in a valid start order (dependencies first)
 };
@@ -42,11 +48,18 @@ void override_dds(ResolvedDeployment& d, int domain, const std::string& backend)
 /// One DDS participant per (backend, domain) of a deployment, to watch its components' health topics.
 class ParticipantPool {
  public:
+  /// `security_enclave`: for a secure deployment, the watcher's identity (ResolvedDeployment::enclave("launch")).
+  explicit ParticipantPool(std::string security_enclave = "") : enclave_(std::move(security_enclave)) {}
   mw::Participant& get(const ResolvedComponent& c);
 
  private:
+  std::string enclave_;
   std::map<std::pair<std::string, int>, std::unique_ptr<mw::Participant>> pool_;
 };
+
+/// Empty when every component (and the launcher's watcher) of a secure deployment has a usable enclave in the
+/// keystore for its domain; else a ConfigError naming the enclave and what is wrong. Nothing for a plain deployment.
+void check_security(const ResolvedDeployment& d);
 
 /// The components of one host (or all with host empty), in start order.
 std::vector<ResolvedComponent> components_of(const ResolvedDeployment& d, const std::string& host);

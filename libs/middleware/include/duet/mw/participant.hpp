@@ -42,7 +42,18 @@ struct ParticipantOptions {
   /// Cyclone DDS: pack several samples into one UDP datagram (Internal/WriteBatch) — for high-rate publishers of
   /// small samples, at the cost of a little latency. Fast DDS: no equivalent, ignored.
   bool write_batch{false};
+  /// DDS-Security: a keystore enclave directory (cert.pem, key.pem, identity_ca.cert.pem, permissions_ca.cert.pem,
+  /// governance.p7s, permissions.p7s — what `duet keys issue` writes). Empty = no security. The participant then
+  /// authenticates (PKI-DH), is access-controlled by its permissions and encrypts (AES-GCM-GMAC) as the governance
+  /// says; a participant of another vendor cannot join reliably (DDS-NOTES.md §5).
+  std::string security_enclave;
 };
+
+/// The six files of an enclave as absolute paths. Throws ConfigError naming a missing file.
+struct SecurityFiles {
+  std::string identity_ca, certificate, private_key, permissions_ca, governance, permissions;
+};
+SecurityFiles security_files(const std::string& enclave_dir);
 
 struct WriterStatus {
   int matched_readers{0};

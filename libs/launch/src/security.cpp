@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "duet/launch/security.hpp"
+
+#include <ctime>
+#include <set>
+
+#include "duet/cfg/yaml_proto.hpp"
+#include "duet/config/planner.pb.h"
+#include "duet/security/keystore.hpp"
+
+namespace duet::launch {
+
+std::vector<security::Grant> grants_of(const ResolvedDeployment& d) {
+  std::vector<security::Grant> grants;
+  std::set<std::string> robots;
+  for (const ResolvedComponent& c : d.components) {
+    const std::string own = "duet/" + c.robot_name + "/" + c.instance + "/";
+    robots.insert(c.robot_name);
+    security::Grant g;
+    g.name = c.instance;
+    if (c.kind == "planner") {
+      config::PlannerConfig p;
+      cfg::load_yaml_file(c.config_path, p);
+      for (const auto& s : p.subsystems()) g.publish.push_back("duet/" + c.robot_name + "/" + s.instance() + "/command");
+      g.publish.push_back(own + "status");
+      g.publish.push_back(own + "health");
+      // It reads the states, health and frames of its robot, and its command topics (the sole-commander check).
+      g.subscribe.push_back("duet/" + c.robot_name + "/*");
+    } else {
+      g.publish = {own + "state", own + "health", own + "odometry", own + "*/wrench"};
+      // Its own state too: a second writer of it (a duplicated component) is detected by reading it.
+      g.subscribe = {own + "command", own + "fes", own + "state"};
+    }
+    grants.push_back(std::move(g));
+  }
+  grants.push_back({"launch", "", {}, {"duet/*"}});
+  grants.push_back({"recorder", "", {}, {"duet/*"}});
+  grants.push_back({"view", "", {}, {"duet/*"}});
+  // A recording played back onto a secure domain shows what happened; it never moves a robot.
+  grants.push_back({"replay", "", {"duet/*/state", "duet/*/health", "duet/*/status", "duet/*/odometry", "duet/*/wrench"}, {}});
+  return grants;
+}
+
+std::vector<int> domains_of(const ResolvedDeployment& d) {
+  std::set<int> s;
+  for (const ResolvedComponent& c : d.components) s.insert(c.domain);
+  return {s.begin(), s.end()};
+}
+
+void check_security(const ResolvedDeployment& d) {
+  if (d.keystore.empty()) return;
+  const auto now = static_cast<std::int64_t>(std::time(nullptr));
+  std::vector<std::pair<std::string, int>> who;
+  for (const ResolvedComponent& c : d.components) who.emplace_back(c.instance, c.domain);
+  for (const int dom : domains_of(d)) who.emplace_back("launch", dom);
+  for (const auto& [identity, domain] : who) {
+    const std::string dir = d.enclave(identity);
+    const std::string why = security::check_enclave(dir, now, domain);
+    DUET_THROW_UNLESS(ConfigError, why.empty(), d.path, ": security: ", identity, ": ", why,
+                      " (issue the deployment's identities with `duet keys issue ", d.keystore, " ", d.path,
+                      "`, adding --domain D when launching with --domain D)");
+  }
+}
+
+}  // namespace duet::launch
