@@ -25,3 +25,10 @@ add_dependencies(view_test duet duet_arm)
 # Alone: headless Chromium (software WebGL) beside a 1 kHz arm takes both cores; run beside kuka_setpoint_test it
 # starved that test's planners (TwoCommanders saw no rogue writer for 40 s) and lost its own samples (97 of 100).
 set_tests_properties(view_test PROPERTIES LABELS "dds;view" RUN_SERIAL TRUE)
+# DDS-Security (issue #17): secure ASSIST deployment per vendor, intruders, a tcpdump capture in its own namespace.
+duet_add_test(NAME secure_test SRCS secure_test.cpp DEPS duet::mw duet::security duet::testing TIMEOUT 900)
+add_executable(duet_secure_probe secure_probe.cpp)
+target_link_libraries(duet_secure_probe PRIVATE duet::mw)
+duet_target_defaults(duet_secure_probe)
+add_dependencies(secure_test duet duet_secure_probe duet_arm duet_base_odometry duet_planner)
+set_tests_properties(secure_test PROPERTIES LABELS "dds;security;netns")

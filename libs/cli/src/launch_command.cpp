@@ -28,7 +28,7 @@ int launch_command(const std::vector<std::string>& args, std::ostream& out, std:
     DUET_THROW_UNLESS(ConfigError, !args.empty(), "usage: duet launch FILE [--host NAME | --all-hosts] [--duration S]");
     launch::SupervisorOptions o;
     int domain = -1;
-    std::string backend;
+    std::string backend, keystore;
     for (std::size_t i = 1; i < args.size(); ++i) {
       const std::string& a = args[i];
       if (a == "--all-hosts") {
@@ -48,11 +48,13 @@ int launch_command(const std::vector<std::string>& args, std::ostream& out, std:
       else if (a == "--up-timeout") o.up_timeout_s = cfg::parse_number(a, v, 0.001, 3600);
       else if (a == "--domain") domain = cfg::parse_integer(a, v, 0, 230);
       else if (a == "--backend") backend = v;
+      else if (a == "--keystore") keystore = v;
       else throw ConfigError("unknown option '" + a + "' (expected --host, --all-hosts, --until-task-done, --duration, --bin-dir, "
-                             "--max-restarts, --up-timeout, --domain, --backend)");
+                             "--max-restarts, --up-timeout, --domain, --backend, --keystore)");
     }
     launch::ResolvedDeployment d = launch::load_deployment(args[0]);
     launch::override_dds(d, domain, backend);
+    if (!keystore.empty()) launch::use_keystore(d, keystore);
     launch::check_security(d);  // before anything starts: a bad enclave would leave a component unable to join
     std::signal(SIGINT, [](int) { g_stop = true; });
     std::signal(SIGTERM, [](int) { g_stop = true; });

@@ -73,7 +73,31 @@ std::pair<std::string, std::string> read_names(const std::string& kind, const st
   return {c.instance().empty() ? "human" : c.instance(), c.robot_name()};
 }
 
+// A secure deployment: one vendor (cross-vendor secure handshakes fail when Fast DDS 2.9 initiates: DDS-NOTES.md §5),
+// an enclave per component, handed over in DUET_SECURITY.
+void secure_components(std::vector<ResolvedComponent>& all, const std::string& keystore, ResolvedDeployment& r,
+                       const std::string& origin) {
+  r.keystore = keystore;
+  for (const auto& c : all)
+    DUET_THROW_UNLESS(ConfigError, c.backend == all.front().backend, origin, ": security: ", all.front().instance, " runs on ",
+                      all.front().backend, " but ", c.instance, " on ", c.backend,
+                      "; a secure deployment uses one DDS vendor (secure handshakes between Fast DDS 2.9 and Cyclone DDS "
+                      "0.10 fail when Fast DDS initiates: its DH public key is not ASN.1 encoded, upstream issues "
+                      "eProsima/Fast-DDS#3802, eclipse-cyclonedds/cyclonedds#1547)");
+  for (auto& c : all) {
+    for (const char* tool : kToolIdentities)
+      DUET_THROW_UNLESS(ConfigError, c.instance != tool, origin, ": security: instance '", c.instance,
+                        "' is the name of a tool's identity in the keystore (launch, recorder, view, replay): rename it");
+    std::erase_if(c.env, [](const auto& e) { return e.first == "DUET_SECURITY"; });
+    c.env.emplace_back("DUET_SECURITY", r.enclave(c.instance));
+  }
+}
+
 }  // namespace
+
+void use_keystore(ResolvedDeployment& d, const std::string& keystore) {
+  secure_components(d.components, std::filesystem::absolute(keystore).lexically_normal().string(), d, d.path);
+}
 
 ResolvedDeployment load_deployment(const std::string& path) {
   config::Deployment d;
@@ -147,23 +171,9 @@ ResolvedDeployment load_deployment(const std::string& path) {
       all.push_back(std::move(rc));
     }
   }
-  // A secure deployment: one vendor (cross-vendor secure handshakes fail when Fast DDS 2.9 initiates: DDS-NOTES.md §5),
-  // an enclave per component.
   if (!d.security().keystore().empty()) {
     const std::filesystem::path ks(d.security().keystore());
-    r.keystore = (ks.is_absolute() ? ks : dir / ks).lexically_normal().string();
-    for (const auto& c : all)
-      DUET_THROW_UNLESS(ConfigError, c.backend == all.front().backend, path, ": security: ", all.front().instance, " runs on ",
-                        all.front().backend, " but ", c.instance, " on ", c.backend,
-                        "; a secure deployment uses one DDS vendor (secure handshakes between Fast DDS 2.9 and Cyclone DDS "
-                        "0.10 fail when Fast DDS initiates: its DH public key is not ASN.1 encoded, upstream issues "
-                        "eProsima/Fast-DDS#3802, eclipse-cyclonedds/cyclonedds#1547)");
-    for (auto& c : all) {
-      for (const char* tool : kToolIdentities)
-        DUET_THROW_UNLESS(ConfigError, c.instance != tool, path, ": security: instance '", c.instance,
-                          "' is the name of a tool's identity in the keystore (launch, recorder, view, replay): rename it");
-      c.env.emplace_back("DUET_SECURITY", r.enclave(c.instance));
-    }
+    secure_components(all, (ks.is_absolute() ? ks : dir / ks).lexically_normal().string(), r, path);
   }
   // Unique instances, existing dependencies, start order by depth-first topological sort (cycles rejected).
   std::map<std::string, std::size_t> index;

@@ -57,6 +57,10 @@ class ParticipantPool {
   std::map<std::pair<std::string, int>, std::unique_ptr<mw::Participant>> pool_;
 };
 
+/// Makes `d` a secure deployment with the keystore at `keystore` (or moves it there): every component gets its enclave
+/// (DUET_SECURITY). Throws ConfigError when the components do not share one DDS vendor or use a tool's name.
+void use_keystore(ResolvedDeployment& d, const std::string& keystore);
+
 /// Empty when every component (and the launcher's watcher) of a secure deployment has a usable enclave in the
 /// keystore for its domain; else a ConfigError naming the enclave and what is wrong. Nothing for a plain deployment.
 void check_security(const ResolvedDeployment& d);

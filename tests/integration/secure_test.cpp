@@ -1,0 +1,265 @@
+// SPDX-License-Identifier: Apache-2.0
+// DDS-Security end to end (issue #17): the ASSIST deployment, secured by `duet keys`, completes its task on each
+// vendor; participants without a valid identity, with another CA's identity, or with permissions that lack the
+// topics can neither see nor command anything, while the deployment's own read-only identity sees states (the
+// control that makes "nothing seen" mean something); a capture of the traffic (tcpdump, in a network namespace of
+// this test's own so no other test's packets mix in) holds none of the topic, type or joint names in clear text,
+// and the same scan finds them in a plain participant's packets.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <sched.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "duet/mw/participant.hpp"
+#include "duet/security/keystore.hpp"
+#include "duet/testing/paths.hpp"
+#include "duet/testing/process.hpp"
+
+namespace fs = std::filesystem;
+using duet::testing::binary_path;
+using duet::testing::ChildProcess;
+using duet::testing::run_process;
+using duet::testing::source_path;
+
+namespace {
+
+const std::string kDeployment = "deployments/assist_reach_secure.yaml";
+const std::string kGroup = "assist_reach_secure";
+// What must not be readable on the wire: topic names, type names, instance and joint names, the phase name.
+const std::vector<std::string> kSecrets = {"duet/assist", "duet::msg", "KinematicState", "JointVelocityCommand",
+                                           "ComponentHealth", "arm_left", "waist_yaw", "carry forward"};
+
+int sh(const std::string& c) { return std::system(c.c_str()); }
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+std::vector<std::string> found_in(const std::string& bytes) {
+  std::vector<std::string> v;
+  for (const auto& s : kSecrets)
+    if (bytes.find(s) != std::string::npos) v.push_back(s);
+  return v;
+}
+// Occurrences outside a permissions document. DDS-Security's authentication handshake (spec 1.1 §9.3.2.5, the
+// HandshakeRequest/Reply tokens' "c.perm" property) sends each participant's signed permissions document in clear
+// text before any key exists: the topic names and the identity a participant is granted are readable there, by
+// design of the standard; so does the identity token (the certificate subject, "CN=<instance>"). Everything else — discovery, data, health, types, joint names — must be encrypted.
+std::vector<std::string> outside_permissions(const std::string& bytes) {
+  std::vector<std::string> v;
+  for (const auto& s : kSecrets)
+    for (std::size_t at = bytes.find(s); at != std::string::npos; at = bytes.find(s, at + 1)) {
+      const std::size_t open = bytes.rfind("<permissions>", at);
+      const std::size_t close_before = bytes.rfind("</permissions>", at);
+      const std::size_t close_after = bytes.find("</permissions>", at);
+      // The identity token of discovery (spec §9.3.2.1, "dds.cert.sn") carries the certificate's subject in clear.
+      if (at >= 3 && bytes.compare(at - 3, 3, "CN=") == 0) continue;
+      const bool inside = open != std::string::npos && (close_before == std::string::npos || close_before < open) &&
+                          close_after != std::string::npos && close_after - open < 8192;
+      if (!inside) {
+        v.push_back(s + " at byte " + std::to_string(at) + ": ..." + bytes.substr(at > 40 ? at - 40 : 0, 100) + "...");
+        break;
+      }
+    }
+  return v;
+}
+
+class Secure : public ::testing::TestWithParam<std::string> {
+ protected:
+  // This process (and so every process it starts) moves into a network namespace of its own: its loopback carries
+  // only this test's traffic.
+  static void SetUpTestSuite() {
+    ns_ = "duet_sec_" + std::to_string(::getpid());
+    ASSERT_EQ(sh("ip netns add " + ns_), 0);
+    ASSERT_EQ(sh("ip -n " + ns_ + " link set lo up"), 0);
+    const int fd = ::open(("/run/netns/" + ns_).c_str(), O_RDONLY);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(::setns(fd, CLONE_NEWNET), 0);
+    ::close(fd);
+    root_ = fs::temp_directory_path() / ("duet_secure_test_" + std::to_string(::getpid()));
+    fs::remove_all(root_);
+    for (const char* ks : {"ks", "other_ca"}) {
+      const auto r = run_process({binary_path("tools/duet/duet"), "keys", "init", (root_ / ks).string(), "--days", "2"});
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+    }
+    ::setenv("DUET_INTERFACE", "lo", 1);  // UDP on loopback for both vendors (Fast DDS would use shared memory)
+  }
+  static void TearDownTestSuite() {
+    sh("ip netns del " + ns_);
+    fs::remove_all(root_);
+  }
+  int domain() const { return GetParam() == "cyclonedds" ? 146 : 147; }
+  void issue(const std::string& keystore) {
+    const auto r = run_process({binary_path("tools/duet/duet"), "keys", "issue", (root_ / keystore).string(),
+                                source_path(kDeployment), "--domain", std::to_string(domain()), "--days", "1"});
+    ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  }
+  std::vector<std::string> launch_args() const {
+    return {binary_path("tools/duet/duet"), "launch", source_path(kDeployment), "--all-hosts", "--until-task-done",
+            "--domain", std::to_string(domain()), "--backend", GetParam(), "--keystore", (root_ / "ks").string()};
+  }
+  duet::mw::ParticipantOptions as(const std::string& enclave) const {
+    duet::mw::ParticipantOptions o;
+    o.backend = duet::mw::parse_backend(GetParam());
+    o.domain = domain();
+    o.interface = "lo";
+    o.security_enclave = enclave;
+    return o;
+  }
+  std::string enclave(const std::string& keystore, const std::string& identity, const std::string& group = kGroup) const {
+    return (root_ / keystore / "enclaves" / group / identity).string();
+  }
+  static inline std::string ns_;
+  static inline fs::path root_;
+};
+
+// What one probe (tests/integration/secure_probe.cpp, a process of its own) achieved.
+struct ProbeResult {
+  long samples{-1};
+  int matched{-1};
+  long endpoints{-1};
+  std::string line;
+};
+ProbeResult result_of(const std::string& output) {
+  ProbeResult r;
+  const std::size_t at = output.find("probe samples=");
+  if (at == std::string::npos) return r;
+  r.line = output.substr(at, output.find('\n', at) - at);
+  std::sscanf(r.line.c_str(), "probe samples=%ld matched=%d endpoints=%ld", &r.samples, &r.matched, &r.endpoints);
+  return r;
+}
+
+}  // namespace
+
+TEST_P(Secure, TheDeploymentCompletesAndTheWireHoldsNoNameInClearText) {
+  issue("ks");
+  const fs::path pcap = root_ / ("secure_" + GetParam() + ".pcap");
+  ChildProcess capture({"tcpdump", "-i", "lo", "-U", "-w", pcap.string()});
+  ASSERT_TRUE(capture.wait_for_output("listening on", 20)) << capture.output();
+  const auto r = run_process(launch_args(), "", 240);
+  capture.send_signal(SIGINT);
+  capture.wait(20);
+  ASSERT_EQ(r.exit_code, 0) << r.out.substr(r.out.size() > 4000 ? r.out.size() - 4000 : 0) << r.err;
+  EXPECT_NE(r.out.find("task done"), std::string::npos);
+  const std::string bytes = slurp(pcap);
+  EXPECT_GT(bytes.size(), 200'000u) << "the capture holds too little to mean anything";
+  EXPECT_TRUE(outside_permissions(bytes).empty()) << "in clear text: " << ::testing::PrintToString(outside_permissions(bytes));
+  // Types, joint names and the task's phase are in no permissions document: not one byte of them.
+  for (const char* never : {"duet::msg", "KinematicState", "JointVelocityCommand", "ComponentHealth", "waist_yaw", "carry forward"})
+    EXPECT_EQ(bytes.find(never), std::string::npos) << never << " in clear text";
+  // The scan itself works: two plain participants (processes of their own) on the same loopback show the names.
+  const fs::path plain = root_ / ("plain_" + GetParam() + ".pcap");
+  ChildProcess capture2({"tcpdump", "-i", "lo", "-U", "-w", plain.string()});
+  ASSERT_TRUE(capture2.wait_for_output("listening on", 20));
+  std::vector<std::unique_ptr<ChildProcess>> plain_probes;
+  for (int i = 0; i < 2; ++i)
+    plain_probes.push_back(std::make_unique<ChildProcess>(
+        std::vector<std::string>{binary_path("tests/integration/duet_secure_probe"), GetParam(), std::to_string(domain()), "-"}));
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (found_in(slurp(plain)).empty() && std::chrono::steady_clock::now() < until)
+    plain_probes[0]->wait_for_output("never printed", 0.1);  // waits on the probe's output: a bounded poll of the capture
+  plain_probes.clear();
+  capture2.send_signal(SIGINT);
+  capture2.wait(20);
+  EXPECT_FALSE(found_in(slurp(plain)).empty());
+}
+
+TEST_P(Secure, IntrudersNeitherSeeNorCommandWhileTheTaskRuns) {
+  issue("ks");
+  issue("other_ca");
+  // Identities of the right CA: one whose permissions hold no topic of this robot (it may join the domain), one whose
+  // permissions are for another domain (join access control refuses it).
+  duet::security::Keystore ks(root_ / "ks");
+  ks.issue("intruders", {domain()}, {{"nosy", "", {"duet/elsewhere/*"}, {"duet/elsewhere/*"}}}, 1);
+  ks.issue("intruders_elsewhere", {200}, {{"lost", "", {"duet/*"}, {"duet/*"}}}, 1);
+  // A copy of what the arm's own identity is granted (the permissions the deployment gives a component, restated
+  // here), issued to a participant of its own: a compromised component. (The arm's enclave itself is not reused:
+  // two participants with one certificate get one GUID prefix on Fast DDS, which upsets the deployment's discovery.)
+  const std::string arm = "duet/assist/arm_left/";
+  ks.issue("compromised", {domain()},
+           {{"arm_left", "", {arm + "state", arm + "health", arm + "odometry", arm + "*/wrench"}, {arm + "command", arm + "fes", arm + "state"}}}, 1);
+  const std::vector<std::pair<std::string, std::string>> who = {
+      {"no identity", "-"},
+      {"another CA's identity", enclave("other_ca", "planner")},
+      {"permissions for another domain", enclave("ks", "lost", "intruders_elsewhere")},
+      {"permissions without these topics", enclave("ks", "nosy", "intruders")},
+      {"the arm's own permissions", enclave("ks", "arm_left", "compromised")},  // may not command, even itself
+      {"the deployment's view identity", enclave("ks", "view")}};  // the control: reads, must not command
+  std::vector<std::unique_ptr<ChildProcess>> probes;
+  for (const auto& [name, e] : who) {
+    probes.push_back(std::make_unique<ChildProcess>(
+        std::vector<std::string>{binary_path("tests/integration/duet_secure_probe"), GetParam(), std::to_string(domain()), e}));
+    ASSERT_TRUE(probes.back()->wait_for_output("probe ready", 30)) << name << ": " << probes.back()->output();
+  }
+  ChildProcess launch(launch_args());
+  const int rc = launch.wait(240);
+  ASSERT_EQ(rc, 0) << launch.output().substr(launch.output().size() > 4000 ? launch.output().size() - 4000 : 0);
+  std::vector<ProbeResult> r;
+  for (auto& p : probes) {
+    p->send_signal(SIGTERM);
+    EXPECT_EQ(p->wait(30), 0);
+    r.push_back(result_of(p->output()));
+  }
+  const std::size_t kAdmitted = 3;  // the first admitted (authenticated, domain granted) probe
+  for (std::size_t i = 0; i < kAdmitted + 1; ++i) {
+    EXPECT_EQ(r[i].samples, 0) << who[i].first << ": " << r[i].line;
+    EXPECT_EQ(r[i].matched, 0) << who[i].first << ": its command writer matched the arm: " << r[i].line;
+    // Not authenticated or not admitted to the domain: it does not even learn which endpoints exist. An admitted
+    // participant (right CA, domain granted) does learn them — DDS-Security's access control guards data, not the
+    // discovery metadata shared among a domain's members — but its endpoints on them are refused (below).
+    if (i < kAdmitted) {
+      EXPECT_EQ(r[i].endpoints, 0) << who[i].first << " discovered the deployment's endpoints: " << r[i].line;
+    }
+    std::cout << "[secure] " << who[i].first << ": " << r[i].line << '\n';
+  }
+  const ProbeResult& nosy = r[kAdmitted];
+  EXPECT_NE(nosy.line.find("reader:"), std::string::npos) << "reading the arm's state was not refused: " << nosy.line;
+  EXPECT_NE(nosy.line.find("writer:"), std::string::npos) << "commanding the arm was not refused: " << nosy.line;
+  const ProbeResult& own = r[kAdmitted + 1];
+  EXPECT_EQ(own.matched, 0) << own.line;
+  EXPECT_NE(own.line.find("writer:"), std::string::npos) << "the arm's identity may not publish its command: " << own.line;
+  std::cout << "[secure] arm_left's own identity: " << own.line << '\n';
+  const ProbeResult& view = r.back();
+  EXPECT_GT(view.samples, 100) << "the deployment's own read-only identity must see the arm: " << view.line;
+  EXPECT_LE(view.matched, 0) << "the view identity commanded the arm: " << view.line;
+  std::cout << "[secure] view identity: " << view.line << '\n';
+}
+
+TEST_P(Secure, LaunchRefusesMissingExpiredForeignAndMixedSetups) {
+  issue("ks");
+  // A domain the keystore was not issued for.
+  auto args = launch_args();
+  args[6] = "201";
+  auto r = run_process(args, "", 60);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("does not cover DDS domain 201"), std::string::npos) << r.err;
+  // A keystore with no enclaves for it.
+  args = launch_args();
+  args.back() = (root_ / "empty").string();
+  r = run_process(args, "", 60);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("missing (run `duet keys issue`)"), std::string::npos) << r.err;
+  // The original deployment mixes vendors (its planner runs Fast DDS): a secure launch of it is refused with the reason.
+  r = run_process({binary_path("tools/duet/duet"), "launch", source_path("deployments/assist_reach.yaml"), "--all-hosts",
+                   "--keystore", (root_ / "ks").string()}, "", 60);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("a secure deployment uses one DDS vendor"), std::string::npos) << r.err;
+  // An identity from another CA planted in the enclave is named before anything starts.
+  issue("other_ca");
+  const fs::path arm = root_ / "ks" / "enclaves" / kGroup / "arm_left";
+  fs::copy_file(enclave("other_ca", "arm_left") + "/cert.pem", arm / "cert.pem", fs::copy_options::overwrite_existing);
+  r = run_process(launch_args(), "", 60);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("arm_left"), std::string::npos) << r.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, Secure, ::testing::Values("cyclonedds", "fastdds"),
+                         [](const auto& i) { return i.param; });
