@@ -40,10 +40,10 @@ void emit(const plan::Outputs& out, std::vector<Link>& links, mw::Publisher<mw::
 // One commander and one publisher per subsystem (issue #11, class 4): a newcomer commander refuses to command
 // alongside an established one; a second state publisher makes the subsystem stale (plan::StateInput::live_writers).
 void check_writers(std::vector<Link>& links, plan::Inputs& in, plan::Planner& planner, plan::Outputs& out, std::int64_t now,
-                   const std::string& me, int& reported) {
+                   std::int64_t commanding_since, const std::string& me, int& reported) {
   for (std::size_t i = 0; i < links.size(); ++i) {
     rt::SoleWriterGuard<mw::JointVelocityCommand>& g = *links[i].commanders;
-    const rt::WriterVerdict w = g.check(now);
+    const rt::WriterVerdict w = g.check_commander(now, commanding_since);
     if (w == rt::WriterVerdict::kNewcomer)
       return planner.fail("another commander writes " + g.topic() + " (" + std::to_string(g.last_count()) +
                               " live writers): refusing to command alongside it", rt::wall_ns(), out);
@@ -57,6 +57,9 @@ void check_writers(std::vector<Link>& links, plan::Inputs& in, plan::Planner& pl
 }
 
 }  // namespace
+
+// How long a planner listens before its first command (DDS discovery of an existing commander: tens of ms on a LAN).
+constexpr std::int64_t kDiscoverySettleNs = 500000000;
 
 int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) {
   plan::Planner planner(setup);
@@ -106,6 +109,11 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
   rt::log_info(me, "waiting for " + std::to_string(links.size()) + " subsystem(s); task '" + setup.task.name() + "' with " +
                        std::to_string(setup.task.phases_size()) + " phase(s); cycle on " + pc.trigger());
   int reported = 1;  // commanders last reported
+  // Discovery settles before the first command: a commander already on the domain is seen (and this planner
+  // refuses) before this one has written anything (found by the fault suite: a planner started 1.6 s after another
+  // commanded for 80 ms before its check ran, and the running one, still within its first 3 s, gave way too).
+  const std::int64_t started = rt::mono_ns();
+  std::int64_t commanding_since = 0;
   while (!stop && planner.verdict() < 0) {
     std::int64_t wake = 0;
     if (on_states) {
@@ -120,7 +128,22 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
     in.now_ns = wake;
     in.stamp_ns = rt::wall_ns();
     health.maybe_publish(wake, loop, 0, 0, "active", planner.last_reason());
-    if (loop.cycles() % 50 == 1) check_writers(links, in, planner, out, wake, me, reported);  // one commander, one publisher each
+    const bool settling = wake - started < kDiscoverySettleNs;
+    const bool young = commanding_since == 0 || wake - commanding_since < rt::SoleWriterGuard<mw::JointVelocityCommand>::kEstablishNs;
+    if (young || loop.cycles() % 50 == 1)  // one commander, one publisher each: every cycle until established
+      check_writers(links, in, planner, out, wake, commanding_since, me, reported);
+    if (settling || commanding_since == 0) {
+      if (planner.verdict() >= 0) {  // refused before its first command: say so, write no command at all
+        for (auto& c : out.commands) c.send = false;
+        emit(out, links, status_pub, me);
+        return planner.verdict();
+      }
+      if (settling) {
+        loop.end_cycle(rt::mono_ns());
+        continue;
+      }
+    }
+    if (commanding_since == 0) commanding_since = wake;
     if (planner.verdict() < 0) {
       const auto t0 = rt::mono_ns();
       planner.step(in, out);

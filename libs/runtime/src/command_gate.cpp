@@ -18,6 +18,7 @@ const char* verdict_text(CommandVerdict v) {
     case CommandVerdict::kBeyondLimits: return "beyond velocity limits";
     case CommandVerdict::kExpired: return "past its validity deadline";
     case CommandVerdict::kSecondCommander: return "from a second commander";
+    case CommandVerdict::kOutOfOrder: return "not newer than the last accepted one (reordered or duplicated on the way)";
   }
   return "?";
 }
@@ -35,6 +36,10 @@ CommandVerdict CommandGate::offer(const mw::JointVelocityCommand& c, std::int64_
   if (has_owner_ && writer_id != owner_ && now - owner_last_ns_ > kOwnerReleaseNs) has_owner_ = false;  // owner gone
   if (has_owner_ && writer_id != owner_) {
     v = CommandVerdict::kSecondCommander;
+  } else if (has_owner_ && c.header.seq != 0 && c.header.seq <= owner_seq_) {  // seq 0: a commander that numbers nothing
+    // Found by the fault suite: with packets reordered (jitter), an older command arriving after a newer one — a
+    // moving command after a stop — was applied again until its deadline.
+    v = CommandVerdict::kOutOfOrder;
   } else if (c.target != target_) {
     v = CommandVerdict::kWrongTarget;
   } else if (static_cast<Eigen::Index>(c.qdot.size()) != limits_.size()) {
@@ -57,6 +62,10 @@ CommandVerdict CommandGate::offer(const mw::JointVelocityCommand& c, std::int64_
     if (v == CommandVerdict::kNotFinite || v == CommandVerdict::kBeyondLimits)
       last_rejection_ += " (qdot[" + std::to_string(bad) + "] = " + std::to_string(c.qdot[bad]) + ")";
     if (v == CommandVerdict::kWrongTarget) last_rejection_ += " ('" + c.target + "', this is '" + target_ + "')";
+    if (v == CommandVerdict::kOutOfOrder) {
+      last_rejection_ += " (seq " + std::to_string(owner_seq_) + " is in force)";
+      return v;  // the newer command stays in force
+    }
     if (v == CommandVerdict::kSecondCommander) {
       // The owner's command stays active: a second commander must not stop (or move) the subsystem.
       char ids[96];
@@ -72,6 +81,7 @@ CommandVerdict CommandGate::offer(const mw::JointVelocityCommand& c, std::int64_
   has_owner_ = true;
   owner_ = writer_id;
   owner_last_ns_ = now;
+  owner_seq_ = c.header.seq;
   for (std::size_t i = 0; i < c.qdot.size(); ++i) active_[static_cast<Eigen::Index>(i)] = c.qdot[i];
   active_until_ = std::min(c.valid_until_ns, now + timeout_ns_);
   return v;

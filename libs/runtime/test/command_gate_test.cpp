@@ -87,6 +87,29 @@ TEST(CommandGate, OneCommanderAtATime) {
             CommandVerdict::kSecondCommander);
 }
 
+TEST(CommandGate, AnOlderOrRepeatedCommandOfTheOwnerIsIgnoredAndTheNewerStaysInForce) {
+  CommandGate g("arm_left", VectorXq::Constant(3, 1.0), 50 * kMs);
+  const std::int64_t t = 1000 * kMs;
+  auto numbered = [&](std::uint64_t seq, double v) {
+    mw::JointVelocityCommand c = cmd({v, v, v}, t + 40 * kMs);
+    c.header.seq = seq;
+    return c;
+  };
+  ASSERT_EQ(g.offer(numbered(10, 0.5), t, 7), CommandVerdict::kAccepted);
+  ASSERT_EQ(g.offer(numbered(12, 0.0), t + kMs, 7), CommandVerdict::kAccepted);  // the planner stops the arm
+  // A moving command sent before the stop arrives after it (reordering), then the stop again (duplication).
+  EXPECT_EQ(g.offer(numbered(11, 0.5), t + 2 * kMs, 7), CommandVerdict::kOutOfOrder);
+  EXPECT_EQ(g.offer(numbered(12, 0.0), t + 3 * kMs, 7), CommandVerdict::kOutOfOrder);
+  EXPECT_TRUE(g.output(t + 4 * kMs).isZero()) << "the stop stays in force";
+  EXPECT_NE(g.last_rejection().find("(seq 12 is in force)"), std::string::npos) << g.last_rejection();
+  EXPECT_EQ(g.offer(numbered(13, 0.2), t + 5 * kMs, 7), CommandVerdict::kAccepted);
+  EXPECT_DOUBLE_EQ(g.output(t + 6 * kMs)[0], 0.2);
+  // Unnumbered commands (seq 0) are taken in arrival order.
+  CommandGate u("arm_left", VectorXq::Constant(3, 1.0), 50 * kMs);
+  EXPECT_EQ(u.offer(numbered(0, 0.1), t, 7), CommandVerdict::kAccepted);
+  EXPECT_EQ(u.offer(numbered(0, 0.2), t + kMs, 7), CommandVerdict::kAccepted);
+}
+
 TEST(CommandGate, AcceptingAndOutputAllocateNothing) {
   CommandGate g("arm_left", VectorXq::Constant(7, 1.0), 50 * kMs);
   const auto c = cmd(std::vector<double>(7, 0.5), 2000 * kMs);

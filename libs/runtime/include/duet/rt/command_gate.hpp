@@ -15,7 +15,7 @@
 
 namespace duet::rt {
 
-enum class CommandVerdict { kAccepted, kWrongTarget, kWrongSize, kNotFinite, kBeyondLimits, kExpired, kSecondCommander };
+enum class CommandVerdict { kAccepted, kWrongTarget, kWrongSize, kNotFinite, kBeyondLimits, kExpired, kSecondCommander, kOutOfOrder };
 const char* verdict_text(CommandVerdict v);
 
 class CommandGate {
@@ -50,6 +50,7 @@ class CommandGate {
   std::uint64_t owner_{0};
   bool has_owner_{false};
   std::int64_t owner_last_ns_{0};
+  std::uint64_t owner_seq_{0};  ///< header.seq of the owner's last accepted command
   std::uint64_t accepted_{0}, rejected_{0};
   std::string last_rejection_;
   CommandVerdict last_verdict_{CommandVerdict::kAccepted};

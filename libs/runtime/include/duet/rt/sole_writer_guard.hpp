@@ -43,6 +43,17 @@ class SoleWriterGuard {
     if (last_count_ <= 1) return WriterVerdict::kAlone;
     return now_mono_ns - start_ < kStartupNs ? WriterVerdict::kNewcomer : WriterVerdict::kIntruded;
   }
+  /// For a commander (the planner), decided by how long it has been commanding rather than how long it has run:
+  /// kNewcomer when another live writer is seen before the process has commanded (`commanding_since` 0) or within
+  /// kEstablishNs of its first command, kIntruded after. A planner started beside a running one thus refuses before
+  /// its first command, and the running one goes on; two started together both refuse.
+  WriterVerdict check_commander(std::int64_t now_mono_ns, std::int64_t commanding_since_mono_ns) {
+    last_count_ = writers();
+    if (last_count_ <= 1) return WriterVerdict::kAlone;
+    return commanding_since_mono_ns == 0 || now_mono_ns - commanding_since_mono_ns < kEstablishNs ? WriterVerdict::kNewcomer
+                                                                                                   : WriterVerdict::kIntruded;
+  }
+  static constexpr std::int64_t kEstablishNs = 500000000;
   int last_count() const { return last_count_; }
   /// What a component does every 50th cycle about its own state topic: "" to go on (an intruder is logged once
   /// per change of the count), or the newcomer's refusal to run, naming instance `me` and `domain`.
