@@ -32,3 +32,6 @@ target_link_libraries(duet_secure_probe PRIVATE duet::mw)
 duet_target_defaults(duet_secure_probe)
 add_dependencies(secure_test duet duet_secure_probe duet_arm duet_base_odometry duet_planner)
 set_tests_properties(secure_test PROPERTIES LABELS "dds;security;netns")
+# Appendix C calibration (issue #15): `duet calibrate ball_in_hoop` on synthetic tracker measures.
+duet_add_test(NAME calibrate_cli_test SRCS calibrate_cli_test.cpp DEPS duet::kinematics)
+add_dependencies(calibrate_cli_test duet)

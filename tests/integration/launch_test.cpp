@@ -236,4 +236,24 @@ TEST(Deploy, RenderedSystemdUnitsVerifyAndComposeFilesUseHostNetworking) {
   EXPECT_NE(e.find("DUET_DOMAIN=212"), std::string::npos) << e;
 }
 
+TEST(Deploy, ASecureDeploymentHandsEachComponentItsEnclaveUnderTheRoot) {
+  TempDir t("render_secure");
+  const std::string out = t.path + "/rendered";
+  const auto r = run_process({duet(), "deploy", "render", source_path("deployments/assist_reach_secure.yaml"), "--out", out,
+                              "--root", "/opt/duet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream env(out + "/robot/env/arm_left.env");
+  const std::string e((std::istreambuf_iterator<char>(env)), std::istreambuf_iterator<char>());
+  EXPECT_NE(e.find("DUET_SECURITY=/opt/duet/out/keystore/enclaves/assist_reach_secure/arm_left\n"), std::string::npos) << e;
+  // A secure deployment mixing vendors is refused when it is read, with the reason.
+  const std::string mixed = t.write("deployments/mixed.yaml",
+                                    "name: mixed\ndds: {domain: 60}\nsecurity: {keystore: ks}\nhosts:\n  - name: h\n    components:\n"
+                                    "      - {kind: arm, config: " + source_path("config/components/kuka_arm.yaml") + "}\n"
+                                    "      - {kind: planner, config: " + source_path("config/planner/kuka_setpoint.yaml") +
+                                    ", backend: fastdds}\n");
+  const auto m = run_process({duet(), "deploy", "render", mixed, "--out", out});
+  EXPECT_EQ(m.exit_code, 2);
+  EXPECT_NE(m.err.find("a secure deployment uses one DDS vendor"), std::string::npos) << m.err;
+}
+
 }  // namespace

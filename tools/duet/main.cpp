@@ -36,6 +36,7 @@ constexpr const char* kUsage =
     "  keys init KEYSTORE [--days N]                  a DDS-Security CA (identity + permissions CA)\n"
     "  keys issue KEYSTORE FILE [--days N] [--domain D]   an identity + permissions per component of a deployment\n"
     "  keys check KEYSTORE FILE [--domain D]          every enclave present, valid, signed, for the domain\n"
+    "  calibrate ball_in_hoop MEASURES.yaml [-o F]    thesis algorithm C.2: tracker measures -> x_T^M, x_task, x_wrist^H\n"
     "  view [--deployment FILE] [--port 8765] [--domain D] [--backend B] [--topics REGEX] [--throttle TOPIC=HZ]\n"
     "        a Foxglove WebSocket server for every Duet topic, and the built-in 3D page on http://host:port/\n"
     "  bench latency [--seconds S] [--rate HZ]     ping-pong through Duet vs raw vendor APIs vs ddsperf\n"
@@ -101,6 +102,7 @@ int dispatch(const std::string& verb, const std::vector<std::string>& args) {
   if (verb == "sim") return duet::lockstep::sim_command(args, std::cout, std::cerr);
   if (verb == "deploy") return duet::cli::deploy_command(args, std::cout, std::cerr);
   if (verb == "keys") return duet::cli::keys_command(args, std::cout, std::cerr);
+  if (verb == "calibrate") return duet::cli::calibrate_command(args, std::cout, std::cerr);
   std::cerr << "duet: unknown verb '" << verb << "'\n" << kUsage;
   return 2;
 }

@@ -81,7 +81,9 @@ struct ArmUnderTest {
   }
   void send(std::vector<double> qdot, std::int64_t valid_for_ns, std::uint64_t seq, const std::string& target = "") {
     mw::JointVelocityCommand c;
-    c.header.seq = seq;
+    // A commander numbers its commands upwards; the arm ignores one not newer than the last it accepted
+    // (reordering, duplication). The tests' own numbering restarts per phase, so it is kept increasing here.
+    c.header.seq = last_seq_ = std::max(seq, last_seq_ + 1);
     c.header.stamp_ns = wall_ns();
     c.target = target.empty() ? instance : target;
     c.qdot = std::move(qdot);
@@ -90,6 +92,7 @@ struct ArmUnderTest {
   }
   // Matched on our side is not enough: the component's reader may not know our writer yet, and a volatile
   // reader drops what is written before it does. Send zero commands until its health counts one as accepted.
+  std::uint64_t last_seq_{0};
   bool wait_command_match() {
     for (int i = 0; i < 400 && cmd->status().matched_readers < 1; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(25));
     const std::size_t n = state_dof();

@@ -49,8 +49,15 @@ std::vector<std::string> render(const ResolvedDeployment& d, const RenderOptions
       const std::string rel = fs::relative(c.config_path, src_root).string();
       const std::string config = (fs::path(o.root) / rel).string();
       const std::string exe = (fs::path(o.bin_dir) / c.executable).string();
+      // A security enclave inside the checkout moves with it, like the config (`--root`); one outside stays put.
+      std::vector<std::pair<std::string, std::string>> vars = c.env;
+      for (auto& [k, v] : vars)
+        if (k == "DUET_SECURITY") {
+          const fs::path r = fs::path(v).lexically_relative(src_root);
+          if (!r.empty() && *r.begin() != "..") v = (fs::path(o.root) / r).string();
+        }
       std::string env;
-      for (const auto& [k, v] : c.env) env += k + "=" + v + "\n";
+      for (const auto& [k, v] : vars) env += k + "=" + v + "\n";
       const fs::path env_file = fs::path("/etc/duet") / d.name / (c.instance + ".env");
       write(dir / "env" / (c.instance + ".env"), env, files);
       // Only dependencies on the same host become unit dependencies; systemd cannot order units of another
@@ -79,11 +86,11 @@ std::vector<std::string> render(const ResolvedDeployment& d, const RenderOptions
       compose += "  " + c.instance + ":\n    image: " + o.image + "\n    network_mode: host\n    ipc: host\n";
       compose += "    restart: " + std::string(c.restart == "no" ? "\"no\"" : c.restart == "always" ? "always" : "on-failure") + "\n";
       compose += "    entrypoint: [\"" + exe + "\"]\n    command: [\"" + config + "\"]\n    environment:\n";
-      for (const auto& [k, v] : c.env) compose += "      " + k + ": \"" + v + "\"\n";
+      for (const auto& [k, v] : vars) compose += "      " + k + ": \"" + v + "\"\n";
       compose += "    volumes: [\"" + o.root + ":" + o.root + ":ro\"]\n";
       runs += "  \"$engine\" run -d --name " + sh_quote(project + "-" + c.instance) + " --label duet.project=" + sh_quote(project) +
               " \\\n    --network host --ipc host --restart " + (c.restart == "no" ? "no" : c.restart == "always" ? "always" : "on-failure");
-      for (const auto& [k, v] : c.env) runs += " -e " + sh_quote(k + "=" + v);
+      for (const auto& [k, v] : vars) runs += " -e " + sh_quote(k + "=" + v);
       runs += " \\\n    -v " + sh_quote(o.root + ":" + o.root + ":ro") + " --entrypoint " + sh_quote(exe) + " \"$image\" " + sh_quote(config) + " >/dev/null\n";
       if (!c.after.empty()) {
         compose += "    depends_on: [";

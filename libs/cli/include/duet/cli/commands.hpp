@@ -23,6 +23,9 @@ int launch_command(const std::vector<std::string>& args, std::ostream& out, std:
 /// `duet keys init|issue|check`: DDS-Security keystores and the per-component permissions of a deployment.
 int keys_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
+/// `duet calibrate ball_in_hoop MEASURES.yaml [-o FILE]`: the thesis's algorithm C.2 (appendix C.3).
+int calibrate_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
 int deploy_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 /// `duet demo broom [--out DIR] [--gain G] [--steps N]` | `duet demo mobile_pouring [--out DIR] [--domain D] [--backend B]`.

@@ -1,0 +1,106 @@
+// SPDX-License-Identifier: Apache-2.0
+// `duet calibrate ball_in_hoop MEASURES.yaml [-o CALIBRATION.yaml]`: algorithm C.2 of the thesis (libs/hrc) on the
+// motion tracker's five measures and the robot hand's pose from its kinematics.
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <ostream>
+
+#include "duet/cfg/yaml_proto.hpp"
+#include "duet/cli/commands.hpp"
+#include "duet/config/calibration.pb.h"
+#include "duet/error.hpp"
+#include "duet/hrc/ball_in_hoop_calibration.hpp"
+#include "duet/kin/robot_description.hpp"
+
+namespace duet::cli {
+namespace {
+
+dq::DualQuaternion measure(const google::protobuf::RepeatedField<double>& v, const std::string& file, const char* field) {
+  DUET_THROW_UNLESS(ConfigError, v.size() == 8, file, ": ", field, ": ", v.size(),
+                    " numbers, expected 8 (a unit dual quaternion [w x y z w' x' y' z'] in the tracker's frame)");
+  return kin::frame_from_config(v, file, field);
+}
+
+std::string yaml_dq(const char* name, const dq::DualQuaternion& x, const char* comment) {
+  const Vector8d v = x.vec8();
+  std::string s = std::string("# ") + comment + "\n" + name + ": [";
+  for (int i = 0; i < 8; ++i) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.17g", v[i]);
+    s += (i ? ", " : "") + std::string(b);
+  }
+  return s + "]\n";
+}
+
+}  // namespace
+
+int calibrate_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  constexpr const char* kUsage = "usage: duet calibrate ball_in_hoop MEASURES.yaml [-o CALIBRATION.yaml]";
+  try {
+    DUET_THROW_UNLESS(ConfigError, args.size() >= 2 && args[0] == "ball_in_hoop", kUsage);
+    std::string output;
+    for (std::size_t i = 2; i < args.size(); ++i) {
+      DUET_THROW_UNLESS(ConfigError, args[i] == "-o" && i + 1 < args.size(), "unknown or incomplete option '", args[i], "' (",
+                        kUsage, ")");
+      output = args[++i];
+    }
+    const std::string& file = args[1];
+    config::BallInHoopMeasuresFile m;
+    cfg::load_yaml_file(file, m);
+    DUET_THROW_UNLESS(ConfigError, !m.robot().empty(), file, ": robot: missing (the arm holding the hoop)");
+    const std::filesystem::path robot_path =
+        std::filesystem::path(m.robot()).is_absolute() ? std::filesystem::path(m.robot())
+                                                       : std::filesystem::absolute(file).parent_path() / m.robot();
+    const kin::SerialChain arm = kin::load_robot(robot_path.string());
+    DUET_THROW_UNLESS(ConfigError, m.q_size() == arm.dof(), file, ": q: ", m.q_size(), " joint angles, expected ", arm.dof(),
+                      " (", robot_path.string(), ")");
+    Eigen::VectorXd q(arm.dof());
+    for (int i = 0; i < arm.dof(); ++i) {
+      DUET_THROW_UNLESS(ConfigError, std::isfinite(m.q(i)), file, ": q[", i, "]: ", m.q(i), ", expected a finite angle");
+      q[i] = m.q(i);
+    }
+    hrc::BallInHoopMeasures ms;
+    ms.x_R0_M = measure(m.x_r0_m(), file, "x_R0_M");
+    ms.x_elbow_M = measure(m.x_elbow_m(), file, "x_elbow_M");
+    ms.x_wrist_M = measure(m.x_wrist_m(), file, "x_wrist_M");
+    ms.x_H0_M = measure(m.x_h0_m(), file, "x_H0_M");
+    ms.x_Htask_M = measure(m.x_htask_m(), file, "x_Htask_M");
+    const hrc::BallInHoopCalibration c = hrc::calibrate_ball_in_hoop(ms, arm.fkm(q));
+    const std::time_t now = std::time(nullptr);
+    char when[32];
+    std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+    const std::string text = std::string("# Written by `duet calibrate ball_in_hoop ") + file + "` at " + when +
+                             " (thesis algorithm C.2; schema BallInHoopCalibrationFile in proto/duet/config/calibration.proto).\n" +
+                             yaml_dq("x_T_M", c.x_T_M, "(C.4) the robot's base frame in the tracker's frame: x_R0^M (x_R0^T)*") +
+                             yaml_dq("x_task", c.x_task, "(C.6) the ball relative to the hoop: (x_R0^M)* x_Htask^M") +
+                             yaml_dq("x_wrist_H", c.x_wrist_H, "(C.5) the wrist relative to the ball: (x_H0^M)* x_wrist^M") +
+                             yaml_dq("x_elbow_T", c.x_elbow_T, "the elbow in the robot's base frame: (x_T^M)* x_elbow^M");
+    if (output.empty()) {
+      out << text;
+    } else {
+      std::ofstream f(output + ".tmp");
+      f << text;
+      f.close();
+      DUET_THROW_UNLESS(Error, f.good(), output, ": cannot write");
+      std::filesystem::rename(output + ".tmp", output);
+      const dq::Quaternion p = dq::translation(c.x_T_M);
+      char line[200];
+      std::snprintf(line, sizeof line, "calibrate: the tracker sees the robot's base at (%.3f, %.3f, %.3f) m; written to ", p.x, p.y, p.z);
+      out << line << output << '\n';
+    }
+    return 0;
+  } catch (const ConfigError& e) {
+    err << "duet calibrate: " << e.what() << '\n';
+    return 2;
+  } catch (const ArgumentError& e) {
+    err << "duet calibrate: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    err << "duet calibrate: " << e.what() << '\n';
+    return 1;
+  }
+}
+
+}  // namespace duet::cli

@@ -1,0 +1,110 @@
+// SPDX-License-Identifier: Apache-2.0
+// `duet calibrate ball_in_hoop` end to end: synthetic tracker measures of a known tracker placement (the Hoap-3
+// right arm holding the hoop), the calibration file read back; bad measures files name the file and the field.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "duet/kin/robot_description.hpp"
+#include "duet/testing/compare.hpp"
+#include "duet/testing/paths.hpp"
+#include "duet/testing/process.hpp"
+
+using namespace duet;
+using duet::testing::binary_path;
+using duet::testing::run_process;
+using duet::testing::source_path;
+
+namespace {
+
+std::string list(const dq::DualQuaternion& x) {
+  std::ostringstream s;
+  s.precision(17);
+  const Vector8d v = x.vec8();
+  s << "[";
+  for (int i = 0; i < 8; ++i) s << (i ? ", " : "") << v[i];
+  return s.str() + "]";
+}
+dq::DualQuaternion read_field(const std::string& text, const std::string& field) {
+  const std::size_t at = text.find("\n" + field + ": [");
+  EXPECT_NE(at, std::string::npos) << field << " in\n" << text;
+  if (at == std::string::npos) return {};
+  std::istringstream in(text.substr(at + field.size() + 4));
+  Vector8d v;
+  for (int i = 0; i < 8; ++i) {
+    in >> v[i];
+    in.ignore(2);
+  }
+  return dq::DualQuaternion::from_vec8(v);
+}
+
+struct Fixture {
+  std::filesystem::path dir = std::filesystem::temp_directory_path() / ("duet_calibrate_" + std::to_string(::getpid()));
+  Fixture() { std::filesystem::create_directories(dir); }
+  ~Fixture() { std::filesystem::remove_all(dir); }
+  std::string write(const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  }
+};
+
+}  // namespace
+
+TEST(Calibrate, RecoversTheTrackerPlacementFromTheMeasures_AlgorithmC2) {
+  Fixture f;
+  const std::string robot = source_path("config/robots/hoap3_right_arm.yaml");
+  const kin::SerialChain arm = kin::load_robot(robot);
+  Eigen::VectorXd q(4);
+  q << 0.3, -0.4, 0.2, 0.9;
+  const dq::DualQuaternion x_R0_T = arm.fkm(q);
+  // The tracker 2 m away on the robot's left, rotated by (C.3) and a little more.
+  const dq::DualQuaternion x_T_M = dq::from_rotation_translation(
+      dq::rotation(-1.5, Vector3d(1, 0.1, 0).normalized()), dq::Quaternion::pure(Vector3d(0.4, -2.0, 0.9)));
+  const auto at = [&](double x, double y, double z, double angle) {
+    return x_T_M * dq::from_rotation_translation(dq::rotation(angle, Vector3d(0, 0, 1)), dq::Quaternion::pure(Vector3d(x, y, z)));
+  };
+  const dq::DualQuaternion elbow = at(0.45, -0.05, 0.0, 0.3), wrist = at(0.45, 0.25, 0.0, 0.3), ball = at(0.45, 0.30, 0.02, 0.3),
+                           placed = at(0.20, -0.10, 0.15, 0.1);
+  const std::string measures = f.write("measures.yaml", "robot: " + robot + "\nq: [0.3, -0.4, 0.2, 0.9]\nx_R0_M: " + list(x_T_M * x_R0_T) +
+                                                            "\nx_elbow_M: " + list(elbow) + "\nx_wrist_M: " + list(wrist) +
+                                                            "\nx_H0_M: " + list(ball) + "\nx_Htask_M: " + list(placed) + "\n");
+  const std::string out = (f.dir / "calibration.yaml").string();
+  const auto r = run_process({binary_path("tools/duet/duet"), "calibrate", "ball_in_hoop", measures, "-o", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("the tracker sees the robot's base at (0.400, -2.000, 0.900) m"), std::string::npos) << r.out;
+  std::ifstream in(out);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_TRUE(duet::testing::compare_dq(read_field(text, "x_T_M"), x_T_M, 1e-12));
+  EXPECT_TRUE(duet::testing::compare_dq(read_field(text, "x_task"), dq::conj(x_T_M * x_R0_T) * placed, 1e-12));
+  EXPECT_TRUE(duet::testing::compare_dq(read_field(text, "x_wrist_H"), dq::conj(ball) * wrist, 1e-12));
+  EXPECT_TRUE(duet::testing::compare_dq(read_field(text, "x_elbow_T"), dq::conj(x_T_M) * elbow, 1e-12));
+}
+
+TEST(Calibrate, BadMeasuresNameTheFileAndTheField) {
+  Fixture f;
+  const std::string robot = source_path("config/robots/hoap3_right_arm.yaml");
+  const std::string one = "[1, 0, 0, 0, 0, 0, 0, 0]";
+  const std::string ok = "robot: " + robot + "\nq: [0, 0, 0, 0]\nx_R0_M: " + one + "\nx_elbow_M: " + one + "\nx_wrist_M: " + one +
+                         "\nx_H0_M: " + one + "\n";
+  const struct {
+    std::string text, expect;
+  } cases[] = {
+      {ok, "x_Htask_M: 0 numbers, expected 8"},
+      {ok + "x_Htask_M: [1, 0, 0]\n", "x_Htask_M: 3 numbers, expected 8"},
+      {ok + "x_Htask_M: [2, 0, 0, 0, 0, 0, 0, 0]\n", "x_Htask_M"},
+      {ok + "x_Htask_M: [.nan, 0, 0, 0, 0, 0, 0, 0]\n", "x_Htask_M"},
+      {"robot: " + robot + "\nq: [0, 0]\n", "q: 2 joint angles, expected 4"},
+      {"q: [0, 0]\n", "robot: missing"},
+      {ok + "x_Htask_M: " + one + "\nx_extra: 1\n", "x_extra"},
+  };
+  for (const auto& c : cases) {
+    const std::string file = f.write("bad.yaml", c.text);
+    const auto r = run_process({binary_path("tools/duet/duet"), "calibrate", "ball_in_hoop", file});
+    EXPECT_EQ(r.exit_code, 2) << c.text << r.out;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("bad.yaml"), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(run_process({binary_path("tools/duet/duet"), "calibrate", "teleport"}).exit_code, 2);
+}
