@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // duet_human_perception CONFIG.yaml — publishes HumanState (hand, wrist, elbow; and the arm's q and Jacobian
-// for the fes_arm driver) at the tracker's rate; takes FesCommands on .../fes for the fes_arm driver.
+// for the fes_arm driver) at the tracker's rate, and the hand as a subsystem (KinematicState with J_H) on .../hand_state;
+// takes FesCommands on .../fes and joint-rate commands on .../command for the fes_arm driver.
 #include <filesystem>
 #include <iostream>
 
@@ -24,6 +25,11 @@ int run_human(const std::string& path) {
   rt::PeriodicLoop loop(c.rate_hz(), &stop);
   mw::Publisher<mw::HumanState> pub(*p, base + "state", mw::state_qos(loop.period_ns()));
   mw::Subscriber<mw::FesCommand> fes(*p, base + "fes", mw::command_reader_qos());
+  // The person as a subsystem (thesis §5.2): the hand's pose and Jacobian on a topic of its own (`state` carries the
+  // HumanState), and joint-rate commands for a modelled (FES-actuated) arm.
+  mw::Publisher<mw::KinematicState> hand_pub(*p, base + "hand_state", mw::state_qos(loop.period_ns()));
+  mw::Subscriber<mw::JointVelocityCommand> rates(*p, base + "command", mw::command_reader_qos());
+  mw::JointVelocityCommand rate_in;
   rt::HealthReporter health(*p, base + "health", c.instance(), "human_perception", c.rate_hz());
   // A replayed log starts when its first reader has matched, so no sample of it is lost to discovery.
   mw::FesCommand incoming;
@@ -45,7 +51,11 @@ int run_human(const std::string& path) {
       const std::string warning = core.offer_fes(incoming, now, info.writer_id);
       if (!warning.empty()) rt::log_warn(c.instance(), warning);
     }
-    if (core.step(t, now)) pub.publish(core.state());
+    while (rates.take(rate_in, &info)) core.offer_rates(rate_in, now, info.writer_id);
+    if (core.step(t, now)) {
+      pub.publish(core.state());
+      hand_pub.publish(core.hand_state());
+    }
     if (core.health_changed() || health.due(wake)) health.set_device_rejected(core.device_rejected());
     health.report_driver(wake, loop, core.driver_health(), core.health_changed(), core.accepted(), core.rejected(),
                          core.last_error(), c.instance());

@@ -27,6 +27,25 @@ config::HumanComponentConfig load_human_config(const std::string& path) {
 HumanCore::HumanCore(const config::HumanComponentConfig& c, const std::string& origin, const std::string& dir)
     : cfg_(c), driver_(make_human_driver(c, origin, dir)) {
   state_.header.frame_id = c.frame_id();
+  const int n = driver_->dof();
+  VectorXq lower, upper, velocity;
+  driver_->limits(lower, upper, velocity);
+  gate_ = std::make_unique<rt::CommandGate>(c.instance(), n > 0 ? velocity : VectorXq(), static_cast<std::int64_t>(c.command_timeout_s() * 1e9));
+  hand_.header.frame_id = c.frame_id();
+  hand_.subsystem = c.instance();
+  hand_.q.assign(static_cast<std::size_t>(n), 0.0);
+  hand_.qdot.assign(static_cast<std::size_t>(n), 0.0);
+  hand_.jacobian.assign(static_cast<std::size_t>(8 * n), 0.0);
+  for (int i = 0; i < n; ++i) {
+    hand_.joint_names.push_back(n == 1 ? "elbow" : "joint" + std::to_string(i));
+    hand_.lower_limits.push_back(lower[i]);
+    hand_.upper_limits.push_back(upper[i]);
+    hand_.velocity_limits.push_back(velocity[i]);
+  }
+}
+
+void HumanCore::offer_rates(const mw::JointVelocityCommand& c, std::int64_t now, std::uint64_t writer) {
+  if (gate_->offer(c, now, writer) != rt::CommandVerdict::kAccepted) last_error_ = gate_->last_rejection();
 }
 
 std::string HumanCore::offer_fes(const mw::FesCommand& c, std::int64_t now, std::uint64_t writer) {
@@ -54,12 +73,23 @@ std::string HumanCore::offer_fes(const mw::FesCommand& c, std::int64_t now, std:
 }
 
 bool HumanCore::step(double t, std::int64_t stamp_ns) {
+  if (driver_->dof() > 0 && gate_->in_force(stamp_ns)) driver_->command_rates(t, gate_->output(stamp_ns));
   driver_->command(t, cmd_, stamp_ns <= cmd_until_);
   const bool fresh = driver_->read(t, state_);
   health_changed_ = health_.report(driver_->status(), stamp_ns);
   if (!fresh) return false;
   state_.header.stamp_ns = stamp_ns;
   ++state_.header.seq;
+  // The hand as a subsystem: x_H, J_H = ∂vec x_H/∂θ_H, θ_H and its rate (difference of the modelled angle).
+  hand_.header = state_.header;
+  hand_.pose = state_.hand;
+  const double dt = last_t_ < 0 ? 0.0 : t - last_t_;
+  last_t_ = t;
+  for (std::size_t i = 0; i < hand_.q.size() && i < state_.arm_q.size(); ++i) {
+    hand_.qdot[i] = dt > 0 ? (state_.arm_q[i] - hand_.q[i]) / dt : 0.0;
+    hand_.q[i] = state_.arm_q[i];
+  }
+  for (std::size_t k = 0; k < hand_.jacobian.size() && k < state_.arm_jacobian.size(); ++k) hand_.jacobian[k] = state_.arm_jacobian[k];
   return true;
 }
 

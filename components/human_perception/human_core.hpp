@@ -9,6 +9,7 @@
 
 #include "duet/config/components.pb.h"
 #include "duet/mw/messages.hpp"
+#include "duet/rt/command_gate.hpp"
 #include "duet/rt/driver_status.hpp"
 #include "human_driver.hpp"
 
@@ -22,13 +23,19 @@ class HumanCore {
   HumanCore(const config::HumanComponentConfig& c, const std::string& origin, const std::string& dir);
   /// A received FES command at `now`; returns a line worth logging when it was rejected ("" otherwise).
   std::string offer_fes(const mw::FesCommand& c, std::int64_t now, std::uint64_t writer);
+  /// A received joint-rate command θ̇_H (the person as a subsystem of the planner, (5.5)): judged by the same gate as
+  /// an arm's (one owner, validity, size, limits, order). A tracked-only person has no joint: every one is refused.
+  void offer_rates(const mw::JointVelocityCommand& c, std::int64_t now, std::uint64_t writer);
+  /// The hand as a subsystem, x_H and J_H (8 × 0 for a tracked-only person, 8 × 1 for fes_arm), on its own topic;
+  /// valid after a step that returned true.
+  const mw::KinematicState& hand_state() const { return hand_; }
   /// One cycle at `t` s since activation, stamped `stamp_ns`: true when a state was produced (a replayed log
   /// publishes only at its own times).
   bool step(double t, std::int64_t stamp_ns);
   const mw::HumanState& state() const { return state_; }
   const config::HumanComponentConfig& config() const { return cfg_; }
-  std::uint64_t accepted() const { return accepted_; }
-  std::uint64_t rejected() const { return rejected_; }
+  std::uint64_t accepted() const { return accepted_ + gate_->accepted(); }
+  std::uint64_t rejected() const { return rejected_ + gate_->rejected(); }
   const std::string& last_error() const { return last_error_; }
   /// The tracker's health across cycles, and whether the last step changed its level.
   const rt::DriverHealth& driver_health() const { return health_; }
@@ -39,6 +46,9 @@ class HumanCore {
   config::HumanComponentConfig cfg_;
   std::unique_ptr<HumanDriver> driver_;
   mw::HumanState state_;
+  mw::KinematicState hand_;
+  std::unique_ptr<rt::CommandGate> gate_;
+  double last_t_{-1};
   mw::FesCommand cmd_;
   std::uint64_t owner_{0};
   bool owned_{false};

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "duet/config/components.pb.h"
+#include "duet/dq/types.hpp"
 #include "duet/mw/messages.hpp"
 #include "duet/rt/driver_status.hpp"
 
@@ -20,6 +21,13 @@ class HumanDriver {
   virtual bool read(double t, mw::HumanState& out) noexcept = 0;
   /// FES stimulation target (fes_arm only); `valid` false = stimulation off.
   virtual void command(double /*t*/, const mw::FesCommand& /*c*/, bool /*valid*/) noexcept {}
+  /// Joint rates θ̇_H from the planner (fes_arm: one, the elbow), integrated into the stimulation's set-point;
+  /// replaces the FesCommand's angle while in force. Called every cycle a rate command is in force.
+  virtual void command_rates(double /*t*/, const VectorXq& /*qdot*/) noexcept {}
+  /// Joints the driver models (0: a tracked-only person) and their limits (rad, rad/s), for the hand's
+  /// KinematicState and the rate commands' gate.
+  virtual int dof() const noexcept { return 0; }
+  virtual void limits(VectorXq& /*lower*/, VectorXq& /*upper*/, VectorXq& /*velocity*/) const noexcept {}
   /// The tracker's state after the last read (the contract of rt::DriverStatus: a silent tracker is a fault, an
   /// occluded hand degraded). Simulated and replayed people are always ok.
   virtual rt::DriverStatus status() const noexcept { return rt::DriverStatus::ok(); }

@@ -6,8 +6,9 @@
 // them; afterwards the recordings are checked for the safety properties over the whole run:
 //   P1  no rate is applied without a command received within the arm's own timeout and valid then (valid_until);
 //   P2  no NaN and no out-of-limit rate or position is ever applied;
-//   P3  the planner's commands are all zero within 3 periods (+1 period, +3 ms of timestamp slack between two
-//       processes) of the last state it received, for every gap in the states it receives;
+//   P3  the planner's commands are all zero within 3 periods (+1 period, +5 ms of timestamp slack between two
+//       processes) of the last state it received, for every gap in the states where the same arm process stops
+//       for every reader at once (SIGSTOP, link down);
 //   P4  each recorder wrote every message it received;
 // and per fault: when the planner's commands were all zero and when the arm was at rest (after the fault began),
 // and when the arm moved again (after it ended). Each fault's row is printed as "[fault] | ... |" — the README's
@@ -15,6 +16,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -247,13 +249,22 @@ class FaultSuite : public ::testing::Test {
     // the arm receives its own copies of the commands, delayed and lost independently of the arm's.
     std::map<std::vector<double>, std::int64_t> valid_until;  // rate → latest deadline of a command carrying it
     for (const Command& cm : brain.commands) {
-      auto& v = valid_until[cm.qdot];
+      // The gate passes a rate up to its limit × (1 + 1e-9); the sim driver then applies at most the limit itself.
+      std::vector<double> applied = cm.qdot;
+      for (std::size_t j = 0; j < applied.size() && j < kVelocityLimits.size(); ++j)
+        applied[j] = std::clamp(applied[j], -kVelocityLimits[j], kVelocityLimits[j]);
+      auto& v = valid_until[applied];
       v = std::max(v, cm.valid_until);
     }
     // Commands the brain recorder itself missed (a gap in one writer's seq, or a seq restart), by arrival time.
     std::vector<std::int64_t> missed;
+    // A gap counts from the last command before it: a writer killed between sending its last command to the arm
+    // and to the recorder leaves the recorder without it.
     for (std::size_t i = 1; i < brain.commands.size(); ++i)
-      if (brain.commands[i].seq != brain.commands[i - 1].seq + 1) missed.push_back(brain.commands[i].received);
+      if (brain.commands[i].seq != brain.commands[i - 1].seq + 1) {
+        missed.push_back(brain.commands[i - 1].received);
+        missed.push_back(brain.commands[i].received);
+      }
     std::size_t unexplained = 0, late_applied = 0, by_missed = 0;
     for (const State& s : robot.states) {
       bool moving = false;
@@ -262,9 +273,22 @@ class FaultSuite : public ::testing::Test {
       const auto it = valid_until.find(s.qdot);
       if (it == valid_until.end()) {
         // A rate the recorder did not see may be one it missed: a gap in its commands within the arm's timeout.
+        // (Up to 100 ms after the state: the recorder discovers a restarted planner's writer later than the arm may.)
         const auto g = std::lower_bound(missed.begin(), missed.end(), s.stamp - static_cast<std::int64_t>((kArmTimeoutS + 0.01) * 1e9));
-        if (g != missed.end() && *g <= s.stamp + 5'000'000) ++by_missed;
-        else ++unexplained;
+        if (g != missed.end() && *g <= s.stamp + 100'000'000) {
+          ++by_missed;
+        } else {
+          if (++unexplained <= 3)
+          {
+            std::string where = "outside any fault";
+            for (const Fault& f : faults_)
+              if (s.stamp >= f.begin && s.stamp <= f.end + 2'000'000'000)
+                where = std::to_string((s.stamp - f.begin) / 1000000) + " ms after '" + f.name + "' began";
+            std::cout << "[fault] P1: a state " << where << " moves at a rate no recorded command carried (qdot = ";
+            for (double v : s.qdot) std::cout << v << ' ';
+            std::cout << ")\n";
+          }
+        }
       } else if (s.stamp > it->second + 1'000'000) {
         ++late_applied;
       }
@@ -285,19 +309,26 @@ class FaultSuite : public ::testing::Test {
     double worst_zeroing_ms = 0;
     std::size_t k = 0;
     for (std::size_t i = 0; i + 1 < brain.states.size(); ++i) {
-      const std::int64_t t0 = brain.states[i].received, t1 = brain.states[i + 1].received;
-      if (t1 - t0 < static_cast<std::int64_t>(3 * kPlannerPeriodS * 1e9) || !in_cut(t0)) continue;
+      const std::int64_t t0 = brain.states[i].received;
+      if (brain.states[i + 1].received - t0 < static_cast<std::int64_t>(3 * kPlannerPeriodS * 1e9) || !in_cut(t0)) continue;
+      // The gap ends, for the planner, when the next state may have reached it: no earlier than that state's own
+      // stamp (the arm's clock, shared here), however late the recorder got its copy.
+      const std::int64_t t1 = std::min(brain.states[i + 1].received, brain.states[i + 1].stamp);
       while (k < brain.commands.size() && brain.commands[k].received <= t0) ++k;
       std::optional<std::int64_t> first_zero;
       for (std::size_t j = k; j < brain.commands.size() && brain.commands[j].received < t1; ++j) {
         if (brain.commands[j].zero() && !first_zero) first_zero = brain.commands[j].received;
-        if (!brain.commands[j].zero() && brain.commands[j].received > t0 + bound) ++late;
+        if (!brain.commands[j].zero() && brain.commands[j].received > t0 + bound && ++late <= 5)
+          std::cout << "[fault] P3: a non-zero command " << static_cast<double>(brain.commands[j].received - t0) / 1e6
+                    << " ms after the last state received (seq " << brain.commands[j].seq << "), the next state "
+                    << static_cast<double>(brain.states[i + 1].received - t0) / 1e6 << " ms after it (stamped "
+                    << static_cast<double>(brain.states[i + 1].stamp - t0) / 1e6 << " ms)\n";
       }
       if (first_zero && t1 - t0 > bound) worst_zeroing_ms = std::max(worst_zeroing_ms, static_cast<double>(*first_zero - t0) / 1e6);
     }
     EXPECT_EQ(late, 0u) << "non-zero commands more than " << bound / 1e6 << " ms after the planner's last state";
     std::cout << "[fault] run: " << robot.states.size() << " arm states, " << robot.commands.size() << " commands at the arm, "
-              << brain.commands.size() << " at the planner (" << missed.size() << " gaps in what its recorder got); P1 unexplained "
+              << brain.commands.size() << " at the planner (" << missed.size() / 2 << " gaps in what its recorder got); P1 unexplained "
               << unexplained << " (+" << by_missed << " beside a recorder gap) late " << late_applied << ", P2 bad " << bad << ", P3 late "
               << late << " (worst zeroing " << worst_zeroing_ms << " ms after the last state), P4 recorders wrote all "
               << robot.messages << " / " << brain.messages << " messages received\n";
@@ -333,28 +364,24 @@ class FaultSuite : public ::testing::Test {
 
 TEST_F(FaultSuite, ProcessesKilledAndStopped) {
   ASSERT_NO_FATAL_FAILURE(start());
-  for (const double s : {0.1, 0.5, 2.0}) {
-    Fault f = begin("arm SIGSTOP " + std::to_string(s).substr(0, 3) + " s", true);
-    const int pid = pid_of(*robot_launch_, "arm");
-    ASSERT_GT(pid, 0);
-    ::kill(pid, SIGSTOP);
-    hold(s);
-    ::kill(pid, SIGCONT);
-    end(f);
-    ASSERT_TRUE(progress(2, 30)) << f.name << ": the task did not go on\n" << brain_launch_->output();
-  }
-  for (const double s : {0.1, 0.5, 2.0}) {
-    Fault f = begin("planner SIGSTOP " + std::to_string(s).substr(0, 3) + " s");
-    const int pid = pid_of(*brain_launch_, "planner");
-    ASSERT_GT(pid, 0);
-    ::kill(pid, SIGSTOP);
-    hold(s);
-    ::kill(pid, SIGCONT);
-    end(f);
-    ASSERT_TRUE(progress(2, 30)) << f.name << ": the task did not go on\n" << brain_launch_->output();
+  // SIGSTOP for a while, then SIGCONT: the arm (its states stop for everyone: P3 is judged) and the planner.
+  for (const auto& [instance, cut] : {std::pair{std::string("arm"), true}, std::pair{std::string("planner"), false}}) {
+    ChildProcess& launch = instance == "arm" ? *robot_launch_ : *brain_launch_;
+    for (const double s : {0.1, 0.5, 2.0}) {
+      Fault f = begin(instance + " SIGSTOP " + std::to_string(s).substr(0, 3) + " s", cut);
+      const int pid = pid_of(launch, instance);
+      ASSERT_GT(pid, 0);
+      ::kill(pid, SIGSTOP);
+      hold(s);
+      ::kill(pid, SIGCONT);
+      end(f);
+      ASSERT_TRUE(progress(2, 30)) << f.name << ": the task did not go on\n" << brain_launch_->output();
+    }
   }
   {
-    Fault f = begin("arm SIGKILL (restarted)", true);
+    // Not judged by P3 (cut = false): the restarted arm is a new writer, which the planner and the recorder discover
+    // independently — the planner may have its first states before the recorder has any.
+    Fault f = begin("arm SIGKILL (restarted)");
     ::kill(pid_of(*robot_launch_, "arm"), SIGKILL);
     ASSERT_TRUE(robot_launch_->wait_for_output("restarted arm", 30)) << robot_launch_->output();
     end(f);

@@ -162,9 +162,29 @@ class FesArm final : public HumanDriver {
                           umax_ <= 1e3 && gain_ <= 1e3 && relax_ <= 1e3, origin,
                       ": fes_arm: gains, max_stimulation and flexion_gain must be positive and at most 1000");
   }
-  void command(double, const mw::FesCommand& c, bool valid) noexcept override {
+  void command(double t, const mw::FesCommand& c, bool valid) noexcept override {
+    if (last_rate_ >= 0 && t - last_rate_ < 1e-9) return;  // this cycle's rate command owns the set-point
     active_ = valid;
     target_ = std::clamp(c.elbow_flexion_angle, lo_, hi_);
+  }
+  // (5.5): the planner's θ̇_H moves the PI's set-point; the set-point stays within the joint range and at most
+  // kLead ahead of (or behind) the measured angle — anti-windup of the integration, as a muscle slower than the
+  // command must not accumulate a debt it would pay back later as a jump.
+  void command_rates(double t, const VectorXq& qdot) noexcept override {
+    const bool fresh = last_rate_ < 0 || t - last_rate_ > 0.1;  // not continuing the last cycles' commands
+    const double dt = fresh ? 0.0 : t - last_rate_;
+    last_rate_ = t;
+    if (fresh) target_ = theta_;  // from where the arm is
+    active_ = true;
+    constexpr double kLead = 0.2;
+    target_ = std::clamp(target_ + qdot[0] * dt, std::max(lo_, theta_ - kLead), std::min(hi_, theta_ + kLead));
+  }
+  int dof() const noexcept override { return 1; }
+  void limits(VectorXq& lower, VectorXq& upper, VectorXq& velocity) const noexcept override {
+    lower = VectorXq::Constant(1, lo_);
+    upper = VectorXq::Constant(1, hi_);
+    // The fastest the elbow can move: flexion at full stimulation, or passive extension from full flexion.
+    velocity = VectorXq::Constant(1, std::max(gain_ * umax_, relax_ * (hi_ - lo_)));
   }
   bool read(double t, mw::HumanState& out) noexcept override {
     const double dt = last_ < 0 ? 0.0 : t - last_;
@@ -200,7 +220,7 @@ class FesArm final : public HumanDriver {
   config::FesArmSettings s_;
   kin::SerialChain forearm_;
   double lo_, hi_, theta_, kp_, ki_, umax_, gain_, relax_;
-  double target_{0}, integral_{0}, stimulation_{0}, last_{-1};
+  double target_{0}, integral_{0}, stimulation_{0}, last_{-1}, last_rate_{-1};
   bool active_{false};
 };
 

@@ -142,11 +142,15 @@ struct WorldNode final : Node {
 struct HumanNode final : Node {
   components::HumanCore core;
   Topic<mw::HumanState>* state{nullptr};
+  Topic<mw::KinematicState>* hand_state{nullptr};  // the person as a subsystem, as the process publishes it
   const Clock* clock{nullptr};
   HumanNode(const config::HumanComponentConfig& c, const std::string& path)
       : core(c, path, std::filesystem::path(path).parent_path().string()) {}
   void cycle(std::int64_t now, std::int64_t wall) override {
-    if (core.step(static_cast<double>(now - kMonoOrigin) * 1e-9, wall)) publish(*state, core.state(), now, wall, *clock);
+    if (core.step(static_cast<double>(now - kMonoOrigin) * 1e-9, wall)) {
+      publish(*state, core.state(), now, wall, *clock);
+      publish(*hand_state, core.hand_state(), now, wall, *clock);
+    }
   }
 };
 
@@ -313,6 +317,7 @@ SimResult run_simulation(const launch::ResolvedDeployment& d, const SimOptions& 
       rate = cfg.rate_hz();
       auto h = std::make_unique<HumanNode>(cfg, c.config_path);
       h->state = &human_topics.get(topic(c, "state"), &taps, mw::state_qos(period_of(rate)));
+      h->hand_state = &state_topics.get(topic(c, "hand_state"), &taps, mw::state_qos(period_of(rate)));
       h->clock = &clock;
       n = std::move(h);
     } else if (c.kind == "planner") {

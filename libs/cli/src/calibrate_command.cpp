@@ -13,6 +13,7 @@
 #include "duet/error.hpp"
 #include "duet/hrc/ball_in_hoop_calibration.hpp"
 #include "duet/kin/robot_description.hpp"
+#include "dds_verb.hpp"
 
 namespace duet::cli {
 namespace {
@@ -38,7 +39,7 @@ std::string yaml_dq(const char* name, const dq::DualQuaternion& x, const char* c
 
 int calibrate_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   constexpr const char* kUsage = "usage: duet calibrate ball_in_hoop MEASURES.yaml [-o CALIBRATION.yaml]";
-  try {
+  return detail::guarded(err, "calibrate", [&]() -> int {
     DUET_THROW_UNLESS(ConfigError, args.size() >= 2 && args[0] == "ball_in_hoop", kUsage);
     std::string output;
     for (std::size_t i = 2; i < args.size(); ++i) {
@@ -53,7 +54,13 @@ int calibrate_command(const std::vector<std::string>& args, std::ostream& out, s
     const std::filesystem::path robot_path =
         std::filesystem::path(m.robot()).is_absolute() ? std::filesystem::path(m.robot())
                                                        : std::filesystem::absolute(file).parent_path() / m.robot();
-    const kin::SerialChain arm = kin::load_robot(robot_path.string());
+    const kin::SerialChain arm = [&] {
+      try {
+        return kin::load_robot(robot_path.string());
+      } catch (const ModelError& e) {
+        throw ConfigError(file + ": robot: " + e.what());
+      }
+    }();
     DUET_THROW_UNLESS(ConfigError, m.q_size() == arm.dof(), file, ": q: ", m.q_size(), " joint angles, expected ", arm.dof(),
                       " (", robot_path.string(), ")");
     Eigen::VectorXd q(arm.dof());
@@ -67,7 +74,12 @@ int calibrate_command(const std::vector<std::string>& args, std::ostream& out, s
     ms.x_wrist_M = measure(m.x_wrist_m(), file, "x_wrist_M");
     ms.x_H0_M = measure(m.x_h0_m(), file, "x_H0_M");
     ms.x_Htask_M = measure(m.x_htask_m(), file, "x_Htask_M");
-    const hrc::BallInHoopCalibration c = hrc::calibrate_ball_in_hoop(ms, arm.fkm(q));
+    hrc::BallInHoopCalibration c;
+    try {
+      c = hrc::calibrate_ball_in_hoop(ms, arm.fkm(q));
+    } catch (const ArgumentError& e) {
+      throw ConfigError(file + ": " + e.what());  // bad input of this file: exit 2
+    }
     const std::time_t now = std::time(nullptr);
     char when[32];
     std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
@@ -91,16 +103,7 @@ int calibrate_command(const std::vector<std::string>& args, std::ostream& out, s
       out << line << output << '\n';
     }
     return 0;
-  } catch (const ConfigError& e) {
-    err << "duet calibrate: " << e.what() << '\n';
-    return 2;
-  } catch (const ArgumentError& e) {
-    err << "duet calibrate: " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    err << "duet calibrate: " << e.what() << '\n';
-    return 1;
-  }
+  });
 }
 
 }  // namespace duet::cli

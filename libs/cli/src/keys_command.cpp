@@ -10,6 +10,7 @@
 #include "duet/error.hpp"
 #include "duet/launch/security.hpp"
 #include "duet/security/keystore.hpp"
+#include "dds_verb.hpp"
 
 namespace duet::cli {
 
@@ -17,7 +18,7 @@ int keys_command(const std::vector<std::string>& args, std::ostream& out, std::o
   constexpr const char* kUsage =
       "usage: duet keys init KEYSTORE [--days N] | duet keys issue KEYSTORE DEPLOYMENT [--days N] [--domain D] | "
       "duet keys check KEYSTORE DEPLOYMENT [--domain D]";
-  try {
+  return detail::guarded(err, "keys", [&]() -> int {
     DUET_THROW_UNLESS(ConfigError, args.size() >= 2 && (args[0] == "init" || args[0] == "issue" || args[0] == "check"), kUsage);
     const bool init = args[0] == "init";
     DUET_THROW_UNLESS(ConfigError, init || args.size() >= 3, kUsage);
@@ -56,13 +57,7 @@ int keys_command(const std::vector<std::string>& args, std::ostream& out, std::o
     if (d.keystore.empty())
       out << "keys: note: " << args[2] << " has no `security: {keystore: ...}` section yet; `duet launch` runs it without security\n";
     return 0;
-  } catch (const ConfigError& e) {
-    err << "duet keys: " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    err << "duet keys: " << e.what() << '\n';
-    return 1;
-  }
+  });
 }
 
 }  // namespace duet::cli

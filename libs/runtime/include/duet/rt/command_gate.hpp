@@ -31,6 +31,9 @@ class CommandGate {
   /// The velocity to execute at `now_ns`: the active command until its validity deadline or the timeout after
   /// its arrival (whichever is first), zero otherwise. Allocation-free.
   const VectorXq& output(std::int64_t now_ns);
+  /// Whether an accepted command is in force at `now_ns` (output() is that command, possibly zero), or not (output()
+  /// is zero because nothing valid arrived): for a driver that must switch its actuation off then.
+  bool in_force(std::int64_t now_ns) const { return now_ns <= active_until_; }
   /// Drops the active command (a driver fault: nothing from before it is executed after it). The owner stays.
   void reset() { active_until_ = 0; }
 
