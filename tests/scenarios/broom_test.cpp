@@ -22,6 +22,7 @@ struct Peak {
   double translation_m{0};
   std::size_t samples{0};
   bool done{false};
+  std::uint64_t first_seq{0};  // of the first running status seen: the peak is from p0 only if the start was seen
 };
 
 // Runs one deployment to completion and returns the peak ‖p_r − p_r0‖ seen in its TaskStatus stream.
@@ -42,7 +43,7 @@ Peak run(const std::string& law, const std::string& backend, int domain) {
     if (s.state == "done") peak.done = true;
     if (s.state != "running") return;
     const Eigen::Vector3d pr = duet::dq::translation(s.x_r.to_dq()).vec3();
-    if (!have0) p0 = pr, have0 = true;
+    if (!have0) p0 = pr, have0 = true, peak.first_seq = s.header.seq;
     peak.translation_m = std::max(peak.translation_m, (pr - p0).norm());
     ++peak.samples;
   });
@@ -61,15 +62,29 @@ class Broom : public ::testing::TestWithParam<std::pair<const char*, int>> {};
 
 TEST_P(Broom, PrioritizedKeepsTheGraspTenTimesBetterThanAugmented_Examples3_4_3_5) {
   const auto [backend, domain] = GetParam();
-  const Peak aug = run("augmented", backend, domain);
-  const Peak pri = run("prioritized", backend, domain + 1);
+  // The deviation is measured from the first running status this test receives; when a loaded machine lets the
+  // test's reader match the planner's status writer only after the sweep has begun (seen once with Fast DDS in a
+  // clean-clone CI run: 0.03 mm "augmented"), that run did not see its start and is run again (at most twice).
+  const auto measured = [&](const std::string& law, int dom) {
+    Peak p = run(law, backend, dom);
+    for (int again = 0; again < 2 && p.first_seq > 10; ++again) {
+      std::printf("%s %s: first status seen was #%llu, not the start: running it again\n", backend, law.c_str(),
+                  static_cast<unsigned long long>(p.first_seq));
+      p = run(law, backend, dom);
+    }
+    EXPECT_LE(p.first_seq, 10u) << law << ": the test never saw the start of the sweep";
+    return p;
+  };
+  const Peak aug = measured("augmented", domain);
+  const Peak pri = measured("prioritized", domain + 1);
   // TaskStatus is reliable keep-last 1: a loaded machine delivers fewer of the ~100 statuses of the 4 s sweep (43
   // seen once under ctest -j2); 20 still show a 58 mm against a 0.1 mm peak.
   ASSERT_GT(aug.samples, 20u);
   ASSERT_GT(pri.samples, 20u);
-  std::printf("%s: peak relative-translation deviation augmented %.2f mm (%zu samples), prioritized %.3f mm (%zu samples, %.0fx)\n",
-              backend, 1e3 * aug.translation_m, aug.samples, 1e3 * pri.translation_m, pri.samples,
-              aug.translation_m / pri.translation_m);
+  std::printf("%s: peak relative-translation deviation augmented %.2f mm (%zu samples from #%llu), prioritized %.3f mm "
+              "(%zu samples from #%llu, %.0fx)\n",
+              backend, 1e3 * aug.translation_m, aug.samples, static_cast<unsigned long long>(aug.first_seq), 1e3 * pri.translation_m,
+              pri.samples, static_cast<unsigned long long>(pri.first_seq), aug.translation_m / pri.translation_m);
   EXPECT_GT(aug.translation_m, 0.005) << "the augmented law should give up part of the grasp";
   EXPECT_GE(aug.translation_m, 10 * pri.translation_m);
 }
