@@ -100,6 +100,12 @@ TEST(NatNetDriver, UnicastConnectsAdoptsTheServersVersionAndPublishesEachTracked
     motive.send(f.data(), f.size(), data);
     return driver->read(0, st);
   }, 10));
+  // Frames sent by earlier tries of the loop may still be queued (seen in a clean-clone CI run): take them, then
+  // one more frame must be published exactly once.
+  for (int i = 0; i < 100 && driver->read(0, st);) ++i;
+  const auto one = frame31(++number, 2.0f, 0.5f, 1.2f, true);
+  motive.send(one.data(), one.size(), data);
+  ASSERT_TRUE(eventually([&] { return driver->read(0, st); }, 5));
   const Eigen::Vector3d p = duet::dq::translation(st.hand.to_dq()).vec3();
   EXPECT_NEAR(p.x(), 1.0, 1e-6);  // 2.0 in M is 1.0 in T
   EXPECT_NEAR(p.y(), 0.5, 1e-6);
