@@ -25,9 +25,14 @@ struct Link {  // one subsystem's topics
   std::unique_ptr<mw::Subscriber<mw::ComponentHealth>> health;  // its `fault` makes it stale
 };
 
-void emit(const plan::Outputs& out, std::vector<Link>& links, mw::Publisher<mw::TaskStatus>& status, const std::string& me) {
+using FesPublishers = std::vector<std::unique_ptr<mw::Publisher<mw::FesCommand>>>;
+
+void emit(const plan::Outputs& out, std::vector<Link>& links, FesPublishers& fes, mw::Publisher<mw::TaskStatus>& status,
+          const std::string& me) {
   for (std::size_t i = 0; i < links.size(); ++i)
     if (out.commands[i].send) links[i].command->publish(out.commands[i].msg);
+  for (std::size_t f = 0; f < fes.size(); ++f)
+    if (out.fes[f].send) fes[f]->publish(out.fes[f].msg);
   if (out.status_due) status.publish(out.status);
   for (std::size_t l = 0; l < out.log_count; ++l) {
     const plan::LogLine& line = out.log[l];
@@ -56,64 +61,102 @@ void check_writers(std::vector<Link>& links, plan::Inputs& in, plan::Planner& pl
   }
 }
 
-}  // namespace
-
 // How long a planner listens before its first command (DDS discovery of an existing commander: tens of ms on a LAN).
 constexpr std::int64_t kDiscoverySettleNs = 500000000;
+
+// The planner's DDS side: one participant and every endpoint on it. Rebuilt as a whole when discovery left a pair
+// unmatched (see kRewireNs).
+struct Wiring {
+  std::unique_ptr<mw::Participant> participant;  // first: destroyed last
+  std::vector<Link> links;
+  std::vector<std::unique_ptr<mw::Subscriber<mw::HumanState>>> frames;
+  FesPublishers fes;
+  std::unique_ptr<mw::Publisher<mw::TaskStatus>> status;
+  std::unique_ptr<rt::HealthReporter> health;
+};
+
+std::unique_ptr<Wiring> wire(const plan::Planner& planner, std::int64_t period_ns, bool on_states, rt::Wakeup& wakeup) {
+  const config::PlannerConfig& pc = planner.setup().planner;
+  auto w = std::make_unique<Wiring>();
+  w->participant = mw::Participant::create(rt::participant_options(pc.dds(), planner.setup().origin));
+  mw::Participant& participant = *w->participant;
+  w->links.resize(planner.subsystems().size());
+  for (std::size_t i = 0; i < w->links.size(); ++i) {
+    Link& l = w->links[i];
+    const std::string base = "duet/" + pc.robot_name() + "/" + planner.subsystems()[i] + "/";
+    const auto& ref = pc.subsystems(static_cast<int>(i));
+    const std::string topic = ref.state_topic().empty() ? "state" : ref.state_topic();
+    // A subsystem with its own stale limit (a person at the tracker's rate) publishes slower than the planner runs:
+    // its deadline and lease follow that limit, not the planner's period.
+    const std::int64_t period = ref.stale_after_s() > 0 ? static_cast<std::int64_t>(ref.stale_after_s() * 1e9 / 3) : period_ns;
+    l.state = std::make_unique<mw::Subscriber<mw::KinematicState>>(participant, base + topic, mw::state_qos(period));
+    if (on_states) l.state->on_data([&wakeup] { wakeup.notify(); });
+    // With a liveliness lease, a dead planner stops counting as a commander after kCommandLeaseNs.
+    mw::Qos cq = mw::command_qos();
+    cq.liveliness_lease_ns = rt::kCommandLeaseNs;
+    l.command = std::make_unique<mw::Publisher<mw::JointVelocityCommand>>(participant, base + "command", cq);
+    l.commanders = std::make_unique<rt::SoleWriterGuard<mw::JointVelocityCommand>>(participant, base + "command", rt::mono_ns());
+    l.health = std::make_unique<mw::Subscriber<mw::ComponentHealth>>(participant, base + "health", mw::command_qos());
+  }
+  // Frames named by `from` references. No deadline or lease: a tracker's rate is its own (10 Hz here), and the age
+  // check is the planner's.
+  for (const std::string& f : planner.frame_sources())
+    w->frames.push_back(std::make_unique<mw::Subscriber<mw::HumanState>>(participant, "duet/" + pc.robot_name() + "/" + f + "/state",
+                                                                        mw::Qos{mw::Reliability::kBestEffort, mw::Durability::kVolatile, 1, 0, 0}));
+  // FES of the people an action commands (hand open at the end of algorithm 5.1's reaching).
+  for (const std::string& f : planner.fes_targets())
+    w->fes.push_back(std::make_unique<mw::Publisher<mw::FesCommand>>(participant, "duet/" + pc.robot_name() + "/" + f + "/fes", mw::command_qos()));
+  w->status = std::make_unique<mw::Publisher<mw::TaskStatus>>(participant, "duet/" + pc.robot_name() + "/" + pc.instance() + "/status",
+                                                             mw::command_qos());
+  w->health = std::make_unique<rt::HealthReporter>(participant, "duet/" + pc.robot_name() + "/" + pc.instance() + "/health",
+                                                   pc.instance(), "planner", pc.rate_hz());
+  return w;
+}
+
+// Fast DDS 2.9 with DDS-Security sometimes leaves one pair of participants unmatched for good (seen here in ~1 of 6
+// secure launches: every other subsystem's state arrives, one never does, for minutes). A planner that has heard
+// from some subsystems but never from another this long after wiring builds its participant again — a new
+// participant, new handshakes — at most kMaxRewires times. A subsystem that is simply not running costs a few
+// rebuilds and a log line each.
+constexpr std::int64_t kRewireNs = 5000000000;
+constexpr int kMaxRewires = 3;
+
+}  // namespace
 
 int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) {
   plan::Planner planner(setup);
   const config::PlannerConfig& pc = planner.setup().planner;
   const std::string& me = pc.instance();
-  auto participant = mw::Participant::create(rt::participant_options(pc.dds(), setup.origin));
   rt::PeriodicLoop loop(pc.rate_hz(), &stop);
   rt::Wakeup wakeup(&stop);
   const bool on_states = pc.trigger() == "states";
   rt::StateSetTrigger trigger(planner.subsystems().size(), loop.period_ns());
-  std::vector<Link> links(planner.subsystems().size());
-  for (std::size_t i = 0; i < links.size(); ++i) {
-    const std::string base = "duet/" + pc.robot_name() + "/" + planner.subsystems()[i] + "/";
-    links[i].state = std::make_unique<mw::Subscriber<mw::KinematicState>>(*participant, base + "state", mw::state_qos(loop.period_ns()));
-    if (on_states) links[i].state->on_data([&wakeup] { wakeup.notify(); });
-    // With a liveliness lease, a dead planner stops counting as a commander after kCommandLeaseNs.
-    mw::Qos cq = mw::command_qos();
-    cq.liveliness_lease_ns = rt::kCommandLeaseNs;
-    links[i].command = std::make_unique<mw::Publisher<mw::JointVelocityCommand>>(*participant, base + "command", cq);
-    links[i].commanders = std::make_unique<rt::SoleWriterGuard<mw::JointVelocityCommand>>(*participant, base + "command", rt::mono_ns());
-    links[i].health = std::make_unique<mw::Subscriber<mw::ComponentHealth>>(*participant, base + "health", mw::command_qos());
-  }
-  // Frames named by `from` references. No deadline or lease: a tracker's rate is its own (10 Hz here), and the age
-  // check is the planner's.
-  std::vector<std::unique_ptr<mw::Subscriber<mw::HumanState>>> frames;
-  for (const std::string& f : planner.frame_sources())
-    frames.push_back(std::make_unique<mw::Subscriber<mw::HumanState>>(*participant, "duet/" + pc.robot_name() + "/" + f + "/state",
-                                                                     mw::Qos{mw::Reliability::kBestEffort, mw::Durability::kVolatile, 1, 0, 0}));
-  mw::Publisher<mw::TaskStatus> status_pub(*participant, "duet/" + pc.robot_name() + "/" + me + "/status", mw::command_qos());
-  rt::HealthReporter health(*participant, "duet/" + pc.robot_name() + "/" + me + "/health", me, "planner", pc.rate_hz());
+  std::unique_ptr<Wiring> w = wire(planner, loop.period_ns(), on_states, wakeup);
   plan::Inputs in = planner.make_inputs();
   plan::Outputs out = planner.make_outputs();
   mw::KinematicState state_in;
   mw::HumanState frame_in;
   mw::ComponentHealth health_in;
   const auto take_all = [&](std::int64_t now) {
-    for (std::size_t i = 0; i < links.size(); ++i)
-      while (links[i].state->take(state_in)) {
+    for (std::size_t i = 0; i < w->links.size(); ++i)
+      while (w->links[i].state->take(state_in)) {
         in.offer_state(i, state_in, planner.subsystems()[i], now);
         trigger.arrived(i, now);
       }
-    for (std::size_t f = 0; f < frames.size(); ++f)
-      while (frames[f]->take(frame_in)) in.offer_frame(f, frame_in, now);
-    for (std::size_t i = 0; i < links.size(); ++i)
-      while (links[i].health->take(health_in)) in.offer_health(i, health_in);
+    for (std::size_t f = 0; f < w->frames.size(); ++f)
+      while (w->frames[f]->take(frame_in)) in.offer_frame(f, frame_in, now);
+    for (std::size_t i = 0; i < w->links.size(); ++i)
+      while (w->links[i].health->take(health_in)) in.offer_health(i, health_in);
   };
-  rt::log_info(me, "waiting for " + std::to_string(links.size()) + " subsystem(s); task '" + setup.task.name() + "' with " +
+  rt::log_info(me, "waiting for " + std::to_string(w->links.size()) + " subsystem(s); task '" + setup.task.name() + "' with " +
                        std::to_string(setup.task.phases_size()) + " phase(s); cycle on " + pc.trigger());
   int reported = 1;  // commanders last reported
   // Discovery settles before the first command: a commander already on the domain is seen (and this planner
   // refuses) before this one has written anything (found by the fault suite: a planner started 1.6 s after another
   // commanded for 80 ms before its check ran, and the running one, still within its first 3 s, gave way too).
-  const std::int64_t started = rt::mono_ns();
+  std::int64_t started = rt::mono_ns();
   std::int64_t commanding_since = 0;
+  int rewires = 0;
   while (!stop && planner.verdict() < 0) {
     std::int64_t wake = 0;
     if (on_states) {
@@ -127,15 +170,37 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
     }
     in.now_ns = wake;
     in.stamp_ns = rt::wall_ns();
-    health.maybe_publish(wake, loop, 0, 0, "active", planner.last_reason());
+    if (rewires < kMaxRewires && wake - started > kRewireNs) {
+      std::size_t heard = 0, silent = 0;
+      for (std::size_t i = 0; i < in.states.size(); ++i) (in.states[i].have ? heard : silent) += 1;
+      if (heard > 0 && silent > 0) {
+        std::string names;
+        for (std::size_t i = 0; i < in.states.size(); ++i)
+          if (!in.states[i].have) names += (names.empty() ? "'" : ", '") + planner.subsystems()[i] + "'";
+        ++rewires;
+        rt::log_warn(me, "no state from " + names + " " + std::to_string((wake - started) / 1000000000) + " s after joining the domain, "
+                         "while the others' arrive: building this planner's participant again (" + std::to_string(rewires) +
+                         "/" + std::to_string(kMaxRewires) + "; DDS discovery left a pair unmatched)");
+        planner.zero(rt::wall_ns(), out);
+        emit(out, w->links, w->fes, *w->status, me);
+        w.reset();  // the old participant leaves before the new one joins: no second commander from this process
+        w = wire(planner, loop.period_ns(), on_states, wakeup);
+        started = rt::mono_ns();
+        commanding_since = 0;
+        reported = 1;
+        loop.end_cycle(rt::mono_ns());
+        continue;
+      }
+    }
+    w->health->maybe_publish(wake, loop, 0, 0, "active", planner.last_reason());
     const bool settling = wake - started < kDiscoverySettleNs;
     const bool young = commanding_since == 0 || wake - commanding_since < rt::SoleWriterGuard<mw::JointVelocityCommand>::kEstablishNs;
     if (young || loop.cycles() % 50 == 1)  // one commander, one publisher each: every cycle until established
-      check_writers(links, in, planner, out, wake, commanding_since, me, reported);
+      check_writers(w->links, in, planner, out, wake, commanding_since, me, reported);
     if (settling || commanding_since == 0) {
       if (planner.verdict() >= 0) {  // refused before its first command: say so, write no command at all
         for (auto& c : out.commands) c.send = false;
-        emit(out, links, status_pub, me);
+        emit(out, w->links, w->fes, *w->status, me);
         return planner.verdict();
       }
       if (settling) {
@@ -148,12 +213,13 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
       const auto t0 = rt::mono_ns();
       planner.step(in, out);
       out.status.compute_time_us = static_cast<double>(rt::mono_ns() - t0) / 1e3;
+      in.events.clear();
     }
-    emit(out, links, status_pub, me);
+    emit(out, w->links, w->fes, *w->status, me);
     loop.end_cycle(rt::mono_ns());
   }
   planner.zero(rt::wall_ns(), out);
-  emit(out, links, status_pub, me);
+  emit(out, w->links, w->fes, *w->status, me);
   return planner.verdict() < 0 ? 0 : planner.verdict();
 }
 

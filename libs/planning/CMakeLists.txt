@@ -4,5 +4,5 @@
 duet_add_library(NAME planning SRCS src/setup.cpp src/task_names.cpp src/io.cpp src/planner.cpp
   DEPS duet::control duet::kinematics duet::config duet::mw duet::rt duet::proto)
 add_library(duet::plan ALIAS duet_planning)
-duet_add_test(NAME planning_test SRCS test/planner_test.cpp DEPS duet::plan duet::testing)
+duet_add_test(NAME planning_test SRCS test/planner_test.cpp test/hrc_planner_test.cpp DEPS duet::plan duet::testing)
 duet_add_test(NAME planning_allocation_test SRCS test/allocation_test.cpp DEPS duet::plan duet::testing duet::alloc_counter)

@@ -141,16 +141,22 @@ struct WorldNode final : Node {
 
 struct HumanNode final : Node {
   components::HumanCore core;
+  Pipe<mw::JointVelocityCommand> commands;  // θ̇_H for an fes_arm (the person as a subsystem of a planner)
+  Pipe<mw::FesCommand> fes;
   Topic<mw::HumanState>* state{nullptr};
   Topic<mw::KinematicState>* hand_state{nullptr};  // the person as a subsystem, as the process publishes it
   const Clock* clock{nullptr};
+  HealthOut health;
   HumanNode(const config::HumanComponentConfig& c, const std::string& path)
       : core(c, path, std::filesystem::path(path).parent_path().string()) {}
   void cycle(std::int64_t now, std::int64_t wall) override {
+    while (const auto* c = commands.pop_due(now)) core.offer_rates(*c, wall, kSimWriter);
+    while (const auto* f = fes.pop_due(now)) core.offer_fes(*f, wall, kSimWriter);
     if (core.step(static_cast<double>(now - kMonoOrigin) * 1e-9, wall)) {
       publish(*state, core.state(), now, wall, *clock);
       publish(*hand_state, core.hand_state(), now, wall, *clock);
     }
+    health.maybe(core.health_changed(), core.driver_health(), core.accepted(), core.rejected(), now, wall, *clock);
   }
 };
 
@@ -162,6 +168,7 @@ struct PlannerNode final : Node {
   std::vector<Pipe<mw::HumanState>> frames;
   std::vector<Pipe<mw::ComponentHealth>> health;
   std::vector<Topic<mw::JointVelocityCommand>*> commands;
+  std::vector<Topic<mw::FesCommand>*> fes;
   Topic<mw::TaskStatus>* status{nullptr};
   const Clock* clock{nullptr};
   std::ostream* log{nullptr};
@@ -190,6 +197,8 @@ struct PlannerNode final : Node {
     planner.step(in, out);
     for (std::size_t i = 0; i < commands.size(); ++i)
       if (out.commands[i].send) publish(*commands[i], out.commands[i].msg, now, wall, *clock);
+    for (std::size_t f = 0; f < fes.size(); ++f)
+      if (out.fes[f].send) publish(*fes[f], out.fes[f].msg, now, wall, *clock);
     if (out.status_due) {
       publish(*status, out.status, now, wall, *clock);
       if (csv) csv->write(static_cast<double>(now - kMonoOrigin) * 1e-9, out.status);
@@ -245,6 +254,8 @@ SimResult run_simulation(const launch::ResolvedDeployment& d, const SimOptions& 
   TopicTable<mw::TaskStatus> status_topics;
   TopicTable<mw::ComponentHealth> health_topics;
   TopicTable<mw::Wrench> wrench_topics;
+  TopicTable<mw::FesCommand> fes_topics;
+  std::map<std::string, Pipe<mw::FesCommand>*> fes_inputs;
   // The world's segment name in this process (one world per deployment): never a live deployment's or another sim's.
   std::string world_bus;
   for (const launch::ResolvedComponent& c : d.components)
@@ -318,7 +329,13 @@ SimResult run_simulation(const launch::ResolvedDeployment& d, const SimOptions& 
       auto h = std::make_unique<HumanNode>(cfg, c.config_path);
       h->state = &human_topics.get(topic(c, "state"), &taps, mw::state_qos(period_of(rate)));
       h->hand_state = &state_topics.get(topic(c, "hand_state"), &taps, mw::state_qos(period_of(rate)));
+      h->health.topic = &health_topics.get(topic(c, "health"), &taps, mw::command_qos());
+      h->health.msg.instance = c.instance;
+      h->health.msg.kind = c.kind;
+      h->health.msg.rate_hz = rate;
       h->clock = &clock;
+      command_inputs[topic(c, "command")] = &h->commands;
+      fes_inputs[topic(c, "fes")] = &h->fes;
       n = std::move(h);
     } else if (c.kind == "planner") {
       auto p = std::make_unique<PlannerNode>(plan::load_planner(c.config_path));
@@ -345,14 +362,24 @@ SimResult run_simulation(const launch::ResolvedDeployment& d, const SimOptions& 
     const std::string base = "duet/" + p->planner.setup().planner.robot_name() + "/";
     for (std::size_t i = 0; i < p->planner.subsystems().size(); ++i) {
       const std::string& s = p->planner.subsystems()[i];
-      auto it = state_topics.topics.find(base + s + "/state");
+      const std::string& own = p->planner.setup().planner.subsystems(static_cast<int>(i)).state_topic();
+      const std::string state = base + s + "/" + (own.empty() ? "state" : own);
+      auto it = state_topics.topics.find(state);
       DUET_THROW_UNLESS(ConfigError, it != state_topics.topics.end(), p->planner.setup().origin, ": subsystems[", i, "]: '", s,
-                        "' is not a component of ", d.path, " (nothing would publish ", base + s + "/state)");
+                        "' is not a component of ", d.path, " (nothing would publish ", state, ")");
       it->second->subscribers.push_back(&p->states[i]);
       health_topics.topics.at(base + s + "/health")->subscribers.push_back(&p->health[i]);
       auto& cmd = command_topics.get(base + s + "/command", &taps, mw::command_qos());
       p->commands.push_back(&cmd);
       if (cmd.subscribers.empty()) cmd.subscribers.push_back(command_inputs.at(base + s + "/command"));
+    }
+    for (const std::string& f : p->planner.fes_targets()) {
+      auto in = fes_inputs.find(base + f + "/fes");
+      DUET_THROW_UNLESS(ConfigError, in != fes_inputs.end(), p->planner.setup().origin, ": an action commands the FES of '", f,
+                        "', which is not a human_perception component of ", d.path);
+      auto& t = fes_topics.get(base + f + "/fes", &taps, mw::command_qos());
+      if (t.subscribers.empty()) t.subscribers.push_back(in->second);
+      p->fes.push_back(&t);
     }
     for (std::size_t f = 0; f < p->planner.frame_sources().size(); ++f) {
       const std::string& s = p->planner.frame_sources()[f];

@@ -119,13 +119,27 @@ int supervise(const ResolvedDeployment& d, const SupervisorOptions& o, const std
   const std::vector<ResolvedComponent> specs = components_of(d, o.all_hosts ? "" : o.host);
   // One participant per (backend, domain) to watch the health topics: that is how "up" is decided.
   // Health topics decide when a component is up.
-  ParticipantPool watchers(d.enclave("launch"));
+  auto watchers = std::make_unique<ParticipantPool>(d.enclave("launch"));
   std::vector<Child> children(specs.size());
   for (std::size_t i = 0; i < specs.size(); ++i) {
     children[i].spec = &specs[i];
-    children[i].health = std::make_unique<mw::Subscriber<mw::ComponentHealth>>(watchers.get(specs[i]), specs[i].health_topic,
+    children[i].health = std::make_unique<mw::Subscriber<mw::ComponentHealth>>(watchers->get(specs[i]), specs[i].health_topic,
                                                                                 mw::command_qos());
   }
+  // Health readers of components on other hosts, by instance.
+  std::map<std::string, std::pair<const ResolvedComponent*, std::unique_ptr<mw::Subscriber<mw::ComponentHealth>>>> remote;
+  // Fast DDS 2.9 with DDS-Security sometimes leaves one pair of participants unmatched for good (the launcher and
+  // one component, seen here once in ~10 secure launches): the watchers are built again, new participants and new
+  // handshakes, when a running component has not been heard from for a third of the up timeout.
+  const auto rewatch = [&] {
+    for (Child& c : children) c.health.reset();
+    for (auto& [name, r] : remote) r.second.reset();
+    watchers = std::make_unique<ParticipantPool>(d.enclave("launch"));
+    for (Child& c : children)
+      c.health = std::make_unique<mw::Subscriber<mw::ComponentHealth>>(watchers->get(*c.spec), c.spec->health_topic, mw::command_qos());
+    for (auto& [name, r] : remote)
+      r.second = std::make_unique<mw::Subscriber<mw::ComponentHealth>>(watchers->get(*r.first), r.first->health_topic, mw::command_qos());
+  };
   const auto t_start = Clock::now();
   const auto log = [&](const std::string& s) { out << "[launch] " << s << '\n' << std::flush; };
   const auto launch = [&](Child& c) {
@@ -162,13 +176,11 @@ int supervise(const ResolvedDeployment& d, const SupervisorOptions& o, const std
                       d.path, ": --until-task-done needs a planner component on the launched host(s)");
   // Start in dependency order: each waits for the components it comes after to be up — on this host, or on
   // another host of the deployment (seen through its health topic over the network).
-  std::map<std::string, std::unique_ptr<mw::Subscriber<mw::ComponentHealth>>> remote;
   for (Child& c : children) {
     for (const std::string& dep : c.spec->after) {
       Child* local = nullptr;
       for (Child& other : children)
         if (other.spec->instance == dep) local = &other;
-      mw::Subscriber<mw::ComponentHealth>* sub = local ? local->health.get() : nullptr;
       bool* up = local ? &local->up : nullptr;
       bool remote_up = false;
       std::string where;
@@ -176,15 +188,24 @@ int supervise(const ResolvedDeployment& d, const SupervisorOptions& o, const std
         const auto it = std::find_if(d.components.begin(), d.components.end(), [&](const auto& x) { return x.instance == dep; });
         if (it == d.components.end()) continue;  // validated at load time
         auto& r = remote[dep];
-        if (!r) r = std::make_unique<mw::Subscriber<mw::ComponentHealth>>(watchers.get(*it), it->health_topic, mw::command_qos());
-        sub = r.get();
+        if (!r.second) r = {&*it, std::make_unique<mw::Subscriber<mw::ComponentHealth>>(watchers->get(*it), it->health_topic, mw::command_qos())};
         up = &remote_up;
         where = " (on host " + it->host + ")";
       }
-      const auto deadline = Clock::now() + std::chrono::duration<double>(o.up_timeout_s);
+      const auto reader = [&]() { return local ? local->health.get() : remote[dep].second.get(); };
+      const auto begun = Clock::now();
+      const auto deadline = begun + std::chrono::duration<double>(o.up_timeout_s);
+      auto next_rewatch = begun + std::chrono::duration<double>(o.up_timeout_s / 3);
       mw::ComponentHealth h;
       while (!*up && !stop && Clock::now() < deadline) {
         for (Child& p : children) pump(p, out);
+        if (local && local->pid > 0 && Clock::now() >= next_rewatch) {
+          log(dep + " runs but has not been heard from in " +
+              std::to_string(std::chrono::duration<double>(Clock::now() - begun).count()) + " s: joining the domain again");
+          rewatch();
+          next_rewatch = Clock::now() + std::chrono::duration<double>(o.up_timeout_s / 3);
+        }
+        mw::Subscriber<mw::ComponentHealth>* sub = reader();
         if (sub->wait_for_data(20000000) && sub->take(h) && mw::check_sample(h).ok()) {  // a malformed one proves nothing
           *up = true;
           log(dep + " is up" + where);

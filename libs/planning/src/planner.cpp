@@ -52,34 +52,57 @@ Planner::Planner(PlannerSetup setup) : setup_(std::move(setup)) {
         frame_index[p.from().instance()] = static_cast<int>(frame_names_.size());
         frame_names_.push_back(p.from().instance());
       }
+  // Task poses (x_task), then the FES targets of the actions.
+  std::map<std::string, int> pose_index;
+  for (const auto& tp : setup_.task.poses()) {
+    PoseState& ps = poses_.emplace_back();
+    ps.name = tp.name();
+    ps.value = kin::frame_from_config(tp.value(), origin, "poses." + tp.name() + ".value");
+    ps.freeze_on = tp.freeze_on();
+    if (tp.has_mirror()) {
+      ps.mirror_of = index.at(tp.mirror().of());
+      ps.from_axis = detail::axis_of(tp.mirror().from_axis(), 0, "mirror.from_axis");
+      ps.to_axis = detail::axis_of(tp.mirror().to_axis(), 2, "mirror.to_axis");
+      ps.gain = tp.mirror().gain() != 0 ? tp.mirror().gain() : 2.0;
+      ps.value = dq::from_rotation_translation(ps.value.p, dq::Quaternion{});
+    }
+    pose_index[tp.name()] = static_cast<int>(poses_.size()) - 1;
+  }
+  std::map<std::string, int> fes_index;
+  for (const auto& ph : setup_.task.phases())
+    for (const auto& a : ph.on_done())
+      if (!a.fes().empty() && !fes_index.count(a.fes())) {
+        fes_index[a.fes()] = static_cast<int>(fes_names_.size());
+        fes_names_.push_back(a.fes());
+      }
+  fes_active_.assign(fes_names_.size(), false);
+  fes_hand_open_.assign(fes_names_.size(), false);
+  fes_seq_.assign(fes_names_.size(), 0);
+  const auto condition = [&](const config::Condition& c, PhasePlan& plan) {
+    ConditionPlan cp;
+    cp.present = true;
+    cp.measure = parse_primitive(c.measure(), index, frame_index, pose_index, plan);
+    cp.below = c.below();
+    return cp;
+  };
   std::size_t most_primitives = 1;
   for (const auto& ph : setup_.task.phases()) {
     PhasePlan& plan = plans_.emplace_back();
     plan.needs_frame.assign(frame_names_.size(), false);
     for (const auto& l : ph.levels()) {
       plan.level_sizes.push_back(l.primitives_size());
-      for (const auto& p : l.primitives()) {
-        PrimitivePlan pp;
-        pp.kind = detail::kind_of(p.kind(), "primitive");
-        pp.variable = p.variable() == "relative" ? kRelative : p.variable() == "absolute" ? kAbsolute : index.at(p.variable());
-        pp.target = kin::frame_from_config(p.target(), origin, "target");
-        pp.motion = kin::frame_from_config(p.motion(), origin, "motion");
-        pp.ref = p.target_size() ? PrimitivePlan::Ref::kTarget
-                 : p.motion_size() ? PrimitivePlan::Ref::kMotion
-                 : p.has_from()    ? PrimitivePlan::Ref::kFrame
-                                   : PrimitivePlan::Ref::kHold;
-        if (p.has_from()) {
-          pp.offset = kin::frame_from_config(p.from().offset(), origin, "from.offset");
-          pp.part = detail::part_of(p.from().part(), "from.part");
-          pp.frame = frame_index.at(p.from().instance());
-          pp.part_name = p.from().instance() + "." + (p.from().part().empty() ? "hand" : p.from().part());
-          plan.needs_frame[static_cast<std::size_t>(pp.frame)] = true;
-        }
-        pp.gain = p.gain() > 0 ? p.gain() : 1.0;
-        pp.feedforward = p.feedforward();
-        pp.error_name = p.variable() + ":" + (p.kind().empty() ? "dual_position" : p.kind());
-        plan.primitives.push_back(pp);
-      }
+      for (const auto& p : l.primitives()) plan.primitives.push_back(parse_primitive(p, index, frame_index, pose_index, plan));
+      plan.level_when.push_back(l.has_when() ? condition(l.when(), plan) : ConditionPlan{});
+      auto& lm = plan.level_move.emplace_back();
+      for (const auto& m : l.move()) lm.push_back(index.at(m));
+    }
+    if (ph.has_until()) plan.until = condition(ph.until(), plan);
+    for (const auto& a : ph.on_done()) {
+      ActionPlan ap;
+      ap.fes = a.fes().empty() ? -1 : fes_index.at(a.fes());
+      ap.hand_open = a.hand_open();
+      ap.event = a.event();
+      plan.on_done.push_back(ap);
     }
     most_primitives = std::max(most_primitives, plan.primitives.size());
     for (const auto& m : ph.move()) plan.move.push_back(index.at(m));
@@ -102,6 +125,106 @@ Planner::Planner(PlannerSetup setup) : setup_(std::move(setup)) {
   st_.reason.reserve(512);
 }
 
+Planner::PrimitivePlan Planner::parse_primitive(const config::Primitive& p, const std::map<std::string, int>& index,
+                                                const std::map<std::string, int>& frame_index,
+                                                const std::map<std::string, int>& pose_index, PhasePlan& plan) const {
+  const std::string& origin = setup_.origin;
+  const auto variable_of = [&](const std::string& v) { return v == "relative" ? kRelative : v == "absolute" ? kAbsolute : index.at(v); };
+  PrimitivePlan pp;
+  pp.kind = detail::kind_of(p.kind(), "primitive");
+  pp.variable = variable_of(p.variable());
+  pp.target = kin::frame_from_config(p.target(), origin, "target");
+  pp.motion = kin::frame_from_config(p.motion(), origin, "motion");
+  pp.ref = p.target_size()     ? PrimitivePlan::Ref::kTarget
+           : p.motion_size()   ? PrimitivePlan::Ref::kMotion
+           : p.has_from()      ? PrimitivePlan::Ref::kFrame
+           : p.has_of()        ? PrimitivePlan::Ref::kOf
+           : !p.pose().empty() ? PrimitivePlan::Ref::kPose
+                               : PrimitivePlan::Ref::kHold;
+  if (p.has_from()) {
+    pp.offset = kin::frame_from_config(p.from().offset(), origin, "from.offset");
+    pp.part = detail::part_of(p.from().part(), "from.part");
+    pp.frame = frame_index.at(p.from().instance());
+    pp.part_name = p.from().instance() + "." + (p.from().part().empty() ? "hand" : p.from().part());
+    plan.needs_frame[static_cast<std::size_t>(pp.frame)] = true;
+  }
+  if (p.has_of()) {
+    pp.of = variable_of(p.of().variable());
+    pp.offset = kin::frame_from_config(p.of().offset(), origin, "of.offset");
+    pp.pose = p.of().pose().empty() ? -1 : pose_index.at(p.of().pose());
+    pp.conjugate = p.of().conjugate();
+  }
+  if (!p.pose().empty()) pp.pose = pose_index.at(p.pose());
+  pp.gain = p.gain() > 0 ? p.gain() : 1.0;
+  pp.feedforward = p.feedforward();
+  pp.error_name = p.variable() + ":" + (p.kind().empty() ? "dual_position" : p.kind());
+  return pp;
+}
+
+dq::DualQuaternion Planner::reference(const PrimitivePlan& pp, const dq::DualQuaternion& x0, const kin::CdtsState& cdts) {
+  switch (pp.ref) {
+    case PrimitivePlan::Ref::kTarget: return pp.target;
+    case PrimitivePlan::Ref::kMotion: return dq::dec_mul(x0, pp.motion);
+    case PrimitivePlan::Ref::kHold: return x0;
+    case PrimitivePlan::Ref::kPose: return poses_[static_cast<std::size_t>(pp.pose)].value;
+    case PrimitivePlan::Ref::kOf: {
+      dq::DualQuaternion base;
+      Jacobian8 J;
+      if (pp.of == kRelative) base = cdts.x_r;
+      else if (pp.of == kAbsolute) base = cdts.x_a;
+      else pose_of(pp.of, base, J);
+      const dq::DualQuaternion off = pp.pose >= 0 ? poses_[static_cast<std::size_t>(pp.pose)].value : pp.offset;
+      return base * (pp.conjugate ? dq::conj(off) : off);
+    }
+    case PrimitivePlan::Ref::kFrame: break;  // the caller's: it needs the frame inputs
+  }
+  return x0;
+}
+
+dq::DualQuaternion Planner::task_pose(const std::string& name) const {
+  for (const PoseState& p : poses_)
+    if (p.name == name) return p.value;
+  return dq::DualQuaternion::identity();
+}
+
+bool Planner::task_pose_frozen(const std::string& name) const {
+  for (const PoseState& p : poses_)
+    if (p.name == name) return p.frozen;
+  return false;
+}
+
+// A task event: every pose frozen on it takes the measured relative pose x_r now (the grasp keeps the pair's
+// configuration as it is); a second time changes nothing.
+void Planner::raise_event(const std::string& name, const kin::CdtsState& cdts, Outputs& out) {
+  bool any = false;
+  for (PoseState& p : poses_) {
+    if (p.freeze_on != name || p.frozen) continue;
+    p.frozen = true;
+    p.value = cdts.x_r;
+    any = true;
+  }
+  log(out, LogLevel::kInfo, "event '" + name + "'" + (any ? ": task poses frozen at the measured relative pose" : ""));
+}
+
+// An FES target turned on by an action is commanded every cycle from then on: the hand as the action left it,
+// the elbow held at its measured angle (the planner's rate commands, when it commands the arm, take precedence
+// in the arm's driver).
+void Planner::emit_fes(const Inputs& in, Outputs& out) {
+  for (std::size_t f = 0; f < fes_names_.size(); ++f) {
+    FesOutput& o = out.fes[f];
+    const bool replacing = o.send;  // one command per target per step: the phase's end replaces the cycle's own
+    o.send = fes_active_[f];
+    if (!o.send) continue;
+    o.msg.header.stamp_ns = in.stamp_ns;
+    if (!replacing) o.msg.header.seq = ++fes_seq_[f];
+    o.msg.hand_open = fes_hand_open_[f];
+    o.msg.elbow_flexion_angle = 0;
+    for (std::size_t i = 0; i < slots_.size(); ++i)
+      if (subsystem_names_[i] == fes_names_[f] && !in.states[i].msg.q.empty()) o.msg.elbow_flexion_angle = in.states[i].msg.q[0];
+    o.msg.valid_until_ns = in.stamp_ns + kCommandValidityNs;
+  }
+}
+
 Inputs Planner::make_inputs() const {
   Inputs in;
   in.states.resize(slots_.size());
@@ -116,6 +239,7 @@ Outputs Planner::make_outputs() const {
     out.commands[i].msg.target = subsystem_names_[i];
     out.commands[i].msg.qdot.reserve(kMaxChainDof);
   }
+  out.fes.resize(fes_names_.size());
   out.status = st_;
   for (LogLine& l : out.log) l.text.reserve(256);
   return out;
@@ -209,8 +333,10 @@ void Planner::hold_stale(Cause cause, int which, const Inputs& in, Outputs& out)
         reason_ = "'" + subsystem_names_[w] + "' reports a fault (" + in.states[w].fault_reason + "): all commands zero";
         break;
       case Cause::kStaleState:
-        reason_ = "state of '" + subsystem_names_[w] + "' is missing or older than " + std::to_string(pc.stale_after_periods()) +
-                  " periods: all commands zero";
+        reason_ = "state of '" + subsystem_names_[w] + "' is missing or older than " +
+                  (pc.subsystems(which).stale_after_s() > 0 ? std::to_string(pc.subsystems(which).stale_after_s()) + " s"
+                                                            : std::to_string(pc.stale_after_periods()) + " periods") +
+                  ": all commands zero";
         break;
       case Cause::kStaleFrame:
         reason_ = "frame of '" + frame_names_[w] + "' is missing or older than " + std::to_string(pc.frame_stale_s()) +
@@ -249,6 +375,7 @@ void Planner::step(const Inputs& in, Outputs& out) {
   out.status_due = false;
   out.log_count = 0;
   for (CommandOutput& c : out.commands) c.send = false;
+  for (FesOutput& f : out.fes) f.send = false;
   out.verdict = verdict_;
   if (verdict_ >= 0) return;
   const config::PlannerConfig& pc = setup_.planner;
@@ -268,7 +395,8 @@ void Planner::step(const Inputs& in, Outputs& out) {
   const double state_stale_s = pc.stale_after_periods() * period_s_ + 0.002;
   for (std::size_t i = 0; i < slots_.size(); ++i) {
     const StateInput& s = in.states[i];
-    if (!s.have || static_cast<double>(now - s.received_ns) * 1e-9 > state_stale_s)
+    const double own = pc.subsystems(static_cast<int>(i)).stale_after_s();
+    if (!s.have || static_cast<double>(now - s.received_ns) * 1e-9 > (own > 0 ? own : state_stale_s))
       return hold_stale(Cause::kStaleState, static_cast<int>(i), in, out);
   }
   // Only a phase that references a frame needs it fresh (filling the glass does not need the person).
@@ -324,6 +452,26 @@ void Planner::step(const Inputs& in, Outputs& out) {
     else if (v == kAbsolute) x = cdts.x_a, J = cdts.J_a;
     else pose_of(v, x, J);
   };
+  // Task poses that follow a subsystem (5.7), then the events received since the last step.
+  for (PoseState& ps : poses_) {
+    if (ps.mirror_of < 0 || ps.frozen) continue;
+    dq::DualQuaternion x;
+    Jacobian8 J;
+    pose_of(ps.mirror_of, x, J);
+    const Vector3d p = dq::translation(x).vec3();
+    if (!ps.have_p0) ps.have_p0 = true, ps.p0 = p;
+    Vector3d t = Vector3d::Zero();
+    t[ps.to_axis] = ps.gain * (p[ps.from_axis] - ps.p0[ps.from_axis]);
+    ps.value = dq::from_rotation_translation(ps.value.p, dq::Quaternion::pure(t));
+  }
+  for (const std::string& e : in.events) raise_event(e, cdts, out);
+  const auto condition_holds = [&](const ConditionPlan& c, double& e) {
+    dq::DualQuaternion x;
+    Jacobian8 J;
+    variable(c.measure.variable, x, J);
+    e = ctrl::make_task(c.measure.kind, x, J, reference(c.measure, x, cdts), 1.0).error.norm();
+    return e < c.below;  // NaN never holds
+  };
   // 3. Phase start: capture x_0 of every primitive.
   if (!phase_started_) {
     phase_started_ = true;
@@ -365,11 +513,24 @@ void Planner::step(const Inputs& in, Outputs& out) {
     return;
   }
   levels_.clear();
+  VectorXq moving = VectorXq::Zero(total_);  // columns some enabled level may move
   double worst = 0;
   int missing_part = -1;
   std::size_t k = 0;
-  for (const int level_size : plan.level_sizes) {
+  for (std::size_t level = 0; level < plan.level_sizes.size(); ++level) {
+    const int level_size = plan.level_sizes[level];
     prims_.clear();
+    // A level acts only while its condition holds; its errors are reported either way.
+    double when_error = 0;
+    const bool enabled = !plan.level_when[level].present || condition_holds(plan.level_when[level], when_error);
+    VectorXq level_mask = mask;
+    if (!plan.level_move[level].empty()) {
+      level_mask.setZero();
+      for (const int m : plan.level_move[level]) {
+        const Slot& s = slots_[static_cast<std::size_t>(m)];
+        level_mask.segment(s.column, s.dof) = mask.segment(s.column, s.dof);
+      }
+    }
     for (int n = 0; n < level_size; ++n, ++k) {
       const PrimitivePlan& pp = plan.primitives[k];
       dq::DualQuaternion x;
@@ -378,9 +539,11 @@ void Planner::step(const Inputs& in, Outputs& out) {
       dq::DualQuaternion xd;
       ctrl::VectorXt feedforward;
       switch (pp.ref) {
-        case PrimitivePlan::Ref::kTarget: xd = pp.target; break;
-        case PrimitivePlan::Ref::kMotion: xd = dq::dec_mul(x0_[k], pp.motion); break;
-        case PrimitivePlan::Ref::kHold: xd = x0_[k]; break;
+        case PrimitivePlan::Ref::kTarget:
+        case PrimitivePlan::Ref::kMotion:
+        case PrimitivePlan::Ref::kHold:
+        case PrimitivePlan::Ref::kOf:
+        case PrimitivePlan::Ref::kPose: xd = reference(pp, x0_[k], cdts); break;
         case PrimitivePlan::Ref::kFrame: {
           const FrameInput& f = in.frames[static_cast<std::size_t>(pp.frame)];
           dq::DualQuaternion frame, before;
@@ -397,7 +560,7 @@ void Planner::step(const Inputs& in, Outputs& out) {
         }
       }
       ctrl::Task t = ctrl::make_task(pp.kind, x, J, xd, pp.gain);
-      t.J = t.J * mask.asDiagonal();
+      t.J = t.J * level_mask.asDiagonal();
       t.feedforward = feedforward;
       const double e = t.error.norm();
       if (!(e <= worst)) worst = e;  // NaN propagates (std::max would drop it) and then never reads as done
@@ -408,6 +571,8 @@ void Planner::step(const Inputs& in, Outputs& out) {
       pe.reference.assign(ud.data(), ud.data() + ud.size());
       prims_.push_back(t);
     }
+    if (!enabled || prims_.empty()) continue;
+    moving = moving.cwiseMax(level_mask);
     if (prims_.size() == 1) levels_.push_back(prims_[0]);
     else {
       ctrl::Task s = prims_[0];
@@ -438,7 +603,12 @@ void Planner::step(const Inputs& in, Outputs& out) {
     }
   }
   // The solution is a joint velocity: the gains are in 1/s (continuous law 3.53 with ẋ_d = 0).
-  const ctrl::SolveResult r = ctrl::solve(levels_, plan.solver, lim);
+  ctrl::SolveResult r;
+  if (levels_.empty()) r.dq = VectorXq::Zero(total_);  // every level waits for its condition: hold still
+  else r = ctrl::solve(levels_, plan.solver, lim);
+  // A joint that no acting level may move stays exactly still (the inverse of a masked Jacobian leaves ~1e-17 there):
+  // the robot's law (5.2) and the person's (5.5) are independent, and a gated level moves nothing.
+  r.dq.head(total_) = r.dq.head(total_).cwiseProduct(moving);
   // Inputs are checked, but a degenerate configuration could still give a non-finite error or solution: never
   // publish one, never count it as progress.
   if (!std::isfinite(worst)) return hold_stale(Cause::kNotFinite, 0, in, out);
@@ -449,19 +619,33 @@ void Planner::step(const Inputs& in, Outputs& out) {
     CommandOutput& c = out.commands[i];
     // The stamp of the state this command was computed from (the subsystem measures state → command latency
     // from it); validity is counted from now.
-    c.send = true;
+    c.send = s.dof > 0;  // a tracked-only person has nothing to command
+    if (!c.send) continue;
     c.msg.header.stamp_ns = in.states[i].msg.header.stamp_ns;
     c.msg.header.seq = ++s.command_seq;
     c.msg.qdot.assign(r.dq.data() + s.column, r.dq.data() + s.column + s.dof);
     c.msg.valid_until_ns = in.stamp_ns + kCommandValidityNs;
   }
-  // 6. Completion, timeout.
+  emit_fes(in, out);
+  // 6. Completion (a condition, a duration, or every error within tolerance for dwell_s), timeout.
   const double t_phase = static_cast<double>(now - phase_start_) * 1e-9;
   const bool timed = plan.duration_s > 0;
-  if (timed ? t_phase >= plan.duration_s : worst < plan.tolerance) {
+  double until_error = 0;
+  const bool until = plan.until.present && condition_holds(plan.until, until_error);
+  if (until || (!plan.until.present && (timed ? t_phase >= plan.duration_s : worst < plan.tolerance))) {
     if (!within_) within_ = true, within_since_ = now;
-    if (timed || static_cast<double>(now - within_since_) * 1e-9 >= plan.dwell_s) {
-      log(out, LogLevel::kInfo, "phase '" + ph.name() + "' done in " + std::to_string(t_phase) + " s, error " + std::to_string(worst));
+    if (until || timed || static_cast<double>(now - within_since_) * 1e-9 >= plan.dwell_s) {
+      log(out, LogLevel::kInfo, "phase '" + ph.name() + "' done in " + std::to_string(t_phase) + " s, error " +
+                                    std::to_string(until ? until_error : worst));
+      for (const ActionPlan& a : plan.on_done) {
+        if (a.fes >= 0) {
+          fes_active_[static_cast<std::size_t>(a.fes)] = true;
+          fes_hand_open_[static_cast<std::size_t>(a.fes)] = a.hand_open;
+          log(out, LogLevel::kInfo, "FES of '" + fes_names_[static_cast<std::size_t>(a.fes)] + "': " + (a.hand_open ? "hand open" : "hand closed"));
+        }
+        if (!a.event.empty()) raise_event(a.event, cdts, out);
+      }
+      emit_fes(in, out);
       ++phase_;
       phase_started_ = false;
       if (phase_ == static_cast<std::size_t>(setup_.task.phases_size())) {

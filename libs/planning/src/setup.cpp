@@ -6,6 +6,7 @@
 #include <map>
 
 #include "duet/cfg/yaml_proto.hpp"
+#include "duet/config/calibration.pb.h"
 #include "duet/error.hpp"
 #include "duet/kin/robot_description.hpp"
 #include "duet/rt/rate.hpp"
@@ -45,6 +46,9 @@ PlannerSetup load_planner(const std::string& path) {
     DUET_THROW_UNLESS(ConfigError, index.emplace(sub.instance(), i).second, path, ": ", where, ".instance: '", sub.instance(),
                       "' appears twice");
     kin::frame_from_config(sub.mount(), path, where + ".mount");
+    if (!sub.state_topic().empty()) cfg::check_name(sub.state_topic(), path, where + ".state_topic");
+    DUET_THROW_UNLESS(ConfigError, sub.stale_after_s() >= 0 && sub.stale_after_s() <= 60, path, ": ", where, ".stale_after_s: ",
+                      sub.stale_after_s(), ", expected 0..60 s (0: the planner's stale_after_periods)");
   }
   for (const auto& arm : {p.left_arm(), p.right_arm()})
     DUET_THROW_UNLESS(ConfigError, arm.empty() || index.count(arm), path, ": left_arm/right_arm: '", arm, "' is not a subsystem");
@@ -56,6 +60,81 @@ PlannerSetup load_planner(const std::string& path) {
                                     : (std::filesystem::path(path).parent_path() / p.task()).string();
   cfg::load_yaml_file(task_path, s.task);
   DUET_THROW_UNLESS(ConfigError, s.task.phases_size() > 0, task_path, ": phases: expected at least one");
+  const bool coop_pair = !p.left_arm().empty();
+  // Task poses: names, values (or a calibration file's x_task), mirrors, freezes.
+  std::map<std::string, int> poses;
+  for (int i = 0; i < s.task.poses_size(); ++i) {
+    config::TaskPose& tp = *s.task.mutable_poses(i);
+    const std::string w = task_path + ": poses[" + std::to_string(i) + "]";
+    DUET_THROW_UNLESS(ConfigError, !tp.name().empty(), w, ".name: missing");
+    cfg::check_name(tp.name(), task_path, w + ".name");
+    DUET_THROW_UNLESS(ConfigError, poses.emplace(tp.name(), i).second, w, ".name: '", tp.name(), "' appears twice");
+    DUET_THROW_UNLESS(ConfigError, tp.value_size() == 0 || tp.file().empty(), w, ": give value or file, not both");
+    if (!tp.file().empty()) {
+      const std::string f = std::filesystem::path(tp.file()).is_absolute()
+                                ? tp.file()
+                                : (std::filesystem::path(task_path).parent_path() / tp.file()).string();
+      config::BallInHoopCalibrationFile cal;
+      cfg::load_yaml_file(f, cal);
+      DUET_THROW_UNLESS(ConfigError, cal.x_task_size() == 8, f, ": x_task: ", cal.x_task_size(),
+                        " numbers, expected 8 (a file written by duet calibrate)");
+      *tp.mutable_value() = cal.x_task();
+      kin::frame_from_config(tp.value(), f, "x_task");
+    }
+    kin::frame_from_config(tp.value(), w, "value");
+    if (tp.has_mirror()) {
+      DUET_THROW_UNLESS(ConfigError, index.count(tp.mirror().of()), w, ".mirror.of: '", tp.mirror().of(), "' is not a subsystem");
+      detail::axis_of(tp.mirror().from_axis(), 0, w + ".mirror.from_axis");
+      detail::axis_of(tp.mirror().to_axis(), 2, w + ".mirror.to_axis");
+      DUET_THROW_UNLESS(ConfigError, std::isfinite(tp.mirror().gain()) && std::abs(tp.mirror().gain()) <= 100, w,
+                        ".mirror.gain: ", tp.mirror().gain(), ", expected a finite number within ±100 (omit it for 2)");
+    }
+    if (!tp.freeze_on().empty()) {
+      cfg::check_name(tp.freeze_on(), task_path, w + ".freeze_on");
+      DUET_THROW_UNLESS(ConfigError, coop_pair, w, ".freeze_on: freezing at the measured relative pose needs left_arm and right_arm");
+    }
+  }
+  const auto variable_ok = [&](const std::string& v) {
+    return (v == "relative" || v == "absolute") ? coop_pair : index.count(v) > 0;
+  };
+  // One primitive (controlled, or a condition's measure when `measured`).
+  const auto check_primitive = [&](const config::Primitive& prim, const std::string& w, bool measured) {
+    detail::kind_of(prim.kind(), w);
+    // The gain is a rate (1/s): one period applies Δq = J⁺ K T e, which overshoots for K T > 1.
+    DUET_THROW_UNLESS(ConfigError, prim.gain() >= 0 && prim.gain() <= p.rate_hz(), w, ".gain: ", prim.gain(),
+                      ", expected 0 < gain <= rate_hz (", p.rate_hz(), " /s; omit it for 1)");
+    DUET_THROW_UNLESS(ConfigError, variable_ok(prim.variable()), w, ".variable: '", prim.variable(),
+                      "', expected a subsystem or relative/absolute (with left_arm and right_arm)");
+    const int refs = (prim.target_size() ? 1 : 0) + (prim.motion_size() ? 1 : 0) + (prim.hold() ? 1 : 0) +
+                     (prim.has_from() ? 1 : 0) + (prim.has_of() ? 1 : 0) + (prim.pose().empty() ? 0 : 1);
+    DUET_THROW_UNLESS(ConfigError, refs == 1, w, ": give exactly one of target, motion, hold, from, of, pose");
+    DUET_THROW_UNLESS(ConfigError, !measured || prim.target_size() || prim.has_of() || !prim.pose().empty(), w,
+                      ": a condition measures against target, of or pose (motion, hold and from need a phase's start or a frame)");
+    kin::frame_from_config(prim.target(), w, "target");
+    kin::frame_from_config(prim.motion(), w, "motion");
+    if (prim.has_from()) {
+      DUET_THROW_UNLESS(ConfigError, !prim.from().instance().empty(), w, ".from.instance: missing (the component publishing the frame)");
+      detail::part_of(prim.from().part(), w + ".from.part");
+      kin::frame_from_config(prim.from().offset(), w, "from.offset");
+    }
+    if (prim.has_of()) {
+      DUET_THROW_UNLESS(ConfigError, variable_ok(prim.of().variable()), w, ".of.variable: '", prim.of().variable(),
+                        "', expected a subsystem or relative/absolute (with left_arm and right_arm)");
+      DUET_THROW_UNLESS(ConfigError, prim.of().offset_size() == 0 || prim.of().pose().empty(), w, ".of: give offset or pose, not both");
+      DUET_THROW_UNLESS(ConfigError, prim.of().pose().empty() || poses.count(prim.of().pose()), w, ".of.pose: '", prim.of().pose(),
+                        "' is not one of the task's poses");
+      kin::frame_from_config(prim.of().offset(), w, "of.offset");
+    }
+    DUET_THROW_UNLESS(ConfigError, prim.pose().empty() || poses.count(prim.pose()), w, ".pose: '", prim.pose(),
+                      "' is not one of the task's poses");
+    DUET_THROW_UNLESS(ConfigError, !prim.feedforward() || prim.has_from(), w,
+                      ".feedforward: true needs a moving reference (`from`)");
+  };
+  const auto check_condition = [&](const config::Condition& c, const std::string& w) {
+    DUET_THROW_UNLESS(ConfigError, c.has_measure(), w, ".measure: missing (the primitive whose error is compared)");
+    check_primitive(c.measure(), w + ".measure", true);
+    DUET_THROW_UNLESS(ConfigError, c.below() > 0 && std::isfinite(c.below()), w, ".below: ", c.below(), ", expected a positive error norm");
+  };
   for (int ph = 0; ph < s.task.phases_size(); ++ph) {
     const auto& phase = s.task.phases(ph);
     const std::string pw = task_path + ": phases[" + std::to_string(ph) + "]";
@@ -75,30 +154,25 @@ PlannerSetup load_planner(const std::string& path) {
                       ", expected 0..60 s");
     DUET_THROW_UNLESS(ConfigError, phase.timeout_s() >= 0 && phase.timeout_s() <= 86400, pw, ".timeout_s: ", phase.timeout_s(),
                       ", expected 0..86400 s");
-    for (int l = 0; l < phase.levels_size(); ++l)
-      for (int k = 0; k < phase.levels(l).primitives_size(); ++k) {
-        const auto& prim = phase.levels(l).primitives(k);
-        const std::string w = pw + ".levels[" + std::to_string(l) + "].primitives[" + std::to_string(k) + "]";
-        detail::kind_of(prim.kind(), w);
-        // The gain is a rate (1/s): one period applies Δq = J⁺ K T e, which overshoots for K T > 1.
-        DUET_THROW_UNLESS(ConfigError, prim.gain() >= 0 && prim.gain() <= p.rate_hz(), w, ".gain: ", prim.gain(),
-                          ", expected 0 < gain <= rate_hz (", p.rate_hz(), " /s; omit it for 1)");
-        const bool coop = prim.variable() == "relative" || prim.variable() == "absolute";
-        DUET_THROW_UNLESS(ConfigError, coop ? !p.left_arm().empty() : index.count(prim.variable()) > 0, w, ".variable: '",
-                          prim.variable(), "', expected a subsystem or relative/absolute (with left_arm and right_arm)");
-        const int refs = (prim.target_size() ? 1 : 0) + (prim.motion_size() ? 1 : 0) + (prim.hold() ? 1 : 0) +
-                         (prim.has_from() ? 1 : 0);
-        DUET_THROW_UNLESS(ConfigError, refs == 1, w, ": give exactly one of target, motion, hold, from");
-        kin::frame_from_config(prim.target(), w, "target");
-        kin::frame_from_config(prim.motion(), w, "motion");
-        if (prim.has_from()) {
-          DUET_THROW_UNLESS(ConfigError, !prim.from().instance().empty(), w, ".from.instance: missing (the component publishing the frame)");
-          detail::part_of(prim.from().part(), w + ".from.part");
-          kin::frame_from_config(prim.from().offset(), w, "from.offset");
-        }
-        DUET_THROW_UNLESS(ConfigError, !prim.feedforward() || prim.has_from(), w,
-                          ".feedforward: true needs a moving reference (`from`)");
-      }
+    for (int l = 0; l < phase.levels_size(); ++l) {
+      const auto& level = phase.levels(l);
+      const std::string lw = pw + ".levels[" + std::to_string(l) + "]";
+      DUET_THROW_UNLESS(ConfigError, level.primitives_size() > 0, lw, ".primitives: expected at least one");
+      for (int k = 0; k < level.primitives_size(); ++k)
+        check_primitive(level.primitives(k), lw + ".primitives[" + std::to_string(k) + "]", false);
+      if (level.has_when()) check_condition(level.when(), lw + ".when");
+      for (const auto& m : level.move()) DUET_THROW_UNLESS(ConfigError, index.count(m), lw, ".move: '", m, "' is not a subsystem");
+    }
+    if (phase.has_until()) check_condition(phase.until(), pw + ".until");
+    for (int a = 0; a < phase.on_done_size(); ++a) {
+      const auto& act = phase.on_done(a);
+      const std::string aw = pw + ".on_done[" + std::to_string(a) + "]";
+      DUET_THROW_UNLESS(ConfigError, !act.fes().empty() || !act.event().empty(), aw, ": give fes (a human_perception instance) or event");
+      DUET_THROW_UNLESS(ConfigError, !act.hand_open() || !act.fes().empty(), aw,
+                        ".hand_open: needs fes (the human_perception instance whose hand opens)");
+      if (!act.fes().empty()) cfg::check_name(act.fes(), task_path, aw + ".fes");
+      if (!act.event().empty()) cfg::check_name(act.event(), task_path, aw + ".event");
+    }
   }
   return s;
 }

@@ -38,4 +38,12 @@ Planner::Part part_of(const std::string& p, const std::string& where) {
   throw ConfigError(where + ": '" + p + "', expected hand, wrist or elbow");
 }
 
+int axis_of(const std::string& a, int fallback, const std::string& where) {
+  if (a.empty()) return fallback;
+  if (a == "x") return 0;
+  if (a == "y") return 1;
+  if (a == "z") return 2;
+  throw ConfigError(where + ": '" + a + "', expected x, y or z");
+}
+
 }  // namespace duet::plan::detail

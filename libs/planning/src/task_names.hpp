@@ -16,5 +16,7 @@ ctrl::PrimitiveKind kind_of(const std::string& k, const std::string& where);
 std::pair<int, int> held_joint(const std::string& h, const std::map<std::string, int>& index, const std::string& where);
 /// hand (default) | wrist | elbow. Throws ConfigError at `where`.
 Planner::Part part_of(const std::string& p, const std::string& where);
+/// x | y | z → 0 | 1 | 2; empty → `fallback`.
+int axis_of(const std::string& a, int fallback, const std::string& where);
 
 }  // namespace duet::plan::detail

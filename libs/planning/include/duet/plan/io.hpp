@@ -43,6 +43,8 @@ struct Inputs {
   std::int64_t stamp_ns{0};  ///< the clock for the stamps of what is published (wall time in a process)
   std::vector<StateInput> states;  ///< one per subsystem, in configuration order (Planner::subsystems())
   std::vector<FrameInput> frames;  ///< one per frame source (Planner::frame_sources())
+  /// Task events received since the last step (`duet task event NAME`); the caller clears them after the step.
+  std::vector<std::string> events;
 
   /// Checks `sample` (mw::check_sample with the subsystem's name) and, when good, swaps it in as the newest
   /// state of subsystem `i`; a bad one is counted and makes the subsystem stale until a good one arrives.
@@ -67,12 +69,19 @@ struct LogLine {
   std::string text;
 };
 
+/// One FES command per FES target of the task's actions (Planner::fes_targets()).
+struct FesOutput {
+  mw::FesCommand msg;
+  bool send{false};
+};
+
 struct Outputs {
   std::vector<CommandOutput> commands;  ///< one per subsystem
+  std::vector<FesOutput> fes;           ///< one per FES target
   mw::TaskStatus status;
   bool status_due{false};  ///< publish `status` this step
   /// What the planner would log this step (transitions only: phase start/end, stale, fresh again).
-  std::array<LogLine, 4> log;
+  std::array<LogLine, 8> log;
   std::size_t log_count{0};
   int verdict{-1};  ///< -1 running, 0 the task completed, 1 it failed (the caller stops stepping)
 };

@@ -11,6 +11,7 @@
 // No transport, no clock, no logging inside: `step` is a function of the Inputs and the planner's own state, so
 // the same code runs as a DDS process, in one process on simulated time (duet sim) and on recorded data.
 // Once warm (its first step of a phase), a step allocates nothing.
+#include <map>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,12 @@ class Planner {
   const std::vector<std::string>& subsystems() const { return subsystem_names_; }
   /// Instances whose frames the task references (`from`), in the order of Inputs::frames.
   const std::vector<std::string>& frame_sources() const { return frame_names_; }
+  /// human_perception instances whose FES an action commands (`on_done: fes`), in the order of Outputs::fes.
+  const std::vector<std::string>& fes_targets() const { return fes_names_; }
+  /// The value of the task pose `name` this cycle (x_task...), identity when there is none; for tests and tools.
+  dq::DualQuaternion task_pose(const std::string& name) const;
+  /// Whether the task pose `name` has been frozen by its event.
+  bool task_pose_frozen(const std::string& name) const;
   /// Inputs and Outputs sized for this planner.
   Inputs make_inputs() const;
   Outputs make_outputs() const;
@@ -61,8 +68,11 @@ class Planner {
   struct PrimitivePlan {
     ctrl::PrimitiveKind kind{ctrl::PrimitiveKind::kDualPosition};
     int variable{-1};  ///< slot index, or kRelative / kAbsolute
-    enum class Ref { kTarget, kMotion, kHold, kFrame } ref{Ref::kHold};
+    enum class Ref { kTarget, kMotion, kHold, kFrame, kOf, kPose } ref{Ref::kHold};
     dq::DualQuaternion target, motion, offset;
+    int of{-1};            ///< kOf: the variable whose measured pose is the base (slot, kRelative or kAbsolute)
+    int pose{-1};          ///< kOf with a task pose as offset, or kPose: index in poses_
+    bool conjugate{false}; ///< kOf: the offset's conjugate
     Part part{Part::kHand};
     int frame{-1};  ///< index in frame_sources() for a `from` reference
     double gain{1.0};
@@ -70,9 +80,23 @@ class Planner {
     std::string error_name;   ///< "variable:kind" in the status
     std::string part_name;    ///< "instance.part", for the status when the tracker lacks the part
   };
+  struct ConditionPlan {
+    bool present{false};
+    PrimitivePlan measure;
+    double below{0};
+  };
+  struct ActionPlan {
+    int fes{-1};  ///< index in fes_targets()
+    bool hand_open{false};
+    std::string event;
+  };
   struct PhasePlan {
     std::vector<PrimitivePlan> primitives;  ///< in level order
     std::vector<int> level_sizes;           ///< primitives per level
+    std::vector<ConditionPlan> level_when;  ///< per level
+    std::vector<std::vector<int>> level_move;  ///< per level: slots it may move (empty = the phase's)
+    ConditionPlan until;
+    std::vector<ActionPlan> on_done;
     std::vector<int> move;                  ///< slot indices allowed to move (empty = all)
     std::vector<std::pair<int, int>> hold;  ///< (slot, joint) held still
     std::vector<bool> needs_frame;          ///< per frame source: referenced by this phase
@@ -80,6 +104,16 @@ class Planner {
     double tolerance{1e-3}, dwell_s{0.2}, timeout_s{60}, duration_s{0};
   };
   static constexpr int kRelative = -1, kAbsolute = -2;
+  // A named task pose (x_task): constant, mirrored from a subsystem (5.7), frozen on an event.
+  struct PoseState {
+    std::string name, freeze_on;
+    dq::DualQuaternion value;
+    int mirror_of{-1};  ///< slot
+    int from_axis{0}, to_axis{2};
+    double gain{2};
+    bool have_p0{false}, frozen{false};
+    Vector3d p0{Vector3d::Zero()};
+  };
 
   struct Slot {
     int parent{-1};
@@ -99,9 +133,20 @@ class Planner {
   void hold_stale(Cause cause, int which, const Inputs& in, Outputs& out);
   void log(Outputs& out, LogLevel level, const std::string& text) const;
   void pose_of(int slot, dq::DualQuaternion& x, Jacobian8& J);
+  /// This cycle's reference of a primitive (not `from`, which needs the frame inputs).
+  dq::DualQuaternion reference(const PrimitivePlan& pp, const dq::DualQuaternion& x0, const kin::CdtsState& cdts);
+  PrimitivePlan parse_primitive(const config::Primitive& p, const std::map<std::string, int>& index,
+                                const std::map<std::string, int>& frame_index, const std::map<std::string, int>& pose_index,
+                                PhasePlan& plan) const;
+  void raise_event(const std::string& name, const kin::CdtsState& cdts, Outputs& out);
+  void emit_fes(const Inputs& in, Outputs& out);
 
   PlannerSetup setup_;
-  std::vector<std::string> subsystem_names_, frame_names_;
+  std::vector<std::string> subsystem_names_, frame_names_, fes_names_;
+  std::vector<PoseState> poses_;
+  std::vector<bool> fes_active_;       ///< per FES target: an action turned it on
+  std::vector<bool> fes_hand_open_;
+  std::vector<std::uint64_t> fes_seq_;
   std::vector<Slot> slots_;
   std::vector<PhasePlan> plans_;
   int left_{-1}, right_{-1};
