@@ -43,7 +43,8 @@ int run_human(const std::string& path) {
     const std::int64_t wake = loop.wait_next();
     const std::int64_t now = rt::wall_ns();
     if (t0 < 0) {
-      if (pub.status().matched_readers < 1) continue;
+      // The script starts when someone listens: to the person (HumanState) or to the hand as a subsystem.
+      if (pub.status().matched_readers < 1 && hand_pub.status().matched_readers < 1) continue;
       t0 = wake;
     }
     const double t = static_cast<double>(wake - t0) * 1e-9;

@@ -25,7 +25,14 @@ config::HumanComponentConfig load_human_config(const std::string& path) {
 }
 
 HumanCore::HumanCore(const config::HumanComponentConfig& c, const std::string& origin, const std::string& dir)
-    : cfg_(c), driver_(make_human_driver(c, origin, dir)) {
+    : cfg_(c), driver_(make_human_driver(c, origin, dir)), rng_(c.tracker().seed()) {
+  DUET_THROW_UNLESS(ConfigError, c.tracker().noise_std() >= 0 && c.tracker().noise_std() <= 0.1, origin, ": tracker.noise_std: ",
+                    c.tracker().noise_std(), ", expected 0..0.1 m");
+  for (int i = 0; i < c.tracker().dropouts_size(); ++i) {
+    const auto& d = c.tracker().dropouts(i);
+    DUET_THROW_UNLESS(ConfigError, std::isfinite(d.at_s()) && d.at_s() >= 0 && std::isfinite(d.for_s()) && d.for_s() > 0 && d.for_s() <= 3600,
+                      origin, ": tracker.dropouts[", i, "]: at_s ", d.at_s(), ", for_s ", d.for_s(), ", expected at_s >= 0 and 0 < for_s <= 3600 s");
+  }
   state_.header.frame_id = c.frame_id();
   const int n = driver_->dof();
   VectorXq lower, upper, velocity;
@@ -73,11 +80,20 @@ std::string HumanCore::offer_fes(const mw::FesCommand& c, std::int64_t now, std:
 }
 
 bool HumanCore::step(double t, std::int64_t stamp_ns) {
-  if (driver_->dof() > 0 && gate_->in_force(stamp_ns)) driver_->command_rates(t, gate_->output(stamp_ns));
-  driver_->command(t, cmd_, stamp_ns <= cmd_until_);
+  // A tracker dropout: no pose, so no closed loop on the arm — stimulation off, nothing published.
+  bool silent = false;
+  for (const auto& d : cfg_.tracker().dropouts()) silent = silent || (t >= d.at_s() && t < d.at_s() + d.for_s());
+  if (!silent && driver_->dof() > 0 && gate_->in_force(stamp_ns)) driver_->command_rates(t, gate_->output(stamp_ns));
+  driver_->command(t, cmd_, !silent && stamp_ns <= cmd_until_);
   const bool fresh = driver_->read(t, state_);
-  health_changed_ = health_.report(driver_->status(), stamp_ns);
-  if (!fresh) return false;
+  health_changed_ = health_.report(silent ? rt::DriverStatus::fault("tracker dropout: no pose") : driver_->status(), stamp_ns);
+  if (silent && !in_dropout_) last_error_ = "tracker dropout at t = " + std::to_string(t) + " s: nothing published, stimulation off";
+  in_dropout_ = silent;
+  if (!fresh || silent) return false;
+  if (cfg_.tracker().noise_std() > 0) {
+    const Vector3d n(noise_(rng_), noise_(rng_), noise_(rng_));
+    state_.hand = mw::DualQuaternion::from(dq::from_translation(cfg_.tracker().noise_std() * n) * state_.hand.to_dq());
+  }
   state_.header.stamp_ns = stamp_ns;
   ++state_.header.seq;
   // The hand as a subsystem: x_H, J_H = ∂vec x_H/∂θ_H, θ_H and its rate (difference of the modelled angle).

@@ -5,6 +5,7 @@
 // for 1 s). No transport, no clock: the process and duet sim drive it.
 #include <cstdint>
 #include <memory>
+#include <random>
 #include <string>
 
 #include "duet/config/components.pb.h"
@@ -57,6 +58,9 @@ class HumanCore {
   std::string last_error_;
   rt::DriverHealth health_;
   bool health_changed_{false};
+  bool in_dropout_{false};
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> noise_{0.0, 1.0};
 };
 
 }  // namespace duet::components

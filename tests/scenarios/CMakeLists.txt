@@ -29,3 +29,7 @@ set_tests_properties(real_drivers_test PROPERTIES LABELS "dds;scenarios;drivers"
 duet_add_test(NAME physics_scenarios_test SRCS physics_scenarios_test.cpp DEPS duet::mw duet::testing TIMEOUT 900)
 add_dependencies(physics_scenarios_test duet duet_arm duet_base_odometry duet_human_perception duet_planner duet_mujoco_world)
 set_tests_properties(physics_scenarios_test PROPERTIES LABELS "dds;scenarios;physics")
+# Chapter 5 (issue #15): water pouring and the ball in the hoop over DDS, each vendor and mixed; a tracker dropout.
+duet_add_test(NAME hrc_scenarios_test SRCS hrc_scenarios_test.cpp DEPS duet::mw duet::hrc duet::plan duet::testing TIMEOUT 900)
+add_dependencies(hrc_scenarios_test duet duet_arm duet_human_perception duet_planner)
+set_tests_properties(hrc_scenarios_test PROPERTIES LABELS "dds;scenarios;hrc")

@@ -92,7 +92,8 @@ inline void expect_lockstep_agrees(const std::string& deployment, const std::str
     EXPECT_EQ(dds[i].name, sim.phases[i].name);
     const auto& ph = setup.task.phases(static_cast<int>(i));
     if (ph.duration_s() > 0) continue;
-    const double tol = ph.tolerance() > 0 ? ph.tolerance() : 1e-3;
+    // A phase that ends on a condition (chapter 5's δ_stop) reports that condition's error.
+    const double tol = ph.has_until() ? ph.until().below() : ph.tolerance() > 0 ? ph.tolerance() : 1e-3;
     EXPECT_LT(sim.phases[i].error, tol) << "lockstep, phase " << sim.phases[i].name;
     EXPECT_LT(dds[i].error, tol) << "DDS, phase " << dds[i].name;
   }

@@ -2,6 +2,7 @@
 // The three human drivers: sim (scripted person and hand), replay (tracker CSV), fes_arm (chapter 5 arm model).
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -9,6 +10,8 @@
 
 #include "../human_driver.hpp"
 #include "natnet_human_driver.hpp"
+#include "duet/cfg/yaml_proto.hpp"
+#include "duet/config/calibration.pb.h"
 #include "duet/error.hpp"
 #include "duet/kin/robot_description.hpp"
 #include "duet/kin/serial_chain.hpp"
@@ -46,8 +49,28 @@ class SimHuman final : public HumanDriver {
     speed_ = s.walk_speed() > 0 ? s.walk_speed() : 0.5;
     hand_ = frame_or(s.hand_offset(), origin, "sim.hand_offset", dq::from_translation(Vector3d(0.3, 0.0, 1.0)));
     elbow_ = frame_or(s.elbow_offset(), origin, "sim.elbow_offset", dq::from_translation(Vector3d(0.1, 0.0, 1.1)));
+    hand_speed_ = s.hand_speed() > 0 ? s.hand_speed() : 0.1;
+    DUET_THROW_UNLESS(ConfigError, s.hand_speed() >= 0 && s.hand_speed() <= 3, origin, ": sim.hand_speed: ", s.hand_speed(),
+                      ", expected 0..3 m/s");
+    // The script as segments on a time line: move to spot k (its translation at hand_speed), hold it.
+    double t = 0;
+    for (int k = 0; k < s.hand_spots_size(); ++k) {
+      const std::string f = "sim.hand_spots[" + std::to_string(k) + "]";
+      const auto& spot = s.hand_spots(k);
+      DUET_THROW_UNLESS(ConfigError, spot.pose_size() == 8, origin, ": ", f, ".pose: ", spot.pose_size(), " numbers, expected 8");
+      DUET_THROW_UNLESS(ConfigError, std::isfinite(spot.hold_s()) && spot.hold_s() >= 0 && spot.hold_s() <= 3600, origin, ": ", f,
+                        ".hold_s: ", spot.hold_s(), ", expected 0..3600 s");
+      Spot sp;
+      sp.pose = kin::frame_from_config(spot.pose(), origin, f + ".pose");
+      const double d = spots_.empty() ? 0.0 : (dq::translation(sp.pose).vec3() - dq::translation(spots_.back().pose).vec3()).norm();
+      sp.arrive = t + d / hand_speed_;
+      sp.leave = sp.arrive + spot.hold_s();
+      t = sp.leave;
+      spots_.push_back(sp);
+    }
   }
   bool read(double t, mw::HumanState& out) noexcept override {
+    if (!spots_.empty()) return read_spots(t, out);
     // Stand for walk_after_s, walk in a straight line to the goal, then stand.
     const Eigen::Vector2d d = goal_ - start_.head<2>();
     const double len = d.norm(), travelled = std::clamp(speed_ * (t - s_.walk_after_s()), 0.0, len);
@@ -74,7 +97,43 @@ class SimHuman final : public HumanDriver {
   }
 
  private:
+  // The hand between spot k−1 (left at its `leave`) and spot k (reached at its `arrive`): translation linear,
+  // rotation along the shortest arc, both in the same time.
+  bool read_spots(double t, mw::HumanState& out) noexcept {
+    std::size_t k = 0;
+    while (k + 1 < spots_.size() && t >= spots_[k].leave) ++k;
+    DualQuaternion hand = spots_[k].pose;
+    if (k > 0 && t < spots_[k].arrive) {
+      const Spot& a = spots_[k - 1];
+      const double s = std::clamp((t - a.leave) / std::max(spots_[k].arrive - a.leave, 1e-9), 0.0, 1.0);
+      dq::Quaternion ra = a.pose.p, rb = spots_[k].pose.p;
+      if (ra.w * rb.w + ra.x * rb.x + ra.y * rb.y + ra.z * rb.z < 0) rb = -1.0 * rb;  // the same rotation, the short way
+      const Vector3d pa = dq::translation(a.pose).vec3(), pb = dq::translation(spots_[k].pose).vec3();
+      const Eigen::Quaterniond qa(ra.w, ra.x, ra.y, ra.z), qb(rb.w, rb.x, rb.y, rb.z);
+      const Eigen::Quaterniond q = qa.slerp(s, qb);
+      hand = dq::from_rotation_translation({q.w(), q.x(), q.y(), q.z()}, dq::Quaternion::pure(pa + s * (pb - pa)));
+    }
+    if (s_.noise_std() > 0) {
+      const Vector3d n(noise_(rng_), noise_(rng_), noise_(rng_));
+      hand = dq::from_translation(s_.noise_std() * n) * hand;
+    }
+    out.hand = mw::DualQuaternion::from(hand);
+    out.wrist = out.hand;
+    out.elbow = out.hand;
+    out.has_wrist = true;
+    out.has_elbow = false;
+    out.arm_q.clear();
+    out.arm_jacobian.clear();
+    return true;
+  }
+
+  struct Spot {
+    DualQuaternion pose;
+    double arrive{0}, leave{0};
+  };
   config::SimHumanSettings s_;
+  std::vector<Spot> spots_;
+  double hand_speed_{0.1};
   Vector3d start_;
   Eigen::Vector2d goal_;
   double speed_;
@@ -143,12 +202,14 @@ class ReplayHuman final : public HumanDriver {
 
 class FesArm final : public HumanDriver {
  public:
-  FesArm(const config::FesArmSettings& s, const std::string& origin)
+  FesArm(const config::FesArmSettings& s, const std::string& origin, const std::string& dir)
       : s_(s),
         forearm_(kin::SerialChain::from_dh("fes_forearm", {kin::DhRow{0.0, 0.0, 0.3, 0.0, kin::JointType::kRevolute}},
-                                           kin::DhConvention::kStandard,
-                                           frame_or(s.elbow_pose(), origin, "fes_arm.elbow_pose",
-                                                    dq::from_translation(Vector3d(0.5, 0.3, 1.0))))) {
+                                           kin::DhConvention::kStandard, elbow_of(s, origin, dir))) {
+    DUET_THROW_UNLESS(ConfigError, std::isfinite(s.dead_time_s()) && s.dead_time_s() >= 0 && s.dead_time_s() <= 0.5, origin,
+                      ": fes_arm.dead_time_s: ", s.dead_time_s(), ", expected 0..0.5 s");
+    DUET_THROW_UNLESS(ConfigError, std::isfinite(s.fatigue_per_s()) && s.fatigue_per_s() >= 0 && s.fatigue_per_s() <= 0.1, origin,
+                      ": fes_arm.fatigue_per_s: ", s.fatigue_per_s(), ", expected 0..0.1 per s");
     lo_ = s.min_angle();
     hi_ = s.max_angle() != 0 ? s.max_angle() : 2.4;
     DUET_THROW_UNLESS(ConfigError, lo_ < hi_, origin, ": fes_arm.max_angle: ", hi_, " must exceed min_angle ", lo_);
@@ -157,6 +218,7 @@ class FesArm final : public HumanDriver {
     ki_ = s.ki() != 0 ? s.ki() : 2.0;
     umax_ = s.max_stimulation() != 0 ? s.max_stimulation() : 1.0;
     gain_ = s.flexion_gain() != 0 ? s.flexion_gain() : 2.0;
+    gain_now_ = gain_;
     relax_ = s.relaxation_rate() != 0 ? s.relaxation_rate() : 0.5;
     DUET_THROW_UNLESS(ConfigError, kp_ > 0 && ki_ >= 0 && umax_ > 0 && gain_ > 0 && relax_ >= 0 && kp_ <= 1e3 && ki_ <= 1e3 &&
                           umax_ <= 1e3 && gain_ <= 1e3 && relax_ <= 1e3, origin,
@@ -201,7 +263,20 @@ class FesArm final : public HumanDriver {
       integral_ = 0.0;
     }
     stimulation_ = u;
-    theta_ = std::clamp(theta_ + dt * (gain_ * u - relax_ * (theta_ - lo_)), lo_, hi_);
+    // The muscle answers the stimulation of dead_time_s ago (a short FIFO of (time, u)), with a gain that fatigues.
+    double applied = u;
+    if (s_.dead_time_s() > 0) {
+      history_.push_back({t, u});
+      applied = 0.0;
+      while (!history_.empty() && history_.front().first <= t - s_.dead_time_s()) {
+        applied = history_.front().second;
+        delayed_ = applied;
+        history_.pop_front();
+      }
+      applied = delayed_;
+    }
+    if (applied > 0) gain_now_ *= std::max(0.0, 1.0 - s_.fatigue_per_s() * dt);
+    theta_ = std::clamp(theta_ + dt * (gain_now_ * applied - relax_ * (theta_ - lo_)), lo_, hi_);
     const Eigen::Matrix<double, 1, 1> q(theta_);
     dq::DualQuaternion x;
     Jacobian8 J;
@@ -220,8 +295,20 @@ class FesArm final : public HumanDriver {
   config::FesArmSettings s_;
   kin::SerialChain forearm_;
   double lo_, hi_, theta_, kp_, ki_, umax_, gain_, relax_;
-  double target_{0}, integral_{0}, stimulation_{0}, last_{-1}, last_rate_{-1};
+  double target_{0}, integral_{0}, stimulation_{0}, last_{-1}, last_rate_{-1}, delayed_{0}, gain_now_{0};
+  std::deque<std::pair<double, double>> history_;
   bool active_{false};
+
+  static DualQuaternion elbow_of(const config::FesArmSettings& s, const std::string& origin, const std::string& dir) {
+    if (s.calibration().empty())
+      return frame_or(s.elbow_pose(), origin, "fes_arm.elbow_pose", dq::from_translation(Vector3d(0.5, 0.3, 1.0)));
+    DUET_THROW_UNLESS(ConfigError, s.elbow_pose_size() == 0, origin, ": fes_arm: give elbow_pose or calibration, not both");
+    const std::string path = std::filesystem::path(s.calibration()).is_absolute() ? s.calibration()
+                                                                                  : (std::filesystem::path(dir) / s.calibration()).string();
+    config::BallInHoopCalibrationFile cal;
+    cfg::load_yaml_file(path, cal);
+    return kin::frame_from_config(cal.x_elbow_t(), path, "x_elbow_T");
+  }
 };
 
 }  // namespace
@@ -231,7 +318,7 @@ std::unique_ptr<HumanDriver> make_human_driver(const config::HumanComponentConfi
   const std::string d = c.driver().empty() ? "sim" : c.driver();
   if (d == "sim") return std::make_unique<SimHuman>(c.sim(), origin);
   if (d == "replay") return std::make_unique<ReplayHuman>(c.replay(), origin, dir);
-  if (d == "fes_arm") return std::make_unique<FesArm>(c.fes_arm(), origin);
+  if (d == "fes_arm") return std::make_unique<FesArm>(c.fes_arm(), origin, dir);
   if (d == "natnet") return make_natnet_driver(c.natnet(), origin, c.rate_hz());
   throw ConfigError(origin + ": driver: unknown driver '" + d + "' (known: sim, replay, fes_arm, natnet)");
 }

@@ -1,0 +1,222 @@
+// SPDX-License-Identifier: Apache-2.0
+// Chapter 5 over DDS: real component processes (the Hoap-3 right arm, the person, the planner) started by
+// `duet launch … --until-task-done`, on each vendor and mixed. Water pouring: the robot reaches the glass at four
+// spots within the task's tolerance (the planner's own phases). Ball in the hoop (algorithm 5.1): the test listens
+// to the hand, the arm and the FES on the wire, lets the ball fall from the hand at the opening and scores the
+// trial with table 7; the person's component on the other vendor than the planner, and each vendor alone. A
+// tracker dropout of 1 s: the robot's commands are zero and the elbow unstimulated (it only relaxes) until poses
+// return, then the task resumes and completes. Each DDS run agrees with `duet sim` of the same deployment.
+// Domains 30-36.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+
+#include "duet/hrc/ball_in_hoop_trial.hpp"
+#include "duet/mw/participant.hpp"
+#include "duet/testing/paths.hpp"
+#include "duet/testing/process.hpp"
+#include "lockstep.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using duet::testing::binary_path;
+using duet::testing::source_path;
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+duet::testing::ProcessResult launch(const std::string& deployment, int domain, const std::string& backend) {
+  std::vector<std::string> args{binary_path("tools/duet/duet"), "launch", deployment, "--all-hosts", "--until-task-done",
+                                "--domain", std::to_string(domain)};
+  if (!backend.empty()) args.insert(args.end(), {"--backend", backend});
+  return duet::testing::run_process(args, "", 240);
+}
+
+class WaterPouring : public ::testing::TestWithParam<std::pair<const char*, int>> {};
+
+TEST_P(WaterPouring, TheRobotMeetsTheGlassAtEverySpotWithinTolerance_Table6) {
+  const auto [backend, domain] = GetParam();
+  const std::string dep = source_path("deployments/hrc_water_pouring.yaml");
+  const auto r = launch(dep, domain, backend);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const auto phases = duet::testing::phases_done(r.out);
+  int poured = 0;
+  for (const auto& p : phases)
+    if (p.name.rfind("pour at spot", 0) == 0) {
+      ++poured;
+      EXPECT_LT(p.error, 5e-3) << p.name;
+    }
+  EXPECT_EQ(poured, 4) << r.out;
+  duet::testing::expect_lockstep_agrees(dep, r.out, std::string("hrc_water_pouring_") + backend);
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, WaterPouring, ::testing::Values(std::make_pair("cyclonedds", 30), std::make_pair("fastdds", 31)),
+                         [](const auto& i) { return std::string(i.param.first); });
+
+// What the test hears of one ball-in-the-hoop trial.
+struct Trial {
+  std::mutex m;
+  std::vector<duet::hrc::TrialSample> samples;
+  duet::dq::DualQuaternion x_r = duet::dq::DualQuaternion::identity();
+  bool have_r{false};
+  double t0{-1}, t_open{-1};
+  std::vector<std::pair<double, double>> elbow;   // (t, θ_H) of every hand state
+  std::vector<double> hand_times;                 // of every hand state
+  std::vector<std::pair<double, double>> robot;   // (t, Σ|θ̇_R|) of every arm command
+};
+
+double seconds(const Trial& t, std::int64_t stamp) { return static_cast<double>(stamp) * 1e-9 - t.t0; }
+
+// Listens on `backend` (both vendors interoperate: the mixed deployment is heard from one side).
+struct Listener {
+  std::unique_ptr<duet::mw::Participant> p;
+  std::unique_ptr<duet::mw::Subscriber<duet::mw::KinematicState>> hand, arm;
+  std::unique_ptr<duet::mw::Subscriber<duet::mw::FesCommand>> fes;
+  std::unique_ptr<duet::mw::Subscriber<duet::mw::JointVelocityCommand>> commands;
+  Listener(const std::string& backend, int domain, Trial& t) {
+    duet::mw::ParticipantOptions o;
+    o.backend = duet::mw::parse_backend(backend);
+    o.domain = domain;
+    p = duet::mw::Participant::create(o);
+    duet::mw::Qos q{duet::mw::Reliability::kBestEffort, duet::mw::Durability::kVolatile, 1, 0, 0};
+    hand = std::make_unique<duet::mw::Subscriber<duet::mw::KinematicState>>(*p, "duet/hoap3/human/hand_state", q);
+    arm = std::make_unique<duet::mw::Subscriber<duet::mw::KinematicState>>(*p, "duet/hoap3/arm_right/state", q);
+    duet::mw::Qos deep = duet::mw::command_reader_qos();
+    fes = std::make_unique<duet::mw::Subscriber<duet::mw::FesCommand>>(*p, "duet/hoap3/human/fes", deep);
+    commands = std::make_unique<duet::mw::Subscriber<duet::mw::JointVelocityCommand>>(*p, "duet/hoap3/arm_right/command", deep);
+    arm->on_sample([&t](const duet::mw::KinematicState& s) {
+      std::lock_guard<std::mutex> l(t.m);
+      t.x_r = s.pose.to_dq();
+      t.have_r = true;
+    });
+    hand->on_sample([&t](const duet::mw::KinematicState& s) {
+      std::lock_guard<std::mutex> l(t.m);
+      if (t.t0 < 0) t.t0 = static_cast<double>(s.header.stamp_ns) * 1e-9;
+      const double at = seconds(t, s.header.stamp_ns);
+      t.hand_times.push_back(at);
+      if (!s.q.empty()) t.elbow.emplace_back(at, s.q[0]);
+      if (t.have_r && (t.samples.empty() || at > t.samples.back().t)) t.samples.push_back({at, s.pose.to_dq(), t.x_r});
+    });
+    fes->on_sample([&t](const duet::mw::FesCommand& c) {
+      std::lock_guard<std::mutex> l(t.m);
+      if (c.hand_open && t.t_open < 0 && t.t0 >= 0) t.t_open = seconds(t, c.header.stamp_ns);
+    });
+    commands->on_sample([&t](const duet::mw::JointVelocityCommand& c) {
+      std::lock_guard<std::mutex> l(t.m);
+      double s = 0;
+      for (double v : c.qdot) s += std::abs(v);
+      if (t.t0 >= 0) t.robot.emplace_back(seconds(t, c.header.stamp_ns), s);
+    });
+  }
+};
+
+duet::dq::DualQuaternion calibrated_x_task() {
+  const std::string text = slurp(source_path("config/calibration/ball_in_hoop.yaml"));
+  const auto at = text.find("\nx_task: [");
+  std::vector<double> v;
+  std::stringstream ss(text.substr(at + 10, text.find(']', at) - at - 10));
+  for (std::string cell; std::getline(ss, cell, ',');) v.push_back(std::stod(cell));
+  Eigen::Matrix<double, 8, 1> x;
+  for (int i = 0; i < 8; ++i) x[i] = v.at(static_cast<std::size_t>(i));
+  return duet::dq::DualQuaternion::from_vec8(x);
+}
+
+// The deployment with the repository's configs by absolute path; `person` replaces the person's file when given.
+std::string deployment_copy(const std::string& name, const std::string& person = "") {
+  std::string text = slurp(source_path("deployments/" + name + ".yaml"));
+  if (!person.empty()) {
+    const std::string from = "../config/components/hrc/ball_in_hoop_person.yaml";
+    text.replace(text.find(from), from.size(), person);
+  }
+  std::size_t at;
+  while ((at = text.find("../config/")) != std::string::npos) text.replace(at, 10, source_path("config/"));
+  const fs::path dir = fs::temp_directory_path() / ("duet_hrc_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const fs::path f = dir / (name + (person.empty() ? "" : "_variant") + ".yaml");
+  std::ofstream(f) << text;
+  return f.string();
+}
+
+class BallInHoop : public ::testing::TestWithParam<std::tuple<const char*, const char*, int>> {};
+
+TEST_P(BallInHoop, TheBallFallsIntoTheHoopAfterAnEffectiveCooperation_Algorithm5_1) {
+  const auto [listen, backend, domain] = GetParam();
+  Trial t;
+  Listener l(listen, domain, t);
+  const std::string dep = deployment_copy("hrc_ball_in_hoop");
+  const auto r = launch(dep, domain, backend);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("FES of 'human': hand open"), std::string::npos) << r.out;
+  std::lock_guard<std::mutex> g(t.m);
+  ASSERT_GE(t.samples.size(), 20u) << r.out;
+  ASSERT_GE(t.t_open, 0) << "no FesCommand with the hand open was heard";
+  duet::hrc::HoopGeometry hoop;
+  hoop.d_coll = 0.05;  // config/tasks/hrc_ball_in_hoop.yaml
+  const duet::hrc::TrialScore s = duet::hrc::score_trial(t.samples, t.t_open, calibrated_x_task(), hoop);
+  std::printf("[ measured ] %s (%s): hand opened at %.2f s, entered the zone at %.2f s, robot error %.4f, ball lands %.1f mm from "
+              "the hoop's centre\n", backend[0] ? backend : "mixed", listen, s.t_open, s.t_enter, s.robot_error, s.miss * 1e3);
+  EXPECT_TRUE(s.human_good);
+  EXPECT_TRUE(s.robot_role);
+  EXPECT_TRUE(s.effective);
+  EXPECT_TRUE(s.accomplished) << "miss " << s.miss;
+  duet::testing::expect_lockstep_agrees(source_path("deployments/hrc_ball_in_hoop.yaml"), r.out,
+                                        std::string("hrc_ball_in_hoop_") + (backend[0] ? backend : "mixed"));
+}
+
+// The deployment as written puts the person on Fast DDS and the planner on Cyclone DDS.
+INSTANTIATE_TEST_SUITE_P(Vendors, BallInHoop,
+                         ::testing::Values(std::make_tuple("cyclonedds", "", 32), std::make_tuple("cyclonedds", "cyclonedds", 33),
+                                           std::make_tuple("fastdds", "fastdds", 34)),
+                         [](const auto& i) { return std::string(std::get<1>(i.param)[0] ? std::get<1>(i.param) : "mixed"); });
+
+TEST(BallInHoopDropout, NoPoseForOneSecondStopsTheRobotAndTheStimulationThenTheTaskResumes) {
+  const int domain = 35;
+  std::string person = slurp(source_path("config/components/hrc/ball_in_hoop_person.yaml"));
+  person.replace(person.find("calibration: ../../calibration/"), 31, "calibration: " + source_path("config/calibration/"));
+  person.replace(person.find("tracker: {noise_std: 0.0005, seed: 11}"), 38,
+                 "tracker: {noise_std: 0.0005, seed: 11, dropouts: [{at_s: 4.0, for_s: 1.0}]}");
+  const fs::path dir = fs::temp_directory_path() / ("duet_hrc_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "person_dropout.yaml") << person;
+  Trial t;
+  Listener l("cyclonedds", domain, t);
+  const auto r = launch(deployment_copy("hrc_ball_in_hoop", (dir / "person_dropout.yaml").string()), domain, "");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("'human' reports a fault (tracker dropout"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("states fresh again"), std::string::npos) << r.out;
+  std::lock_guard<std::mutex> g(t.m);
+  // The gap in the hand's states: one of about a second (at 4 s of the person's own clock).
+  double gap_from = -1, gap_to = -1;
+  for (std::size_t i = 1; i < t.hand_times.size(); ++i)
+    if (t.hand_times[i] - t.hand_times[i - 1] > 0.9) gap_from = t.hand_times[i - 1], gap_to = t.hand_times[i];
+  ASSERT_GE(gap_from, 0) << "no gap in the hand's states";
+  // 1 s without a pose, between two tracker samples 100 ms apart (the test's clock starts at the first sample it
+  // heard, not at the person's own start: only the gap's length is compared).
+  EXPECT_NEAR(gap_to - gap_from, 1.1, 0.15);
+  EXPECT_NE(r.out.find("states fresh again: resuming phase 1"), std::string::npos) << "the dropout was not within reaching: " << r.out;
+  // The robot: every command stamped inside the gap (after the planner noticed) is zero.
+  int zero = 0, moving = 0;
+  for (const auto& [at, speed] : t.robot)
+    if (at > gap_from + 0.45 && at < gap_to) (speed == 0 ? zero : moving) += 1;
+  EXPECT_GT(zero, 10);
+  EXPECT_EQ(moving, 0);
+  // The elbow: unstimulated during the gap, it can only relax (extend): the first angle after it is not larger.
+  double before = -1, after = -1;
+  for (const auto& [at, q] : t.elbow) {
+    if (at <= gap_from + 1e-6) before = q;
+    if (after < 0 && at >= gap_to - 1e-6) after = q;
+  }
+  ASSERT_GE(before, 0);
+  ASSERT_GE(after, 0);
+  EXPECT_LT(after, before) << "the elbow flexed while the FES should have been off";
+  EXPECT_GE(t.t_open, 0) << "the task did not get as far as opening the hand";
+}
+
+}  // namespace
