@@ -108,3 +108,47 @@ TEST(Calibrate, BadMeasuresNameTheFileAndTheField) {
   }
   EXPECT_EQ(run_process({binary_path("tools/duet/duet"), "calibrate", "teleport"}).exit_code, 2);
 }
+
+namespace {
+
+// The committed calibration is what `duet calibrate` makes of the committed measures (the chapter-5 deployments
+// read it).
+TEST(CalibrateCli, TheCommittedBallInHoopCalibrationIsTheCommittedMeasuresOutcome) {
+  const std::string out = (std::filesystem::temp_directory_path() / ("duet_cal_committed_" + std::to_string(getpid()) + ".yaml")).string();
+  const auto r = run_process({binary_path("tools/duet/duet"), "calibrate", "ball_in_hoop",
+                              source_path("config/calibration/ball_in_hoop_measures.yaml"), "-o", out});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  std::ifstream a(out), b(source_path("config/calibration/ball_in_hoop.yaml"));
+  const std::string made((std::istreambuf_iterator<char>(a)), std::istreambuf_iterator<char>());
+  const std::string kept((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
+  for (const char* f : {"x_T_M", "x_task", "x_wrist_H", "x_elbow_T"})
+    EXPECT_LT((read_field(made, f).vec8() - read_field(kept, f).vec8()).norm(), 1e-12) << f;
+  std::filesystem::remove(out);
+}
+
+// `duet demo ball_in_hoop`: a small batch runs, writes its table, summary and plots, and counts consistently.
+TEST(DemoBallInHoop, ABatchOfSubjectsWritesTheTableSummaryAndFigures) {
+  const std::string dir = (std::filesystem::temp_directory_path() / ("duet_bih_" + std::to_string(getpid()))).string();
+  const auto r = run_process({binary_path("tools/duet/duet"), "demo", "ball_in_hoop", "--subjects", "2", "--trials", "3", "--out", dir,
+                              "--seed", "5"}, "", 120);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("subject   N_r   N_H   effective   accomplished"), std::string::npos) << r.out;
+  for (const char* f : {"summary.json", "subjects.csv", "trials.csv", "plots.gp"}) EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
+  std::ifstream t(dir + "/trials.csv");
+  std::string line;
+  int rows = 0;
+  std::getline(t, line);
+  while (std::getline(t, line)) {
+    ++rows;
+    // effective = robot_role ∧ human_good (the last three columns).
+    const std::string tail = line.substr(line.size() - 5);
+    EXPECT_EQ(tail[4] == '1', tail[0] == '1' && tail[2] == '1') << line;
+  }
+  EXPECT_EQ(rows, 6);
+  const auto bad = run_process({binary_path("tools/duet/duet"), "demo", "ball_in_hoop", "--subjects", "0"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--subjects"), std::string::npos) << bad.err;
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace

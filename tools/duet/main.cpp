@@ -20,6 +20,7 @@ constexpr const char* kUsage =
     "  kinematics --robot FILE [--robot FILE]     JSON lines {\"q\":[..]} -> fkm and Jacobians\n"
     "  kinematics --base holonomic|differential [--wheel-radius R --track-width L]\n"
     "  demo broom [--out DIR] [--gain G] [--steps N]   example 3.4, augmented vs prioritized, with plots\n"
+    "  demo ball_in_hoop [--subjects N] [--trials M] [--out DIR] [--seed S]   section 5.5.4: simulated subjects, table 7, figs. 52-55\n"
     "  demo mobile_pouring [--out DIR] [--domain D] [--backend B]   sections 4.3-4.4 over DDS, figs. 40-41\n"
     "  record -o FILE.mcap (-a | TOPIC... | --regex RE) [--compression zstd|lz4|none] [--split-size MB]\n"
     "        [--split-duration S] [--duration S] [DDS flags]   DDS traffic to MCAP, loss counted from Header.seq\n"

@@ -210,6 +210,8 @@ class FesArm final : public HumanDriver {
                       ": fes_arm.dead_time_s: ", s.dead_time_s(), ", expected 0..0.5 s");
     DUET_THROW_UNLESS(ConfigError, std::isfinite(s.fatigue_per_s()) && s.fatigue_per_s() >= 0 && s.fatigue_per_s() <= 0.1, origin,
                       ": fes_arm.fatigue_per_s: ", s.fatigue_per_s(), ", expected 0..0.1 per s");
+    DUET_THROW_UNLESS(ConfigError, std::isfinite(s.involuntary_std()) && s.involuntary_std() >= 0 && s.involuntary_std() <= 2, origin,
+                      ": fes_arm.involuntary_std: ", s.involuntary_std(), ", expected 0..2 rad/s");
     lo_ = s.min_angle();
     hi_ = s.max_angle() != 0 ? s.max_angle() : 2.4;
     DUET_THROW_UNLESS(ConfigError, lo_ < hi_, origin, ": fes_arm.max_angle: ", hi_, " must exceed min_angle ", lo_);
@@ -276,7 +278,9 @@ class FesArm final : public HumanDriver {
       applied = delayed_;
     }
     if (applied > 0) gain_now_ *= std::max(0.0, 1.0 - s_.fatigue_per_s() * dt);
-    theta_ = std::clamp(theta_ + dt * (gain_now_ * applied - relax_ * (theta_ - lo_)), lo_, hi_);
+    // Involuntary motion: a random rate the person adds (other muscles, a twitch), seeded.
+    const double involuntary = s_.involuntary_std() > 0 ? s_.involuntary_std() * noise_(rng_) : 0.0;
+    theta_ = std::clamp(theta_ + dt * (gain_now_ * applied - relax_ * (theta_ - lo_) + involuntary), lo_, hi_);
     const Eigen::Matrix<double, 1, 1> q(theta_);
     dq::DualQuaternion x;
     Jacobian8 J;
@@ -298,6 +302,8 @@ class FesArm final : public HumanDriver {
   double target_{0}, integral_{0}, stimulation_{0}, last_{-1}, last_rate_{-1}, delayed_{0}, gain_now_{0};
   std::deque<std::pair<double, double>> history_;
   bool active_{false};
+  std::mt19937_64 rng_{s_.seed()};
+  std::normal_distribution<double> noise_{0.0, 1.0};
 
   static DualQuaternion elbow_of(const config::FesArmSettings& s, const std::string& origin, const std::string& dir) {
     if (s.calibration().empty())

@@ -7,7 +7,9 @@
 #include "duet/cli/commands.hpp"
 #include "duet/error.hpp"
 #include "duet/scenarios/broom.hpp"
+#include "ball_in_hoop_demo.hpp"
 #include "broom_physics_demo.hpp"
+#include "duet/cfg/number.hpp"
 #include "mobile_pouring_demo.hpp"
 
 namespace duet::cli {
@@ -98,6 +100,22 @@ int mobile_pouring(const std::vector<std::string>& args, std::ostream& out) {
   return mobile_pouring_demo(o, out);
 }
 
+int ball_in_hoop(const std::vector<std::string>& args, std::ostream& out) {
+  BallInHoopBatchOptions o;
+  o.source_dir = std::filesystem::path(find_config("deployments/hrc_ball_in_hoop.yaml")).parent_path().parent_path().string();
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    DUET_THROW_UNLESS(ConfigError, i + 1 < args.size(), args[i], ": missing value");
+    const std::string& a = args[i];
+    const std::string& v = args[++i];
+    if (a == "--out") o.out_dir = v;
+    else if (a == "--subjects") o.subjects = cfg::parse_integer(a, v, 1, 100);
+    else if (a == "--trials") o.trials = cfg::parse_integer(a, v, 1, 1000);
+    else if (a == "--seed") o.seed = static_cast<std::uint32_t>(cfg::parse_integer(a, v, 0, 2147483647));
+    else throw ConfigError("unknown argument '" + a + "' (expected --subjects, --trials, --out, --seed)");
+  }
+  return ball_in_hoop_demo(o, out);
+}
+
 }  // namespace
 
 int demo_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -105,7 +123,8 @@ int demo_command(const std::vector<std::string>& args, std::ostream& out, std::o
     const std::vector<std::string> rest(args.begin() + (args.empty() ? 0 : 1), args.end());
     if (!args.empty() && args[0] == "broom") return broom(rest, out);
     if (!args.empty() && args[0] == "mobile_pouring") return mobile_pouring(rest, out);
-    err << "duet demo: expected broom or mobile_pouring\n";
+    if (!args.empty() && args[0] == "ball_in_hoop") return ball_in_hoop(rest, out);
+    err << "duet demo: expected broom, mobile_pouring or ball_in_hoop\n";
     return 2;
   } catch (const ConfigError& e) {
     err << "duet demo: " << e.what() << '\n';
