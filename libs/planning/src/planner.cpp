@@ -59,12 +59,12 @@ Planner::Planner(PlannerSetup setup) : setup_(std::move(setup)) {
     ps.name = tp.name();
     ps.value = kin::frame_from_config(tp.value(), origin, "poses." + tp.name() + ".value");
     ps.freeze_on = tp.freeze_on();
+    ps.base_p = dq::translation(ps.value).vec3();
     if (tp.has_mirror()) {
       ps.mirror_of = index.at(tp.mirror().of());
       ps.from_axis = detail::axis_of(tp.mirror().from_axis(), 0, "mirror.from_axis");
       ps.to_axis = detail::axis_of(tp.mirror().to_axis(), 2, "mirror.to_axis");
       ps.gain = tp.mirror().gain() != 0 ? tp.mirror().gain() : 2.0;
-      ps.value = dq::from_rotation_translation(ps.value.p, dq::Quaternion{});
     }
     pose_index[tp.name()] = static_cast<int>(poses_.size()) - 1;
   }
@@ -153,6 +153,15 @@ Planner::PrimitivePlan Planner::parse_primitive(const config::Primitive& p, cons
     pp.offset = kin::frame_from_config(p.of().offset(), origin, "of.offset");
     pp.pose = p.of().pose().empty() ? -1 : pose_index.at(p.of().pose());
     pp.conjugate = p.of().conjugate();
+    if (p.of().has_cooperation()) {
+      pp.c1 = true;
+      pp.posture = p.of().cooperation().posture() == "facing" ? hrc::Posture::kFacing : hrc::Posture::kMimicking;
+      const auto& r = p.of().cooperation().r_tv_m();
+      if (r.size() == 4) {
+        const double n = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);  // checked unit at load
+        pp.r_tv_m = dq::Quaternion{r[0] / n, r[1] / n, r[2] / n, r[3] / n};
+      }
+    }
   }
   if (!p.pose().empty()) pp.pose = pose_index.at(p.pose());
   pp.gain = p.gain() > 0 ? p.gain() : 1.0;
@@ -161,7 +170,8 @@ Planner::PrimitivePlan Planner::parse_primitive(const config::Primitive& p, cons
   return pp;
 }
 
-dq::DualQuaternion Planner::reference(const PrimitivePlan& pp, const dq::DualQuaternion& x0, const kin::CdtsState& cdts) {
+dq::DualQuaternion Planner::reference(const PrimitivePlan& pp, const dq::DualQuaternion& x0, const kin::CdtsState& cdts,
+                                      const hrc::CooperationFrames* c1) {
   switch (pp.ref) {
     case PrimitivePlan::Ref::kTarget: return pp.target;
     case PrimitivePlan::Ref::kMotion: return dq::dec_mul(x0, pp.motion);
@@ -174,6 +184,7 @@ dq::DualQuaternion Planner::reference(const PrimitivePlan& pp, const dq::DualQua
       else if (pp.of == kAbsolute) base = cdts.x_a;
       else pose_of(pp.of, base, J);
       const dq::DualQuaternion off = pp.pose >= 0 ? poses_[static_cast<std::size_t>(pp.pose)].value : pp.offset;
+      if (pp.c1 && c1) base = c1->hand_in_torso(base);  // (C.1): the tracker's measure as the virtual hand in F_Tv
       return base * (pp.conjugate ? dq::conj(off) : off);
     }
     case PrimitivePlan::Ref::kFrame: break;  // the caller's: it needs the frame inputs
@@ -460,8 +471,8 @@ void Planner::step(const Inputs& in, Outputs& out) {
     pose_of(ps.mirror_of, x, J);
     const Vector3d p = dq::translation(x).vec3();
     if (!ps.have_p0) ps.have_p0 = true, ps.p0 = p;
-    Vector3d t = Vector3d::Zero();
-    t[ps.to_axis] = ps.gain * (p[ps.from_axis] - ps.p0[ps.from_axis]);
+    Vector3d t = ps.base_p;
+    t[ps.to_axis] += ps.gain * (p[ps.from_axis] - ps.p0[ps.from_axis]);
     ps.value = dq::from_rotation_translation(ps.value.p, dq::Quaternion::pure(t));
   }
   for (const std::string& e : in.events) raise_event(e, cdts, out);
@@ -478,12 +489,28 @@ void Planner::step(const Inputs& in, Outputs& out) {
     phase_start_ = now;
     within_ = false;
     x0_.clear();
+    c1_.clear();
     st_.errors.resize(plan.primitives.size());
     for (std::size_t k = 0; k < plan.primitives.size(); ++k) {
       dq::DualQuaternion x;
       Jacobian8 J;
       variable(plan.primitives[k].variable, x, J);
       x0_.push_back(x);
+      // Algorithm C.1, lines 1–4, the first time a phase uses it: the hand's first measure and the robot hand then.
+      const PrimitivePlan& pp = plan.primitives[k];
+      int link = -1;
+      if (pp.c1 && pp.of >= 0) {
+        for (std::size_t l = 0; l < c1_links_.size(); ++l)
+          if (c1_links_[l].of == pp.of && c1_links_[l].variable == pp.variable) link = static_cast<int>(l);
+        if (link < 0) {
+          dq::DualQuaternion hand0;
+          Jacobian8 Jh;
+          pose_of(pp.of, hand0, Jh);
+          c1_links_.push_back({pp.of, pp.variable, hrc::CooperationFrames(pp.r_tv_m, hand0, x, pp.posture)});
+          link = static_cast<int>(c1_links_.size()) - 1;
+        }
+      }
+      c1_.push_back(link);
       st_.errors[k].name = plan.primitives[k].error_name;
       st_.errors[k].error_norm = 0;
     }
@@ -543,7 +570,9 @@ void Planner::step(const Inputs& in, Outputs& out) {
         case PrimitivePlan::Ref::kMotion:
         case PrimitivePlan::Ref::kHold:
         case PrimitivePlan::Ref::kOf:
-        case PrimitivePlan::Ref::kPose: xd = reference(pp, x0_[k], cdts); break;
+        case PrimitivePlan::Ref::kPose:
+          xd = reference(pp, x0_[k], cdts, c1_[k] >= 0 ? &c1_links_[static_cast<std::size_t>(c1_[k])].frames : nullptr);
+          break;
         case PrimitivePlan::Ref::kFrame: {
           const FrameInput& f = in.frames[static_cast<std::size_t>(pp.frame)];
           dq::DualQuaternion frame, before;

@@ -124,6 +124,18 @@ PlannerSetup load_planner(const std::string& path) {
       DUET_THROW_UNLESS(ConfigError, prim.of().pose().empty() || poses.count(prim.of().pose()), w, ".of.pose: '", prim.of().pose(),
                         "' is not one of the task's poses");
       kin::frame_from_config(prim.of().offset(), w, "of.offset");
+      if (prim.of().has_cooperation()) {
+        const auto& c = prim.of().cooperation();
+        DUET_THROW_UNLESS(ConfigError, c.posture().empty() || c.posture() == "mimicking" || c.posture() == "facing", w,
+                          ".of.cooperation.posture: '", c.posture(), "', expected mimicking or facing");
+        DUET_THROW_UNLESS(ConfigError, c.r_tv_m_size() == 0 || c.r_tv_m_size() == 4, w, ".of.cooperation.r_tv_m: ", c.r_tv_m_size(),
+                          " numbers, expected 4 (a unit quaternion w x y z)");
+        double n = 0;
+        for (double v : c.r_tv_m()) n += v * v;
+        DUET_THROW_UNLESS(ConfigError, c.r_tv_m_size() == 0 || std::abs(n - 1) < 1e-6, w, ".of.cooperation.r_tv_m: norm² ", n,
+                          ", expected a unit quaternion");
+        DUET_THROW_UNLESS(ConfigError, !measured, w, ".of.cooperation: not in a condition (it needs the phase's start)");
+      }
     }
     DUET_THROW_UNLESS(ConfigError, prim.pose().empty() || poses.count(prim.pose()), w, ".pose: '", prim.pose(),
                       "' is not one of the task's poses");

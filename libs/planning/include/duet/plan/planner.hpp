@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "duet/ctrl/task_solver.hpp"
+#include "duet/hrc/cooperation_frames.hpp"
 #include "duet/kin/cdts.hpp"
 #include "duet/kin/coupled_chain.hpp"
 #include "duet/plan/io.hpp"
@@ -73,6 +74,9 @@ class Planner {
     int of{-1};            ///< kOf: the variable whose measured pose is the base (slot, kRelative or kAbsolute)
     int pose{-1};          ///< kOf with a task pose as offset, or kPose: index in poses_
     bool conjugate{false}; ///< kOf: the offset's conjugate
+    bool c1{false};        ///< kOf through algorithm C.1 (the `of` variable measured in the tracker's frame)
+    hrc::Posture posture{hrc::Posture::kMimicking};
+    dq::Quaternion r_tv_m{1, 0, 0, 0};
     Part part{Part::kHand};
     int frame{-1};  ///< index in frame_sources() for a `from` reference
     double gain{1.0};
@@ -112,7 +116,7 @@ class Planner {
     int from_axis{0}, to_axis{2};
     double gain{2};
     bool have_p0{false}, frozen{false};
-    Vector3d p0{Vector3d::Zero()};
+    Vector3d p0{Vector3d::Zero()}, base_p{Vector3d::Zero()};
   };
 
   struct Slot {
@@ -134,7 +138,8 @@ class Planner {
   void log(Outputs& out, LogLevel level, const std::string& text) const;
   void pose_of(int slot, dq::DualQuaternion& x, Jacobian8& J);
   /// This cycle's reference of a primitive (not `from`, which needs the frame inputs).
-  dq::DualQuaternion reference(const PrimitivePlan& pp, const dq::DualQuaternion& x0, const kin::CdtsState& cdts);
+  dq::DualQuaternion reference(const PrimitivePlan& pp, const dq::DualQuaternion& x0, const kin::CdtsState& cdts,
+                               const hrc::CooperationFrames* c1 = nullptr);
   PrimitivePlan parse_primitive(const config::Primitive& p, const std::map<std::string, int>& index,
                                 const std::map<std::string, int>& frame_index, const std::map<std::string, int>& pose_index,
                                 PhasePlan& plan) const;
@@ -154,6 +159,14 @@ class Planner {
   std::vector<kin::SubsystemBlock> blocks_;
   std::vector<ctrl::Task> levels_, prims_;
   std::vector<dq::DualQuaternion> x0_;  ///< per primitive, captured at phase start
+  // Algorithm C.1 is set up once per (tracked variable, robot variable): at the first cycle of the first phase that
+  // uses it; later phases go on from the same start (the operator's motion is measured since the task began).
+  struct C1Link {
+    int of{-1}, variable{-1};
+    hrc::CooperationFrames frames;
+  };
+  std::vector<C1Link> c1_links_;
+  std::vector<int> c1_;  ///< per primitive of the phase: index in c1_links_, or -1
   int total_{0};
   std::size_t phase_{0};
   bool phase_started_{false}, within_{false}, stale_{false}, have_running_status_{false};
