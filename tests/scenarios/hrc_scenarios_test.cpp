@@ -6,12 +6,15 @@
 // trial with table 7; the person's component on the other vendor than the planner, and each vendor alone. A
 // tracker dropout of 1 s: the robot's commands are zero and the elbow unstimulated (it only relaxes) until poses
 // return, then the task resumes and completes. Each DDS run agrees with `duet sim` of the same deployment.
-// Domains 30-36.
+// Teleoperation (x_task = 1 through algorithm C.1, the operator seen by a tracker in its own frame): the robot hand
+// moves by the operator's hand motion expressed in the robot's axes. Mirrored handling (5.7): the robot mirrors the
+// approach, x_task is frozen at the grasp, the pair moves together. Domains 30-39.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <sstream>
 
@@ -218,5 +221,92 @@ TEST(BallInHoopDropout, NoPoseForOneSecondStopsTheRobotAndTheStimulationThenTheT
   EXPECT_LT(after, before) << "the elbow flexed while the FES should have been off";
   EXPECT_GE(t.t_open, 0) << "the task did not get as far as opening the hand";
 }
+
+// The robot hand's translation: the first and the last state heard.
+struct Tip {
+  std::mutex m;
+  bool have{false};
+  Eigen::Vector3d first, last;
+};
+
+class Teleoperation : public ::testing::TestWithParam<std::pair<const char*, int>> {};
+
+TEST_P(Teleoperation, TheRobotHandMovesAsTheOperatorsHandInTheRobotsAxes_AlgorithmC1) {
+  const auto [backend, domain] = GetParam();
+  duet::mw::ParticipantOptions o;
+  o.backend = duet::mw::parse_backend(backend);
+  o.domain = domain;
+  auto p = duet::mw::Participant::create(o);
+  Tip tip;
+  duet::mw::Subscriber<duet::mw::KinematicState> arm(*p, "duet/hoap3/arm_right/state",
+                                                     duet::mw::Qos{duet::mw::Reliability::kBestEffort, duet::mw::Durability::kVolatile, 1, 0, 0});
+  arm.on_sample([&tip](const duet::mw::KinematicState& s) {
+    std::lock_guard<std::mutex> l(tip.m);
+    const Eigen::Vector3d t = duet::dq::translation(s.pose.to_dq()).vec3();
+    if (!tip.have) tip.first = t, tip.have = true;
+    tip.last = t;
+  });
+  const std::string dep = source_path("deployments/hrc_teleoperation.yaml");
+  const auto r = launch(dep, domain, backend);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("phase 'robot follows 3' done"), std::string::npos) << r.out;
+  std::lock_guard<std::mutex> l(tip.m);
+  ASSERT_TRUE(tip.have);
+  // The operator's hand ends 2 cm back, 2 cm right and 3 cm up of where it started, in the robot's axes (the
+  // tracker sees it in its own, turned and tilted frame): so does the robot hand.
+  const Eigen::Vector3d moved = tip.last - tip.first, expected(-0.02, -0.02, 0.03);
+  std::printf("[ measured ] %s: robot hand moved (%.4f, %.4f, %.4f) m, the operator's (%.4f, %.4f, %.4f) m\n", backend, moved.x(),
+              moved.y(), moved.z(), expected.x(), expected.y(), expected.z());
+  EXPECT_LT((moved - expected).norm(), 3e-3);
+  duet::testing::expect_lockstep_agrees(dep, r.out, std::string("hrc_teleoperation_") + backend);
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, Teleoperation, ::testing::Values(std::make_pair("cyclonedds", 36), std::make_pair("fastdds", 37)),
+                         [](const auto& i) { return std::string(i.param.first); });
+
+class MirroredHandling : public ::testing::TestWithParam<std::pair<const char*, int>> {};
+
+TEST_P(MirroredHandling, TheRobotMirrorsTheApproachThenKeepsTheGraspWhileThePersonCarries_5_7) {
+  const auto [backend, domain] = GetParam();
+  duet::mw::ParticipantOptions o;
+  o.backend = duet::mw::parse_backend(backend);
+  o.domain = domain;
+  auto p = duet::mw::Participant::create(o);
+  std::mutex m;
+  std::map<std::string, Eigen::Vector3d> at_phase_end;  // the relative translation of the last status of each phase
+  Eigen::Vector3d last_rel = Eigen::Vector3d::Zero();
+  std::string phase;
+  duet::mw::Qos q = duet::mw::command_qos();
+  q.depth = 1000;
+  duet::mw::Subscriber<duet::mw::TaskStatus> status(*p, "duet/hoap3/planner/status", q);
+  status.on_sample([&](const duet::mw::TaskStatus& s) {
+    std::lock_guard<std::mutex> l(m);
+    if (s.state != "running" && s.state != "done") return;
+    if (!phase.empty() && s.phase != phase) at_phase_end[phase] = last_rel;
+    phase = s.phase;
+    last_rel = duet::dq::translation(s.x_r.to_dq()).vec3();
+  });
+  const std::string dep = source_path("deployments/hrc_mirrored_handling.yaml");
+  const auto r = launch(dep, domain, backend);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("event 'grasp': task poses frozen at the measured relative pose"), std::string::npos) << r.out;
+  std::lock_guard<std::mutex> l(m);
+  at_phase_end[phase] = last_rel;
+  ASSERT_TRUE(at_phase_end.count("meet at the object")) << r.out;
+  ASSERT_TRUE(at_phase_end.count("hold together")) << r.out;
+  // (5.7): the hand came 4 cm closer along x, so the hands are 0.15 − 2·0.04 = 0.07 m apart along the robot hand's z.
+  const Eigen::Vector3d met = at_phase_end["meet at the object"];
+  std::printf("[ measured ] %s: relative position at the grasp (%.4f, %.4f, %.4f) m, at the end (%.4f, %.4f, %.4f) m\n", backend,
+              met.x(), met.y(), met.z(), at_phase_end["hold together"].x(), at_phase_end["hold together"].y(),
+              at_phase_end["hold together"].z());
+  EXPECT_NEAR(met.z(), 0.07, 4e-3);
+  EXPECT_LT(met.head<2>().norm(), 4e-3);
+  // Frozen: after carrying the object 2 cm aside and 2 cm up, the pair is as it was at the grasp.
+  EXPECT_LT((at_phase_end["hold together"] - met).norm(), 5e-3);
+  duet::testing::expect_lockstep_agrees(dep, r.out, std::string("hrc_mirrored_handling_") + backend);
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, MirroredHandling, ::testing::Values(std::make_pair("cyclonedds", 38), std::make_pair("fastdds", 39)),
+                         [](const auto& i) { return std::string(i.param.first); });
 
 }  // namespace
