@@ -2,6 +2,7 @@
 #include "duet/launch/security.hpp"
 
 #include <ctime>
+#include <filesystem>
 #include <set>
 
 #include "duet/cfg/yaml_proto.hpp"
@@ -22,12 +23,24 @@ std::vector<security::Grant> grants_of(const ResolvedDeployment& d) {
       config::PlannerConfig p;
       cfg::load_yaml_file(c.config_path, p);
       for (const auto& s : p.subsystems()) g.publish.push_back("duet/" + c.robot_name + "/" + s.instance() + "/command");
+      // The FES its task's actions command (chapter 5: the hand opened at the end of the reaching).
+      if (!p.task().empty()) {
+        const std::filesystem::path task = std::filesystem::path(p.task()).is_absolute()
+                                               ? std::filesystem::path(p.task())
+                                               : std::filesystem::path(c.config_path).parent_path() / p.task();
+        config::Task t;
+        cfg::load_yaml_file(task.string(), t);
+        std::set<std::string> fes;
+        for (const auto& ph : t.phases())
+          for (const auto& a : ph.on_done())
+            if (!a.fes().empty() && fes.insert(a.fes()).second) g.publish.push_back("duet/" + c.robot_name + "/" + a.fes() + "/fes");
+      }
       g.publish.push_back(own + "status");
       g.publish.push_back(own + "health");
       // It reads the states, health and frames of its robot, and its command topics (the sole-commander check).
       g.subscribe.push_back("duet/" + c.robot_name + "/*");
     } else {
-      g.publish = {own + "state", own + "health", own + "odometry", own + "*/wrench"};
+      g.publish = {own + "state", own + "hand_state", own + "health", own + "odometry", own + "*/wrench"};
       // Its own state too: a second writer of it (a duplicated component) is detected by reading it.
       g.subscribe = {own + "command", own + "fes", own + "state"};
     }
@@ -37,7 +50,7 @@ std::vector<security::Grant> grants_of(const ResolvedDeployment& d) {
   grants.push_back({"recorder", "", {}, {"duet/*"}});
   grants.push_back({"view", "", {}, {"duet/*"}});
   // A recording played back onto a secure domain shows what happened; it never moves a robot.
-  grants.push_back({"replay", "", {"duet/*/state", "duet/*/health", "duet/*/status", "duet/*/odometry", "duet/*/wrench"}, {}});
+  grants.push_back({"replay", "", {"duet/*/state", "duet/*/hand_state", "duet/*/health", "duet/*/status", "duet/*/odometry", "duet/*/wrench"}, {}});
   return grants;
 }
 
