@@ -35,5 +35,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   one<duet::mw::TaskStatus>(data, size);
   one<duet::mw::ComponentHealth>(data, size);
   one<duet::mw::Wrench>(data, size);
+  one<duet::mw::TaskEvent>(data, size);
   return 0;
 }

@@ -73,6 +73,7 @@ struct Wiring {
   FesPublishers fes;
   std::unique_ptr<mw::Publisher<mw::TaskStatus>> status;
   std::unique_ptr<rt::HealthReporter> health;
+  std::unique_ptr<mw::Subscriber<mw::TaskEvent>> events;  // duet task event NAME
 };
 
 std::unique_ptr<Wiring> wire(const plan::Planner& planner, std::int64_t period_ns, bool on_states, rt::Wakeup& wakeup) {
@@ -106,6 +107,8 @@ std::unique_ptr<Wiring> wire(const plan::Planner& planner, std::int64_t period_n
   // FES of the people an action commands (hand open at the end of algorithm 5.1's reaching).
   for (const std::string& f : planner.fes_targets())
     w->fes.push_back(std::make_unique<mw::Publisher<mw::FesCommand>>(participant, "duet/" + pc.robot_name() + "/" + f + "/fes", mw::command_qos()));
+  mw::Qos eq = mw::command_reader_qos();
+  w->events = std::make_unique<mw::Subscriber<mw::TaskEvent>>(participant, "duet/" + pc.robot_name() + "/" + pc.instance() + "/event", eq);
   w->status = std::make_unique<mw::Publisher<mw::TaskStatus>>(participant, "duet/" + pc.robot_name() + "/" + pc.instance() + "/status",
                                                              mw::command_qos());
   w->health = std::make_unique<rt::HealthReporter>(participant, "duet/" + pc.robot_name() + "/" + pc.instance() + "/health",
@@ -137,6 +140,7 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
   mw::KinematicState state_in;
   mw::HumanState frame_in;
   mw::ComponentHealth health_in;
+  mw::TaskEvent event_in;
   const auto take_all = [&](std::int64_t now) {
     for (std::size_t i = 0; i < w->links.size(); ++i)
       while (w->links[i].state->take(state_in)) {
@@ -147,6 +151,11 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
       while (w->frames[f]->take(frame_in)) in.offer_frame(f, frame_in, now);
     for (std::size_t i = 0; i < w->links.size(); ++i)
       while (w->links[i].health->take(health_in)) in.offer_health(i, health_in);
+    while (w->events->take(event_in)) {
+      const mw::SampleProblem bad = mw::check_sample(event_in);
+      if (bad) rt::log_warn(me, std::string("task event refused: ") + bad.text());
+      else in.events.push_back(event_in.name);
+    }
   };
   rt::log_info(me, "waiting for " + std::to_string(w->links.size()) + " subsystem(s); task '" + setup.task.name() + "' with " +
                        std::to_string(setup.task.phases_size()) + " phase(s); cycle on " + pc.trigger());

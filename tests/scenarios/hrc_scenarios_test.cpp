@@ -8,9 +8,10 @@
 // return, then the task resumes and completes. Each DDS run agrees with `duet sim` of the same deployment.
 // Teleoperation (x_task = 1 through algorithm C.1, the operator seen by a tracker in its own frame): the robot hand
 // moves by the operator's hand motion expressed in the robot's axes. Mirrored handling (5.7): the robot mirrors the
-// approach, x_task is frozen at the grasp, the pair moves together. Domains 30-39.
+// approach, x_task is frozen at the grasp, the pair moves together. Domains 30-40.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -308,5 +309,57 @@ TEST_P(MirroredHandling, TheRobotMirrorsTheApproachThenKeepsTheGraspWhileThePers
 
 INSTANTIATE_TEST_SUITE_P(Vendors, MirroredHandling, ::testing::Values(std::make_pair("cyclonedds", 38), std::make_pair("fastdds", 39)),
                          [](const auto& i) { return std::string(i.param.first); });
+
+// The grasp from the command line of the running task: the task's "meet at the object" waits for the event
+// `grasp`; the test sends `duet task event grasp` once the robot has met the hand (its status says so).
+TEST(MirroredHandlingOperator, TheGraspComesFromDuetTaskEventAndFreezesXTask) {
+  const int domain = 40;
+  const fs::path dir = fs::temp_directory_path() / ("duet_hrc_event_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  std::string task = slurp(source_path("config/tasks/hrc_mirrored_handling.yaml"));
+  const std::string meet = "    tolerance: 4.0e-3\n    dwell_s: 0.3\n    on_done: [{event: grasp}]\n";
+  ASSERT_NE(task.find(meet), std::string::npos);
+  task.replace(task.find(meet), meet.size(), "    until: {event: grasp}\n");
+  std::ofstream(dir / "task.yaml") << task;
+  std::string planner = slurp(source_path("config/planner/hrc_mirrored_handling.yaml"));
+  planner.replace(planner.find("task: ../tasks/hrc_mirrored_handling.yaml"), 41, "task: " + (dir / "task.yaml").string());
+  std::ofstream(dir / "planner.yaml") << planner;
+  std::string dep = slurp(source_path("deployments/hrc_mirrored_handling.yaml"));
+  dep.replace(dep.find("../config/planner/hrc_mirrored_handling.yaml"), 44, (dir / "planner.yaml").string());
+  std::size_t at;
+  while ((at = dep.find("../config/")) != std::string::npos) dep.replace(at, 10, source_path("config/"));
+  std::ofstream(dir / "deployment.yaml") << dep;
+  duet::mw::ParticipantOptions o;
+  o.domain = domain;
+  auto p = duet::mw::Participant::create(o);
+  duet::mw::Subscriber<duet::mw::TaskStatus> status(*p, "duet/hoap3/planner/status", duet::mw::command_qos());
+  duet::testing::ChildProcess l({binary_path("tools/duet/duet"), "launch", (dir / "deployment.yaml").string(), "--all-hosts",
+                                 "--until-task-done", "--domain", std::to_string(domain), "--backend", "cyclonedds"});
+  // Await the robot at the object: the phase waiting for the event, its relative-position error below 4 mm.
+  bool met = false;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  duet::mw::TaskStatus s;
+  while (!met && std::chrono::steady_clock::now() < until)
+    if (status.wait_for_data(100000000))
+      while (status.take(s))
+        met = met || (s.phase == "meet at the object" && !s.errors.empty() && s.errors[0].error_norm < 4e-3);
+  ASSERT_TRUE(met) << l.output();
+  const auto e = duet::testing::run_process({binary_path("tools/duet/duet"), "task", "event", "grasp", "--robot", "hoap3", "--domain",
+                                            std::to_string(domain), "--backend", "cyclonedds"}, "", 30);
+  EXPECT_EQ(e.exit_code, 0) << e.out << e.err;
+  EXPECT_NE(e.out.find("event 'grasp' sent on duet/hoap3/planner/event (1 reader(s))"), std::string::npos) << e.out;
+  ASSERT_EQ(l.wait(120), 0) << l.output();
+  EXPECT_NE(l.output().find("event 'grasp': task poses frozen at the measured relative pose"), std::string::npos) << l.output();
+  EXPECT_NE(l.output().find("phase 'hold together' done"), std::string::npos) << l.output();
+  // Bad input: a name that is not one, no planner to hear it.
+  const auto bad = duet::testing::run_process({binary_path("tools/duet/duet"), "task", "event", "gr asp", "--robot", "hoap3"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("expected 1..64 of [A-Za-z0-9_]"), std::string::npos) << bad.err;
+  const auto none = duet::testing::run_process({binary_path("tools/duet/duet"), "task", "event", "grasp", "--robot", "hoap3", "--domain",
+                                               std::to_string(domain), "--backend", "cyclonedds", "--timeout", "1"});
+  EXPECT_EQ(none.exit_code, 1);
+  EXPECT_NE(none.err.find("no planner reads duet/hoap3/planner/event within 1 s"), std::string::npos) << none.err;
+  fs::remove_all(dir);
+}
 
 }  // namespace

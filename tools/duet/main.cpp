@@ -20,6 +20,7 @@ constexpr const char* kUsage =
     "  kinematics --robot FILE [--robot FILE]     JSON lines {\"q\":[..]} -> fkm and Jacobians\n"
     "  kinematics --base holonomic|differential [--wheel-radius R --track-width L]\n"
     "  demo broom [--out DIR] [--gain G] [--steps N]   example 3.4, augmented vs prioritized, with plots\n"
+    "  task event NAME --robot R [--planner P]   a named event for the running task (x_task frozen at a grasp)\n"
     "  demo ball_in_hoop [--subjects N] [--trials M] [--out DIR] [--seed S]   section 5.5.4: simulated subjects, table 7, figs. 52-55\n"
     "  demo mobile_pouring [--out DIR] [--domain D] [--backend B]   sections 4.3-4.4 over DDS, figs. 40-41\n"
     "  record -o FILE.mcap (-a | TOPIC... | --regex RE) [--compression zstd|lz4|none] [--split-size MB]\n"
@@ -104,6 +105,7 @@ int dispatch(const std::string& verb, const std::vector<std::string>& args) {
   if (verb == "deploy") return duet::cli::deploy_command(args, std::cout, std::cerr);
   if (verb == "keys") return duet::cli::keys_command(args, std::cout, std::cerr);
   if (verb == "calibrate") return duet::cli::calibrate_command(args, std::cout, std::cerr);
+  if (verb == "task") return duet::cli::task_command(args, std::cout, std::cerr);
   std::cerr << "duet: unknown verb '" << verb << "'\n" << kUsage;
   return 2;
 }

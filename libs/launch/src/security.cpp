@@ -49,6 +49,8 @@ std::vector<security::Grant> grants_of(const ResolvedDeployment& d) {
   grants.push_back({"launch", "", {}, {"duet/*"}});
   grants.push_back({"recorder", "", {}, {"duet/*"}});
   grants.push_back({"view", "", {}, {"duet/*"}});
+  // `duet task event NAME --identity …/operator`: raises task events, reads the planners' status; commands nothing.
+  grants.push_back({"operator", "", {"duet/*/*/event"}, {"duet/*/*/status"}});
   // A recording played back onto a secure domain shows what happened; it never moves a robot.
   grants.push_back({"replay", "", {"duet/*/state", "duet/*/hand_state", "duet/*/health", "duet/*/status", "duet/*/odometry", "duet/*/wrench"}, {}});
   return grants;

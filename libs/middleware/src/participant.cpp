@@ -40,13 +40,14 @@ const char* type_name(TypeId id) {
     case TypeId::kTaskStatus: return TypeTraits<TaskStatus>::name;
     case TypeId::kComponentHealth: return TypeTraits<ComponentHealth>::name;
     case TypeId::kWrench: return TypeTraits<Wrench>::name;
+    case TypeId::kTaskEvent: return TypeTraits<TaskEvent>::name;
   }
   return "?";
 }
 
 bool type_from_name(const std::string& name, TypeId& id) {
   for (TypeId t : {TypeId::kKinematicState, TypeId::kJointVelocityCommand, TypeId::kBaseOdometry, TypeId::kHumanState,
-                   TypeId::kFesCommand, TypeId::kTaskStatus, TypeId::kComponentHealth, TypeId::kWrench}) {
+                   TypeId::kFesCommand, TypeId::kTaskStatus, TypeId::kComponentHealth, TypeId::kWrench, TypeId::kTaskEvent}) {
     if (name == type_name(t)) {
       id = t;
       return true;

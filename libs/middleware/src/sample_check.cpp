@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "duet/mw/sample_check.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -215,6 +216,14 @@ SampleProblem check_sample(const ComponentHealth& h) {
       finite_scalar(p, "period_p50_us", h.period_p50_us, true) || finite_scalar(p, "period_p99_us", h.period_p99_us, true) ||
       finite_scalar(p, "period_max_us", h.period_max_us, true))
     return p;
+  return p;
+}
+
+SampleProblem check_sample(const TaskEvent& e) {
+  SampleProblem p;
+  bool ok = !e.name.empty() && e.name.size() <= 64;
+  for (const char c : e.name) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+  if (!ok) p.set("name: '%.64s' (%zu bytes), expected 1..64 of [A-Za-z0-9_]", e.name.c_str(), e.name.size());
   return p;
 }
 

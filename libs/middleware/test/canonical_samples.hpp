@@ -120,4 +120,11 @@ inline Wrench wrench(std::uint64_t seq) {
   return w;
 }
 
+inline TaskEvent task_event(std::uint64_t seq) {
+  TaskEvent e;
+  e.header = header(seq);
+  e.name = seq % 2 ? "grasp" : "release_" + std::to_string(seq);
+  return e;
+}
+
 }  // namespace duet::mw::test

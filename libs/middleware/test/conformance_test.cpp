@@ -64,7 +64,7 @@ TEST_P(Conformance, EveryTypeRoundTripsBitExactlyReliable) {
 
 INSTANTIATE_TEST_SUITE_P(Types, Conformance,
                          ::testing::Values("KinematicState", "JointVelocityCommand", "BaseOdometry", "HumanState",
-                                           "FesCommand", "TaskStatus", "ComponentHealth", "Wrench"));
+                                           "FesCommand", "TaskStatus", "ComponentHealth", "Wrench", "TaskEvent"));
 
 TEST(ConformanceQos, BestEffortDeliversBitExactSamples) {
   // Best effort may drop on a busy machine; loopback delivers, and what arrives must be exact.

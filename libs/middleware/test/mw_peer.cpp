@@ -171,6 +171,7 @@ int main(int argc, char** argv) {
     if (a.type == "TaskStatus") return run<TaskStatus>(a, *p, &t::task_status);
     if (a.type == "ComponentHealth") return run<ComponentHealth>(a, *p, &t::component_health);
     if (a.type == "Wrench") return run<Wrench>(a, *p, &t::wrench);
+    if (a.type == "TaskEvent") return run<TaskEvent>(a, *p, &t::task_event);
     std::fprintf(stderr, "unknown type %s\n", a.type.c_str());
     return 2;
   } catch (const std::exception& e) {

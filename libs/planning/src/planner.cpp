@@ -81,7 +81,8 @@ Planner::Planner(PlannerSetup setup) : setup_(std::move(setup)) {
   const auto condition = [&](const config::Condition& c, PhasePlan& plan) {
     ConditionPlan cp;
     cp.present = true;
-    cp.measure = parse_primitive(c.measure(), index, frame_index, pose_index, plan);
+    cp.event = c.event();
+    if (c.has_measure()) cp.measure = parse_primitive(c.measure(), index, frame_index, pose_index, plan);
     cp.below = c.below();
     return cp;
   };
@@ -207,6 +208,7 @@ bool Planner::task_pose_frozen(const std::string& name) const {
 // A task event: every pose frozen on it takes the measured relative pose x_r now (the grasp keeps the pair's
 // configuration as it is); a second time changes nothing.
 void Planner::raise_event(const std::string& name, const kin::CdtsState& cdts, Outputs& out) {
+  if (std::find(raised_.begin(), raised_.end(), name) == raised_.end()) raised_.push_back(name);
   bool any = false;
   for (PoseState& p : poses_) {
     if (p.freeze_on != name || p.frozen) continue;
@@ -477,6 +479,7 @@ void Planner::step(const Inputs& in, Outputs& out) {
   }
   for (const std::string& e : in.events) raise_event(e, cdts, out);
   const auto condition_holds = [&](const ConditionPlan& c, double& e) {
+    if (!c.event.empty()) return std::find(raised_.begin(), raised_.end(), c.event) != raised_.end();
     dq::DualQuaternion x;
     Jacobian8 J;
     variable(c.measure.variable, x, J);

@@ -143,7 +143,12 @@ PlannerSetup load_planner(const std::string& path) {
                       ".feedforward: true needs a moving reference (`from`)");
   };
   const auto check_condition = [&](const config::Condition& c, const std::string& w) {
-    DUET_THROW_UNLESS(ConfigError, c.has_measure(), w, ".measure: missing (the primitive whose error is compared)");
+    DUET_THROW_UNLESS(ConfigError, c.has_measure() != !c.event().empty(), w,
+                      ": give measure (a primitive whose error is compared with `below`) or event, one of them");
+    if (!c.event().empty()) {
+      cfg::check_name(c.event(), task_path, w + ".event");
+      return;
+    }
     check_primitive(c.measure(), w + ".measure", true);
     DUET_THROW_UNLESS(ConfigError, c.below() > 0 && std::isfinite(c.below()), w, ".below: ", c.below(), ", expected a positive error norm");
   };

@@ -94,6 +94,7 @@ DUET_CONVERT(FesCommand)
 DUET_CONVERT(TaskStatus)
 DUET_CONVERT(ComponentHealth)
 DUET_CONVERT(Wrench)
+DUET_CONVERT(TaskEvent)
 
 // ---- per-type glue ----
 struct TypeOps {
@@ -120,6 +121,7 @@ TypeOps type_ops(TypeId id) {
     case TypeId::kTaskStatus: return ops<TaskStatus, duet_msg_TaskStatus>(&duet_msg_TaskStatus_desc);
     case TypeId::kComponentHealth: return ops<ComponentHealth, duet_msg_ComponentHealth>(&duet_msg_ComponentHealth_desc);
     case TypeId::kWrench: return ops<Wrench, duet_msg_Wrench>(&duet_msg_Wrench_desc);
+    case TypeId::kTaskEvent: return ops<TaskEvent, duet_msg_TaskEvent>(&duet_msg_TaskEvent_desc);
   }
   throw MiddlewareError("cyclonedds: unknown type id");
 }

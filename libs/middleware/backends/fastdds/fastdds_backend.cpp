@@ -78,6 +78,7 @@ DUET_CONVERT(FesCommand)
 DUET_CONVERT(TaskStatus)
 DUET_CONVERT(ComponentHealth)
 DUET_CONVERT(Wrench)
+DUET_CONVERT(TaskEvent)
 
 // A generated sample plus its converters, behind one small interface.
 struct SampleSlot {
@@ -105,6 +106,7 @@ std::unique_ptr<SampleSlot> make_slot(TypeId id) {
     case TypeId::kTaskStatus: return std::make_unique<Slot<TaskStatus, duet::msg::TaskStatus>>();
     case TypeId::kComponentHealth: return std::make_unique<Slot<ComponentHealth, duet::msg::ComponentHealth>>();
     case TypeId::kWrench: return std::make_unique<Slot<Wrench, duet::msg::Wrench>>();
+    case TypeId::kTaskEvent: return std::make_unique<Slot<TaskEvent, duet::msg::TaskEvent>>();
   }
   throw MiddlewareError("fastdds: unknown type id");
 }
@@ -165,6 +167,7 @@ fdds::TypeSupport make_type(TypeId id) {
     case TypeId::kTaskStatus: return fdds::TypeSupport(new duet::msg::TaskStatusPubSubType());
     case TypeId::kComponentHealth: return fdds::TypeSupport(new duet::msg::ComponentHealthPubSubType());
     case TypeId::kWrench: return fdds::TypeSupport(new duet::msg::WrenchPubSubType());
+    case TypeId::kTaskEvent: return fdds::TypeSupport(new duet::msg::TaskEventPubSubType());
   }
   throw MiddlewareError("fastdds: unknown type id");
 }

@@ -25,6 +25,8 @@ int keys_command(const std::vector<std::string>& args, std::ostream& out, std::o
 
 /// `duet calibrate ball_in_hoop MEASURES.yaml [-o FILE]`: the thesis's algorithm C.2 (appendix C.3).
 int calibrate_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+/// `duet task event NAME --robot R [--planner P]`: a named event for a running task.
+int task_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 int deploy_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 

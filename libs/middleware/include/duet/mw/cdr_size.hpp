@@ -51,6 +51,7 @@ decltype(auto) with_type(TypeId id, F&& f) {
     case TypeId::kTaskStatus: return f.template operator()<TaskStatus>();
     case TypeId::kComponentHealth: return f.template operator()<ComponentHealth>();
     case TypeId::kWrench: return f.template operator()<Wrench>();
+    case TypeId::kTaskEvent: return f.template operator()<TaskEvent>();
   }
   return f.template operator()<KinematicState>();
 }

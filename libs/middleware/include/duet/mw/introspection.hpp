@@ -30,6 +30,7 @@ DUET_DEFINE_VISIT(FesCommand)
 DUET_DEFINE_VISIT(TaskStatus)
 DUET_DEFINE_VISIT(ComponentHealth)
 DUET_DEFINE_VISIT(Wrench)
+DUET_DEFINE_VISIT(TaskEvent)
 #undef DUET_DEFINE_VISIT
 
 template <typename T>

@@ -106,6 +106,13 @@ struct Wrench {
   bool operator==(const Wrench&) const = default;
 };
 
+/// A named event for a running task (`duet task event NAME`, on duet/<robot>/<planner>/event).
+struct TaskEvent {
+  Header header;
+  std::string name;
+  bool operator==(const TaskEvent&) const = default;
+};
+
 /// Identifies a wire type across the backends.
 enum class TypeId {
   kKinematicState,
@@ -115,7 +122,8 @@ enum class TypeId {
   kFesCommand,
   kTaskStatus,
   kComponentHealth,
-  kWrench
+  kWrench,
+  kTaskEvent
 };
 
 template <typename T>
@@ -134,6 +142,7 @@ DUET_MW_TYPE(FesCommand)
 DUET_MW_TYPE(TaskStatus)
 DUET_MW_TYPE(ComponentHealth)
 DUET_MW_TYPE(Wrench)
+DUET_MW_TYPE(TaskEvent)
 #undef DUET_MW_TYPE
 
 /// "duet::msg::KinematicState" etc.
@@ -155,6 +164,7 @@ bool type_from_name(const std::string& name, TypeId& id);
 #define DUET_FIELDS_ComponentHealth(X)                                                                            \
   X(header) X(instance) X(kind) X(state) X(rate_hz) X(measured_rate_hz) X(period_p50_us) X(period_p99_us)        \
       X(period_max_us) X(overruns) X(cycles) X(commands_accepted) X(commands_rejected) X(device_rejected) X(last_error)
+#define DUET_FIELDS_TaskEvent(X) X(header) X(name)
 #define DUET_FIELDS_Wrench(X) X(header) X(object) X(object_pose) X(grasps) X(grasp_wrenches) X(internal) X(net)
 #define DUET_FIELDS_TaskStatus(X) \
   X(header) X(task) X(phase) X(phase_index) X(state) X(reason) X(errors) X(x_a) X(x_r) X(compute_time_us)

@@ -58,6 +58,8 @@ SampleProblem check_sample(const ComponentHealth& h);
 /// object_pose unit; grasp_wrenches 6 per grasp (at most kMaxWrenchGrasps grasps); internal 6 or empty, net 6; every
 /// number finite.
 SampleProblem check_sample(const Wrench& w);
+/// name: a name (1..64 of [A-Za-z0-9_]), as task files write events.
+SampleProblem check_sample(const TaskEvent& e);
 inline constexpr std::size_t kMaxWrenchGrasps = 8;
 
 }  // namespace duet::mw

@@ -88,6 +88,7 @@ class Planner {
     bool present{false};
     PrimitivePlan measure;
     double below{0};
+    std::string event;  ///< holds once this event was raised
   };
   struct ActionPlan {
     int fes{-1};  ///< index in fes_targets()
@@ -149,6 +150,7 @@ class Planner {
   PlannerSetup setup_;
   std::vector<std::string> subsystem_names_, frame_names_, fes_names_;
   std::vector<PoseState> poses_;
+  std::vector<std::string> raised_;    ///< task events raised so far
   std::vector<bool> fes_active_;       ///< per FES target: an action turned it on
   std::vector<bool> fes_hand_open_;
   std::vector<std::uint64_t> fes_seq_;
