@@ -51,6 +51,7 @@ int run_human(const std::string& path) {
     while (fes.take(incoming, &info)) {
       const std::string warning = core.offer_fes(incoming, now, info.writer_id);
       if (!warning.empty()) rt::log_warn(c.instance(), warning);
+      if (core.hand_changed()) rt::log_info(c.instance(), core.hand_open() ? "FES: hand open" : "FES: hand closed");
     }
     while (rates.take(rate_in, &info)) core.offer_rates(rate_in, now, info.writer_id);
     if (core.step(t, now)) {

@@ -3,8 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include "duet/cfg/yaml_proto.hpp"
+#include "duet/config/calibration.pb.h"
+#include "duet/kin/robot_description.hpp"
 #include "duet/error.hpp"
 #include "duet/rt/command_gate.hpp"
 #include "duet/rt/rate.hpp"
@@ -28,6 +31,26 @@ HumanCore::HumanCore(const config::HumanComponentConfig& c, const std::string& o
     : cfg_(c), driver_(make_human_driver(c, origin, dir)), rng_(c.tracker().seed()) {
   DUET_THROW_UNLESS(ConfigError, c.tracker().noise_std() >= 0 && c.tracker().noise_std() <= 0.1, origin, ": tracker.noise_std: ",
                     c.tracker().noise_std(), ", expected 0..0.1 m");
+  DUET_THROW_UNLESS(ConfigError, c.tracker().calibration().empty() || c.tracker().x_t_m_size() == 0, origin,
+                    ": tracker: give calibration or x_t_m, not both");
+  if (!c.tracker().calibration().empty() || c.tracker().x_t_m_size() > 0) {
+    DUET_THROW_UNLESS(ConfigError, c.driver() != "fes_arm" && c.driver() != "natnet", origin, ": tracker.",
+                      c.tracker().calibration().empty() ? "x_t_m" : "calibration", ": not for driver '", c.driver(),
+                      "' (fes_arm models the arm in the robot's frame; natnet has natnet.tracker_pose)");
+    dq::DualQuaternion x_t_m;
+    if (!c.tracker().calibration().empty()) {
+      const std::string f = std::filesystem::path(c.tracker().calibration()).is_absolute()
+                                ? c.tracker().calibration()
+                                : (std::filesystem::path(dir) / c.tracker().calibration()).string();
+      config::BallInHoopCalibrationFile cal;
+      cfg::load_yaml_file(f, cal);
+      x_t_m = kin::frame_from_config(cal.x_t_m(), f, "x_T_M");
+    } else {
+      x_t_m = kin::frame_from_config(c.tracker().x_t_m(), origin, "tracker.x_t_m");
+    }
+    in_m_ = true;
+    m_to_robot_ = dq::conj(x_t_m);
+  }
   for (int i = 0; i < c.tracker().dropouts_size(); ++i) {
     const auto& d = c.tracker().dropouts(i);
     DUET_THROW_UNLESS(ConfigError, std::isfinite(d.at_s()) && d.at_s() >= 0 && std::isfinite(d.for_s()) && d.for_s() > 0 && d.for_s() <= 3600,
@@ -64,7 +87,10 @@ std::string HumanCore::offer_fes(const mw::FesCommand& c, std::int64_t now, std:
     return rejected_ % 1000 == 1 ? last_error_ : "";
   }
   cmd_ = c;
+  hand_changed_ = false;
   if (cmd_.valid_until_ns >= now && std::isfinite(cmd_.elbow_flexion_angle)) {
+    hand_changed_ = cmd_.hand_open != hand_open_;
+    hand_open_ = cmd_.hand_open;
     ++accepted_;
     owned_ = true;
     owner_ = writer;
@@ -90,6 +116,11 @@ bool HumanCore::step(double t, std::int64_t stamp_ns) {
   if (silent && !in_dropout_) last_error_ = "tracker dropout at t = " + std::to_string(t) + " s: nothing published, stimulation off";
   in_dropout_ = silent;
   if (!fresh || silent) return false;
+  if (in_m_) {  // the tracker's measures, in M, into the robot's frame
+    state_.hand = mw::DualQuaternion::from(m_to_robot_ * state_.hand.to_dq());
+    state_.wrist = mw::DualQuaternion::from(m_to_robot_ * state_.wrist.to_dq());
+    state_.elbow = mw::DualQuaternion::from(m_to_robot_ * state_.elbow.to_dq());
+  }
   if (cfg_.tracker().noise_std() > 0) {
     const Vector3d n(noise_(rng_), noise_(rng_), noise_(rng_));
     state_.hand = mw::DualQuaternion::from(dq::from_translation(cfg_.tracker().noise_std() * n) * state_.hand.to_dq());

@@ -38,6 +38,10 @@ class HumanCore {
   std::uint64_t accepted() const { return accepted_ + gate_->accepted(); }
   std::uint64_t rejected() const { return rejected_ + gate_->rejected(); }
   const std::string& last_error() const { return last_error_; }
+  /// The hand as the last valid FesCommand left it (the planner's hand-open action), and whether the last offer
+  /// changed it.
+  bool hand_open() const { return hand_open_; }
+  bool hand_changed() const { return hand_changed_; }
   /// The tracker's health across cycles, and whether the last step changed its level.
   const rt::DriverHealth& driver_health() const { return health_; }
   bool health_changed() const { return health_changed_; }
@@ -59,6 +63,9 @@ class HumanCore {
   rt::DriverHealth health_;
   bool health_changed_{false};
   bool in_dropout_{false};
+  bool hand_open_{false}, hand_changed_{false};
+  bool in_m_{false};                      // the driver's poses are in the tracker's frame M
+  dq::DualQuaternion m_to_robot_;         // (x_T^M)*
   std::mt19937_64 rng_;
   std::normal_distribution<double> noise_{0.0, 1.0};
 };

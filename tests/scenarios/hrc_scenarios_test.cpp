@@ -185,18 +185,28 @@ TEST(BallInHoopDropout, NoPoseForOneSecondStopsTheRobotAndTheStimulationThenTheT
   std::string person = slurp(source_path("config/components/hrc/ball_in_hoop_person.yaml"));
   person.replace(person.find("calibration: ../../calibration/"), 31, "calibration: " + source_path("config/calibration/"));
   person.replace(person.find("tracker: {noise_std: 0.0005, seed: 11}"), 38,
-                 "tracker: {noise_std: 0.0005, seed: 11, dropouts: [{at_s: 4.0, for_s: 1.0}]}");
+                 "tracker: {noise_std: 0.0005, seed: 11, dropouts: [{at_s: 1.5, for_s: 1.0}]}");
   const fs::path dir = fs::temp_directory_path() / ("duet_hrc_" + std::to_string(getpid()));
   fs::create_directories(dir);
   std::ofstream(dir / "person_dropout.yaml") << person;
+  // The person's clock starts when the first reader of its hand matches: the test listens only once the planner
+  // has been started, so that the dropout (at 1.5 s of that clock) falls within the reaching.
   Trial t;
+  duet::testing::ChildProcess child({binary_path("tools/duet/duet"), "launch",
+                                     deployment_copy("hrc_ball_in_hoop", (dir / "person_dropout.yaml").string()), "--all-hosts",
+                                     "--until-task-done", "--domain", std::to_string(domain)});
+  ASSERT_TRUE(child.wait_for_output("started planner", 60)) << child.output();
   Listener l("cyclonedds", domain, t);
-  const auto r = launch(deployment_copy("hrc_ball_in_hoop", (dir / "person_dropout.yaml").string()), domain, "");
+  struct {
+    int exit_code;
+    std::string out;
+    std::string err;
+  } r{child.wait(240), child.output(), ""};
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("'human' reports a fault (tracker dropout"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("states fresh again"), std::string::npos) << r.out;
   std::lock_guard<std::mutex> g(t.m);
-  // The gap in the hand's states: one of about a second (at 4 s of the person's own clock).
+  // The gap in the hand's states: one of about a second (at 1.5 s of the person's own clock).
   double gap_from = -1, gap_to = -1;
   for (std::size_t i = 1; i < t.hand_times.size(); ++i)
     if (t.hand_times[i] - t.hand_times[i - 1] > 0.9) gap_from = t.hand_times[i - 1], gap_to = t.hand_times[i];

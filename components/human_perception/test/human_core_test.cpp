@@ -116,3 +116,32 @@ TEST(HumanSubsystem, RateCommandsFlexTheElbowAndExtensionIsOnlyPassive) {
   core.offer_rates(rate(50.0, ++seq, now), now, 7);               // beyond the elbow's velocity limit
   EXPECT_EQ(core.rejected(), rejected + 4) << core.last_error();
 }
+
+// The tracker's own frame M: a scripted hand given as the tracker sees it is published in the robot's frame,
+// x = (x_T^M)* x^M; a dropout publishes nothing and reports a fault; the model of fes_arm refuses a tracker frame.
+TEST(HumanSubsystem, PosesInTheTrackersFrameArePublishedInTheRobotsAndADropoutIsAFault) {
+  const dq::DualQuaternion x_t_m = dq::from_rotation_translation(dq::Quaternion{std::cos(1.05), 0, 0, std::sin(1.05)},
+                                                                 dq::Quaternion::pure(Vector3d(1.8, -0.4, 1.2)));
+  const dq::DualQuaternion hand_robot = dq::from_translation(Vector3d(0.3, -0.1, 0.2));
+  const dq::DualQuaternion hand_m = x_t_m * hand_robot;
+  const auto list = [](const dq::DualQuaternion& x) {
+    std::string s = "[";
+    char b[32];
+    for (int i = 0; i < 8; ++i) std::snprintf(b, sizeof b, "%s%.17g", i ? ", " : "", x.vec8()[i]), s += b;
+    return s + "]";
+  };
+  const std::string yaml = "robot_name: r\ndriver: sim\nsim: {hand_spots: [{pose: " + list(hand_m) +
+                           ", hold_s: 10}]}\ntracker: {x_t_m: " + list(x_t_m) + ", dropouts: [{at_s: 1.0, for_s: 0.5}]}\n";
+  components::HumanCore core(config_of(yaml), "test.yaml", ".");
+  ASSERT_TRUE(core.step(0.1, kS));
+  EXPECT_LT((core.hand_state().pose.to_dq().vec8() - hand_robot.vec8()).norm(), 1e-12);
+  EXPECT_LT((core.state().hand.to_dq().vec8() - hand_robot.vec8()).norm(), 1e-12);
+  EXPECT_FALSE(core.step(1.2, 2 * kS));  // in the dropout
+  EXPECT_STREQ(core.driver_health().state(), "fault");
+  EXPECT_TRUE(core.step(1.6, 3 * kS));   // after it
+  EXPECT_STREQ(core.driver_health().state(), "active");
+  EXPECT_THROW(components::HumanCore(config_of("robot_name: r\ndriver: fes_arm\ntracker: {x_t_m: " + list(x_t_m) + "}\n"), "test.yaml", "."),
+               ConfigError);
+  EXPECT_THROW(components::HumanCore(config_of("robot_name: r\ndriver: sim\ntracker: {dropouts: [{at_s: 1, for_s: -1}]}\n"), "test.yaml", "."),
+               ConfigError);
+}
