@@ -33,3 +33,7 @@ set_tests_properties(physics_scenarios_test PROPERTIES LABELS "dds;scenarios;phy
 duet_add_test(NAME hrc_scenarios_test SRCS hrc_scenarios_test.cpp DEPS duet::mw duet::hrc duet::plan duet::testing TIMEOUT 900)
 add_dependencies(hrc_scenarios_test duet duet_arm duet_human_perception duet_planner)
 set_tests_properties(hrc_scenarios_test PROPERTIES LABELS "dds;scenarios;hrc")
+# The planner's recovery from a subsystem never heard (issue #17's Fast DDS secure pairing stall): real processes.
+duet_add_test(NAME planner_rewire_test SRCS planner_rewire_test.cpp DEPS duet::testing TIMEOUT 600)
+add_dependencies(planner_rewire_test duet_arm duet_planner)
+set_tests_properties(planner_rewire_test PROPERTIES LABELS "dds;scenarios")
