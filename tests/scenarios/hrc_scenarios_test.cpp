@@ -19,7 +19,10 @@
 #include <mutex>
 #include <sstream>
 
+#include "duet/cfg/yaml_proto.hpp"
+#include "duet/config/calibration.pb.h"
 #include "duet/hrc/ball_in_hoop_trial.hpp"
+#include "duet/kin/robot_description.hpp"
 #include "duet/mw/participant.hpp"
 #include "duet/testing/paths.hpp"
 #include "duet/testing/process.hpp"
@@ -122,14 +125,10 @@ struct Listener {
 };
 
 duet::dq::DualQuaternion calibrated_x_task() {
-  const std::string text = slurp(source_path("config/calibration/ball_in_hoop.yaml"));
-  const auto at = text.find("\nx_task: [");
-  std::vector<double> v;
-  std::stringstream ss(text.substr(at + 10, text.find(']', at) - at - 10));
-  for (std::string cell; std::getline(ss, cell, ',');) v.push_back(std::stod(cell));
-  Eigen::Matrix<double, 8, 1> x;
-  for (int i = 0; i < 8; ++i) x[i] = v.at(static_cast<std::size_t>(i));
-  return duet::dq::DualQuaternion::from_vec8(x);
+  const std::string path = source_path("config/calibration/ball_in_hoop.yaml");
+  duet::config::BallInHoopCalibrationFile cal;
+  duet::cfg::load_yaml_file(path, cal);
+  return duet::kin::frame_from_config(cal.x_task(), path, "x_task");
 }
 
 // The deployment with the repository's configs by absolute path; `person` replaces the person's file when given.

@@ -78,6 +78,7 @@ Planner::Planner(PlannerSetup setup) : setup_(std::move(setup)) {
   fes_active_.assign(fes_names_.size(), false);
   fes_hand_open_.assign(fes_names_.size(), false);
   fes_seq_.assign(fes_names_.size(), 0);
+  for (const std::string& f : fes_names_) fes_slot_.push_back(index.count(f) ? index.at(f) : -1);  // the arm, when in the chain
   const auto condition = [&](const config::Condition& c, PhasePlan& plan) {
     ConditionPlan cp;
     cp.present = true;
@@ -232,8 +233,8 @@ void Planner::emit_fes(const Inputs& in, Outputs& out) {
     if (!replacing) o.msg.header.seq = ++fes_seq_[f];
     o.msg.hand_open = fes_hand_open_[f];
     o.msg.elbow_flexion_angle = 0;
-    for (std::size_t i = 0; i < slots_.size(); ++i)
-      if (subsystem_names_[i] == fes_names_[f] && !in.states[i].msg.q.empty()) o.msg.elbow_flexion_angle = in.states[i].msg.q[0];
+    if (const int i = fes_slot_[f]; i >= 0 && !in.states[static_cast<std::size_t>(i)].msg.q.empty())
+      o.msg.elbow_flexion_angle = in.states[static_cast<std::size_t>(i)].msg.q[0];
     o.msg.valid_until_ns = in.stamp_ns + kCommandValidityNs;
   }
 }

@@ -154,6 +154,7 @@ class Planner {
   std::vector<bool> fes_active_;       ///< per FES target: an action turned it on
   std::vector<bool> fes_hand_open_;
   std::vector<std::uint64_t> fes_seq_;
+  std::vector<int> fes_slot_;          ///< per FES target: its slot (the person's arm in the chain), or -1
   std::vector<Slot> slots_;
   std::vector<PhasePlan> plans_;
   int left_{-1}, right_{-1};
