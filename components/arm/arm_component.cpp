@@ -50,12 +50,15 @@ void ArmComponent::run(const std::atomic<bool>& stop) {
   while (!stop) {
     const std::int64_t wake = loop.wait_next();
     const std::int64_t now = rt::wall_ns();
-    while (cmd_sub.take(cmd, &cmd_info)) core_.offer(cmd, now, cmd_info.writer_id);
+    // This cycle's instant on the host's tick grid, in wall time: every aligned subsystem of the host judges a
+    // command's application time against the same instant, however late its own process woke.
+    const std::int64_t tick = loop.scheduled_ns() + (now - rt::mono_ns());
+    while (cmd_sub.take(cmd, &cmd_info)) core_.offer(cmd, tick, cmd_info.writer_id);
     gate.log_rejections(me, wake);
     // One publisher per instance: a newcomer refuses, an established component reports the intruder.
     refusal = sole.component_poll(loop.cycles(), wake, me, participant_->domain());
     if (!refusal.empty()) break;
-    if (const mw::KinematicState* s = core_.step(wake, now)) state_pub.publish(*s);
+    if (const mw::KinematicState* s = core_.step(wake, now, tick)) state_pub.publish(*s);
     report(wake);
     loop.end_cycle(rt::mono_ns());
   }
@@ -68,7 +71,8 @@ void ArmComponent::run(const std::atomic<bool>& stop) {
   const rt::LoopStats st = loop.stats();
   rt::log_info(me, "stopped after " + std::to_string(st.cycles) + " cycles: rate " + std::to_string(st.measured_rate_hz) +
                        " Hz, period p50 " + std::to_string(st.period_p50_us) + " us, p99 " + std::to_string(st.period_p99_us) +
-                       " us, overruns " + std::to_string(st.overruns));
+                       " us, overruns " + std::to_string(st.overruns) + "; commands applied late " + std::to_string(gate.late()) +
+                       " (worst " + std::to_string(static_cast<double>(gate.worst_lateness_ns()) * 1e-6) + " ms after their time)");
 }
 
 }  // namespace duet::components

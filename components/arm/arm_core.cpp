@@ -77,11 +77,11 @@ void ArmCore::offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, st
   gate_.offer(c, stamp_ns, writer);
 }
 
-const mw::KinematicState* ArmCore::step(std::int64_t now, std::int64_t stamp_ns) {
+const mw::KinematicState* ArmCore::step(std::int64_t now, std::int64_t stamp_ns, std::int64_t tick_ns) {
   const int n = chain_.dof();
   if (!health_.ready(now, [&] { return driver_->activate(now); }, health_changed_)) return nullptr;
   if (health_changed_) gate_.reset();  // nothing from before the fault is executed after it
-  const rt::DriverStatus w = driver_->write(now, gate_.output(stamp_ns));
+  const rt::DriverStatus w = driver_->write(now, gate_.output(tick_ns != 0 ? tick_ns : stamp_ns));
   const rt::DriverStatus rd = driver_->read(now, q_, qdot_);
   const rt::DriverStatus st = w.worst(rd);
   health_changed_ = health_.report(st, now) || health_changed_;
@@ -100,6 +100,7 @@ const mw::KinematicState* ArmCore::step(std::int64_t now, std::int64_t stamp_ns)
     for (int c = 0; c < n; ++c) state_.jacobian[static_cast<std::size_t>(r * n + c)] = J(r, c);
   assign(state_.q, q_);
   assign(state_.qdot, qdot_);
+  state_.applied_cycle = gate_.applied_cycle();
   return &state_;
 }
 

@@ -27,8 +27,9 @@ class ArmCore {
   void offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, std::uint64_t writer);
   /// One cycle at `now` (the driver's clock) stamped `stamp_ns`: the gate's output to the driver, the measured
   /// state read back, x_i and J_i computed — or, in fault, the subsystem held at rest and nullptr (no measurement
-  /// to publish). Allocation-free.
-  const mw::KinematicState* step(std::int64_t now, std::int64_t stamp_ns);
+  /// to publish). Allocation-free. `tick_ns` (wall clock) is the instant of this cycle on the host's common tick
+  /// grid, against which commands' application times are judged (0: stamp_ns).
+  const mw::KinematicState* step(std::int64_t now, std::int64_t stamp_ns, std::int64_t tick_ns = 0);
   /// Whether the last step or offer changed the driver's level (ok / degraded / fault): report it at once.
   bool health_changed() const { return health_changed_; }
   const rt::DriverHealth& driver_health() const { return health_; }

@@ -43,12 +43,13 @@ void BaseComponent::run(const std::atomic<bool>& stop) {
   while (!stop) {
     const std::int64_t wake = loop.wait_next();
     const std::int64_t now = rt::wall_ns();
-    while (cmd_sub.take(cmd, &cmd_info)) core_.offer(cmd, now, cmd_info.writer_id);
+    const std::int64_t tick = loop.scheduled_ns() + (now - rt::mono_ns());  // as the arm: the host's common tick
+    while (cmd_sub.take(cmd, &cmd_info)) core_.offer(cmd, tick, cmd_info.writer_id);
     gate.log_rejections(me, wake);
     // One publisher per instance: a newcomer refuses, an established component reports the intruder.
     refusal = sole.component_poll(loop.cycles(), wake, me, participant_->domain());
     if (!refusal.empty()) break;
-    if (core_.step(wake, now)) {
+    if (core_.step(wake, now, tick)) {
       state_pub.publish(core_.state());
       odom_pub.publish(core_.odometry());
     }

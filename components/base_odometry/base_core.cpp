@@ -91,11 +91,11 @@ void BaseCore::offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, s
   gate_->offer(c, stamp_ns, writer);
 }
 
-bool BaseCore::step(std::int64_t now, std::int64_t stamp_ns) {
+bool BaseCore::step(std::int64_t now, std::int64_t stamp_ns, std::int64_t tick_ns) {
   const int n = inputs();
   if (!health_.ready(now, [&] { return driver_->activate(now); }, health_changed_)) return false;
   if (health_changed_) gate_->reset();  // nothing from before the fault is executed after it
-  const rt::DriverStatus w = driver_->write(now, gate_->output(stamp_ns));
+  const rt::DriverStatus w = driver_->write(now, gate_->output(tick_ns != 0 ? tick_ns : stamp_ns));
   Vector3d pose;
   const rt::DriverStatus rd = driver_->read(now, pose, u_);
   const rt::DriverStatus st = w.worst(rd);
@@ -120,6 +120,7 @@ bool BaseCore::step(std::int64_t now, std::int64_t stamp_ns) {
     for (int c = 0; c < n; ++c) state_.jacobian[static_cast<std::size_t>(r * n + c)] = J(r, c);
   state_.q.assign(pose.data(), pose.data() + 3);
   state_.qdot.assign(u_.data(), u_.data() + n);
+  state_.applied_cycle = gate_->applied_cycle();
   odom_.header = state_.header;
   odom_.x = pose[0], odom_.y = pose[1], odom_.phi = pose[2];
   const Vector3d rates = holonomic_ ? Vector3d(u_[0], u_[1], u_[2])

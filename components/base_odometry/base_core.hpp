@@ -41,7 +41,7 @@ class BaseCore {
   void offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, std::uint64_t writer);
   /// One cycle at `now` (the driver's clock) stamped `stamp_ns`: true when state() and odometry() hold a new
   /// measurement, false in fault (the base held at rest, nothing to publish).
-  bool step(std::int64_t now, std::int64_t stamp_ns);
+  bool step(std::int64_t now, std::int64_t stamp_ns, std::int64_t tick_ns = 0);  ///< tick_ns: as ArmCore::step
   bool health_changed() const { return health_changed_; }
   const rt::DriverHealth& driver_health() const { return health_; }
   std::uint64_t rejected() const { return gate_->rejected() + refused_in_fault_; }

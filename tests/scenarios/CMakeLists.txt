@@ -15,6 +15,10 @@ set_tests_properties(two_arm_and_handover_test PROPERTIES LABELS "dds;scenarios"
 duet_add_test(NAME broom_test SRCS broom_test.cpp DEPS duet::mw duet::dq duet::plan duet::testing TIMEOUT 600)
 add_dependencies(broom_test duet duet_arm duet_planner)
 set_tests_properties(broom_test PROPERTIES LABELS "dds;scenarios")
+# The grasp under load (coherent execution): busy loops and two robots; alone, so that its load slows no other test.
+duet_add_test(NAME broom_load_test SRCS broom_load_test.cpp DEPS duet::mw duet::dq duet::testing TIMEOUT 900)
+add_dependencies(broom_load_test duet duet_arm duet_planner)
+set_tests_properties(broom_load_test PROPERTIES LABELS "dds;scenarios;load" RUN_SERIAL TRUE)
 # duet sim (issue #12): every deployment in lockstep, deterministic; --realtime on domain 227.
 duet_add_test(NAME lockstep_test SRCS lockstep_test.cpp DEPS duet::plan duet::mw duet::dq duet::testing TIMEOUT 600)
 add_dependencies(lockstep_test duet)

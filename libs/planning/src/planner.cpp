@@ -43,6 +43,17 @@ Planner::Planner(PlannerSetup setup) : setup_(std::move(setup)) {
     std::reverse(slots_[i].path.begin(), slots_[i].path.end());
   }
   if (!pc.left_arm().empty()) left_ = index.at(pc.left_arm()), right_ = index.at(pc.right_arm());
+  // Coupled subsystems: the grasp's pair, or all; a source with its own (slower) rate, such as a tracked person,
+  // is never held to the planner's cycle.
+  const CoherencePlan co = coherence_plan(pc);
+  apply_delay_ns_ = co.apply_delay_ns;
+  max_skew_ns_ = co.max_skew_ns;
+  max_wait_ns_ = co.max_wait_ns;
+  const auto own_rate = [&](int i) { return pc.subsystems(i).stale_after_s() > 0; };
+  if (co.couple == "pair" && left_ >= 0 && !own_rate(left_) && !own_rate(right_)) coupled_ = {std::min(left_, right_), std::max(left_, right_)};
+  if (co.couple == "all")
+    for (int i = 0; i < pc.subsystems_size(); ++i)
+      if (!own_rate(i)) coupled_.push_back(i);
   // Frames of other components named by `from` references, one source per component.
   std::map<std::string, int> frame_index;
   for (const auto& ph : setup_.task.phases())
@@ -274,6 +285,10 @@ void Planner::zero(std::int64_t stamp_ns, Outputs& out) {
 }
 
 void Planner::zero_commands(std::int64_t stamp_ns, Outputs& out) {
+  // A stop is a cycle of its own, applied at once (stopping never waits for a common instant).
+  bool replacing_any = false;
+  for (const CommandOutput& c : out.commands) replacing_any = replacing_any || c.send;
+  if (!replacing_any) ++cycle_;
   for (std::size_t i = 0; i < slots_.size(); ++i) {
     CommandOutput& c = out.commands[i];
     // A command already produced this step (the last moving one before "done") is replaced, not followed: one
@@ -285,7 +300,27 @@ void Planner::zero_commands(std::int64_t stamp_ns, Outputs& out) {
     if (!replacing) c.msg.header.seq = ++slots_[i].command_seq;
     c.msg.qdot.assign(static_cast<std::size_t>(slots_[i].dof), 0.0);
     c.msg.valid_until_ns = stamp_ns + kCommandValidityNs;
+    c.msg.cycle = cycle_;
+    c.msg.apply_at_ns = 0;
   }
+}
+
+int Planner::out_of_step(const Inputs& in) const {
+  int first = -1;
+  for (const int i : coupled_) {
+    if (slots_[static_cast<std::size_t>(i)].dof == 0 && in.states[static_cast<std::size_t>(i)].msg.qdot.empty()) continue;
+    if (first < 0) {
+      first = i;
+      continue;
+    }
+    const mw::KinematicState& a = in.states[static_cast<std::size_t>(first)].msg;
+    const mw::KinematicState& b = in.states[static_cast<std::size_t>(i)].msg;
+    // Under different cycles: the one behind is the straggler. Measured too far apart: the older one.
+    if (a.applied_cycle != b.applied_cycle) return a.applied_cycle < b.applied_cycle ? first : i;
+    const std::int64_t skew = a.header.stamp_ns - b.header.stamp_ns;
+    if (skew > max_skew_ns_ || -skew > max_skew_ns_) return skew > 0 ? i : first;
+  }
+  return -1;
 }
 
 // TaskStatus is numbered per published sample (a receiver counts gaps in Header.seq as losses). `detail` (a
@@ -338,6 +373,11 @@ void Planner::hold_stale(Cause cause, int which, const Inputs& in, Outputs& out)
         break;
       case Cause::kRejectedFrame:
         reason_ = "frame of '" + frame_names_[w] + "' rejected: " + in.frames[w].problem.text() + ": all commands zero";
+        break;
+      case Cause::kOutOfStep:
+        reason_ = "'" + subsystem_names_[w] + "' is out of step with the subsystems coupled to it (applied cycle " +
+                  std::to_string(in.states[w].msg.applied_cycle) + ", measured at a different instant or under an older command) for more than " +
+                  std::to_string(static_cast<double>(max_wait_ns_) * 1e-9) + " s: all commands zero";
         break;
       case Cause::kDuplicate:
         reason_ = std::to_string(in.states[w].live_writers) + " live writers publish the state of '" + subsystem_names_[w] +
@@ -419,6 +459,16 @@ void Planner::step(const Inputs& in, Outputs& out) {
     if (plan.needs_frame[f] && (!fr.have || static_cast<double>(now - fr.received_ns) * 1e-9 > pc.frame_stale_s()))
       return hold_stale(Cause::kStaleFrame, static_cast<int>(f), in, out);
   }
+  // 1b. Coherence: compute only from a set of states that describe one instant under one cycle. Otherwise send
+  // nothing: the coupled subsystems go on with their last common cycle (a straggler catches up), and a pair out of
+  // step for longer than max_wait stops altogether — no subsystem moves on alone.
+  if (const int behind = out_of_step(in); behind >= 0) {
+    if (out_of_step_since_ == 0) out_of_step_since_ = now;
+    if (now - out_of_step_since_ > max_wait_ns_) return hold_stale(Cause::kOutOfStep, behind, in, out);
+    ++waited_steps_;
+    return;
+  }
+  out_of_step_since_ = 0;
   if (stale_) {
     if (phase_started_) phase_start_ += now - stale_since_;
     stale_ = false;
@@ -646,7 +696,8 @@ void Planner::step(const Inputs& in, Outputs& out) {
   // publish one, never count it as progress.
   if (!std::isfinite(worst)) return hold_stale(Cause::kNotFinite, 0, in, out);
   if (!r.dq.head(total_).allFinite()) return hold_stale(Cause::kNotFinite, 1, in, out);
-  // 5. Commands.
+  // 5. Commands: one cycle number and one application time for all of them.
+  ++cycle_;
   for (std::size_t i = 0; i < slots_.size(); ++i) {
     Slot& s = slots_[i];
     CommandOutput& c = out.commands[i];
@@ -658,6 +709,8 @@ void Planner::step(const Inputs& in, Outputs& out) {
     c.msg.header.seq = ++s.command_seq;
     c.msg.qdot.assign(r.dq.data() + s.column, r.dq.data() + s.column + s.dof);
     c.msg.valid_until_ns = in.stamp_ns + kCommandValidityNs;
+    c.msg.cycle = cycle_;
+    c.msg.apply_at_ns = coupled_.empty() ? 0 : in.stamp_ns + apply_delay_ns_;
   }
   emit_fes(in, out);
   // 6. Completion (a condition, a duration, or every error within tolerance for dwell_s), timeout.

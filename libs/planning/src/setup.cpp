@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "duet/plan/setup.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -13,6 +14,21 @@
 #include "task_names.hpp"
 
 namespace duet::plan {
+
+CoherencePlan coherence_plan(const config::PlannerConfig& p) {
+  const config::Coherence& co = p.coherence();
+  const double period = p.rate_hz() > 0 ? 1.0 / p.rate_hz() : 0.001;
+  const double stale = (p.stale_after_periods() > 0 ? p.stale_after_periods() : 3) * period + 0.002;
+  const auto ns = [](double s) { return static_cast<std::int64_t>(s * 1e9); };
+  CoherencePlan c;
+  c.couple = co.couple().empty() ? "pair" : co.couple();
+  // One period: a command computed now is applied in the subsystems' next common tick after the planner's next one,
+  // which leaves the transport a whole period (p99 on this machine: 1-2.5 ms at 1 kHz).
+  c.apply_delay_ns = ns(co.has_apply_delay_s() ? co.apply_delay_s() : std::min(0.02, std::max(0.0005, period)));
+  c.max_skew_ns = ns(co.has_max_skew_s() ? co.max_skew_s() : std::max(0.0002, period / 4));
+  c.max_wait_ns = ns(co.has_max_wait_s() ? co.max_wait_s() : stale);
+  return c;
+}
 
 PlannerSetup load_planner(const std::string& path) {
   PlannerSetup s;
@@ -35,6 +51,18 @@ PlannerSetup load_planner(const std::string& path) {
                     p.frame_stale_s(), ", expected > 0 s");
   DUET_THROW_UNLESS(ConfigError, p.limit_horizon_s() > 0 && std::isfinite(p.limit_horizon_s()), path, ": limit_horizon_s: ",
                     p.limit_horizon_s(), ", expected > 0 s");
+  // Coherent execution: defaults from the period, bounds that keep a cycle meaningful.
+  config::Coherence& co = *p.mutable_coherence();
+  const CoherencePlan cp = coherence_plan(p);
+  co.set_couple(cp.couple);
+  DUET_THROW_UNLESS(ConfigError, co.couple() == "pair" || co.couple() == "all" || co.couple() == "none", path,
+                    ": coherence.couple: '", co.couple(), "', expected pair, all or none");
+  DUET_THROW_UNLESS(ConfigError, !co.has_apply_delay_s() || (co.apply_delay_s() >= 0 && co.apply_delay_s() <= 0.02), path,
+                    ": coherence.apply_delay_s: ", co.apply_delay_s(), ", expected 0..0.02 s (commands are valid for 0.05 s)");
+  DUET_THROW_UNLESS(ConfigError, !co.has_max_skew_s() || (co.max_skew_s() > 0 && co.max_skew_s() <= 1), path,
+                    ": coherence.max_skew_s: ", co.max_skew_s(), ", expected 0 < s <= 1");
+  DUET_THROW_UNLESS(ConfigError, !co.has_max_wait_s() || (co.max_wait_s() > 0 && co.max_wait_s() <= 10), path,
+                    ": coherence.max_wait_s: ", co.max_wait_s(), ", expected 0 < s <= 10");
   std::map<std::string, int> index;
   for (int i = 0; i < p.subsystems_size(); ++i) {
     const auto& sub = p.subsystems(i);

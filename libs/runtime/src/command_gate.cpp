@@ -19,6 +19,7 @@ const char* verdict_text(CommandVerdict v) {
     case CommandVerdict::kExpired: return "past its validity deadline";
     case CommandVerdict::kSecondCommander: return "from a second commander";
     case CommandVerdict::kOutOfOrder: return "not newer than the last accepted one (reordered or duplicated on the way)";
+    case CommandVerdict::kBadApplyTime: return "application time after its validity deadline or more than 1 s ahead";
   }
   return "?";
 }
@@ -27,6 +28,7 @@ CommandGate::CommandGate(std::string target, VectorXq velocity_limits, std::int6
     : target_(std::move(target)), limits_(std::move(velocity_limits)), timeout_ns_(timeout_ns) {
   active_ = VectorXq::Zero(limits_.size());
   zero_ = VectorXq::Zero(limits_.size());
+  for (Pending& p : pending_) p.qdot = VectorXq::Zero(limits_.size());
   last_rejection_.reserve(256);
 }
 
@@ -46,6 +48,8 @@ CommandVerdict CommandGate::offer(const mw::JointVelocityCommand& c, std::int64_
     v = CommandVerdict::kWrongSize;
   } else if (c.valid_until_ns < now) {
     v = CommandVerdict::kExpired;
+  } else if (c.apply_at_ns > c.valid_until_ns || c.apply_at_ns - now > kMaxLeadNs) {
+    v = CommandVerdict::kBadApplyTime;
   } else {
     for (std::size_t i = 0; i < c.qdot.size() && v == CommandVerdict::kAccepted; ++i) {
       if (!std::isfinite(c.qdot[i])) v = CommandVerdict::kNotFinite, bad = i;
@@ -75,6 +79,7 @@ CommandVerdict CommandGate::offer(const mw::JointVelocityCommand& c, std::int64_
       return v;
     }
     active_until_ = 0;  // hold still
+    pending_count_ = 0;
     return v;
   }
   ++accepted_;
@@ -82,9 +87,29 @@ CommandVerdict CommandGate::offer(const mw::JointVelocityCommand& c, std::int64_
   owner_ = writer_id;
   owner_last_ns_ = now;
   owner_seq_ = c.header.seq;
+  if (c.apply_at_ns > now) {  // held for its time; a full queue drops its oldest (superseded anyway)
+    if (pending_count_ == kPending) pending_head_ = (pending_head_ + 1) % kPending, --pending_count_;
+    Pending& p = pending_[(pending_head_ + pending_count_++) % kPending];
+    for (std::size_t i = 0; i < c.qdot.size(); ++i) p.qdot[static_cast<Eigen::Index>(i)] = c.qdot[i];
+    p.apply_at = c.apply_at_ns;
+    p.until = std::min(c.valid_until_ns, c.apply_at_ns + timeout_ns_);
+    p.cycle = c.cycle;
+    return v;
+  }
+  if (c.apply_at_ns != 0 && c.apply_at_ns < now) {  // it came after its time: the coupled subsystems may already run it
+    ++late_;
+    worst_late_ns_ = std::max(worst_late_ns_, now - c.apply_at_ns);
+  }
+  pending_count_ = 0;  // a command in force now supersedes any held earlier one
   for (std::size_t i = 0; i < c.qdot.size(); ++i) active_[static_cast<Eigen::Index>(i)] = c.qdot[i];
   active_until_ = std::min(c.valid_until_ns, now + timeout_ns_);
+  applied_cycle_ = c.cycle;
   return v;
+}
+
+void CommandGate::reset() {
+  active_until_ = 0;
+  pending_count_ = 0;
 }
 
 void CommandGate::log_rejections(const std::string& me, std::int64_t now) {
@@ -96,6 +121,16 @@ void CommandGate::log_rejections(const std::string& me, std::int64_t now) {
   last_log_ns_ = now;
 }
 
-const VectorXq& CommandGate::output(std::int64_t now) { return now <= active_until_ ? active_ : zero_; }
+const VectorXq& CommandGate::output(std::int64_t now) {
+  while (pending_count_ > 0 && pending_[pending_head_].apply_at <= now) {
+    const Pending& p = pending_[pending_head_];
+    active_ = p.qdot;  // same size: no allocation
+    active_until_ = p.until;
+    applied_cycle_ = p.cycle;
+    pending_head_ = (pending_head_ + 1) % kPending;
+    --pending_count_;
+  }
+  return now <= active_until_ ? active_ : zero_;
+}
 
 }  // namespace duet::rt

@@ -35,6 +35,7 @@ struct KinematicState {
   std::vector<double> q, qdot;
   std::vector<std::string> joint_names;
   std::vector<double> lower_limits, upper_limits, velocity_limits;
+  std::uint64_t applied_cycle{0};  ///< planner cycle of the command in force when measured (0 = none yet)
   bool operator==(const KinematicState&) const = default;
 };
 
@@ -43,6 +44,8 @@ struct JointVelocityCommand {
   std::string target;
   std::vector<double> qdot;
   std::int64_t valid_until_ns{0};
+  std::uint64_t cycle{0};        ///< planner cycle, common to every command of one step
+  std::int64_t apply_at_ns{0};   ///< wall time it takes effect (the subsystem's first cycle at or after it); 0 = at once
   bool operator==(const JointVelocityCommand&) const = default;
 };
 
@@ -154,8 +157,8 @@ bool type_from_name(const std::string& name, TypeId& id);
 #define DUET_FIELDS_DualQuaternion(X) X(w) X(x) X(y) X(z) X(dw) X(dx) X(dy) X(dz)
 #define DUET_FIELDS_Header(X) X(stamp_ns) X(frame_id) X(seq)
 #define DUET_FIELDS_KinematicState(X) \
-  X(header) X(subsystem) X(pose) X(jacobian) X(q) X(qdot) X(joint_names) X(lower_limits) X(upper_limits) X(velocity_limits)
-#define DUET_FIELDS_JointVelocityCommand(X) X(header) X(target) X(qdot) X(valid_until_ns)
+  X(header) X(subsystem) X(pose) X(jacobian) X(q) X(qdot) X(joint_names) X(lower_limits) X(upper_limits) X(velocity_limits) X(applied_cycle)
+#define DUET_FIELDS_JointVelocityCommand(X) X(header) X(target) X(qdot) X(valid_until_ns) X(cycle) X(apply_at_ns)
 #define DUET_FIELDS_BaseOdometry(X) X(header) X(x) X(y) X(phi) X(vx) X(vy) X(omega) X(wheel_rates)
 #define DUET_FIELDS_HumanState(X) \
   X(header) X(hand) X(wrist) X(elbow) X(has_wrist) X(has_elbow) X(arm_q) X(arm_jacobian)

@@ -56,6 +56,10 @@ class Planner {
   std::size_t phase() const { return phase_; }
   /// The reason of the last published status ("" while running normally): for the health topic.
   const std::string& last_reason() const { return last_reason_; }
+  /// Steps that computed nothing because the coupled subsystems' states were out of step (coherent execution).
+  std::uint64_t waited_steps() const { return waited_steps_; }
+  /// The slots held to one cycle (coherence.couple), in slot order.
+  const std::vector<int>& coupled() const { return coupled_; }
   /// "running" statuses are published at this period of the planner clock (25 Hz), whatever the cycle rate.
   static constexpr std::int64_t kRunningStatusPeriodNs = 40000000;
   /// A command is valid for this long after its step (the subsystem stops when it expires).
@@ -132,10 +136,13 @@ class Planner {
   };
   // Why the commands are zero this step: the status reason is rebuilt only when this changes (no allocation in a
   // long stale spell).
-  enum class Cause { kNone, kRejectedState, kRejectedFrame, kDuplicate, kFault, kStaleState, kStaleFrame, kMissingPart, kNotFinite };
+  enum class Cause { kNone, kRejectedState, kRejectedFrame, kDuplicate, kFault, kStaleState, kStaleFrame, kMissingPart, kNotFinite,
+                     kOutOfStep };
   void zero_commands(std::int64_t stamp_ns, Outputs& out);  // within a step: replaces this step's commands
   void publish_status(const char* state, const std::string& reason, std::int64_t stamp_ns, Outputs& out, const char* detail = "");
   void hold_stale(Cause cause, int which, const Inputs& in, Outputs& out);
+  /// The coupled subsystems' states describe one instant under one cycle: -1, or the slot out of step with the first.
+  int out_of_step(const Inputs& in) const;
   void log(Outputs& out, LogLevel level, const std::string& text) const;
   void pose_of(int slot, dq::DualQuaternion& x, Jacobian8& J);
   /// This cycle's reference of a primitive (not `from`, which needs the frame inputs).
@@ -158,6 +165,11 @@ class Planner {
   std::vector<Slot> slots_;
   std::vector<PhasePlan> plans_;
   int left_{-1}, right_{-1};
+  // Coherent execution (config::Coherence): the slots held to one cycle, the cycle counter, the times.
+  std::vector<int> coupled_;
+  std::uint64_t cycle_{0};
+  std::int64_t apply_delay_ns_{0}, max_skew_ns_{0}, max_wait_ns_{0}, out_of_step_since_{0};
+  std::uint64_t waited_steps_{0};
   double period_s_{0};
   std::vector<kin::SubsystemBlock> blocks_;
   std::vector<ctrl::Task> levels_, prims_;

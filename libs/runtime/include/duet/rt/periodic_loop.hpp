@@ -34,6 +34,10 @@ class PeriodicLoop {
   /// Waits for the next deadline (or until the stop flag is set) and records the period since the previous wake-up.
   /// Returns the wake-up time (monotonic ns). Allocation-free.
   std::int64_t wait_next();
+  /// The deadline the current cycle was scheduled for (monotonic ns; a multiple of the period when aligned): the
+  /// same instant for every aligned loop of this rate on the host, however late each one woke. Coupled subsystems
+  /// decide on it which of their cycles applies a command with an application time.
+  std::int64_t scheduled_ns() const { return next_; }
   /// For a cycle started by an event instead of the timer (Wakeup): records the wake-up at `wake` like
   /// wait_next() does, and makes the next deadline one period after it. Allocation-free.
   void mark_wake(std::int64_t wake);
