@@ -49,7 +49,7 @@ class PairWatch {
     });
   }
   // Peak over the ticks from the first moving command to the last one; pairs = ticks with both states.
-  double peak_mm(std::size_t& pairs, std::int64_t& first_cmd) {
+  double peak_mm(std::size_t& pairs, std::int64_t& first_cmd, double* at_s = nullptr) {
     std::lock_guard<std::mutex> l(m_);
     first_cmd = first_cmd_;
     pairs = 0;
@@ -61,6 +61,7 @@ class PairWatch {
       if (r == right_x_.end() || first_cmd_ == 0 || tick * 250000 < first_cmd_ - 250000 || tick * 250000 > last_cmd_) continue;
       const Eigen::Vector3d p = duet::dq::translation(duet::dq::conj(r->second) * xl).vec3();
       if (!have0) p0 = p, have0 = true;
+      if ((p - p0).norm() > peak && at_s != nullptr) *at_s = static_cast<double>(tick * 250000 - first_cmd_) * 1e-9;
       peak = std::max(peak, (p - p0).norm());
       ++pairs;
     }
@@ -135,9 +136,10 @@ TEST_P(BroomUnderLoad, PrioritizedKeepsTheGraspWithinOneMillimetreOnABusyMachine
     for (int r = 0; r < 2; ++r) {
       std::size_t pairs = 0;
       std::int64_t first = 0;
-      const double peak = watches[static_cast<std::size_t>(r)]->peak_mm(pairs, first);
-      std::printf("%s round %d robot %d: peak relative-translation deviation %.3f mm over %zu paired ticks\n", backend, round + 1,
-                  r + 1, peak, pairs);
+      double at = 0;
+      const double peak = watches[static_cast<std::size_t>(r)]->peak_mm(pairs, first, &at);
+      std::printf("%s round %d robot %d: peak relative-translation deviation %.3f mm (at %.3f s) over %zu paired ticks\n", backend,
+                  round + 1, r + 1, peak, at, pairs);
       EXPECT_GT(pairs, 300u) << "too few paired states to judge the sweep (recorder side lost them)";
       EXPECT_LE(peak, 1.0) << backend << " round " << round + 1 << " robot " << r + 1;
       peaks.push_back(peak);

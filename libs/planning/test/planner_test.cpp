@@ -361,6 +361,66 @@ TEST(Planner, PrioritizedKeepsTheGraspWhileTheAbsolutePoseTurns_Examples3_4_3_5)
   EXPECT_GE(aug, 10 * pri) << "augmented " << aug << " m, prioritized " << pri << " m";
 }
 
+// Coherent execution: the broom's pair is coupled; a cycle is computed only from two states under the same cycle,
+// measured within max_skew; a straggler makes the planner send nothing (both arms go on with their last common
+// cycle), and one out of step for longer than max_wait stops everything, named.
+TEST(Planner, CommandsOfACycleShareItsNumberAndApplicationTimeAndAStragglerHoldsTheNextCycle) {
+  Rig r(load_planner(duet::testing::source_path("config/planner/broom_prioritized.yaml")),
+        {Arm("arm_left", {0.46, 1.08, 0.0, -1.01, 0.26, 0.78, 0.27}), Arm("arm_right", {-0.35, 0.21, -0.43, -1.74, 0.04, 1.16, -0.20})});
+  EXPECT_EQ(r.planner.coupled(), (std::vector<int>{0, 1}));
+  for (int i = 0; i < 20; ++i) r.step();
+  ASSERT_TRUE(r.out.commands[0].send && r.out.commands[1].send);
+  EXPECT_EQ(r.out.commands[0].msg.cycle, r.out.commands[1].msg.cycle);
+  EXPECT_GT(r.out.commands[0].msg.cycle, 0u);
+  // Default application time: one period (2 ms at 500 Hz) after the step, the same on both.
+  EXPECT_EQ(r.out.commands[0].msg.apply_at_ns, r.now + 2000000);
+  EXPECT_EQ(r.out.commands[1].msg.apply_at_ns, r.out.commands[0].msg.apply_at_ns);
+  // arm_right stops receiving: its state still says the last cycle, arm_left's says newer ones.
+  r.arms[1].frozen = true;
+  r.step();  // arm_left applies this cycle, arm_right does not
+  const std::uint64_t waited = r.planner.waited_steps();
+  r.step();
+  EXPECT_FALSE(r.out.commands[0].send) << "computed from a pair under two different cycles";
+  EXPECT_FALSE(r.out.commands[1].send);
+  EXPECT_EQ(r.planner.waited_steps(), waited + 1);
+  // Out of step for longer than the stale limit (25 periods + 2 ms): all zero, and the straggler named.
+  for (int i = 0; i < 30 && !(r.out.status_due && r.out.status.state == "stale"); ++i) r.step();
+  ASSERT_EQ(r.out.status.state, "stale");
+  EXPECT_NE(r.out.status.reason.find("'arm_right' is out of step"), std::string::npos) << r.out.status.reason;
+  for (double v : r.out.commands[0].msg.qdot) EXPECT_EQ(v, 0.0);
+  EXPECT_EQ(r.out.commands[0].msg.apply_at_ns, 0);  // a stop takes effect at once
+  // It receives again: both apply the stop, the pair is in step, the task resumes and completes.
+  r.arms[1].frozen = false;
+  EXPECT_EQ(r.run(10), 0) << r.statuses.back().reason;
+}
+
+TEST(Planner, StatesMeasuredTooFarApartAreNotComputedFrom) {
+  Rig r(load_planner(duet::testing::source_path("config/planner/broom_prioritized.yaml")),
+        {Arm("arm_left", {0.46, 1.08, 0.0, -1.01, 0.26, 0.78, 0.27}), Arm("arm_right", {-0.35, 0.21, -0.43, -1.74, 0.04, 1.16, -0.20})});
+  for (int i = 0; i < 10; ++i) r.step();
+  r.arms[0].stamp_offset = 600000;  // 0.6 ms later than its partner: more than a quarter period (0.5 ms)
+  r.step();
+  EXPECT_FALSE(r.out.commands[0].send);
+  r.arms[0].stamp_offset = 400000;  // within
+  r.step();
+  EXPECT_TRUE(r.out.commands[0].send);
+}
+
+TEST(PlannerSetup, CoherenceSettingsAreCheckedWithFileAndField) {
+  try {
+    write_setup(std::string(kOneArm) + "coherence: {couple: sometimes}\n", setpoint_task());
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("coherence.couple: 'sometimes', expected pair, all or none"), std::string::npos) << e.what();
+  }
+  try {
+    write_setup(std::string(kOneArm) + "coherence: {apply_delay_s: .nan}\n", setpoint_task());
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("coherence.apply_delay_s"), std::string::npos) << e.what();
+  }
+}
+
 TEST(PlannerSetup, ATriggerOtherThanStatesOrTimerIsRefused) {
   EXPECT_EQ(write_setup(kOneArm, setpoint_task()).planner.trigger(), "states");
   try {

@@ -22,6 +22,9 @@ struct Arm {
   std::string name;
   kin::SerialChain chain;
   VectorXq q, qdot;
+  std::uint64_t applied{0};       ///< the cycle of the command in force (KinematicState::applied_cycle)
+  std::int64_t stamp_offset{0};   ///< measured this much after the step's instant (a late process)
+  bool frozen{false};             ///< receives no commands (a lost or late command stream)
   Arm(std::string n, const std::vector<double>& q0)
       : name(std::move(n)), chain(kin::load_robot(duet::testing::source_path("config/robots/kuka_lwr4.yaml"))) {
     q = VectorXq::Map(q0.data(), static_cast<int>(q0.size()));
@@ -33,7 +36,8 @@ struct Arm {
     dq::DualQuaternion x;
     Jacobian8 J;
     chain.fkm_and_jacobian(q, x, J);
-    s.header.stamp_ns = stamp;
+    s.header.stamp_ns = stamp + stamp_offset;
+    s.applied_cycle = applied;
     s.subsystem = name;
     s.pose = mw::DualQuaternion::from(x);
     for (int r = 0; r < 8; ++r)
@@ -47,8 +51,10 @@ struct Arm {
     return s;
   }
   void apply(const CommandOutput& c, double dt) {
-    if (!c.send) return;
-    qdot = VectorXq::Map(c.msg.qdot.data(), static_cast<int>(c.msg.qdot.size()));
+    if (c.send && !frozen) {
+      qdot = VectorXq::Map(c.msg.qdot.data(), static_cast<int>(c.msg.qdot.size()));
+      applied = c.msg.cycle;
+    }
     q += qdot * dt;
   }
 };

@@ -32,6 +32,54 @@ TEST(CommandGate, AcceptsAValidCommandAndStopsAtItsDeadlineOrTheTimeout) {
   EXPECT_EQ(g.accepted(), 2u);
 }
 
+// Coherent execution: a command with an application time waits for it, in order; its cycle is reported once it is in
+// force and stays after it expired; a late one is applied at once and counted; a far-future or after-deadline
+// application time is refused.
+TEST(CommandGate, HoldsACommandUntilItsApplicationTimeAndReportsTheCycleInForce) {
+  CommandGate g("arm_left", VectorXq::Constant(2, 1.0), 50 * kMs);
+  const std::int64_t t = 1000 * kMs;
+  mw::JointVelocityCommand a = cmd({0.1, 0.1}, t + 40 * kMs), b = cmd({0.2, 0.2}, t + 41 * kMs);
+  a.header.seq = 1, a.cycle = 7, a.apply_at_ns = t + 2 * kMs;
+  b.header.seq = 2, b.cycle = 8, b.apply_at_ns = t + 4 * kMs;
+  ASSERT_EQ(g.offer(a, t), CommandVerdict::kAccepted);
+  ASSERT_EQ(g.offer(b, t + kMs / 2), CommandVerdict::kAccepted);
+  EXPECT_TRUE(g.output(t + 1 * kMs).isZero());  // neither is due
+  EXPECT_EQ(g.applied_cycle(), 0u);
+  EXPECT_DOUBLE_EQ(g.output(t + 2 * kMs)[0], 0.1);  // exactly at its time
+  EXPECT_EQ(g.applied_cycle(), 7u);
+  EXPECT_DOUBLE_EQ(g.output(t + 3 * kMs)[0], 0.1);
+  EXPECT_DOUBLE_EQ(g.output(t + 5 * kMs)[0], 0.2);
+  EXPECT_EQ(g.applied_cycle(), 8u);
+  EXPECT_TRUE(g.output(t + 42 * kMs).isZero());  // expired: at rest, but still under cycle 8
+  EXPECT_EQ(g.applied_cycle(), 8u);
+  EXPECT_EQ(g.late(), 0u);
+  mw::JointVelocityCommand late = cmd({0.3, 0.3}, t + 90 * kMs);
+  late.header.seq = 3, late.cycle = 9, late.apply_at_ns = t + 45 * kMs;
+  ASSERT_EQ(g.offer(late, t + 48 * kMs), CommandVerdict::kAccepted);  // 3 ms after its time: at once
+  EXPECT_EQ(g.applied_cycle(), 9u);
+  EXPECT_DOUBLE_EQ(g.output(t + 48 * kMs)[0], 0.3);
+  EXPECT_EQ(g.late(), 1u);
+  EXPECT_EQ(g.worst_lateness_ns(), 3 * kMs);
+  mw::JointVelocityCommand far = cmd({0.1, 0.1}, t + 5000 * kMs);
+  far.header.seq = 4, far.apply_at_ns = t + 3000 * kMs;  // more than 1 s ahead
+  EXPECT_EQ(g.offer(far, t + 50 * kMs), CommandVerdict::kBadApplyTime);
+  mw::JointVelocityCommand after = cmd({0.1, 0.1}, t + 60 * kMs);
+  after.header.seq = 5, after.apply_at_ns = t + 70 * kMs;  // after its own deadline: never in force
+  EXPECT_EQ(g.offer(after, t + 50 * kMs), CommandVerdict::kBadApplyTime);
+  EXPECT_TRUE(g.output(t + 51 * kMs).isZero());  // a refused command holds still
+}
+
+TEST(CommandGate, AResetDropsHeldCommands) {
+  CommandGate g("arm_left", VectorXq::Constant(1, 1.0), 50 * kMs);
+  const std::int64_t t = 1000 * kMs;
+  mw::JointVelocityCommand a = cmd({0.5}, t + 40 * kMs);
+  a.header.seq = 1, a.cycle = 3, a.apply_at_ns = t + 2 * kMs;
+  ASSERT_EQ(g.offer(a, t), CommandVerdict::kAccepted);
+  g.reset();  // a driver fault: nothing from before it is executed after it
+  EXPECT_TRUE(g.output(t + 3 * kMs).isZero());
+  EXPECT_EQ(g.applied_cycle(), 0u);
+}
+
 TEST(CommandGate, RejectsBadCommandsHoldsStillAndSaysWhy) {
   CommandGate g("arm_left", VectorXq::Constant(3, 1.0), 50 * kMs);
   const std::int64_t t = 1000 * kMs;
