@@ -128,6 +128,7 @@ bool HumanCore::step(double t, std::int64_t stamp_ns) {
   state_.header.stamp_ns = stamp_ns;
   ++state_.header.seq;
   // The hand as a subsystem: x_H, J_H = ∂vec x_H/∂θ_H, θ_H and its rate (difference of the modelled angle).
+  hand_.applied_cycle = gate_->applied_cycle();
   hand_.header = state_.header;
   hand_.pose = state_.hand;
   const double dt = last_t_ < 0 ? 0.0 : t - last_t_;

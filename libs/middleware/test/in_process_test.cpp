@@ -142,8 +142,9 @@ TEST(CdrSize, MatchesAHandComputedXcdr1Layout) {
   c.target = "a";
   c.qdot = {1.0, 2.0};
   // header: stamp [0,8) frame len [8,12) "w\0" [12,14) pad→16 seq [16,24); target len [24,28) "a\0" [28,30);
-  // qdot len align4 [32,36) align8 → 40 + 16 = 56; valid_until align8 56 + 8 = 64; + 4 encapsulation.
-  EXPECT_EQ(cdr_size(c), 68u);
+  // qdot len align4 [32,36) align8 → 40 + 16 = 56; valid_until align8 56 + 8 = 64; cycle [64,72); apply_at [72,80);
+  // + 4 encapsulation.
+  EXPECT_EQ(cdr_size(c), 84u);
 }
 }  // namespace
 }  // namespace duet::mw

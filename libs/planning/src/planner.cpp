@@ -43,13 +43,13 @@ Planner::Planner(PlannerSetup setup) : setup_(std::move(setup)) {
     std::reverse(slots_[i].path.begin(), slots_[i].path.end());
   }
   if (!pc.left_arm().empty()) left_ = index.at(pc.left_arm()), right_ = index.at(pc.right_arm());
-  // Coupled subsystems: the grasp's pair, or all; a source with its own (slower) rate, such as a tracked person,
-  // is never held to the planner's cycle.
+  // Coupled subsystems: the grasp's pair, or all; a source with its own (slower) rate or a state topic of its own —
+  // a person's hand — is never held to the planner's cycle.
   const CoherencePlan co = coherence_plan(pc);
   apply_delay_ns_ = co.apply_delay_ns;
   max_skew_ns_ = co.max_skew_ns;
   max_wait_ns_ = co.max_wait_ns;
-  const auto own_rate = [&](int i) { return pc.subsystems(i).stale_after_s() > 0; };
+  const auto own_rate = [&](int i) { return pc.subsystems(i).stale_after_s() > 0 || !pc.subsystems(i).state_topic().empty(); };
   if (co.couple == "pair" && left_ >= 0 && !own_rate(left_) && !own_rate(right_)) coupled_ = {std::min(left_, right_), std::max(left_, right_)};
   if (co.couple == "all")
     for (int i = 0; i < pc.subsystems_size(); ++i)

@@ -333,7 +333,8 @@ TEST(HrcPlanner, TheRobotMovesOnlyOnceTheHandIsWithinDcoll_5_8) {
     if (speed > 0 && d < 0.05) robot_moved_inside = true;
   }
   EXPECT_FALSE(robot_moved_outside);
-  EXPECT_TRUE(robot_moved_inside);
+  EXPECT_TRUE(robot_moved_inside) << "waited " << r.planner.waited_steps() << " verdict " << r.planner.verdict() << " phase " << r.planner.phase()
+                                  << (r.log.empty() ? "" : r.log.back());
 }
 
 TEST(HrcPlanner, BadChapter5TasksAreRefusedWithFileAndField) {
