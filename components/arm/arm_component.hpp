@@ -2,7 +2,7 @@
 #pragma once
 // The `arm` component process: owns one serial subsystem (an arm or a torso) through its ArmCore. Each cycle it
 // gives the core the commands received, steps it and publishes the KinematicState — x_i (tip w.r.t. mount), the
-// 8×n J_i, q, q̇, names and limits — the subsystem contract of DESIGN.md §2. It knows nothing about other
+// 8×n J_i, q, q̇, names and limits — the subsystem contract of docs/architecture.md. It knows nothing about other
 // subsystems.
 #include <atomic>
 #include <memory>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// The closed, compile-time set of arm drivers (STYLE.md §7): name → factory. Add a hardware driver here.
+// The closed, compile-time set of arm drivers (docs/architecture.md): name → factory. Add a hardware driver here.
 #include <functional>
 #include <map>
 

@@ -86,7 +86,7 @@ TEST(LogExp, PowerScalesAngleAndTranslationSeparately_Eq3_6) {
 }
 
 TEST(LogExp, HalfPowerSquaresBackOnlyInThePrimaryPart) {
-  // Documented property of the decoupled power (MATH.md §4): P(s)² = P(x) but s² ≠ x in general,
+  // Documented property of the decoupled power (docs/math-notes.md): P(s)² = P(x) but s² ≠ x in general,
   // because s² translates by r_{1/2}(p/2) + p/2 rather than p.
   const DualQuaternion x =
       from_rotation_translation(rotation(1.2, Vector3d(0, 0, 1)), Quaternion::pure(Vector3d(0.4, 0, 0)));

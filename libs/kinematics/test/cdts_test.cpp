@@ -64,7 +64,7 @@ TEST(Cdts, ExactAbsoluteJacobianMatchesFiniteDifferences_Eq3_16) {
 }
 
 TEST(Cdts, ThesisAbsoluteJacobianIsOnlyApproximate_Eq3_20) {
-  // MATH.md §4: (3.20) assumes ṙ_r commutes with r_r^{1/2}. At generic configurations it is off by O(1).
+  // docs/math-notes.md: (3.20) assumes ṙ_r commutes with r_r^{1/2}. At generic configurations it is off by O(1).
   const TwoArms arms;
   duet::testing::Rng rng;
   SCOPED_TRACE(rng.describe());

@@ -73,7 +73,7 @@ std::pair<std::string, std::string> read_names(const std::string& kind, const st
   return {c.instance().empty() ? "human" : c.instance(), c.robot_name()};
 }
 
-// A secure deployment: one vendor (cross-vendor secure handshakes fail when Fast DDS 2.9 initiates: DDS-NOTES.md §5),
+// A secure deployment: one vendor (cross-vendor secure handshakes fail when Fast DDS 2.9 initiates: docs/dds-vendors.md §5),
 // an enclave per component, handed over in DUET_SECURITY.
 void secure_components(std::vector<ResolvedComponent>& all, const std::string& keystore, ResolvedDeployment& r,
                        const std::string& origin) {

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// The two tiers of checks (STYLE.md §3):
+// The two tiers of checks (docs/architecture.md):
 //  - DUET_DEMAND / DUET_ASSERT: broken invariants (bugs). DEMAND always aborts with file:line, ASSERT
 //    only in debug builds.
 //  - duet::Error subclasses: bad input at a boundary (config, model, CLI, wire). Messages name the path,

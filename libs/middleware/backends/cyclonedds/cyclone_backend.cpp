@@ -135,7 +135,7 @@ dds_qos_t* make_qos(const Qos& q) {
   dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, q.depth);
   if (q.deadline_ns > 0) dds_qset_deadline(qos, q.deadline_ns);
   if (q.liveliness_lease_ns > 0) dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC, q.liveliness_lease_ns);
-  // Pin XCDR1: what Fast DDS 2.9 speaks (DDS-NOTES.md §1); already the default for @final types.
+  // Pin XCDR1: what Fast DDS 2.9 speaks (docs/dds-vendors.md §1); already the default for @final types.
   dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
   dds_qset_data_representation(qos, 1, &xcdr1);
   return qos;
@@ -320,7 +320,7 @@ std::string config_xml(const ParticipantOptions& o) {
     x += "</Internal>";
   }
   // ParticipantIndex=auto gives well-known unicast ports, so Fast DDS peers find Cyclone at once
-  // (DDS-NOTES.md §2); the peer list adds unicast discovery where multicast is filtered.
+  // (docs/dds-vendors.md §2); the peer list adds unicast discovery where multicast is filtered.
   x += "<Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>100</MaxAutoParticipantIndex><Peers>";
   std::vector<std::string> peers = o.peers;
   if (o.interface == "lo" && peers.empty()) peers.push_back("127.0.0.1");
@@ -356,7 +356,7 @@ class CycloneParticipant final : public Participant {
     ++use.participants;
     dds_qos_t* qos = nullptr;
     if (!o.security_enclave.empty()) {
-      // DDS-Security builtin plugins (Debian's libddsc finds libdds_security_* by name: DDS-NOTES.md §5).
+      // DDS-Security builtin plugins (Debian's libddsc finds libdds_security_* by name: docs/dds-vendors.md §4).
       const SecurityFiles f = security_files(o.security_enclave);
       qos = dds_create_qos();
       const auto set = [&](const char* k, const std::string& v) { dds_qset_prop(qos, k, v.c_str()); };

@@ -384,7 +384,7 @@ class FastParticipant final : public Participant {
     fdds::DomainParticipantQos pq = fdds::PARTICIPANT_QOS_DEFAULT;
     pq.name("duet");
     if (!o.interface.empty()) {
-      // UDP only, restricted to the interface (SHM gives no gain at these sizes, DDS-NOTES.md §3).
+      // UDP only, restricted to the interface (SHM gives no gain at these sizes, docs/dds-vendors.md §3).
       pq.transport().use_builtin_transports = false;
       auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
       udp->interfaceWhiteList.push_back(o.interface == "lo" ? "127.0.0.1" : o.interface);
@@ -410,7 +410,7 @@ class FastParticipant final : public Participant {
           udp->receiveBufferSize = udp->sendBufferSize = static_cast<uint32_t>(o.socket_buffer_bytes);
     }
     if (!o.security_enclave.empty()) {
-      // DDS-Security builtin plugins (the Debian build has them: DDS-NOTES.md §5), files as file:// URIs.
+      // DDS-Security builtin plugins (the Debian build has them: docs/dds-vendors.md §4), files as file:// URIs.
       const SecurityFiles f = security_files(o.security_enclave);
       auto& props = pq.properties().properties();
       const auto set = [&](const std::string& k, const std::string& v) { props.emplace_back(k, v); };

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// YAML configuration validated against Protobuf schemas (DESIGN.md §6; the way Envoy validates YAML).
+// YAML configuration validated against Protobuf schemas (docs/architecture.md; the way Envoy validates YAML).
 // Unknown keys, wrong types, non-finite or out-of-range numbers, duplicate oneof members and unknown enum
 // names are ConfigErrors of the form
 //   robots/lwr4.yaml:7:10: dh.alpha[3]: expected a number, got 'pi/x'

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Fixed-size and fixed-capacity Eigen types used across Duet's math. Nothing here allocates: the
-// capacity of every "dynamic" matrix is bounded at compile time (STYLE.md §7).
+// capacity of every "dynamic" matrix is bounded at compile time (docs/architecture.md).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 

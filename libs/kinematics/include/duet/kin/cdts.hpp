@@ -35,7 +35,7 @@ Jacobian8 absolute_pose_jacobian(const dq::DualQuaternion& x1, const Jacobian8& 
                                  const Jacobian8& J2, dq::SqrtBranch branch = dq::SqrtBranch::kThesis);
 
 /// The thesis's J_a with J_{P(r/2)} = ½ H⁻(r_{r/2}*) J_{P(r)} (3.20)–(3.22). **Approximate**: exact only when
-/// the relative angular velocity is parallel to the relative rotation axis (MATH.md §4). Kept, labelled, so
+/// the relative angular velocity is parallel to the relative rotation axis (docs/math-notes.md). Kept, labelled, so
 /// numbers can be compared with the thesis and DQ Robotics; use absolute_pose_jacobian() for control.
 Jacobian8 absolute_pose_jacobian_thesis(const dq::DualQuaternion& x1, const Jacobian8& J1,
                                         const dq::DualQuaternion& x2, const Jacobian8& J2);

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Plain CDR (XCDR1) of Duet's @final types, little endian, with the 4-byte encapsulation header — the bytes both
-// vendors put on the wire (DDS-NOTES.md §1). Used where a recording is read without a DDS vendor (`duet bag
+// vendors put on the wire (docs/dds-vendors.md §1). Used where a recording is read without a DDS vendor (`duet bag
 // export`, replay on Cyclone DDS 0.10, which has no public API to write raw bytes on a typed writer) and by tests
 // that check a vendor's bytes. The field walk is the same as the backends' converters (DUET_FIELDS_*).
 #include <array>

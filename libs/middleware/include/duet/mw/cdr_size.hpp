@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Size of a sample as it travels on the wire: XCDR1 (plain CDR) of an @final type plus the 4-byte
-// encapsulation header — what both vendors send for Duet's types (DDS-NOTES.md §2). Used by `duet topic bw`.
+// encapsulation header — what both vendors send for Duet's types (docs/dds-vendors.md §2). Used by `duet topic bw`.
 #include <cstddef>
 #include <string>
 #include <type_traits>

@@ -45,7 +45,7 @@ struct ParticipantOptions {
   /// DDS-Security: a keystore enclave directory (cert.pem, key.pem, identity_ca.cert.pem, permissions_ca.cert.pem,
   /// governance.p7s, permissions.p7s — what `duet keys issue` writes). Empty = no security. The participant then
   /// authenticates (PKI-DH), is access-controlled by its permissions and encrypts (AES-GCM-GMAC) as the governance
-  /// says; a participant of another vendor cannot join reliably (DDS-NOTES.md §5).
+  /// says; a participant of another vendor cannot join reliably (docs/dds-vendors.md §5).
   std::string security_enclave;
 };
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// Vendor-neutral QoS (DESIGN.md §5) and the profiles Duet uses.
+// Vendor-neutral QoS (docs/architecture.md) and the profiles Duet uses.
 #include <cstdint>
 
 namespace duet::mw {

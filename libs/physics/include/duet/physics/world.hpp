@@ -4,7 +4,7 @@
 // that Duet generates from the deployment's robot files ("duet_robot.xml", served from memory) — stepped with
 // gravity, damping and contacts. Each subsystem's joints are served to its `mujoco` driver through the WorldBus;
 // each held object's grasps are welds whose constraint forces give the Wrench topic. No transport, no clock: the
-// duet_mujoco_world process and `duet sim` drive it (DESIGN.md §11: one core, several shells).
+// duet_mujoco_world process and `duet sim` drive it (docs/architecture.md: one core, several shells).
 //
 // The joint servo of every subsystem is what a robot controller does: a set-point integrated from the commanded
 // rate (clamped to the joint limits and to kWindup from the measured position), a PD with the rate as velocity

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// Seeded random inputs for property tests. A local engine per test, never Eigen::Random (STYLE.md §4);
+// Seeded random inputs for property tests. A local engine per test, never Eigen::Random (docs/architecture.md);
 // the seed is printed on failure through SCOPED_TRACE(rng.describe()).
 #include <cstdint>
 #include <random>
