@@ -45,23 +45,21 @@ class PairWatch {
       const bool moving = std::any_of(c.qdot.begin(), c.qdot.end(), [](double v) { return v != 0; });
       if (moving && first_cmd_ == 0) first_cmd_ = c.header.stamp_ns;
       if (moving) last_cmd_ = c.valid_until_ns;
-      ++commands_;
     });
   }
   // Peak over the ticks from the first moving command to the last one; pairs = ticks with both states.
-  double peak_mm(std::size_t& pairs, std::int64_t& first_cmd, double* at_s = nullptr) {
+  double peak_mm(std::size_t& pairs, double& at_s) {
     std::lock_guard<std::mutex> l(m_);
-    first_cmd = first_cmd_;
     pairs = 0;
     double peak = 0;
     bool have0 = false;
-    Eigen::Vector3d p0;
+    Eigen::Vector3d p0 = Eigen::Vector3d::Zero();
     for (const auto& [tick, xl] : left_x_) {
       const auto r = right_x_.find(tick);
       if (r == right_x_.end() || first_cmd_ == 0 || tick * 250000 < first_cmd_ - 250000 || tick * 250000 > last_cmd_) continue;
       const Eigen::Vector3d p = duet::dq::translation(duet::dq::conj(r->second) * xl).vec3();
       if (!have0) p0 = p, have0 = true;
-      if ((p - p0).norm() > peak && at_s != nullptr) *at_s = static_cast<double>(tick * 250000 - first_cmd_) * 1e-9;
+      if ((p - p0).norm() > peak) at_s = static_cast<double>(tick * 250000 - first_cmd_) * 1e-9;
       peak = std::max(peak, (p - p0).norm());
       ++pairs;
     }
@@ -88,7 +86,6 @@ class PairWatch {
   std::mutex m_;
   std::map<std::int64_t, DualQuaternion> left_x_, right_x_;
   std::int64_t first_cmd_{0}, last_cmd_{0};
-  std::uint64_t commands_{0};
   duet::mw::Subscriber<duet::mw::KinematicState> left_, right_;
   duet::mw::Subscriber<duet::mw::JointVelocityCommand> cmd_;
 };
@@ -135,9 +132,8 @@ TEST_P(BroomUnderLoad, PrioritizedKeepsTheGraspWithinOneMillimetreOnABusyMachine
     for (auto& h : hogs) h->send_signal(SIGTERM);  // timeout passes it to its shell
     for (int r = 0; r < 2; ++r) {
       std::size_t pairs = 0;
-      std::int64_t first = 0;
       double at = 0;
-      const double peak = watches[static_cast<std::size_t>(r)]->peak_mm(pairs, first, &at);
+      const double peak = watches[static_cast<std::size_t>(r)]->peak_mm(pairs, at);
       std::printf("%s round %d robot %d: peak relative-translation deviation %.3f mm (at %.3f s) over %zu paired ticks\n", backend,
                   round + 1, r + 1, peak, at, pairs);
       EXPECT_GT(pairs, 300u) << "too few paired states to judge the sweep (recorder side lost them)";

@@ -308,7 +308,7 @@ void Planner::zero_commands(std::int64_t stamp_ns, Outputs& out) {
 int Planner::out_of_step(const Inputs& in) const {
   int first = -1;
   for (const int i : coupled_) {
-    if (slots_[static_cast<std::size_t>(i)].dof == 0 && in.states[static_cast<std::size_t>(i)].msg.qdot.empty()) continue;
+    if (in.states[static_cast<std::size_t>(i)].msg.qdot.empty()) continue;  // nothing to command: nothing to keep in step
     if (first < 0) {
       first = i;
       continue;

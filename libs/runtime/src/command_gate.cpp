@@ -104,7 +104,6 @@ CommandVerdict CommandGate::offer(const mw::JointVelocityCommand& c, std::int64_
   for (std::size_t i = 0; i < c.qdot.size(); ++i) active_[static_cast<Eigen::Index>(i)] = c.qdot[i];
   active_until_ = std::min(c.valid_until_ns, now + timeout_ns_);
   applied_cycle_ = c.cycle;
-  applied_apply_at_ = c.apply_at_ns;
   return v;
 }
 
@@ -128,7 +127,6 @@ const VectorXq& CommandGate::output(std::int64_t now) {
     active_ = p.qdot;  // same size: no allocation
     active_until_ = p.until;
     applied_cycle_ = p.cycle;
-    applied_apply_at_ = p.apply_at;
     pending_head_ = (pending_head_ + 1) % kPending;
     --pending_count_;
   }

@@ -12,7 +12,7 @@
 // coupled subsystems take effect in the same tick of every subsystem on the host (their loops are aligned to
 // CLOCK_MONOTONIC; see PeriodicLoop::align_to_clock). One that arrives after its time takes effect at once and
 // is counted as late. The cycle of the command in force is reported back (KinematicState::applied_cycle): the
-// planner computes its next cycle only from states that say every coupled subsystem applied its last one.
+// planner computes only from states in which every coupled subsystem reports the same cycle.
 #include <cstdint>
 #include <string>
 
@@ -51,8 +51,6 @@ class CommandGate {
   /// The planner cycle of the command applied last (JointVelocityCommand::cycle; 0 = none yet). Stays after the
   /// command expired: coupled subsystems then rest together, on the same cycle.
   std::uint64_t applied_cycle() const { return applied_cycle_; }
-  /// The application time of the command in force (0: it had none, or nothing applied yet).
-  std::int64_t applied_apply_at() const { return applied_apply_at_; }
   /// Commands that arrived after their application time (applied at once), and the worst such lateness.
   std::uint64_t late() const { return late_; }
   std::int64_t worst_lateness_ns() const { return worst_late_ns_; }
@@ -71,7 +69,6 @@ class CommandGate {
   VectorXq active_, zero_;
   std::int64_t active_until_{0};
   std::uint64_t applied_cycle_{0};
-  std::int64_t applied_apply_at_{0};
   struct Pending {
     VectorXq qdot;
     std::int64_t apply_at{0}, until{0};
