@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "planner_component.hpp"
 
+#include <algorithm>
+#include <chrono>
+#include <thread>
 #include <memory>
 #include <vector>
 
@@ -123,6 +126,8 @@ std::unique_ptr<Wiring> wire(const plan::Planner& planner, std::int64_t period_n
 // rebuilds and a log line each.
 constexpr std::int64_t kRewireNs = 5000000000;
 constexpr int kMaxRewires = 3;
+// How long a stopping planner waits for its subsystems to report that they applied its last (zero) commands.
+constexpr std::int64_t kStopAckNs = 300000000;
 
 }  // namespace
 
@@ -229,6 +234,14 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
   }
   planner.zero(rt::wall_ns(), out);
   emit(out, w->links, w->fes, *w->status, me);
+  // The stop is a reliable sample, but one whose writer leaves at once may never arrive (seen with Fast DDS under
+  // load: one arm went on with its last motion until the command expired, 50 ms, while the other stopped). Stay on the
+  // domain until every commanded subsystem reports the stop's cycle, or kStopAckNs.
+  for (const std::int64_t until = rt::mono_ns() + kStopAckNs; rt::mono_ns() < until;) {
+    take_all(rt::mono_ns());
+    if (planner.applied_everywhere(in)) break;
+    std::this_thread::sleep_for(std::chrono::nanoseconds(std::min<std::int64_t>(loop.period_ns(), 1000000)));  // a bounded poll
+  }
   return planner.verdict() < 0 ? 0 : planner.verdict();
 }
 

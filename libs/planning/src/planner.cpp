@@ -281,11 +281,17 @@ void Planner::zero(std::int64_t stamp_ns, Outputs& out) {
   out.status_due = false;
   out.log_count = 0;
   for (CommandOutput& c : out.commands) c.send = false;  // outside a step: nothing of this step to replace
-  zero_commands(stamp_ns, out);
+  zero_commands(stamp_ns, out, true);
 }
 
-void Planner::zero_commands(std::int64_t stamp_ns, Outputs& out) {
-  // A stop is a cycle of its own, applied at once (stopping never waits for a common instant).
+bool Planner::applied_everywhere(const Inputs& in) const {
+  for (std::size_t i = 0; i < slots_.size(); ++i)
+    if (slots_[i].dof > 0 && in.states[i].have && in.states[i].msg.applied_cycle != cycle_) return false;
+  return true;
+}
+
+void Planner::zero_commands(std::int64_t stamp_ns, Outputs& out, bool together) {
+  // A stop is a cycle of its own: at once for a safety stop, at one application time at the end of a motion.
   bool replacing_any = false;
   for (const CommandOutput& c : out.commands) replacing_any = replacing_any || c.send;
   if (!replacing_any) ++cycle_;
@@ -301,7 +307,7 @@ void Planner::zero_commands(std::int64_t stamp_ns, Outputs& out) {
     c.msg.qdot.assign(static_cast<std::size_t>(slots_[i].dof), 0.0);
     c.msg.valid_until_ns = stamp_ns + kCommandValidityNs;
     c.msg.cycle = cycle_;
-    c.msg.apply_at_ns = 0;
+    c.msg.apply_at_ns = together && !coupled_.empty() ? stamp_ns + apply_delay_ns_ : 0;
   }
 }
 
@@ -697,6 +703,7 @@ void Planner::step(const Inputs& in, Outputs& out) {
   if (!std::isfinite(worst)) return hold_stale(Cause::kNotFinite, 0, in, out);
   if (!r.dq.head(total_).allFinite()) return hold_stale(Cause::kNotFinite, 1, in, out);
   // 5. Commands: one cycle number and one application time for all of them.
+  const std::int64_t apply_at = coupled_.empty() ? 0 : in.stamp_ns + apply_delay_ns_;
   ++cycle_;
   for (std::size_t i = 0; i < slots_.size(); ++i) {
     Slot& s = slots_[i];
@@ -710,7 +717,7 @@ void Planner::step(const Inputs& in, Outputs& out) {
     c.msg.qdot.assign(r.dq.data() + s.column, r.dq.data() + s.column + s.dof);
     c.msg.valid_until_ns = in.stamp_ns + kCommandValidityNs;
     c.msg.cycle = cycle_;
-    c.msg.apply_at_ns = coupled_.empty() ? 0 : in.stamp_ns + apply_delay_ns_;
+    c.msg.apply_at_ns = apply_at;
   }
   emit_fes(in, out);
   // 6. Completion (a condition, a duration, or every error within tolerance for dwell_s), timeout.
@@ -735,7 +742,7 @@ void Planner::step(const Inputs& in, Outputs& out) {
       ++phase_;
       phase_started_ = false;
       if (phase_ == static_cast<std::size_t>(setup_.task.phases_size())) {
-        zero_commands(in.stamp_ns, out);
+        zero_commands(in.stamp_ns, out, true);  // the end of a motion: the pair stops together, like it moved
         publish_status("done", "all phases complete", in.stamp_ns, out);
         verdict_ = out.verdict = 0;
       }

@@ -392,6 +392,16 @@ TEST(Planner, CommandsOfACycleShareItsNumberAndApplicationTimeAndAStragglerHolds
   // It receives again: both apply the stop, the pair is in step, the task resumes and completes.
   r.arms[1].frozen = false;
   EXPECT_EQ(r.run(10), 0) << r.statuses.back().reason;
+  // The end of the motion stops the pair together (one application time), and the process may leave once both
+  // report that stop's cycle.
+  EXPECT_EQ(r.out.commands[0].msg.apply_at_ns, r.now + 2000000);
+  EXPECT_EQ(r.out.commands[1].msg.apply_at_ns, r.out.commands[0].msg.apply_at_ns);
+  EXPECT_FALSE(r.planner.applied_everywhere(r.in));  // the states delivered before the stop
+  for (std::size_t i = 0; i < 2; ++i) {
+    mw::KinematicState st = r.arms[i].state(r.now);
+    r.in.offer_state(i, st, r.arms[i].name, r.now);
+  }
+  EXPECT_TRUE(r.planner.applied_everywhere(r.in));
 }
 
 TEST(Planner, StatesMeasuredTooFarApartAreNotComputedFrom) {

@@ -46,13 +46,16 @@ class Planner {
   /// One cycle. Does nothing once the task has ended (outputs.verdict >= 0).
   void step(const Inputs& in, Outputs& out);
   /// Zero velocity to every subsystem whose size is known (the safe stop), e.g. when the process stops; `out` then
-  /// holds only those commands (no status, no log line).
+  /// holds only those commands (no status, no log line). Coupled subsystems stop at one application time.
   void zero(std::int64_t stamp_ns, Outputs& out);
   /// Ends the task as failed for a reason found outside (another commander on the command topics): zero commands
   /// and a "failed" status with `reason`.
   void fail(const std::string& reason, std::int64_t stamp_ns, Outputs& out);
 
   int verdict() const { return verdict_; }
+  /// Whether every commanded subsystem's last state reports the cycle of the last commands (the stop, at the end):
+  /// the process may leave once they have applied it.
+  bool applied_everywhere(const Inputs& in) const;
   std::size_t phase() const { return phase_; }
   /// The reason of the last published status ("" while running normally): for the health topic.
   const std::string& last_reason() const { return last_reason_; }
@@ -138,7 +141,9 @@ class Planner {
   // long stale spell).
   enum class Cause { kNone, kRejectedState, kRejectedFrame, kDuplicate, kFault, kStaleState, kStaleFrame, kMissingPart, kNotFinite,
                      kOutOfStep };
-  void zero_commands(std::int64_t stamp_ns, Outputs& out);  // within a step: replaces this step's commands
+  // Within a step: replaces this step's commands. `together`: the coupled subsystems stop at one application time
+  // (the task's end, the process stopping); otherwise at once (a safety stop: stale, fault, refusal).
+  void zero_commands(std::int64_t stamp_ns, Outputs& out, bool together = false);
   void publish_status(const char* state, const std::string& reason, std::int64_t stamp_ns, Outputs& out, const char* detail = "");
   void hold_stale(Cause cause, int which, const Inputs& in, Outputs& out);
   /// The coupled subsystems' states describe one instant under one cycle: -1, or the slot out of step with the first.
