@@ -7,6 +7,7 @@
 #include "duet/error.hpp"
 #include "duet/kin/robot_description.hpp"
 #include "duet/rt/rate.hpp"
+#include "duet/rt/realtime.hpp"
 
 namespace duet::components {
 
@@ -22,6 +23,7 @@ config::ArmComponentConfig load_arm_config(const std::string& path) {
   if (c.command_timeout_s() == 0) c.set_command_timeout_s(0.05);
   DUET_THROW_UNLESS(ConfigError, c.command_timeout_s() > 0 && c.command_timeout_s() <= 10, path,
                     ": command_timeout_s: ", c.command_timeout_s(), ", expected 0 < t <= 10 s");
+  rt::check_realtime(c.realtime(), path);
   if (c.kind().empty()) c.set_kind("arm");
   DUET_THROW_UNLESS(ConfigError, c.kind() == "arm" || c.kind() == "torso", path, ": kind: '", c.kind(),
                     "', expected arm or torso");

@@ -7,6 +7,7 @@
 #include "arm_component.hpp"
 #include "duet/error.hpp"
 #include "duet/rt/periodic_loop.hpp"
+#include "duet/rt/realtime.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) {
@@ -17,6 +18,7 @@ int main(int argc, char** argv) {
   try {
     auto& stop = duet::rt::install_stop_signals();
     const duet::config::ArmComponentConfig c = duet::components::load_arm_config(path);
+    duet::rt::apply_realtime_logged(c.realtime(), path, c.instance());  // before any DDS thread exists
     duet::components::ArmComponent arm(c, path, std::filesystem::path(path).parent_path().string());
     arm.run(stop);
     return 0;

@@ -9,6 +9,7 @@
 #include "duet/rt/dds_settings.hpp"
 #include "duet/cfg/yaml_proto.hpp"
 #include "duet/error.hpp"
+#include "duet/rt/realtime.hpp"
 #include "duet/rt/rate.hpp"
 
 namespace duet::components {
@@ -20,6 +21,7 @@ config::BaseComponentConfig load_base_config(const std::string& path) {
   DUET_THROW_UNLESS(ConfigError, !c.robot_name().empty(), path, ": robot_name: missing (the robot's name in topics)");
   cfg::check_name(c.instance(), path, "instance");
   cfg::check_name(c.robot_name(), path, "robot_name");
+  rt::check_realtime(c.realtime(), path);
   DUET_THROW_UNLESS(ConfigError, c.kind() == "holonomic" || c.kind() == "differential", path, ": kind: '", c.kind(),
                     "', expected holonomic or differential");
   if (c.kind() == "differential") {

@@ -5,6 +5,7 @@
 #include "base_component.hpp"
 #include "duet/error.hpp"
 #include "duet/rt/periodic_loop.hpp"
+#include "duet/rt/realtime.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) {
@@ -13,7 +14,9 @@ int main(int argc, char** argv) {
   }
   try {
     auto& stop = duet::rt::install_stop_signals();
-    duet::components::BaseComponent base(duet::components::load_base_config(argv[1]), argv[1]);
+    const duet::config::BaseComponentConfig c = duet::components::load_base_config(argv[1]);
+    duet::rt::apply_realtime_logged(c.realtime(), argv[1], c.instance());  // before any DDS thread exists
+    duet::components::BaseComponent base(c, argv[1]);
     base.run(stop);
     return 0;
   } catch (const duet::ConfigError& e) {

@@ -8,3 +8,5 @@ right_arm: arm_right
 rate_hz: 500
 stale_after_periods: 25
 task: ../tasks/broom_augmented.yaml
+# SCHED_FIFO, a step below the arms (docs/realtime.md); a warning where not permitted.
+realtime: {policy: fifo, priority: 49, lock_memory: true}

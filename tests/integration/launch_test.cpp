@@ -179,6 +179,33 @@ TEST(Launch, BadDeploymentsAreRejectedBeforeAnythingStarts) {
   }
 }
 
+// A component file's `realtime:` section reaches the rendered units (policy, priority, the limits the process needs
+// to apply it itself) and the compose file (the capabilities), and the units still verify.
+TEST(Deploy, RealtimeSettingsReachTheUnitsAndComposeFiles) {
+  TempDir t("render_rt");
+  const std::string bin = t.path + "/bin";
+  std::filesystem::create_directories(bin);
+  for (const auto& [exe, dir] : std::vector<std::pair<std::string, std::string>>{{"duet_arm", "components/arm"}, {"duet_planner", "components/planner"}})
+    std::filesystem::create_symlink(binary_path(dir + "/" + exe), bin + "/" + exe);
+  const std::string out = t.path + "/rendered";
+  const auto r = run_process({duet(), "deploy", "render", duet::testing::source_path("deployments/broom_prioritized.yaml"), "--out", out,
+                              "--bin-dir", bin});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto read = [](const std::string& f) {
+    std::ifstream in(f);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const std::string arm = read(out + "/robot/duet-broom_prioritized-arm_left.service");
+  EXPECT_NE(arm.find("CPUSchedulingPolicy=fifo\nCPUSchedulingPriority=50\nLimitRTPRIO=50\nLimitMEMLOCK=infinity\n"), std::string::npos) << arm;
+  const std::string planner = read(out + "/robot/duet-broom_prioritized-planner.service");
+  EXPECT_NE(planner.find("CPUSchedulingPriority=49"), std::string::npos) << planner;
+  EXPECT_NE(read(out + "/robot/compose.yaml").find("cap_add: [SYS_NICE, IPC_LOCK]"), std::string::npos);
+  if (std::system("command -v systemd-analyze >/dev/null 2>&1") == 0) {
+    const auto v = run_process({"sh", "-c", "systemd-analyze verify " + out + "/robot/*.service " + out + "/robot/*.target 2>&1"});
+    EXPECT_EQ(v.exit_code, 0) << v.out;
+  }
+}
+
 TEST(Deploy, RenderedSystemdUnitsVerifyAndComposeFilesUseHostNetworking) {
   if (std::system("command -v systemd-analyze >/dev/null 2>&1") != 0) GTEST_SKIP() << "systemd-analyze not installed";
   TempDir t("render");

@@ -43,11 +43,16 @@ class PairWatch {
     cmd_.on_sample([this](const duet::mw::JointVelocityCommand& c) {
       std::lock_guard<std::mutex> l(m_);
       const bool moving = std::any_of(c.qdot.begin(), c.qdot.end(), [](double v) { return v != 0; });
-      if (moving && first_cmd_ == 0) first_cmd_ = c.header.stamp_ns;
+      if (moving && first_cmd_ == 0) first_cmd_ = c.header.stamp_ns, first_cycle_ = c.cycle;
       if (moving) last_cmd_ = c.valid_until_ns;
     });
   }
   // Peak over the ticks from the first moving command to the last one; pairs = ticks with both states.
+  // The planner cycle of the first moving command seen: small when this watcher saw the start of the sweep.
+  std::uint64_t first_cycle() {
+    std::lock_guard<std::mutex> l(m_);
+    return first_cycle_;
+  }
   double peak_mm(std::size_t& pairs, double& at_s) {
     std::lock_guard<std::mutex> l(m_);
     pairs = 0;
@@ -86,6 +91,7 @@ class PairWatch {
   std::mutex m_;
   std::map<std::int64_t, DualQuaternion> left_x_, right_x_;
   std::int64_t first_cmd_{0}, last_cmd_{0};
+  std::uint64_t first_cycle_{0};
   duet::mw::Subscriber<duet::mw::KinematicState> left_, right_;
   duet::mw::Subscriber<duet::mw::JointVelocityCommand> cmd_;
 };
@@ -136,7 +142,8 @@ TEST_P(BroomUnderLoad, PrioritizedKeepsTheGraspWithinOneMillimetreOnABusyMachine
       const double peak = watches[static_cast<std::size_t>(r)]->peak_mm(pairs, at);
       std::printf("%s round %d robot %d: peak relative-translation deviation %.3f mm (at %.3f s) over %zu paired ticks\n", backend,
                   round + 1, r + 1, peak, at, pairs);
-      EXPECT_GT(pairs, 300u) << "too few paired states to judge the sweep (recorder side lost them)";
+      EXPECT_GT(pairs, 300u) << "too few paired states to judge the sweep (this test's reader lost them)";
+      EXPECT_LE(watches[static_cast<std::size_t>(r)]->first_cycle(), 5u) << "this test did not see the start of the sweep";
       EXPECT_LE(peak, 1.0) << backend << " round " << round + 1 << " robot " << r + 1;
       peaks.push_back(peak);
     }

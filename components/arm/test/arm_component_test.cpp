@@ -9,6 +9,8 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <sstream>
 #include <thread>
 
 #include "duet/kin/robot_description.hpp"
@@ -281,6 +283,61 @@ TEST(ArmSignals, StopWithinAFractionOfThePeriodAtTheSlowestRate) {
   std::filesystem::remove_all(dir);
 }
 
+// `realtime:` (issue #24): the process puts itself — and every thread it starts afterwards, DDS's included — under
+// the policy its file names, read back from /proc; a setting the system refuses is one warning and the arm runs.
+std::vector<std::pair<int, int>> thread_policies(int pid) {  // (policy, rt_priority) of every thread, from /proc
+  std::vector<std::pair<int, int>> out;
+  for (const auto& t : std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task")) {
+    std::ifstream f(t.path() / "stat");
+    std::string line;
+    std::getline(f, line);
+    std::istringstream rest(line.substr(line.rfind(')') + 2));  // after "pid (comm) "
+    std::vector<std::string> fields{std::istream_iterator<std::string>(rest), {}};
+    if (fields.size() > 38) out.emplace_back(std::stoi(fields[38]), std::stoi(fields[37]));  // stat fields 41 and 40
+  }
+  return out;
+}
+
+TEST(ArmRealtime, TheProcessAndItsDdsThreadsRunUnderTheConfiguredPolicy) {
+  if (geteuid() != 0) GTEST_SKIP() << "SCHED_FIFO needs root here";
+  const std::string dir = (std::filesystem::temp_directory_path() / ("duet_arm_rt_" + std::to_string(getpid()))).string();
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/arm.yaml") << "instance: rt\nrobot_name: r\nrobot: " << duet::testing::source_path("config/robots/kuka_lwr4.yaml")
+                                   << "\nrate_hz: 100\ndds: {backend: fastdds, domain: 194, interface: lo}\n"
+                                   << "realtime: {policy: fifo, priority: 20, lock_memory: true, prefault_stack_kb: 256}\n";
+  duet::testing::ChildProcess p({duet::testing::binary_path("components/arm/duet_arm"), dir + "/arm.yaml"});
+  ASSERT_TRUE(p.wait_for_output("active", 20)) << p.output();
+  EXPECT_NE(p.output().find("realtime: SCHED_FIFO priority 20, 256 kB stack pre-faulted, memory locked"), std::string::npos)
+      << p.output();
+  const auto threads = thread_policies(p.pid());
+  ASSERT_GT(threads.size(), 2u) << "the DDS participant's threads";
+  for (const auto& [policy, prio] : threads) {
+    EXPECT_EQ(policy, 1) << "SCHED_FIFO";
+    EXPECT_EQ(prio, 20);
+  }
+  std::ifstream status("/proc/" + std::to_string(p.pid()) + "/status");
+  std::string line, locked;
+  while (std::getline(status, line))
+    if (line.rfind("VmLck:", 0) == 0) locked = line;
+  EXPECT_EQ(locked.find(" 0 kB"), std::string::npos) << locked;
+  p.send_signal(SIGTERM);
+  EXPECT_EQ(p.wait(10), 0) << p.output();
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ArmRealtime, ARefusedSettingIsOneWarningNamingItAndTheArmRuns) {
+  const std::string dir = (std::filesystem::temp_directory_path() / ("duet_arm_rt2_" + std::to_string(getpid()))).string();
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/arm.yaml") << "instance: rt2\nrobot_name: r\nrobot: " << duet::testing::source_path("config/robots/kuka_lwr4.yaml")
+                                   << "\nrate_hz: 100\ndds: {backend: cyclonedds, domain: 194, interface: lo}\nrealtime: {cpus: [1000]}\n";
+  duet::testing::ChildProcess p({duet::testing::binary_path("components/arm/duet_arm"), dir + "/arm.yaml"});
+  ASSERT_TRUE(p.wait_for_output("active", 20)) << p.output();
+  EXPECT_NE(p.output().find("realtime.cpus: [1000] refused"), std::string::npos) << p.output();
+  p.send_signal(SIGTERM);
+  EXPECT_EQ(p.wait(10), 0) << p.output();
+  std::filesystem::remove_all(dir);
+}
+
 TEST(ArmConfig, BadConfigurationNamesTheFieldPath) {
   const std::string dir = (std::filesystem::temp_directory_path() / ("duet_arm_cfg_" + std::to_string(getpid()))).string();
   std::filesystem::create_directories(dir);
@@ -307,6 +364,12 @@ TEST(ArmConfig, BadConfigurationNamesTheFieldPath) {
       {"instance: a\nrobot_name: r\nrobot: " + dir + "\n", dir + ": is a directory, expected a YAML file"},
       {"instance: a\nrobot_name: r\nrobot: " + dir + "/bad_urdf.yaml\n", "not a valid URDF (urdfdom: "},
       {"instance: arm left\nrobot_name: r\nrobot: " + lwr + "\n", "instance: 'arm left', expected a name for topics"},
+      {"instance: a\nrobot_name: r\nrobot: " + lwr + "\nrealtime: {policy: turbo}\n", "realtime.policy: 'turbo', expected other, fifo or rr"},
+      {"instance: a\nrobot_name: r\nrobot: " + lwr + "\nrealtime: {policy: fifo, priority: 120}\n", "realtime.priority: 120, expected 1..99"},
+      {"instance: a\nrobot_name: r\nrobot: " + lwr + "\nrealtime: {cpus: [-1]}\n", "realtime.cpus[0]: -1"},
+      // A refused setting that the file requires: the process does not start.
+      {"instance: a\nrobot_name: r\nrobot: " + lwr + "\nrealtime: {cpus: [1000], required: true}\n",
+       "realtime.cpus: [1000] refused"},
   };
   std::ofstream(dir + "/bad_urdf.yaml") << "name: b\nurdf: {file: bad.urdf, base_link: a, tip_link: b}\n";
   std::ofstream(dir + "/bad.urdf") << "<robot name=\"b\"><link name=\"a\"/><joint name=\"j\" type=\"revolute\"><parent link=\"a\"/></joint></robot>\n";

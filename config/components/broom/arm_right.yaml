@@ -6,3 +6,5 @@ mount_frame: torso
 rate_hz: 1000
 initial_q: [-0.35, 0.21, -0.43, -1.74, 0.04, 1.16, -0.20]
 driver: sim
+# SCHED_FIFO for the 1 kHz loop and the DDS threads it starts (docs/realtime.md); a warning where not permitted.
+realtime: {policy: fifo, priority: 50, lock_memory: true, prefault_stack_kb: 256}

@@ -5,6 +5,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include "duet/cfg/yaml_proto.hpp"
+#include "duet/config/components.pb.h"
+#include "duet/config/planner.pb.h"
 #include "duet/error.hpp"
 
 namespace duet::launch {
@@ -26,6 +29,43 @@ std::string sh_quote(const std::string& s) {
   std::string q = "'";
   for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return q + "'";
+}
+
+// The `realtime:` section of a component's file (arms, torsos, bases and planners have one). The process applies it
+// itself; a unit only has to allow it (and sets the same policy, so that a process started by systemd is under it
+// from its first instruction).
+config::RealtimeSettings realtime_of(const ResolvedComponent& c) {
+  if (c.kind == "arm" || c.kind == "torso") {
+    config::ArmComponentConfig a;
+    cfg::load_yaml_file(c.config_path, a);
+    return a.realtime();
+  }
+  if (c.kind == "base_odometry") {
+    config::BaseComponentConfig b;
+    cfg::load_yaml_file(c.config_path, b);
+    return b.realtime();
+  }
+  if (c.kind == "planner") {
+    config::PlannerConfig p;
+    cfg::load_yaml_file(c.config_path, p);
+    return p.realtime();
+  }
+  return {};
+}
+
+std::string unit_realtime(const config::RealtimeSettings& r) {
+  std::string u;
+  if (r.policy() == "fifo" || r.policy() == "rr") {
+    const std::string prio = std::to_string(r.priority() == 0 ? 50 : r.priority());
+    u += "CPUSchedulingPolicy=" + r.policy() + "\nCPUSchedulingPriority=" + prio + "\nLimitRTPRIO=" + prio + "\n";
+  }
+  if (r.cpus_size() > 0) {
+    u += "CPUAffinity=";
+    for (int i = 0; i < r.cpus_size(); ++i) u += (i ? " " : "") + std::to_string(r.cpus(i));
+    u += "\n";
+  }
+  if (r.lock_memory()) u += "LimitMEMLOCK=infinity\n";
+  return u;
 }
 
 }  // namespace
@@ -78,6 +118,8 @@ std::vector<std::string> render(const ResolvedDeployment& d, const RenderOptions
       unit += "PartOf=" + target + "\n\n[Service]\nType=simple\n";
       unit += "EnvironmentFile=-" + env_file.string() + "\n";
       unit += "ExecStart=" + exe + " " + config + "\n";
+      const config::RealtimeSettings rt = realtime_of(c);
+      unit += unit_realtime(rt);
       unit += "Restart=" + c.restart + "\nRestartSec=1\n";
       unit += "KillSignal=SIGTERM\nTimeoutStopSec=5\n";
       unit += "\n[Install]\nWantedBy=" + target + "\n";
@@ -88,6 +130,8 @@ std::vector<std::string> render(const ResolvedDeployment& d, const RenderOptions
       compose += "    entrypoint: [\"" + exe + "\"]\n    command: [\"" + config + "\"]\n    environment:\n";
       for (const auto& [k, v] : vars) compose += "      " + k + ": \"" + v + "\"\n";
       compose += "    volumes: [\"" + o.root + ":" + o.root + ":ro\"]\n";
+      if (rt.policy() == "fifo" || rt.policy() == "rr" || rt.lock_memory())  // what the process needs to apply it itself
+        compose += "    cap_add: [SYS_NICE, IPC_LOCK]\n    ulimits: {rtprio: 99, memlock: -1}\n";
       runs += "  \"$engine\" run -d --name " + sh_quote(project + "-" + c.instance) + " --label duet.project=" + sh_quote(project) +
               " \\\n    --network host --ipc host --restart " + (c.restart == "no" ? "no" : c.restart == "always" ? "always" : "on-failure");
       for (const auto& [k, v] : vars) runs += " -e " + sh_quote(k + "=" + v);

@@ -11,6 +11,7 @@
 #include "duet/error.hpp"
 #include "duet/kin/robot_description.hpp"
 #include "duet/rt/rate.hpp"
+#include "duet/rt/realtime.hpp"
 #include "task_names.hpp"
 
 namespace duet::plan {
@@ -51,6 +52,7 @@ PlannerSetup load_planner(const std::string& path) {
                     p.frame_stale_s(), ", expected > 0 s");
   DUET_THROW_UNLESS(ConfigError, p.limit_horizon_s() > 0 && std::isfinite(p.limit_horizon_s()), path, ": limit_horizon_s: ",
                     p.limit_horizon_s(), ", expected > 0 s");
+  rt::check_realtime(p.realtime(), path);
   // Coherent execution: defaults from the period, bounds that keep a cycle meaningful.
   config::Coherence& co = *p.mutable_coherence();
   const CoherencePlan cp = coherence_plan(p);
