@@ -53,7 +53,7 @@ void ArmComponent::run(const std::atomic<bool>& stop) {
     // This cycle's instant on the host's tick grid, in wall time: every aligned subsystem of the host judges a
     // command's application time against the same instant, however late its own process woke.
     const std::int64_t tick = loop.scheduled_ns() + (now - rt::mono_ns());
-    while (cmd_sub.take(cmd, &cmd_info)) core_.offer(cmd, tick, cmd_info.writer_id);
+    while (cmd_sub.take(cmd, &cmd_info)) core_.offer(cmd, now, cmd_info.writer_id, tick);
     gate.log_rejections(me, wake);
     // One publisher per instance: a newcomer refuses, an established component reports the intruder.
     refusal = sole.component_poll(loop.cycles(), wake, me, participant_->domain());

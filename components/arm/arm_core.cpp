@@ -71,19 +71,19 @@ ArmCore::ArmCore(const config::ArmComponentConfig& c, const std::string& origin,
 
 void ArmCore::activate(std::int64_t now) { health_changed_ = health_.report(driver_->activate(now), now); }
 
-void ArmCore::offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, std::uint64_t writer) {
+void ArmCore::offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, std::uint64_t writer, std::int64_t tick_ns) {
   if (health_.in_fault()) {
     ++refused_in_fault_;  // nothing moves a subsystem in fault; the gate keeps no command for after it
     return;
   }
-  gate_.offer(c, stamp_ns, writer);
+  gate_.offer(c, stamp_ns, writer, tick_ns);
 }
 
 const mw::KinematicState* ArmCore::step(std::int64_t now, std::int64_t stamp_ns, std::int64_t tick_ns) {
   const int n = chain_.dof();
   if (!health_.ready(now, [&] { return driver_->activate(now); }, health_changed_)) return nullptr;
   if (health_changed_) gate_.reset();  // nothing from before the fault is executed after it
-  const rt::DriverStatus w = driver_->write(now, gate_.output(tick_ns != 0 ? tick_ns : stamp_ns));
+  const rt::DriverStatus w = driver_->write(now, gate_.output(stamp_ns, tick_ns));
   const rt::DriverStatus rd = driver_->read(now, q_, qdot_);
   const rt::DriverStatus st = w.worst(rd);
   health_changed_ = health_.report(st, now) || health_changed_;

@@ -24,7 +24,7 @@ class ArmCore {
   /// Enables motion (rt::DriverStatus contract); a failed activation puts the core in fault, retried by step.
   void activate(std::int64_t now);
   /// A received command (the gate checks target, size, limits, validity and its single owner); refused in fault.
-  void offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, std::uint64_t writer);
+  void offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, std::uint64_t writer, std::int64_t tick_ns = 0);
   /// One cycle at `now` (the driver's clock) stamped `stamp_ns`: the gate's output to the driver, the measured
   /// state read back, x_i and J_i computed — or, in fault, the subsystem held at rest and nullptr (no measurement
   /// to publish). Allocation-free. `tick_ns` (wall clock) is the instant of this cycle on the host's common tick

@@ -44,7 +44,7 @@ void BaseComponent::run(const std::atomic<bool>& stop) {
     const std::int64_t wake = loop.wait_next();
     const std::int64_t now = rt::wall_ns();
     const std::int64_t tick = loop.scheduled_ns() + (now - rt::mono_ns());  // as the arm: the host's common tick
-    while (cmd_sub.take(cmd, &cmd_info)) core_.offer(cmd, tick, cmd_info.writer_id);
+    while (cmd_sub.take(cmd, &cmd_info)) core_.offer(cmd, now, cmd_info.writer_id, tick);
     gate.log_rejections(me, wake);
     // One publisher per instance: a newcomer refuses, an established component reports the intruder.
     refusal = sole.component_poll(loop.cycles(), wake, me, participant_->domain());

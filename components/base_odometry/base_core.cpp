@@ -85,19 +85,19 @@ BaseCore::BaseCore(const config::BaseComponentConfig& c, const std::string& orig
 
 void BaseCore::activate(std::int64_t now) { health_changed_ = health_.report(driver_->activate(now), now); }
 
-void BaseCore::offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, std::uint64_t writer) {
+void BaseCore::offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, std::uint64_t writer, std::int64_t tick_ns) {
   if (health_.in_fault()) {
     ++refused_in_fault_;
     return;
   }
-  gate_->offer(c, stamp_ns, writer);
+  gate_->offer(c, stamp_ns, writer, tick_ns);
 }
 
 bool BaseCore::step(std::int64_t now, std::int64_t stamp_ns, std::int64_t tick_ns) {
   const int n = inputs();
   if (!health_.ready(now, [&] { return driver_->activate(now); }, health_changed_)) return false;
   if (health_changed_) gate_->reset();  // nothing from before the fault is executed after it
-  const rt::DriverStatus w = driver_->write(now, gate_->output(tick_ns != 0 ? tick_ns : stamp_ns));
+  const rt::DriverStatus w = driver_->write(now, gate_->output(stamp_ns, tick_ns));
   Vector3d pose;
   const rt::DriverStatus rd = driver_->read(now, pose, u_);
   const rt::DriverStatus st = w.worst(rd);

@@ -38,7 +38,7 @@ class BaseCore {
   BaseCore(const config::BaseComponentConfig& c, const std::string& origin);
   void activate(std::int64_t now);
   /// A received command (the gate's checks); refused in fault.
-  void offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, std::uint64_t writer);
+  void offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, std::uint64_t writer, std::int64_t tick_ns = 0);
   /// One cycle at `now` (the driver's clock) stamped `stamp_ns`: true when state() and odometry() hold a new
   /// measurement, false in fault (the base held at rest, nothing to publish).
   bool step(std::int64_t now, std::int64_t stamp_ns, std::int64_t tick_ns = 0);  ///< tick_ns: as ArmCore::step

@@ -32,7 +32,8 @@ CommandGate::CommandGate(std::string target, VectorXq velocity_limits, std::int6
   last_rejection_.reserve(256);
 }
 
-CommandVerdict CommandGate::offer(const mw::JointVelocityCommand& c, std::int64_t now, std::uint64_t writer_id) {
+CommandVerdict CommandGate::offer(const mw::JointVelocityCommand& c, std::int64_t now, std::uint64_t writer_id, std::int64_t tick) {
+  if (tick == 0) tick = now;
   CommandVerdict v = CommandVerdict::kAccepted;
   std::size_t bad = 0;
   if (has_owner_ && writer_id != owner_ && now - owner_last_ns_ > kOwnerReleaseNs) has_owner_ = false;  // owner gone
@@ -87,7 +88,7 @@ CommandVerdict CommandGate::offer(const mw::JointVelocityCommand& c, std::int64_
   owner_ = writer_id;
   owner_last_ns_ = now;
   owner_seq_ = c.header.seq;
-  if (c.apply_at_ns > now) {  // held for its time; a full queue drops its oldest (superseded anyway)
+  if (c.apply_at_ns > tick) {  // held for its time; a full queue drops its oldest (superseded anyway)
     if (pending_count_ == kPending) pending_head_ = (pending_head_ + 1) % kPending, --pending_count_;
     Pending& p = pending_[(pending_head_ + pending_count_++) % kPending];
     for (std::size_t i = 0; i < c.qdot.size(); ++i) p.qdot[static_cast<Eigen::Index>(i)] = c.qdot[i];
@@ -96,9 +97,9 @@ CommandVerdict CommandGate::offer(const mw::JointVelocityCommand& c, std::int64_
     p.cycle = c.cycle;
     return v;
   }
-  if (c.apply_at_ns != 0 && c.apply_at_ns < now) {  // it came after its time: the coupled subsystems may already run it
+  if (c.apply_at_ns != 0 && c.apply_at_ns < tick) {  // it came after its time: the coupled subsystems may already run it
     ++late_;
-    worst_late_ns_ = std::max(worst_late_ns_, now - c.apply_at_ns);
+    worst_late_ns_ = std::max(worst_late_ns_, tick - c.apply_at_ns);
   }
   pending_count_ = 0;  // a command in force now supersedes any held earlier one
   for (std::size_t i = 0; i < c.qdot.size(); ++i) active_[static_cast<Eigen::Index>(i)] = c.qdot[i];
@@ -121,8 +122,9 @@ void CommandGate::log_rejections(const std::string& me, std::int64_t now) {
   last_log_ns_ = now;
 }
 
-const VectorXq& CommandGate::output(std::int64_t now) {
-  while (pending_count_ > 0 && pending_[pending_head_].apply_at <= now) {
+const VectorXq& CommandGate::output(std::int64_t now, std::int64_t tick) {
+  if (tick == 0) tick = now;
+  while (pending_count_ > 0 && pending_[pending_head_].apply_at <= tick) {
     const Pending& p = pending_[pending_head_];
     active_ = p.qdot;  // same size: no allocation
     active_until_ = p.until;

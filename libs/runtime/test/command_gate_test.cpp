@@ -69,6 +69,23 @@ TEST(CommandGate, HoldsACommandUntilItsApplicationTimeAndReportsTheCycleInForce)
   EXPECT_TRUE(g.output(t + 51 * kMs).isZero());  // a refused command holds still
 }
 
+// A process that woke late judges what is due on its tick, but never executes a command past its deadline (found by
+// the fault suite: a SIGSTOPped arm, resumed, published states applying a command after its valid_until).
+TEST(CommandGate, ALateWakeAppliesWhatItsTickWasDueForButNothingPastItsDeadline) {
+  CommandGate g("arm_left", VectorXq::Constant(1, 1.0), 50 * kMs);
+  const std::int64_t t = 1000 * kMs;
+  mw::JointVelocityCommand a = cmd({0.5}, t + 10 * kMs);
+  a.header.seq = 1, a.cycle = 4, a.apply_at_ns = t + 2 * kMs;
+  ASSERT_EQ(g.offer(a, t, 0, t), CommandVerdict::kAccepted);
+  EXPECT_TRUE(g.output(t + 12 * kMs, t + 3 * kMs).isZero());  // woke 9 ms after its tick: past the deadline
+  EXPECT_EQ(g.applied_cycle(), 4u);
+  mw::JointVelocityCommand b = cmd({0.25}, t + 40 * kMs);
+  b.header.seq = 2, b.cycle = 5, b.apply_at_ns = t + 20 * kMs;
+  ASSERT_EQ(g.offer(b, t + 21 * kMs, 0, t + 19 * kMs), CommandVerdict::kAccepted);  // not yet due on this tick
+  EXPECT_TRUE(g.output(t + 21 * kMs, t + 19 * kMs).isZero());
+  EXPECT_DOUBLE_EQ(g.output(t + 21 * kMs, t + 20 * kMs)[0], 0.25);
+}
+
 TEST(CommandGate, AResetDropsHeldCommands) {
   CommandGate g("arm_left", VectorXq::Constant(1, 1.0), 50 * kMs);
   const std::int64_t t = 1000 * kMs;

@@ -35,14 +35,18 @@ class CommandGate {
   CommandGate(std::string target, VectorXq velocity_limits, std::int64_t timeout_ns);
 
   /// Judges a received command at wall time `now_ns` from writer `writer_id` (mw::SampleInfo::writer_id; 0 = one
-  /// anonymous writer); accepted ones become the active command at once, or at their apply_at_ns when it is later.
-  CommandVerdict offer(const mw::JointVelocityCommand& c, std::int64_t now_ns, std::uint64_t writer_id = 0);
+  /// anonymous writer); accepted ones become the active command at once, or at their apply_at_ns when it is later
+  /// than `tick_ns` — this cycle's instant on the host's common tick grid (0: now_ns). Expiry is judged at now_ns.
+  CommandVerdict offer(const mw::JointVelocityCommand& c, std::int64_t now_ns, std::uint64_t writer_id = 0,
+                       std::int64_t tick_ns = 0);
   /// The writer that owns the command stream now (0 = none yet).
   std::uint64_t owner() const { return owner_; }
   /// The velocity to execute at `now_ns`: held commands whose application time has come become active first; the
   /// active command until its validity deadline or the timeout after its arrival or application (whichever is
   /// first), zero otherwise. Allocation-free.
-  const VectorXq& output(std::int64_t now_ns);
+  /// `tick_ns` (0: now_ns) decides which held commands are due, `now_ns` whether the active one is still valid: a
+  /// process that woke late applies what its tick was due for, but never a command past its deadline.
+  const VectorXq& output(std::int64_t now_ns, std::int64_t tick_ns = 0);
   /// Whether an accepted command is in force at `now_ns` (output() is that command, possibly zero), or not (output()
   /// is zero because nothing valid arrived): for a driver that must switch its actuation off then.
   bool in_force(std::int64_t now_ns) const { return now_ns <= active_until_; }
