@@ -11,6 +11,7 @@ if(DUET_BUILD_TESTS)
   # Smoke run only (it must start and finish); timing is never asserted in tests.
   add_test(NAME bench_kinematics_smoke COMMAND duet_bench_kinematics --benchmark_min_time=0.001 --no-summary)
   set_tests_properties(bench_kinematics_smoke PROPERTIES LABELS bench ENVIRONMENT "DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  duet_test_network(bench_kinematics_smoke)
 endif()
 
 # duet bench latency: Duet vs raw vendor ping-pongs vs ddsperf.
@@ -25,6 +26,7 @@ duet_target_defaults(duet_bench_latency)
 if(DUET_BUILD_TESTS)
   add_test(NAME bench_latency_smoke COMMAND duet_bench_latency --seconds 1 --rate 200 --rounds 1 --domain-base 150 --skip-ddsperf)
   set_tests_properties(bench_latency_smoke PROPERTIES LABELS "bench;dds" TIMEOUT 300)
+  duet_test_network(bench_latency_smoke)
 endif()
 
 # duet bench components: loop rate and jitter of real component processes.
@@ -43,6 +45,7 @@ if(DUET_BUILD_TESTS)
   add_test(NAME bench_record_smoke COMMAND duet_bench_record --seconds 0.5 --rates 2000 --backend cyclonedds --domain-base 78
            --out ${CMAKE_CURRENT_BINARY_DIR}/bench_record_smoke)
   set_tests_properties(bench_record_smoke PROPERTIES LABELS "bench;dds" TIMEOUT 300)
+  duet_test_network(bench_record_smoke)
 endif()
 
 # duet bench fri: the FRI driver's answer latency at 1 kHz on loopback, beside a bare UDP echo.
@@ -53,6 +56,7 @@ duet_target_defaults(duet_bench_fri)
 if(DUET_BUILD_TESTS)
   add_test(NAME bench_fri_smoke COMMAND duet_bench_fri --seconds 1)
   set_tests_properties(bench_fri_smoke PROPERTIES LABELS bench ENVIRONMENT "DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  duet_test_network(bench_fri_smoke)
 endif()
 
 # duet bench mujoco: the physics step's real-time factor (ASSIST-like robot + broom), the world bus against DDS
@@ -66,6 +70,7 @@ duet_target_defaults(duet_bench_mujoco)
 if(DUET_BUILD_TESTS)
   add_test(NAME bench_mujoco_smoke COMMAND duet_bench_mujoco --seconds 0.2 --rounds 200 --domain 98 --skip-deployment)
   set_tests_properties(bench_mujoco_smoke PROPERTIES LABELS "bench;dds" ENVIRONMENT "DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  duet_test_network(bench_mujoco_smoke)
 endif()
 
 # duet bench load (issue #17): N ASSIST-like robots on one domain, both vendors: discovery, rates, latency, CPU/RSS.

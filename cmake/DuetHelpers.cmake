@@ -38,6 +38,17 @@ function(duet_add_library)
 endfunction()
 
 # duet_add_test(NAME name SRCS ... DEPS ... [LABELS ...] [ENV ...])
+# Every test talks on loopback (or inside the network namespaces it makes, which then clear this): DDS discovery
+# never leaves the machine during a suite run. Users' own deployments keep the vendors' autodetection.
+set(DUET_TEST_NETWORK_ENV "DUET_INTERFACE=lo")
+
+# duet_test_network(TEST...): the loopback rule for tests added with add_test directly.
+function(duet_test_network)
+  foreach(t ${ARGN})
+    set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT "${DUET_TEST_NETWORK_ENV}")
+  endforeach()
+endfunction()
+
 function(duet_add_test)
   cmake_parse_arguments(A "" "NAME;TIMEOUT" "SRCS;DEPS;LABELS;ENV" ${ARGN})
   if(NOT DUET_BUILD_TESTS)
@@ -51,7 +62,7 @@ function(duet_add_test)
     set(A_TIMEOUT 300)
   endif()
   set_tests_properties(${A_NAME} PROPERTIES TIMEOUT ${A_TIMEOUT}
-    ENVIRONMENT "DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR};DUET_BINARY_DIR=${PROJECT_BINARY_DIR};${A_ENV}")
+    ENVIRONMENT "DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR};DUET_BINARY_DIR=${PROJECT_BINARY_DIR};${DUET_TEST_NETWORK_ENV};${A_ENV}")
   if(A_LABELS)
     set_tests_properties(${A_NAME} PROPERTIES LABELS "${A_LABELS}")
   endif()
@@ -74,7 +85,7 @@ function(duet_for_each_backend_pair)
     set(test_name ${A_NAME}_${pub}_to_${sub})
     add_test(NAME ${test_name} COMMAND ${A_TARGET} --gtest_color=no ${A_ARGS})
     set_tests_properties(${test_name} PROPERTIES TIMEOUT 600 LABELS dds
-      ENVIRONMENT "DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR};DUET_BINARY_DIR=${PROJECT_BINARY_DIR};DUET_PUB_BACKEND=${pub};DUET_SUB_BACKEND=${sub};DUET_DOMAIN_BASE=${base}")
+      ENVIRONMENT "DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR};DUET_BINARY_DIR=${PROJECT_BINARY_DIR};DUET_PUB_BACKEND=${pub};DUET_SUB_BACKEND=${sub};DUET_DOMAIN_BASE=${base};${DUET_TEST_NETWORK_ENV}")
     math(EXPR i "${i} + 1")
   endforeach()
 endfunction()

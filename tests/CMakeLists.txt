@@ -8,6 +8,12 @@ if(DUET_BUILD_TESTS)
   add_test(NAME fuzz_smoke COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz 5)
   # Alone: a fuzzer keeps a core busy, which would disturb the timing checks of the DDS tests beside it.
   set_tests_properties(fuzz_smoke PROPERTIES LABELS fuzz TIMEOUT 600 RUN_SERIAL TRUE)
+  duet_test_network(fuzz_smoke)
 endif()
 add_subdirectory(container)
 add_subdirectory(faults)
+# The npm packages the tests install run on Debian 12's own Node.js (18.20.4), not only on a newer preinstalled one.
+if(DUET_BUILD_TESTS)
+  add_test(NAME js_engines_test COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/js/check_engines.py ${PROJECT_SOURCE_DIR}/tests/js/package-lock.json)
+  set_tests_properties(js_engines_test PROPERTIES LABELS unit)
+endif()

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "arm_core.hpp"
 
+#include <utility>
 #include <filesystem>
 
 #include "duet/cfg/yaml_proto.hpp"
@@ -69,7 +70,7 @@ ArmCore::ArmCore(const config::ArmComponentConfig& c, const std::string& origin,
   qdot_ = VectorXq::Zero(n);
 }
 
-void ArmCore::activate(std::int64_t now) { health_changed_ = health_.report(driver_->activate(now), now); }
+void ArmCore::activate(std::int64_t now) { activation_changed_ = health_.report(driver_->activate(now), now); }
 
 void ArmCore::offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, std::uint64_t writer, std::int64_t tick_ns) {
   if (health_.in_fault()) {
@@ -81,11 +82,19 @@ void ArmCore::offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, st
 
 const mw::KinematicState* ArmCore::step(std::int64_t now, std::int64_t stamp_ns, std::int64_t tick_ns) {
   const int n = chain_.dof();
-  if (!health_.ready(now, [&] { return driver_->activate(now); }, health_changed_)) return nullptr;
+  // activate()'s transition (a driver that refused from the start) is reported with this first cycle's.
+  const bool activated = std::exchange(activation_changed_, false);
+  bool recovered = false;
+  const bool run = health_.ready(now, [&] { return driver_->activate(now); }, recovered);
+  health_changed_ = recovered || activated;
+  if (!run) return nullptr;
   if (health_changed_) gate_.reset();  // nothing from before the fault is executed after it
   const rt::DriverStatus w = driver_->write(now, gate_.output(stamp_ns, tick_ns));
   const rt::DriverStatus rd = driver_->read(now, q_, qdot_);
-  const rt::DriverStatus st = w.worst(rd);
+  rt::DriverStatus st = w.worst(rd);
+  // Whatever the driver (a world gone unstable, a device's garbage): a non-finite joint value is never published.
+  if (!st.is_fault() && !(q_.allFinite() && qdot_.allFinite()))
+    st = rt::DriverStatus::fault("the driver returned a non-finite joint position or rate");
   health_changed_ = health_.report(st, now) || health_changed_;
   if (st.is_fault()) {
     driver_->deactivate();  // at rest by the driver's own means

@@ -54,6 +54,7 @@ class ArmCore {
   VectorXq q_, qdot_;
   rt::DriverHealth health_;
   bool health_changed_{false};
+  bool activation_changed_{false};  // activate() found a transition the next step() reports
   std::uint64_t refused_in_fault_{0};
 };
 

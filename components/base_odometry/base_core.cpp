@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "base_core.hpp"
 
+#include <utility>
 #include <cmath>
 
 #include "drivers/kobuki/kobuki_base_driver.hpp"
@@ -83,7 +84,7 @@ BaseCore::BaseCore(const config::BaseComponentConfig& c, const std::string& orig
   u_ = VectorXq::Zero(n);
 }
 
-void BaseCore::activate(std::int64_t now) { health_changed_ = health_.report(driver_->activate(now), now); }
+void BaseCore::activate(std::int64_t now) { activation_changed_ = health_.report(driver_->activate(now), now); }
 
 void BaseCore::offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, std::uint64_t writer, std::int64_t tick_ns) {
   if (health_.in_fault()) {
@@ -95,7 +96,12 @@ void BaseCore::offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, s
 
 bool BaseCore::step(std::int64_t now, std::int64_t stamp_ns, std::int64_t tick_ns) {
   const int n = inputs();
-  if (!health_.ready(now, [&] { return driver_->activate(now); }, health_changed_)) return false;
+  // activate()'s transition (a driver that refused from the start) is reported with this first cycle's.
+  const bool activated = std::exchange(activation_changed_, false);
+  bool recovered = false;
+  const bool run = health_.ready(now, [&] { return driver_->activate(now); }, recovered);
+  health_changed_ = recovered || activated;
+  if (!run) return false;
   if (health_changed_) gate_->reset();  // nothing from before the fault is executed after it
   const rt::DriverStatus w = driver_->write(now, gate_->output(stamp_ns, tick_ns));
   Vector3d pose;

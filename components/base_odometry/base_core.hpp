@@ -65,6 +65,7 @@ class BaseCore {
   mw::BaseOdometry odom_;
   rt::DriverHealth health_;
   bool health_changed_{false};
+  bool activation_changed_{false};  // activate() found a transition the next step() reports
   std::uint64_t refused_in_fault_{0};
 };
 

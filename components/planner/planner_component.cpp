@@ -64,8 +64,12 @@ void check_writers(std::vector<Link>& links, plan::Inputs& in, plan::Planner& pl
   }
 }
 
-// How long a planner listens before its first command (DDS discovery of an existing commander: tens of ms on a LAN).
+// How long a planner listens before its first command, counted from the cycle it has heard every subsystem: DDS
+// discovery of an existing commander takes tens of ms on a LAN, and the subsystems' own participants found is the
+// proof that discovery runs (on a loaded machine it took longer than a window counted from the start: a clean-clone
+// run's second planner commanded before it saw the first).
 constexpr std::int64_t kDiscoverySettleNs = 500000000;
+constexpr std::int64_t kSettleLimitNs = 3000000000;
 
 // The planner's DDS side: one participant and every endpoint on it. Rebuilt as a whole when discovery left a pair
 // unmatched (see kRewireNs).
@@ -169,6 +173,7 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
   // refuses) before this one has written anything (found by the fault suite: a planner started 1.6 s after another
   // commanded for 80 ms before its check ran, and the running one, still within its first 3 s, gave way too).
   std::int64_t started = rt::mono_ns();
+  std::int64_t heard_all_at = 0;  // the first cycle with a state from every subsystem
   std::int64_t commanding_since = 0;
   int rewires = 0;
   while (!stop && planner.verdict() < 0) {
@@ -200,6 +205,7 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
         w.reset();  // the old participant leaves before the new one joins: no second commander from this process
         w = wire(planner, loop.period_ns(), on_states, wakeup);
         started = rt::mono_ns();
+        heard_all_at = 0;
         commanding_since = 0;
         reported = 1;
         loop.end_cycle(rt::mono_ns());
@@ -207,7 +213,10 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
       }
     }
     w->health->maybe_publish(wake, loop, 0, 0, "active", planner.last_reason());
-    const bool settling = wake - started < kDiscoverySettleNs;
+    if (heard_all_at == 0 && std::all_of(in.states.begin(), in.states.end(), [](const auto& s) { return s.have; })) heard_all_at = wake;
+    // (A subsystem never heard does not hold the planner back for more than kSettleLimitNs: it then runs and reports
+    // what is stale, as before.)
+    const bool settling = heard_all_at == 0 ? wake - started < kSettleLimitNs : wake - heard_all_at < kDiscoverySettleNs;
     const bool young = commanding_since == 0 || wake - commanding_since < rt::SoleWriterGuard<mw::JointVelocityCommand>::kEstablishNs;
     if (young || loop.cycles() % 50 == 1)  // one commander, one publisher each: every cycle until established
       check_writers(w->links, in, planner, out, wake, commanding_since, me, reported);

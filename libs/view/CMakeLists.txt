@@ -12,4 +12,4 @@ set_target_properties(duet_view_ws PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUI
 duet_add_library(NAME view SRCS src/protocol.cpp src/fair_queue.cpp src/bridge.cpp src/robot_model.cpp
   DEPS duet::mw duet::bag duet::core duet::kinematics duet::launch duet::plan duet::config duet::proto
   PRIVATE_DEPS duet_view_ws nlohmann_json::nlohmann_json)
-duet_add_test(NAME view_protocol_test SRCS test/protocol_test.cpp DEPS duet::view nlohmann_json::nlohmann_json)
+duet_add_test(NAME view_protocol_test SRCS test/protocol_test.cpp test/robot_model_test.cpp DEPS duet::view nlohmann_json::nlohmann_json)

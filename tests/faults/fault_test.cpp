@@ -14,6 +14,8 @@
 // and when the arm moved again (after it ended). Each fault's row is printed as "[fault] | ... |" — the README's
 // table is these rows.
 #include <gtest/gtest.h>
+
+#include <cstdlib>
 #include <unistd.h>
 
 #include <algorithm>
@@ -106,6 +108,8 @@ struct Fault {
 class FaultSuite : public ::testing::Test {
  protected:
   void SetUp() override {
+    // The namespaces this test makes are its machines: their own interfaces, not the suite's loopback rule.
+    ::unsetenv("DUET_INTERFACE");
     if (geteuid() != 0) GTEST_SKIP() << "needs root for ip netns";
     id_ = std::to_string(getpid());
     robot_ = "dfR" + id_, brain_ = "dfB" + id_, mid_ = "dfM" + id_;

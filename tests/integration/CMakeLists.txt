@@ -35,3 +35,9 @@ set_tests_properties(secure_test PROPERTIES LABELS "dds;security;netns")
 # Appendix C calibration (issue #15): `duet calibrate ball_in_hoop` on synthetic tracker measures.
 duet_add_test(NAME calibrate_cli_test SRCS calibrate_cli_test.cpp DEPS duet::kinematics)
 add_dependencies(calibrate_cli_test duet)
+# Nothing leaves the machine (issue: the suite stays on loopback): a packet capture on every interface during a
+# scenario on each vendor. Alone: it would count the DDS traffic of the tests beside it as well — which must be on
+# loopback too, but then a failure would not say whose it was.
+duet_add_test(NAME loopback_only_test SRCS loopback_only_test.cpp DEPS duet::mw duet::testing TIMEOUT 600)
+add_dependencies(loopback_only_test duet duet_arm duet_planner)
+set_tests_properties(loopback_only_test PROPERTIES LABELS dds RUN_SERIAL TRUE)

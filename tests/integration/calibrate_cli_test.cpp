@@ -57,7 +57,7 @@ TEST(Calibrate, RecoversTheTrackerPlacementFromTheMeasures_AlgorithmC2) {
   const std::string robot = source_path("config/robots/hoap3_right_arm.yaml");
   const kin::SerialChain arm = kin::load_robot(robot);
   Eigen::VectorXd q(4);
-  q << 0.3, -0.4, 0.2, 0.9;
+  q << 0.3, 0.4, 0.2, -0.9;  // within the joint limits
   const dq::DualQuaternion x_R0_T = arm.fkm(q);
   // The tracker 2 m away on the robot's left, rotated by (C.3) and a little more.
   const dq::DualQuaternion x_T_M = dq::from_rotation_translation(
@@ -67,7 +67,7 @@ TEST(Calibrate, RecoversTheTrackerPlacementFromTheMeasures_AlgorithmC2) {
   };
   const dq::DualQuaternion elbow = at(0.45, -0.05, 0.0, 0.3), wrist = at(0.45, 0.25, 0.0, 0.3), ball = at(0.45, 0.30, 0.02, 0.3),
                            placed = at(0.20, -0.10, 0.15, 0.1);
-  const std::string measures = f.write("measures.yaml", "robot: " + robot + "\nq: [0.3, -0.4, 0.2, 0.9]\nx_R0_M: " + list(x_T_M * x_R0_T) +
+  const std::string measures = f.write("measures.yaml", "robot: " + robot + "\nq: [0.3, 0.4, 0.2, -0.9]\nx_R0_M: " + list(x_T_M * x_R0_T) +
                                                             "\nx_elbow_M: " + list(elbow) + "\nx_wrist_M: " + list(wrist) +
                                                             "\nx_H0_M: " + list(ball) + "\nx_Htask_M: " + list(placed) + "\n");
   const std::string out = (f.dir / "calibration.yaml").string();
@@ -98,6 +98,14 @@ TEST(Calibrate, BadMeasuresNameTheFileAndTheField) {
       {"robot: " + robot + "\nq: [0, 0]\n", "q: 2 joint angles, expected 4"},
       {"q: [0, 0]\n", "robot: missing"},
       {ok + "x_Htask_M: " + one + "\nx_extra: 1\n", "x_extra"},
+      // The hostile pass: angles outside the limits and a translation of 1e300 m were accepted.
+      {"robot: " + robot + "\nq: [5.0, 0, 0, 0]\nx_R0_M: " + one + "\nx_elbow_M: " + one + "\nx_wrist_M: " + one + "\nx_H0_M: " + one +
+           "\nx_Htask_M: " + one + "\n",
+       "q[0]: 5 rad, expected an angle within the joint limits"},
+      {"robot: " + robot + "\nq: [1e308, 0, 0, 0]\nx_R0_M: " + one + "\nx_elbow_M: " + one + "\nx_wrist_M: " + one + "\nx_H0_M: " + one +
+           "\nx_Htask_M: " + one + "\n",
+       "q[0]: 1e+308 rad"},
+      {ok + "x_Htask_M: [1, 0, 0, 0, 0, 5e299, 0, 0]\n", "x_Htask_M: a translation of 1.0000000000000001e+300 m, expected at most 100 m"},
   };
   for (const auto& c : cases) {
     const std::string file = f.write("bad.yaml", c.text);
@@ -107,6 +115,19 @@ TEST(Calibrate, BadMeasuresNameTheFileAndTheField) {
     EXPECT_NE(r.err.find("bad.yaml"), std::string::npos) << r.err;
   }
   EXPECT_EQ(run_process({binary_path("tools/duet/duet"), "calibrate", "teleport"}).exit_code, 2);
+  // -o the measures file itself overwrote the measures; -o a directory failed and left a .tmp behind.
+  const std::string measures = f.write("measures.yaml", ok + "x_Htask_M: " + one + "\n");
+  const auto self = run_process({binary_path("tools/duet/duet"), "calibrate", "ball_in_hoop", measures, "-o", measures});
+  EXPECT_EQ(self.exit_code, 2) << self.out;
+  EXPECT_NE(self.err.find("is the measures file itself"), std::string::npos) << self.err;
+  std::ifstream in(measures);
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()), ok + "x_Htask_M: " + one + "\n");
+  const std::string dir = (f.dir / "out_dir").string();
+  std::filesystem::create_directories(dir);
+  const auto to_dir = run_process({binary_path("tools/duet/duet"), "calibrate", "ball_in_hoop", measures, "-o", dir});
+  EXPECT_EQ(to_dir.exit_code, 2) << to_dir.out;
+  EXPECT_NE(to_dir.err.find("is a directory"), std::string::npos) << to_dir.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + ".tmp"));
 }
 
 namespace {

@@ -100,6 +100,39 @@ TEST(Launch, ARequiredComponentThatKeepsFailingStopsTheDeploymentWithTheReason) 
   EXPECT_NE(r.out.find("FAILED: arm_bad exited with status"), std::string::npos) << r.out;
 }
 
+// The hostile pass: a component failing at every start under `--duration` (no --until-task-done, nothing after it)
+// let launch exit 0 when the time was up. A required component that never came up fails the launch.
+TEST(Launch, ARequiredComponentThatNeverCameUpFailsALaunchEndedByItsDuration) {
+  TempDir t("never_up");
+  t.write("config/bad_arm.yaml", "instance: arm_bad\nrobot_name: assist\nrobot: " + source_path("config/robots/kuka_lwr4.yaml") +
+                                     "\ninitial_q: [0, 0, 0, 0, 0, 0, 0]\ndds: {backend: cyclonedds, domain: 212, interface: nolink}\n");
+  const std::string file = t.write("deployments/never.yaml",
+                                   "name: never\ndds: {domain: 212}\nhosts:\n  - name: h\n    components:\n"
+                                   "      - {kind: arm, config: ../config/bad_arm.yaml}\n");
+  const auto r = run_process({duet(), "launch", file, "--all-hosts", "--max-restarts", "100", "--duration", "2"}, "", 60);
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("FAILED: arm_bad never came up"), std::string::npos) << r.out;
+}
+
+// A component instance named like a tool's keystore identity (`operator`, the identity of `duet task event`) was
+// issued twice and silently given the tool's permissions. Refused by `keys issue` and by a secure launch.
+TEST(Launch, AComponentNamedLikeAToolsIdentityIsRefused) {
+  TempDir t("operator");
+  t.write("config/operator.yaml", "instance: operator\nrobot_name: r\nrobot: " + source_path("config/robots/kuka_lwr4.yaml") +
+                                      "\ninitial_q: [0, 0, 0, 0, 0, 0, 0]\n");
+  const std::string file = t.write("deployments/op.yaml", "name: op\ndds: {domain: 213}\nhosts:\n  - name: h\n    components:\n"
+                                                          "      - {kind: arm, config: ../config/operator.yaml}\n");
+  const std::string ks = t.path + "/ks";
+  ASSERT_EQ(run_process({duet(), "keys", "init", ks}).exit_code, 0);
+  const auto issue = run_process({duet(), "keys", "issue", ks, file});
+  EXPECT_EQ(issue.exit_code, 2) << issue.out << issue.err;
+  EXPECT_NE(issue.err.find("instance 'operator' is the name of a tool's identity"), std::string::npos) << issue.err;
+  const auto launch = run_process({duet(), "launch", file, "--all-hosts", "--keystore", ks}, "", 60);
+  EXPECT_EQ(launch.exit_code, 2) << launch.out << launch.err;
+  EXPECT_NE(launch.err.find("instance 'operator'"), std::string::npos) << launch.err;
+  EXPECT_EQ(launch.out.find("started"), std::string::npos) << "nothing may start";
+}
+
 // A flag's number is all of the word, finite and in range: `--duration nan` used to mean "no limit" (NaN fails every
 // comparison), `--max-restarts 1e300` overflowed an int. Nothing starts.
 TEST(Launch, BadNumbersInFlagsAreRejectedBeforeAnythingStarts) {

@@ -26,6 +26,8 @@ int sh(const std::string& c) { return std::system(c.c_str()); }
 class ThreeHosts : public ::testing::Test {
  protected:
   void SetUp() override {
+    // The namespaces this test makes are its machines: their own interfaces, not the suite's loopback rule.
+    ::unsetenv("DUET_INTERFACE");
     if (geteuid() != 0) GTEST_SKIP() << "needs root for ip netns";
     if (sh("command -v ip >/dev/null 2>&1") != 0) GTEST_SKIP() << "needs iproute2";
     id_ = std::to_string(getpid());

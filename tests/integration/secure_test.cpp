@@ -259,6 +259,26 @@ TEST_P(Secure, LaunchRefusesMissingExpiredForeignAndMixedSetups) {
   r = run_process(launch_args(), "", 60);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("arm_left"), std::string::npos) << r.err;
+  // The hostile pass: a whole enclave of another keystore (consistent with its own copies of its CA), and a key.pem
+  // copied from another enclave, passed `keys check` and the launch's own check.
+  issue("ks");
+  for (const char* f : {"cert.pem", "key.pem", "identity_ca.cert.pem", "permissions_ca.cert.pem", "governance.p7s", "permissions.p7s"})
+    fs::copy_file(enclave("other_ca", "arm_left") + "/" + f, arm / f, fs::copy_options::overwrite_existing);
+  const std::vector<std::string> check = {binary_path("tools/duet/duet"), "keys", "check", (root_ / "ks").string(), source_path(kDeployment),
+                                          "--domain", std::to_string(domain())};
+  r = run_process(check, "", 60);
+  EXPECT_NE(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.err.find("not the keystore's CA"), std::string::npos) << r.err;
+  r = run_process(launch_args(), "", 60);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("not the keystore's CA"), std::string::npos) << r.err;
+  issue("ks");
+  fs::copy_file(enclave("ks", "arm_right") + "/key.pem", arm / "key.pem", fs::copy_options::overwrite_existing);
+  r = run_process(check, "", 60);
+  EXPECT_NE(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.err.find("key.pem: not the private key of cert.pem"), std::string::npos) << r.err;
+  issue("ks");
+  EXPECT_EQ(run_process(check, "", 60).exit_code, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Vendors, Secure, ::testing::Values("cyclonedds", "fastdds"),

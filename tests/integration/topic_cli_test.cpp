@@ -109,3 +109,24 @@ TEST(TopicCli, MissingTopicAndBadArgumentsAreClearErrors) {
 }
 
 }  // namespace
+
+// The hostile pass: `--robot 'a b'` reached DDS as a raw "Bad Parameter", `a/b` and '' silently built other topics
+// (duet/a/b/planner/event, duet/kuka//event). Both names are checked as topic names before anything starts.
+namespace {
+TEST(TaskEventCli, RobotAndPlannerMustBeNamesForTopics) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--robot", "a b"}, "--robot: 'a b', expected a name for topics"},
+      {{"--robot", "a/b"}, "--robot: 'a/b', expected a name for topics"},
+      {{"--robot", "kuka", "--planner", ""}, "--planner: '', expected a name for topics"},
+      {{"--robot", "kuka", "--planner", "p/q"}, "--planner: 'p/q', expected a name for topics"},
+  };
+  for (const auto& [flags, expected] : cases) {
+    std::vector<std::string> argv = {binary_path("tools/duet/duet"), "task", "event", "grasp"};
+    argv.insert(argv.end(), flags.begin(), flags.end());
+    argv.insert(argv.end(), {"--domain", "189", "--interface", "lo", "--timeout", "1"});
+    const auto r = run_process(argv);
+    EXPECT_EQ(r.exit_code, 2) << expected << "\n" << r.err;
+    EXPECT_NE(r.err.find(expected), std::string::npos) << r.err;
+  }
+}
+}  // namespace

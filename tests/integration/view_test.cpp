@@ -7,11 +7,13 @@
 // Domains 162-170.
 #include <gtest/gtest.h>
 #include <netinet/in.h>
+#include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <csignal>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <nlohmann/json.hpp>
@@ -21,6 +23,7 @@
 #include <chrono>
 #include <thread>
 
+#include "duet/dq/dual_quaternion.hpp"
 #include "duet/kin/robot_description.hpp"
 #include "duet/mw/introspection.hpp"
 #include "duet/mw/participant.hpp"
@@ -262,6 +265,34 @@ TEST(View, ThePageDrawsTheMovingRobotInHeadlessChromium) {
   EXPECT_GT(changed, 200) << "two screenshots a second apart differ while the robot moves";
 }
 
+// The hostile pass: for the main demo the page showed an empty floor (the robot, the person and the glass out of
+// view). The camera frames what the deployment contains and follows the base: every link origin and the person's
+// markers are inside the viewport during the reaching and after the task. Domain 167.
+TEST(View, ThePageFramesTheMobileRobotAndThePersonWhileTheBaseDrives) {
+  setenv("DUET_DOMAIN", "167", 1);
+  setenv("DUET_DDS", "cyclonedds", 1);
+  const int port = free_tcp_port();
+  const std::string dep = source_path("deployments/mobile_pouring.yaml");
+  ChildProcess view({binary_path("tools/duet/duet"), "view", "--port", std::to_string(port), "--status-period", "0", "--deployment", dep,
+                     "--domain", "167", "--backend", "cyclonedds"});
+  ASSERT_TRUE(view.wait_for_output("page on http://", 30)) << view.output();
+  ChildProcess page({"node", source_path("tests/js/view_page.mjs"), "http://127.0.0.1:" + std::to_string(port) + "/", ::testing::TempDir(), "25"});
+  ASSERT_TRUE(page.wait_for_output("connected", 180)) << page.output();
+  ChildProcess sim({binary_path("tools/duet/duet"), "sim", dep, "--realtime", "--until-task-done", "--domain", "167", "--backend", "cyclonedds"});
+  ASSERT_EQ(page.wait(300), 0) << page.output();
+  std::smatch m;
+  const std::string out = page.output();
+  ASSERT_TRUE(std::regex_search(out, m, std::regex("page\t[0-9]+\t[0-9]+\t[0-9]+\t[0-9]+\t([0-9]+)/([0-9]+)\t([0-9]+)/([0-9]+)"))) << out;
+  std::printf("[ measured ] mobile_pouring page: %s/%s framed points in view at the start, %s/%s 25 s later\n", m[1].str().c_str(),
+              m[2].str().c_str(), m[3].str().c_str(), m[4].str().c_str());
+  EXPECT_GE(std::stoi(m[2].str()), 10) << "the robot's links and the person";
+  EXPECT_EQ(m[1].str(), m[2].str()) << "in view during the reaching";
+  EXPECT_EQ(m[3].str(), m[4].str()) << "in view after the base drove";
+  EXPECT_EQ(sim.wait(120), 0) << sim.output();
+  view.send_signal(SIGTERM);
+  view.wait(30);
+}
+
 TEST(View, AThrottledTopicReachesClientsAtItsConfiguredRate) {
   Bridge s(168, {"--throttle", "duet/kuka/arm/state=50"});
   const auto js = run_process({"node", source_path("tests/js/view_client.mjs"), s.url(), "3", "count"}, "", 60);
@@ -354,6 +385,182 @@ TEST(View, RefusesBadOptionsAndClientsWithoutTheSubprotocol) {
                              "", 30);
   EXPECT_NE(h.out.find("404"), std::string::npos) << h.out << h.err;
   EXPECT_EQ(s.view->wait(0.1), -1) << "the bridge stopped: " << s.view->output();
+}
+
+}  // namespace
+
+// ---- The hostile pass (bind, Origin, token, sizes, connections, paths, bytes from the wire). Domain 170. ----
+namespace {
+
+// One raw HTTP exchange on loopback: the request as given, the response up to `max` bytes or the server's close.
+std::string http_exchange(int port, const std::string& request, std::size_t max = 4096, int timeout_ms = 3000) {
+  const int fd = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  a.sin_port = htons(static_cast<std::uint16_t>(port));
+  if (connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+    close(fd);
+    return "connect failed";
+  }
+  timeval tv{timeout_ms / 1000, (timeout_ms % 1000) * 1000};
+  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  (void)!write(fd, request.data(), request.size());
+  std::string out;
+  char b[4096];
+  for (ssize_t n; out.size() < max && (n = read(fd, b, sizeof b)) > 0;) out.append(b, static_cast<std::size_t>(n));
+  close(fd);
+  return out;
+}
+std::string upgrade(const std::string& resource, const std::string& origin = "") {
+  return "GET " + resource + " HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+         "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\nSec-WebSocket-Protocol: foxglove.websocket.v1\r\n" +
+         (origin.empty() ? "" : "Origin: " + origin + "\r\n") + "\r\n";
+}
+std::string get(const std::string& target) { return "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n"; }
+std::string status_line(const std::string& response) { return response.substr(0, response.find("\r\n")); }
+double cpu_seconds(int pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::istringstream f(s.substr(s.rfind(')') + 2));
+  std::string field;
+  double utime = 0, stime = 0;
+  for (int i = 3; i <= 15 && f >> field; ++i) {
+    if (i == 14) utime = std::stod(field);
+    if (i == 15) stime = std::stod(field);
+  }
+  return (utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+
+TEST(ViewHostile, LoopbackByDefaultForeignOriginsRefusedTheTokenRequiredAndSecureExposureRefused) {
+  setenv("DUET_DOMAIN", "170", 1);
+  const int port = free_tcp_port();
+  const std::string token = "0123456789abcdef0123";
+  ChildProcess view({binary_path("tools/duet/duet"), "view", "--port", std::to_string(port), "--status-period", "0", "--token", token});
+  ASSERT_TRUE(view.wait_for_output("Foxglove WebSocket on ws://127.0.0.1:" + std::to_string(port), 30)) << view.output();
+  EXPECT_EQ(status_line(http_exchange(port, upgrade("/?token=" + token, "http://evil.example"))).find("403"), 9u);
+  EXPECT_EQ(status_line(http_exchange(port, upgrade("/"))).find("403"), 9u) << "no token";
+  EXPECT_EQ(status_line(http_exchange(port, upgrade("/?token=0123456789abcdef0124"))).find("403"), 9u) << "a wrong token";
+  EXPECT_EQ(status_line(http_exchange(port, upgrade("/?token=" + token, "http://127.0.0.1:" + std::to_string(port)), 12)), "HTTP/1.1 101 Switching Protocols");
+  EXPECT_EQ(status_line(http_exchange(port, upgrade("/?token=" + token), 12)), "HTTP/1.1 101 Switching Protocols") << "a program, no Origin";
+  view.send_signal(SIGTERM);
+  EXPECT_EQ(view.wait(30), 0) << view.output();
+  // A secure domain served beyond loopback without a token: refused before anything is opened.
+  const auto r = run_process({binary_path("tools/duet/duet"), "view", "--bind", "0.0.0.0", "--identity", "/nonexistent/enclave"}, "", 30);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("give --token"), std::string::npos) << r.err;
+  const auto weak = run_process({binary_path("tools/duet/duet"), "view", "--token", "short"}, "", 30);
+  EXPECT_EQ(weak.exit_code, 2) << weak.err;
+}
+
+TEST(ViewHostile, OnlyRegularFilesInsideThePageDirectoryAreServed) {
+  setenv("DUET_DOMAIN", "170", 1);
+  const std::string root = ::testing::TempDir() + "duet_view_www_" + std::to_string(getpid());
+  std::filesystem::create_directories(root + "/www/sub");
+  std::ofstream(root + "/www/index.html") << "<html>page</html>\n";
+  std::ofstream(root + "/www-secret.txt") << "secret beside the page\n";
+  std::ofstream(root + "/outside.txt") << "secret outside\n";
+  std::filesystem::create_symlink(root + "/outside.txt", root + "/www/link.txt");
+  const int port = free_tcp_port();
+  ChildProcess view({binary_path("tools/duet/duet"), "view", "--port", std::to_string(port), "--status-period", "0", "--www", root + "/www"});
+  ASSERT_TRUE(view.wait_for_output("page on http://", 30)) << view.output();
+  EXPECT_EQ(status_line(http_exchange(port, get("/index.html"))), "HTTP/1.1 200 OK");
+  for (const std::string& bad : {"-secret.txt", "/../outside.txt", "/sub", "/sub/", "/link.txt", "/%2e%2e/outside.txt"}) {
+    const std::string r = http_exchange(port, get(bad));
+    EXPECT_EQ(r.find("secret"), std::string::npos) << bad << ": " << r;
+    EXPECT_NE(status_line(r), "HTTP/1.1 200 OK") << bad;
+  }
+  view.send_signal(SIGTERM);
+  view.wait(30);
+  std::filesystem::remove_all(root);
+}
+
+TEST(ViewHostile, AHugeMessageIsRefusedByItsHeaderAndAConnectionFloodNeitherSpinsNorStarvesIt) {
+  setenv("DUET_DOMAIN", "170", 1);
+  const int port = free_tcp_port();
+  // The descriptor limit of the hostile pass (128): 200 idle connections made the view spin at 98 % of a core.
+  ChildProcess view({"prlimit", "--nofile=128:128", binary_path("tools/duet/duet"), "view", "--port", std::to_string(port),
+                     "--status-period", "0"});
+  ASSERT_TRUE(view.wait_for_output("Foxglove WebSocket on", 30)) << view.output();
+  const long rss0 = rss_kb(view.pid());
+  // 16 clients each announcing a 30 MB text frame (masked, as clients must) and sending its first megabyte.
+  std::vector<int> fds;
+  for (int c = 0; c < 16; ++c) {
+    const int fd = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    a.sin_port = htons(static_cast<std::uint16_t>(port));
+    ASSERT_EQ(connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+    const std::string u = upgrade("/");
+    ASSERT_EQ(write(fd, u.data(), u.size()), static_cast<ssize_t>(u.size()));
+    char b[1024];
+    ASSERT_GT(read(fd, b, sizeof b), 0);
+    std::string frame = {'\x81', '\xff'};  // FIN + text; masked, 64-bit length
+    const std::uint64_t len = 30000000;
+    for (int i = 7; i >= 0; --i) frame += static_cast<char>((len >> (8 * i)) & 0xff);
+    frame += std::string(4, '\x00');  // the mask
+    frame += "{\"op\":\"subscribe\",\"subscriptions\":[" + std::string(1 << 20, ' ');
+    (void)!send(fd, frame.data(), frame.size(), MSG_NOSIGNAL);
+    fds.push_back(fd);
+  }
+  // Until the view has dealt with each (closed it, or had 2 s to take it in).
+  for (const int fd : fds) {
+    pollfd pf{fd, POLLIN, 0};
+    poll(&pf, 1, 2000);
+  }
+  const long rss1 = rss_kb(view.pid());
+  for (const int fd : fds) close(fd);
+  EXPECT_LT(rss1 - rss0, 64 * 1024) << "kB grown by 16 announced 30 MB messages";
+  // 200 idle connections at a descriptor limit of 128.
+  std::vector<int> idle;
+  for (int c = 0; c < 200; ++c) {
+    const int fd = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    a.sin_port = htons(static_cast<std::uint16_t>(port));
+    if (connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0) idle.push_back(fd);
+    else close(fd);
+  }
+  const double cpu0 = cpu_seconds(view.pid());
+  const auto t0 = std::chrono::steady_clock::now();
+  // Over two seconds with the flood open (and requests coming in), the view uses little of a core.
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(2)) http_exchange(port, get("/no/such/file"), 64, 500);
+  const double used = (cpu_seconds(view.pid()) - cpu0) / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (const int fd : idle) close(fd);
+  EXPECT_LT(used, 0.5) << "of a core with 200 idle connections";
+  EXPECT_EQ(view.wait(0.1), -1) << "the view stopped: " << view.output();
+  view.send_signal(SIGTERM);
+  view.wait(30);
+}
+
+// One sample with a non-UTF-8 frame_id stopped every viewer (nlohmann type_error 316 in the /tf JSON).
+TEST(ViewHostile, ANonUtf8FrameIdFromTheWireDoesNotStopTheView) {
+  setenv("DUET_DOMAIN", "170", 1);
+  setenv("DUET_DDS", "cyclonedds", 1);
+  const int port = free_tcp_port();
+  ChildProcess view({binary_path("tools/duet/duet"), "view", "--port", std::to_string(port), "--status-period", "0", "--deployment",
+                     source_path("deployments/hrc_teleoperation.yaml"), "--domain", "170", "--backend", "cyclonedds"});
+  ASSERT_TRUE(view.wait_for_output("Foxglove WebSocket on", 30)) << view.output();
+  duet::mw::ParticipantOptions o;
+  o.domain = 170;
+  auto p = duet::mw::Participant::create(o);
+  duet::mw::Publisher<duet::mw::HumanState> pub(*p, "duet/hoap3/human/state", duet::mw::state_qos(20000000));
+  ASSERT_TRUE(view.wait_for_output("+ duet/hoap3/human/state", 30)) << view.output();
+  duet::mw::HumanState h;
+  h.header.frame_id = std::string("tracker\xff\xfe", 9);
+  h.hand = duet::mw::DualQuaternion::from(duet::dq::DualQuaternion::identity());
+  for (int i = 0; i < 50; ++i) {
+    ++h.header.seq;
+    pub.publish(h);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the person's rate, not a synchronisation
+  }
+  EXPECT_NE(status_line(http_exchange(port, get("/no/such/file"))), "") << "the view is gone: " << view.output();
+  EXPECT_EQ(view.output().find("type_error"), std::string::npos) << view.output();
+  EXPECT_EQ(view.wait(0.1), -1) << "the view stopped: " << view.output();
+  view.send_signal(SIGTERM);
+  view.wait(30);
 }
 
 }  // namespace

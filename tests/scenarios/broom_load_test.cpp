@@ -3,7 +3,7 @@
 // busy loops keep both cores occupied and a second broom robot runs beside it on another domain — every process at
 // the components' own niceness. The measure is the pair's real relative translation, from the two arms' published
 // states paired by stamp (the same tick of their aligned loops), not the planner's view of it: peak ‖p_r − p_r0‖
-// over the sweep ≤ 1 mm in every one of 10 runs per vendor (5 rounds of two robots measured together).
+// over the sweep ≤ 1 mm in every one of 10 runs per vendor (rounds of two robots measured together).
 // Runs alone (RUN_SERIAL): its busy loops must not slow other tests. Domains 78-79 and 88-89.
 #include <gtest/gtest.h>
 
@@ -14,6 +14,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 
 #include "duet/dq/dual_quaternion.hpp"
 #include "duet/mw/participant.hpp"
@@ -32,68 +33,83 @@ DualQuaternion mount(double dy) {
   return DualQuaternion::from_vec8(v);
 }
 
-// Both arms' states of one robot, kept by tick (stamp rounded to 0.25 ms), and the peak of the pair's drift.
+// Both arms' states of one robot, kept by tick (stamp rounded to 0.25 ms), and the peak of the pair's drift. The sweep
+// is found in the states themselves (KinematicState::applied_cycle, qdot): the reference is the last tick where both
+// arms were seen at rest under no command, and the sweep runs from the first tick where either moves.
 class PairWatch {
  public:
   PairWatch(duet::mw::Participant& p, const std::string& robot)
-      : left_(p, "duet/" + robot + "/arm_left/state", qos()), right_(p, "duet/" + robot + "/arm_right/state", qos()),
-        cmd_(p, "duet/" + robot + "/arm_left/command", cmd_qos()) {
+      : left_(p, "duet/" + robot + "/arm_left/state", qos()), right_(p, "duet/" + robot + "/arm_right/state", qos()) {
     left_.on_sample([this](const duet::mw::KinematicState& s) { add(s, true); });
     right_.on_sample([this](const duet::mw::KinematicState& s) { add(s, false); });
-    cmd_.on_sample([this](const duet::mw::JointVelocityCommand& c) {
-      std::lock_guard<std::mutex> l(m_);
-      const bool moving = std::any_of(c.qdot.begin(), c.qdot.end(), [](double v) { return v != 0; });
-      if (moving && first_cmd_ == 0) first_cmd_ = c.header.stamp_ns, first_cycle_ = c.cycle;
-      if (moving) last_cmd_ = c.valid_until_ns;
-    });
   }
-  // Peak over the ticks from the first moving command to the last one; pairs = ticks with both states.
-  // The planner cycle of the first moving command seen: small when this watcher saw the start of the sweep.
-  std::uint64_t first_cycle() {
+  // Whether this watcher saw both arms at rest before the sweep and the sweep's first cycles: false when its own
+  // subscriptions matched too late (discovery on a loaded machine), which says nothing about the robot.
+  bool saw_start() {
     std::lock_guard<std::mutex> l(m_);
-    return first_cycle_;
+    const auto start = first_moving();
+    return start && rest_before(*start) && first_moving_cycle_ <= kStartCycles;
   }
+  // Peak over the paired ticks from the reference at rest to the end; pairs = ticks with both states.
   double peak_mm(std::size_t& pairs, double& at_s) {
     std::lock_guard<std::mutex> l(m_);
     pairs = 0;
+    const auto start = first_moving();
+    if (!start) return 0;
+    const auto ref = rest_before(*start);
+    if (!ref) return 0;
+    const Eigen::Vector3d p0 = relative(left_x_.at(*ref).x, right_x_.at(*ref).x);
     double peak = 0;
-    bool have0 = false;
-    Eigen::Vector3d p0 = Eigen::Vector3d::Zero();
-    for (const auto& [tick, xl] : left_x_) {
-      const auto r = right_x_.find(tick);
-      if (r == right_x_.end() || first_cmd_ == 0 || tick * 250000 < first_cmd_ - 250000 || tick * 250000 > last_cmd_) continue;
-      const Eigen::Vector3d p = duet::dq::translation(duet::dq::conj(r->second) * xl).vec3();
-      if (!have0) p0 = p, have0 = true;
-      if ((p - p0).norm() > peak) at_s = static_cast<double>(tick * 250000 - first_cmd_) * 1e-9;
-      peak = std::max(peak, (p - p0).norm());
+    for (auto it = left_x_.find(*ref); it != left_x_.end(); ++it) {
+      const auto r = right_x_.find(it->first);
+      if (r == right_x_.end()) continue;
+      const double d = (relative(it->second.x, r->second.x) - p0).norm();
+      if (d > peak) peak = d, at_s = static_cast<double>(it->first - *start) * 250e-6;
       ++pairs;
     }
     return 1e3 * peak;
   }
 
  private:
+  static constexpr std::uint64_t kStartCycles = 25;  // 50 ms of the planner's 500 Hz: the drift there is tiny
+  struct Tick {
+    DualQuaternion x;
+    bool at_rest{true};
+  };
+  static Eigen::Vector3d relative(const DualQuaternion& xl, const DualQuaternion& xr) {
+    return duet::dq::translation(duet::dq::conj(xr) * xl).vec3();
+  }
   static duet::mw::Qos qos() {
     duet::mw::Qos q;
     q.reliability = duet::mw::Reliability::kBestEffort;
     q.depth = 10000;
     return q;
   }
-  static duet::mw::Qos cmd_qos() {
-    duet::mw::Qos q = duet::mw::command_qos();
-    q.depth = 10000;
-    return q;
-  }
   void add(const duet::mw::KinematicState& s, bool left) {
     const DualQuaternion x = mount(left ? 0.15 : -0.15) * s.pose.to_dq();
+    const bool moving = std::any_of(s.qdot.begin(), s.qdot.end(), [](double v) { return v != 0; });
     std::lock_guard<std::mutex> l(m_);
-    (left ? left_x_ : right_x_)[(s.header.stamp_ns + 125000) / 250000] = x;
+    const std::int64_t tick = (s.header.stamp_ns + 125000) / 250000;
+    (left ? left_x_ : right_x_)[tick] = Tick{x, !moving && s.applied_cycle == 0};
+    if (moving && (first_moving_tick_ == 0 || tick < first_moving_tick_)) first_moving_tick_ = tick, first_moving_cycle_ = s.applied_cycle;
+  }
+  std::optional<std::int64_t> first_moving() const {
+    if (first_moving_tick_ == 0) return std::nullopt;
+    return first_moving_tick_;
+  }
+  // The last tick before `start` with both arms seen, both at rest under no command.
+  std::optional<std::int64_t> rest_before(std::int64_t start) const {
+    for (auto it = std::make_reverse_iterator(left_x_.lower_bound(start)); it != left_x_.rend(); ++it) {
+      const auto r = right_x_.find(it->first);
+      if (r != right_x_.end() && it->second.at_rest && r->second.at_rest) return it->first;
+    }
+    return std::nullopt;
   }
   std::mutex m_;
-  std::map<std::int64_t, DualQuaternion> left_x_, right_x_;
-  std::int64_t first_cmd_{0}, last_cmd_{0};
-  std::uint64_t first_cycle_{0};
+  std::map<std::int64_t, Tick> left_x_, right_x_;
+  std::int64_t first_moving_tick_{0};
+  std::uint64_t first_moving_cycle_{0};
   duet::mw::Subscriber<duet::mw::KinematicState> left_, right_;
-  duet::mw::Subscriber<duet::mw::JointVelocityCommand> cmd_;
 };
 
 // DUET_LOAD_TEST_DUET names another build's `duet` (its components are found beside it): the same test on the code
@@ -112,9 +128,13 @@ class BroomUnderLoad : public ::testing::TestWithParam<std::pair<const char*, in
 
 TEST_P(BroomUnderLoad, PrioritizedKeepsTheGraspWithinOneMillimetreOnABusyMachine) {
   const auto [backend, domain] = GetParam();
-  constexpr int kRounds = 5;
+  // 10 observed runs: a run whose start this test's own reader missed (its subscriptions matched late on the loaded
+  // machine) is still held to the bound over what it saw, but another run replaces it — at most kUnobserved of them.
+  constexpr std::size_t kRuns = 10;
+  constexpr int kUnobserved = 4;
   std::vector<double> peaks;
-  for (int round = 0; round < kRounds; ++round) {
+  int unobserved = 0;
+  for (int round = 0; peaks.size() < kRuns && unobserved <= kUnobserved; ++round) {
     std::vector<std::unique_ptr<ChildProcess>> hogs;
     for (int h = 0; h < 3; ++h)  // bounded in time even if this test dies
       hogs.push_back(std::make_unique<ChildProcess>(std::vector<std::string>{"timeout", "60", "sh", "-c", "while :; do :; done"}));
@@ -137,17 +157,24 @@ TEST_P(BroomUnderLoad, PrioritizedKeepsTheGraspWithinOneMillimetreOnABusyMachine
     }
     for (auto& h : hogs) h->send_signal(SIGTERM);  // timeout passes it to its shell
     for (int r = 0; r < 2; ++r) {
+      PairWatch& w = *watches[static_cast<std::size_t>(r)];
       std::size_t pairs = 0;
       double at = 0;
-      const double peak = watches[static_cast<std::size_t>(r)]->peak_mm(pairs, at);
-      std::printf("%s round %d robot %d: peak relative-translation deviation %.3f mm (at %.3f s) over %zu paired ticks\n", backend,
-                  round + 1, r + 1, peak, at, pairs);
-      EXPECT_GT(pairs, 300u) << "too few paired states to judge the sweep (this test's reader lost them)";
-      EXPECT_LE(watches[static_cast<std::size_t>(r)]->first_cycle(), 5u) << "this test did not see the start of the sweep";
+      const double peak = w.peak_mm(pairs, at);
+      const bool seen = w.saw_start();
+      std::printf("%s round %d robot %d: peak relative-translation deviation %.3f mm (at %.3f s) over %zu paired ticks%s\n", backend,
+                  round + 1, r + 1, peak, at, pairs, seen ? "" : " — start not seen by this test, run replaced");
       EXPECT_LE(peak, 1.0) << backend << " round " << round + 1 << " robot " << r + 1;
+      if (!seen) {
+        ++unobserved;
+        continue;
+      }
+      EXPECT_GT(pairs, 300u) << "too few paired states to judge the sweep (this test's reader lost them)";
       peaks.push_back(peak);
     }
   }
+  ASSERT_LE(unobserved, kUnobserved) << "this test's reader missed the start of too many runs";
+  ASSERT_GE(peaks.size(), kRuns);
   std::sort(peaks.begin(), peaks.end());
   std::printf("%s: %zu runs under load, peak deviation median %.3f mm, worst %.3f mm\n", backend, peaks.size(),
               peaks[peaks.size() / 2], peaks.back());

@@ -11,6 +11,8 @@
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <regex>
 
 #include "duet/dev/udp_socket.hpp"
@@ -159,4 +161,24 @@ TEST(MobilePouringRealDrivers, KilledEmulatorsFaultTheirComponentsAndTheTaskResu
   EXPECT_NE(l->output().find("task done"), std::string::npos) << l->output();
 }
 
+}  // namespace
+
+// The hostile pass: the Kobuki emulator replaced an existing regular file named by its `link:` with its symlink
+// and removed it on exit. It refuses such a path and leaves the file as it was.
+namespace {
+TEST(KobukiEmulator, RefusesALinkPathThatIsARegularFileAndLeavesItAlone) {
+  const std::string dir = ::testing::TempDir() + "duet_kobuki_link_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  const std::string precious = dir + "/precious.txt";
+  std::ofstream(precious) << "keep me\n";
+  const std::string config = dir + "/kobuki.yaml";
+  std::ofstream(config) << "instance: kobuki\nrobot_name: r\nlink: " << precious << "\n";
+  const auto r = duet::testing::run_process({binary_path("components/emulators/duet_kobuki_emulator"), config}, "", 30);
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("exists and is not a symbolic link"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::is_symlink(precious));
+  std::ifstream in(precious);
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()), "keep me\n");
+  std::filesystem::remove_all(dir);
+}
 }  // namespace

@@ -186,3 +186,81 @@ TEST_F(Krc, AfterASilenceARestartedKrcsSequenceCounterIsTaken) {
   EXPECT_FALSE(driver->read(0, q, qdot).is_fault());
 }
 }  // namespace
+
+// A forger on another port (the hostile pass: three forged monitor-mode measurements commanding joint 1 = 1.2 rad
+// moved the emulated robot there): once the driver has locked onto the KRC, the forger is never answered, what it
+// sent never reaches the target nor the published state, and health names it.
+namespace {
+TEST_F(Krc, AnotherSendersMeasurementsAreDroppedUnreadCountedAndReported) {
+  ASSERT_EQ(exchange(measurement(10, kMon, kPerfect, 0.001f, kQ)).get_u16(kReflSeq), 10);
+  ASSERT_TRUE(driver->activate(0).is_ok());
+  UdpSocket forger{Endpoint::parse("127.0.0.1", 0, "forger")};
+  float forged_q[7];
+  std::copy(std::begin(kQ), std::end(kQ), forged_q);
+  forged_q[0] = 1.2f;
+  for (std::uint16_t k = 0; k < 3; ++k) {
+    const Bytes f = measurement(static_cast<std::uint16_t>(20 + k), kMon, kPerfect, 0.001f, forged_q);
+    ASSERT_TRUE(forger.send(f.b.data(), f.b.size(), to));
+  }
+  ASSERT_TRUE(duet::testing::eventually([&] { return driver->counters().foreign == 3; }, 5)) << driver->counters().foreign;
+  Bytes none(2048);
+  EXPECT_LE(forger.receive(none.b.data(), none.b.size(), 0), 0) << "the forger was answered";
+  // The KRC's next measurement is answered with its own position, not the forger's.
+  const Bytes a = exchange(measurement(11, kMon, kPerfect, 0.001f, kQ));
+  ASSERT_EQ(a.get_u16(kReflSeq), 11);
+  EXPECT_FLOAT_EQ(a.get_f32(kJntPos), kQ[0]);
+  const duet::rt::DriverStatus st = driver->read(0, q, qdot);
+  EXPECT_NEAR(q[0], kQ[0], 1e-6);
+  EXPECT_EQ(st.level, duet::rt::DriverStatus::Level::kDegraded);
+  EXPECT_NE(std::string(st.reason).find("from another sender"), std::string::npos) << st.reason;
+  EXPECT_EQ(driver->device_rejected(), 3u) << "health's count of refused datagrams includes the foreign ones";
+}
+
+// With fri.krc given, a sender that is not the KRC is dropped even when it comes first.
+TEST(KrcAddress, OnlyTheConfiguredKrcIsHeardEvenWhenAForgerComesFirst) {
+  const duet::kin::SerialChain chain = duet::kin::load_robot(duet::testing::source_path("config/robots/kuka_lwr4.yaml"));
+  UdpSocket krc{Endpoint::parse("127.0.0.1", 0, "krc")}, forger{Endpoint::parse("127.0.0.1", 0, "forger")};
+  duet::config::FriSettings s;
+  s.set_port(0);
+  s.set_krc(krc.local().to_string());
+  s.set_timeout_s(0.05);
+  FriArmDriver driver(s, 1000.0);
+  driver.configure(chain, duet::VectorXq::Zero(7));
+  const Endpoint to = Endpoint::parse("127.0.0.1", driver.port(), "driver");
+  const Bytes f = measurement(1, kMon, kPerfect, 0.001f, kQ);
+  ASSERT_TRUE(forger.send(f.b.data(), f.b.size(), to));
+  ASSERT_TRUE(duet::testing::eventually([&] { return driver.counters().foreign == 1; }, 5));
+  ASSERT_TRUE(krc.send(f.b.data(), f.b.size(), to));
+  Bytes a(2048);
+  EXPECT_EQ(krc.receive(a.b.data(), a.b.size(), 2000), 376);
+  EXPECT_EQ(driver.counters().answered, 1u);
+  EXPECT_THROW(
+      {
+        duet::config::FriSettings bad;
+        bad.set_krc("robot.local");
+        FriArmDriver d(bad, 1000.0);
+      },
+      duet::ConfigError);
+}
+
+// Joint values outside the model's limits (forged 3.4e38 rad were published as the arm's state): never taken nor
+// answered, a fault naming the joint; a mirrored position just past a limit is commanded at the limit.
+TEST_F(Krc, AMeasurementOutsideTheJointLimitsIsAFaultNeverPublishedAndTheMirrorIsClamped) {
+  ASSERT_EQ(exchange(measurement(1, kMon, kPerfect, 0.001f, kQ)).get_u16(kReflSeq), 1);
+  Bytes absurd = measurement(2, kMon, kPerfect, 0.001f, kQ);
+  absurd.f32(kMsrJntPos + 4, 3.4e38f);
+  EXPECT_TRUE(exchange(absurd, 300).b.empty()) << "an out-of-limit measurement was answered";
+  EXPECT_EQ(driver->counters().out_of_limits, 1u);
+  const duet::rt::DriverStatus st = driver->read(0, q, qdot);
+  EXPECT_TRUE(st.is_fault());
+  EXPECT_NE(std::string(st.reason).find("joint 2"), std::string::npos) << st.reason;
+  EXPECT_NEAR(q[1], kQ[1], 1e-6) << "the absurd value was published";
+  // The mirror: cmdJntPos 0.01 rad past the upper limit of joint 1 (inside the margin) is answered at the limit.
+  float edge[7];
+  std::copy(std::begin(kQ), std::end(kQ), edge);
+  edge[0] = static_cast<float>(chain.upper_limits()[0] + 0.01);
+  const Bytes a = exchange(measurement(3, kMon, kPerfect, 0.001f, edge));
+  ASSERT_EQ(a.get_u16(kReflSeq), 3);
+  EXPECT_LE(a.get_f32(kJntPos), static_cast<float>(chain.upper_limits()[0]));
+}
+}  // namespace

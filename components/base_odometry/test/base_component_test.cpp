@@ -174,3 +174,16 @@ TEST(BaseOdometry, BadConfigurationNamesTheField) {
 
 }  // namespace
 }  // namespace duet
+
+// The hostile pass: a Kobuki base whose device cannot be opened logged only `active`; its fault showed on the
+// health topic alone. The refused activation is logged with the driver's reason.
+namespace duet {
+namespace {
+TEST(BaseOdometry, ADriverThatRefusesFromTheStartIsLoggedAsAFault) {
+  BaseUnderTest b("kind: differential\nwheel_radius: 0.035\nhalf_track: 0.115\ndriver: kobuki\nkobuki: {device: /nonexistent/ttyKobuki9}\n",
+                  "cyclonedds", "cyclonedds", 198);
+  ASSERT_TRUE(b.proc->wait_for_output("fault: ", 30)) << b.proc->output();
+  EXPECT_NE(b.proc->output().find("/nonexistent/ttyKobuki9"), std::string::npos) << b.proc->output();
+}
+}  // namespace
+}  // namespace duet

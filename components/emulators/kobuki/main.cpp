@@ -30,12 +30,21 @@ namespace {
 
 namespace kb = dev::kobuki;
 
+/// Whether `link` may be made or replaced: nothing there, or a symbolic link.
+bool replaceable(const std::string& link) {
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::symlink_status(link, ec);
+  return !std::filesystem::exists(st) || std::filesystem::is_symlink(st);
+}
+
 config::KobukiEmulatorConfig load(const std::string& path) {
   config::KobukiEmulatorConfig c;
   cfg::load_yaml_file(path, c);
   if (c.instance().empty()) c.set_instance("kobuki");
   DUET_THROW_UNLESS(ConfigError, !c.robot_name().empty(), path, ": robot_name: missing");
   DUET_THROW_UNLESS(ConfigError, !c.link().empty(), path, ": link: missing (the device path the driver opens)");
+  DUET_THROW_UNLESS(ConfigError, replaceable(c.link()), path, ": link: ", c.link(),
+                    " exists and is not a symbolic link; the emulator makes and removes only a link of its own (name another path)");
   DUET_THROW_UNLESS(ConfigError, c.initial_pose_size() == 0 || c.initial_pose_size() == 3, path, ": initial_pose: has ",
                     c.initial_pose_size(), " entries, expected 3");
   DUET_THROW_UNLESS(ConfigError, c.checksum_error_rate() >= 0 && c.checksum_error_rate() <= 1, path,
@@ -50,12 +59,21 @@ config::KobukiEmulatorConfig load(const std::string& path) {
 
 bool within(double t, double at, double length) { return at > 0 && t >= at && (length == 0 || t < at + length); }
 
-/// Points `link` at the pty's device atomically (a driver never sees a missing or half-made link).
+/// Points `link` at the pty's device atomically (a driver never sees a missing or half-made link); never over a
+/// file that is not a symbolic link.
 void point_link(const std::string& link, const std::string& target) {
+  DUET_THROW_UNLESS(Error, replaceable(link), link, ": exists and is not a symbolic link: not replaced");
   const std::string tmp = link + ".tmp" + std::to_string(getpid());
   std::filesystem::remove(tmp);
   std::filesystem::create_symlink(target, tmp);
   std::filesystem::rename(tmp, link);
+}
+
+/// Removes `link` only while it is the link this emulator made (to `target`): whatever else is there now stays.
+void remove_own_link(const std::string& link, const std::string& target) {
+  std::error_code ec;
+  if (std::filesystem::is_symlink(std::filesystem::symlink_status(link, ec)) && std::filesystem::read_symlink(link, ec) == target)
+    std::filesystem::remove(link, ec);
 }
 
 int run(const std::string& path) {
@@ -86,8 +104,8 @@ int run(const std::string& path) {
     const double dt = 1.0 / 50.0;
     const bool plugged = !within(t, c.unplug_at_s(), c.unplug_for_s());
     if (!plugged && pty) {
+      remove_own_link(c.link(), pty->slave_path());
       pty.reset();  // the device disappears: the driver's reads fail
-      std::filesystem::remove(c.link());
       cmd = {};
       rt::log_warn(c.instance(), "unplugged");
     } else if (plugged && !pty) {
@@ -144,7 +162,7 @@ int run(const std::string& path) {
     }
     loop.end_cycle(rt::mono_ns());
   }
-  std::filesystem::remove(c.link());
+  if (pty) remove_own_link(c.link(), pty->slave_path());
   return 0;
 }
 

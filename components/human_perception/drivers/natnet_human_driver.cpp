@@ -5,9 +5,11 @@
 #include <atomic>
 #include <cmath>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "duet/dev/natnet.hpp"
+#include "duet/dev/source_lock.hpp"
 #include "duet/dev/udp_socket.hpp"
 #include "duet/error.hpp"
 #include "duet/kin/robot_description.hpp"
@@ -55,6 +57,10 @@ class NatNetHuman final : public HumanDriver {
     } catch (const Error& e) {
       throw ConfigError(origin + ": natnet: " + e.what());
     }
+    // Frames from the server only (multicast: from the address given, else any), locked to the first sender.
+    std::optional<dev::Endpoint> expected;
+    if (!s.multicast() || !s.server().empty()) expected = dev::Endpoint::parse(server, 0, origin + ": natnet.server");
+    source_ = std::make_unique<dev::SourceLock>(expected, timeout_ns_);
     running_ = true;
     thread_ = std::thread([this] { receive_loop(); });
   }
@@ -71,12 +77,13 @@ class NatNetHuman final : public HumanDriver {
     const nn::RigidBody* hand = frame_.find(s_.hand_id());
     hand_valid_ = hand && hand->tracking_valid;
     if (!hand_valid_) return false;  // occluded: the hand goes stale
+    if (!plausible(*hand)) return false;  // a zero quaternion, a hand kilometres away: stale as well, and counted
     out.hand = mw::DualQuaternion::from(to_robot(*hand));
     const nn::RigidBody* wrist = s_.wrist_id() ? frame_.find(s_.wrist_id()) : nullptr;
     const nn::RigidBody* elbow = s_.elbow_id() ? frame_.find(s_.elbow_id()) : nullptr;
-    out.has_wrist = wrist && wrist->tracking_valid;
+    out.has_wrist = wrist && wrist->tracking_valid && plausible(*wrist);
     out.wrist = out.has_wrist ? mw::DualQuaternion::from(to_robot(*wrist)) : out.hand;
-    out.has_elbow = elbow && elbow->tracking_valid;
+    out.has_elbow = elbow && elbow->tracking_valid && plausible(*elbow);
     if (out.has_elbow) out.elbow = mw::DualQuaternion::from(to_robot(*elbow));
     out.arm_q.clear();
     out.arm_jacobian.clear();
@@ -91,15 +98,43 @@ class NatNetHuman final : public HumanDriver {
     if (now_ - frame_at_ > timeout_ns_)
       return rt::DriverStatus::fault("no NatNet frame for %.0f ms (limit %.0f ms)", silent * 1e3, static_cast<double>(timeout_ns_) * 1e-6);
     if (!hand_valid_) return rt::DriverStatus::degraded("the hand (rigid body %d) is not tracked", s_.hand_id());
+    if (implausible_at_ > 0 && now_ - implausible_at_ < kReportNs)
+      return rt::DriverStatus::degraded("rigid body %d refused: quaternion norm %.3g, position %.3g m from the tracker origin "
+                                        "(%llu bodies refused)", implausible_id_, implausible_norm_, implausible_range_,
+                                        static_cast<unsigned long long>(implausible_));
+    if (source_->foreign_within(now_, kReportNs)) {
+      char from[32];
+      source_->last_foreign().format(from, sizeof from);
+      return rt::DriverStatus::degraded("%llu datagrams from another sender (the last from %s) dropped",
+                                        static_cast<unsigned long long>(source_->foreign()), from);
+    }
     return rt::DriverStatus::ok();
   }
 
   std::uint64_t device_rejected() const noexcept override {
     std::lock_guard<std::mutex> lock(m_);
-    return refused_;
+    return refused_ + implausible_ + source_->foreign();
   }
 
  private:
+  // Motive streams unit quaternions and positions inside a capture volume of a few metres. Anything far from that
+  // (a zero quaternion normalises to NaN) is not a measurement of a hand.
+  static constexpr double kMaxRangeM = 100.0;
+  static constexpr double kNormTolerance = 0.1;
+  static constexpr std::int64_t kReportNs = 1000000000;  // health reports a refusal for a second
+  // A frame number this far behind the last is a restarted server, not a reordered datagram (≥ 2 s at 240 Hz).
+  static constexpr std::int64_t kReorderWindow = 500;
+
+  bool plausible(const nn::RigidBody& b) noexcept {
+    const double norm = std::sqrt(static_cast<double>(b.qw) * b.qw + static_cast<double>(b.qx) * b.qx +
+                                  static_cast<double>(b.qy) * b.qy + static_cast<double>(b.qz) * b.qz);
+    const double range = std::sqrt(static_cast<double>(b.x) * b.x + static_cast<double>(b.y) * b.y + static_cast<double>(b.z) * b.z);
+    if (std::abs(norm - 1.0) <= kNormTolerance && range <= kMaxRangeM) return true;  // NaN fails both
+    ++implausible_;
+    implausible_at_ = now_, implausible_id_ = b.id, implausible_norm_ = norm, implausible_range_ = range;
+    return false;
+  }
+
   DualQuaternion to_robot(const nn::RigidBody& b) const {
     dq::Quaternion r{b.qw, b.qx, b.qy, b.qz};
     const double n = std::sqrt(r.w * r.w + r.x * r.x + r.y * r.y + r.z * r.z);
@@ -125,19 +160,22 @@ class NatNetHuman final : public HumanDriver {
         last_hello = now;
       }
       if (command_) {
-        const long n = command_->receive(buf, sizeof buf, 0);
+        dev::Endpoint from;
+        const long n = command_->receive(buf, sizeof buf, 0, &from);
         nn::Version v;
         std::uint16_t port;
-        if (n > 0 && nn::parse_server_info(buf, static_cast<std::size_t>(n), v, port) && v.supported()) {
+        if (n > 0 && from == server_ && nn::parse_server_info(buf, static_cast<std::size_t>(n), v, port) && v.supported()) {
           std::lock_guard<std::mutex> lock(m_);
           version_ = v;  // the server's version wins over the file's
           connected_ = true;
           connected_at_ = rt::mono_ns();
         }
       }
-      const long n = data_->receive(buf, sizeof buf, 10);
+      dev::Endpoint from;
+      const long n = data_->receive(buf, sizeof buf, 10, &from);
       if (n <= 0) continue;
       std::lock_guard<std::mutex> lock(m_);
+      if (!source_->admits(from, rt::mono_ns())) continue;  // another sender: dropped unread, counted by the lock
       if (n > static_cast<long>(sizeof buf) || nn::message_id(buf, static_cast<std::size_t>(n)) != nn::kFrameOfData) {
         ++refused_;
         continue;
@@ -147,10 +185,12 @@ class NatNetHuman final : public HumanDriver {
         ++refused_;
         continue;
       }
-      if (have_frame_ && rt::mono_ns() - frame_at_ <= timeout_ns_ && f.frame_number <= frame_.frame_number) {
-        ++refused_;  // a duplicated or reordered frame (after a silence, a restarted server's numbers are taken)
+      const std::int64_t behind = static_cast<std::int64_t>(frame_.frame_number) - f.frame_number;
+      if (have_frame_ && rt::mono_ns() - frame_at_ <= timeout_ns_ && behind >= 0 && behind < kReorderWindow) {
+        ++refused_;  // a duplicated or reordered frame (after a silence or far behind: a restarted server's, taken)
         continue;
       }
+      source_->taken(from, rt::mono_ns());
       frame_ = f;
       have_frame_ = true;
       frame_at_ = rt::mono_ns();
@@ -170,7 +210,11 @@ class NatNetHuman final : public HumanDriver {
   bool have_frame_{false}, connected_{false}, hand_valid_{false};
   std::int64_t frame_at_{0}, now_{0}, connected_at_{0};
   std::int32_t published_{-1};
-  std::uint64_t refused_{0};
+  std::uint64_t refused_{0}, implausible_{0};
+  std::unique_ptr<dev::SourceLock> source_;
+  std::int64_t implausible_at_{0};
+  std::int32_t implausible_id_{0};
+  double implausible_norm_{0}, implausible_range_{0};
 };
 
 }  // namespace

@@ -35,13 +35,13 @@ struct Out {
 };
 
 /// A NatNet 3.1 frame (counts without byte sizes): no marker sets, no legacy markers, the hand body (id 1).
-std::vector<std::uint8_t> frame31(std::int32_t number, float x, float y, float z, bool valid) {
+std::vector<std::uint8_t> frame31(std::int32_t number, float x, float y, float z, bool valid, float qw = 1) {
   Out o;
   o.put<std::uint16_t>(7), o.put<std::uint16_t>(0), o.put<std::int32_t>(number);
   o.put<std::int32_t>(0), o.put<std::int32_t>(0);  // marker sets, legacy markers
   o.put<std::int32_t>(1);
   o.put<std::int32_t>(1), o.put<float>(x), o.put<float>(y), o.put<float>(z);
-  o.put<float>(0), o.put<float>(0), o.put<float>(0), o.put<float>(1);  // qx qy qz qw
+  o.put<float>(0), o.put<float>(0), o.put<float>(0), o.put<float>(qw);  // qx qy qz qw
   o.put<float>(0.0002f), o.put<std::int16_t>(valid ? 1 : 0);
   for (int i = 0; i < 4; ++i) o.put<std::int32_t>(0);  // skeletons, labeled markers, force plates, devices
   o.put<std::uint32_t>(0), o.put<std::uint32_t>(0), o.put<double>(0.5), o.put<std::uint64_t>(0), o.put<std::uint64_t>(0),
@@ -157,3 +157,69 @@ TEST(NatNetDriver, ReceivesTheMulticastStream) {
 }
 
 }  // namespace
+
+// The hostile pass: a forged frame from another sender was taken, a zero quaternion published as NaN, a hand at
+// 3e38 m as is, and frame numbers from 2e9 blocked the real server's frames until the timeout.
+struct MulticastMotive : ::testing::Test {
+  std::uint16_t data_port = free_port();
+  std::unique_ptr<duet::components::HumanDriver> driver;
+  UdpSocket motive{Endpoint::parse("127.0.0.1", 0, "motive")}, forger{Endpoint::parse("127.0.0.1", 0, "forger")};
+  Endpoint group = Endpoint::parse("239.255.42.99", data_port, "group");
+  duet::mw::HumanState st;
+  void SetUp() override {
+    duet::config::NatNetSettings s;
+    s.set_multicast(true);
+    s.set_local_address("127.0.0.1");
+    s.set_data_port(data_port);
+    s.add_version(3), s.add_version(1);
+    s.set_hand_id(1);
+    s.set_timeout_s(5);
+    driver = duet::components::make_natnet_driver(s, "test", 100);
+    for (UdpSocket* u : {&motive, &forger}) {
+      in_addr iface{};
+      iface.s_addr = u->local().addr.sin_addr.s_addr;
+      ASSERT_EQ(setsockopt(u->fd(), IPPROTO_IP, IP_MULTICAST_IF, &iface, sizeof iface), 0);
+    }
+  }
+  void send(UdpSocket& from, const std::vector<std::uint8_t>& f) { ASSERT_TRUE(from.send(f.data(), f.size(), group)); }
+  // Sends frames from the server until one with this z is published (the first ones may precede the driver's join,
+  // an earlier frame may still be in flight).
+  bool published(std::int32_t& number, float z = 0.3f) {
+    return eventually([&] {
+      send(motive, frame31(++number, 0.1f, 0.2f, z, true));
+      return driver->read(0, st) && std::abs(duet::dq::translation(st.hand.to_dq()).vec3().z() - z) < 1e-6;
+    }, 10);
+  }
+};
+
+TEST_F(MulticastMotive, ZeroQuaternionsAndAbsurdPositionsAreRefusedStaleCountedAndReported) {
+  std::int32_t number = 0;
+  ASSERT_TRUE(published(number));
+  const std::uint64_t before = driver->device_rejected();
+  send(motive, frame31(++number, 0.1f, 0.2f, 0.3f, true, 0.0f));  // qx = qy = qz = qw = 0
+  ASSERT_TRUE(eventually([&] { return !driver->read(0, st) && driver->device_rejected() == before + 1; }, 5));
+  EXPECT_EQ(driver->status().level, duet::rt::DriverStatus::Level::kDegraded);
+  EXPECT_NE(std::string(driver->status().reason).find("quaternion norm 0"), std::string::npos) << driver->status().reason;
+  send(motive, frame31(++number, 3e38f, 0.2f, 0.3f, true));
+  ASSERT_TRUE(eventually([&] { return !driver->read(0, st) && driver->device_rejected() == before + 2; }, 5));
+  // A good frame is published again, finite.
+  ASSERT_TRUE(published(number, 0.4f));
+  for (int i = 0; i < 8; ++i) EXPECT_TRUE(std::isfinite(st.hand.to_dq().vec8()[i]));
+  EXPECT_NEAR(duet::dq::translation(st.hand.to_dq()).vec3().z(), 0.4, 1e-6);
+}
+
+TEST_F(MulticastMotive, AnotherSendersFramesAreDroppedAndAFrameNumberJumpDoesNotLockOutTheServer) {
+  std::int32_t number = 0;
+  ASSERT_TRUE(published(number));
+  send(forger, frame31(2000000000, 9.0f, 9.0f, 9.0f, true));
+  ASSERT_TRUE(eventually([&] { return driver->device_rejected() >= 1; }, 5));
+  EXPECT_NE(std::string(driver->status().reason).find("another sender"), std::string::npos) << driver->status().reason;
+  ASSERT_TRUE(published(number, 0.5f)) << "the server's next frame after the forger's";
+  EXPECT_NEAR(duet::dq::translation(st.hand.to_dq()).vec3().z(), 0.5, 1e-6);
+  // The server itself jumping ahead and back (a restart without a silence): its frames are still taken.
+  send(motive, frame31(2000000000, 0.1f, 0.2f, 0.6f, true));
+  ASSERT_TRUE(eventually([&] { return driver->read(0, st) && std::abs(duet::dq::translation(st.hand.to_dq()).vec3().z() - 0.6) < 1e-6; }, 5));
+  number = 10;
+  ASSERT_TRUE(published(number, 0.7f)) << "frames far behind the last were refused until the timeout";
+  EXPECT_NEAR(duet::dq::translation(st.hand.to_dq()).vec3().z(), 0.7, 1e-6);
+}

@@ -18,10 +18,47 @@
 namespace duet::cli {
 namespace {
 
+// A motion tracker's capture volume is a room: a measure farther than this from its origin is a typo or garbage.
+constexpr double kMaxTrackerRangeM = 100.0;
+
 dq::DualQuaternion measure(const google::protobuf::RepeatedField<double>& v, const std::string& file, const char* field) {
   DUET_THROW_UNLESS(ConfigError, v.size() == 8, file, ": ", field, ": ", v.size(),
                     " numbers, expected 8 (a unit dual quaternion [w x y z w' x' y' z'] in the tracker's frame)");
-  return kin::frame_from_config(v, file, field);
+  for (int i = 0; i < 8; ++i) DUET_THROW_UNLESS(ConfigError, std::isfinite(v[i]), file, ": ", field, "[", i, "]: ", v[i], ", expected finite numbers");
+  const dq::DualQuaternion x = kin::frame_from_config(v, file, field);
+  const double range = dq::translation(x).vec3().stableNorm();  // 1e300 m is 1e300, not inf
+  DUET_THROW_UNLESS(ConfigError, range <= kMaxTrackerRangeM, file, ": ", field, ": a translation of ", range, " m, expected at most ",
+                    kMaxTrackerRangeM, " m (a point in the tracker's capture volume)");
+  return x;
+}
+
+// -o names a file to write, never the measures themselves nor a directory; checked before anything is computed.
+void check_output(const std::string& output, const std::string& input) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  DUET_THROW_UNLESS(ConfigError, !fs::is_directory(output, ec), "-o ", output, ": is a directory, expected a file to write");
+  DUET_THROW_UNLESS(ConfigError, !(fs::exists(output, ec) && fs::equivalent(output, input, ec)), "-o ", output,
+                    ": is the measures file itself; the calibration goes to another file");
+}
+
+void write_atomically(const std::string& output, const std::string& text) {
+  const std::string tmp = output + ".tmp";
+  {
+    std::ofstream f(tmp);
+    f << text;
+    f.close();
+    if (!f.good()) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw Error(output + ": cannot write");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, output, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw Error(output + ": cannot write: " + ec.message());
+  }
 }
 
 std::string yaml_dq(const char* name, const dq::DualQuaternion& x, const char* comment) {
@@ -48,6 +85,7 @@ int calibrate_command(const std::vector<std::string>& args, std::ostream& out, s
       output = args[++i];
     }
     const std::string& file = args[1];
+    if (!output.empty()) check_output(output, file);
     config::BallInHoopMeasuresFile m;
     cfg::load_yaml_file(file, m);
     DUET_THROW_UNLESS(ConfigError, !m.robot().empty(), file, ": robot: missing (the arm holding the hoop)");
@@ -65,7 +103,9 @@ int calibrate_command(const std::vector<std::string>& args, std::ostream& out, s
                       " (", robot_path.string(), ")");
     Eigen::VectorXd q(arm.dof());
     for (int i = 0; i < arm.dof(); ++i) {
-      DUET_THROW_UNLESS(ConfigError, std::isfinite(m.q(i)), file, ": q[", i, "]: ", m.q(i), ", expected a finite angle");
+      DUET_THROW_UNLESS(ConfigError, std::isfinite(m.q(i)) && m.q(i) >= arm.lower_limits()[i] && m.q(i) <= arm.upper_limits()[i], file,
+                        ": q[", i, "]: ", m.q(i), " rad, expected an angle within the joint limits [", arm.lower_limits()[i], ", ",
+                        arm.upper_limits()[i], "] of ", robot_path.string());
       q[i] = m.q(i);
     }
     hrc::BallInHoopMeasures ms;
@@ -92,11 +132,7 @@ int calibrate_command(const std::vector<std::string>& args, std::ostream& out, s
     if (output.empty()) {
       out << text;
     } else {
-      std::ofstream f(output + ".tmp");
-      f << text;
-      f.close();
-      DUET_THROW_UNLESS(Error, f.good(), output, ": cannot write");
-      std::filesystem::rename(output + ".tmp", output);
+      write_atomically(output, text);
       const dq::Quaternion p = dq::translation(c.x_T_M);
       char line[200];
       std::snprintf(line, sizeof line, "calibrate: the tracker sees the robot's base at (%.3f, %.3f, %.3f) m; written to ", p.x, p.y, p.z);

@@ -33,13 +33,8 @@ inline double number(const std::string& flag, const std::string& v) {
   throw ConfigError(flag + ": expected a number, got '" + v + "'");
 }
 
-inline mw::ParticipantOptions dds_defaults() {
-  mw::ParticipantOptions p;
-  p.backend = mw::backend_from_env();
-  if (const char* d = std::getenv("DUET_DOMAIN")) p.domain = std::atoi(d);
-  if (const char* s = std::getenv("DUET_SECURITY")) p.security_enclave = s;
-  return p;
-}
+// The environment (DUET_DDS, DUET_DOMAIN, DUET_INTERFACE, DUET_PEERS, DUET_SECURITY), then the verb's flags.
+inline mw::ParticipantOptions dds_defaults() { return mw::options_from_environment(); }
 
 // --backend/--domain/--interface/--peer/--identity; true when `a` was one of them. --identity is an enclave directory
 // of a keystore (`duet keys issue` writes KEYSTORE/enclaves/<deployment>/{recorder,view,...}) for a secure domain.

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <numbers>
 #include <ostream>
@@ -119,6 +120,8 @@ int ball_in_hoop(const std::vector<std::string>& args, std::ostream& out) {
 }  // namespace
 
 int demo_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  // A demo runs on this machine: loopback unless the user names a network (every process it starts inherits this).
+  ::setenv("DUET_INTERFACE", "lo", 0);
   try {
     const std::vector<std::string> rest(args.begin() + (args.empty() ? 0 : 1), args.end());
     if (!args.empty() && args[0] == "broom") return broom(rest, out);

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "dds_verb.hpp"
+#include "duet/cfg/yaml_proto.hpp"
 #include "duet/cli/commands.hpp"
 #include "duet/mw/sample_check.hpp"
 #include "duet/rt/clock.hpp"
@@ -37,6 +38,8 @@ int task_command(const std::vector<std::string>& args, std::ostream& out, std::o
         throw ConfigError("unknown option '" + a + "' (expected --robot, --planner, --timeout, --backend, --domain, --interface, --peer, --identity)");
     }
     DUET_THROW_UNLESS(ConfigError, !robot.empty(), "--robot: missing (the robot_name of the planner's file)");
+    cfg::check_name(robot, "duet task event", "--robot");  // they become one topic name: no '/', space or ''
+    cfg::check_name(planner, "duet task event", "--planner");
     DUET_THROW_UNLESS(ConfigError, timeout > 0 && timeout <= 3600, "--timeout: ", timeout, ", expected 0 < S <= 3600");
     auto p = mw::Participant::create(po);
     const std::string topic = "duet/" + robot + "/" + planner + "/event";

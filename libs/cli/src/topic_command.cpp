@@ -36,8 +36,7 @@ TopicOptions parse(const std::vector<std::string>& args) {
   o.verb = args[0];
   DUET_THROW_UNLESS(ConfigError, o.verb == "list" || o.verb == "echo" || o.verb == "hz" || o.verb == "bw" || o.verb == "info",
                     "unknown topic verb '", o.verb, "' (expected list, echo, hz, bw, info)");
-  o.participant.backend = mw::backend_from_env();
-  if (const char* d = std::getenv("DUET_DOMAIN")) o.participant.domain = std::atoi(d);
+  o.participant = mw::options_from_environment();
   if (const char* s = std::getenv("DUET_SECURITY")) o.participant.security_enclave = s;
   std::size_t i = 1;
   if (o.verb != "list") {

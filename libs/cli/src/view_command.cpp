@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// duet view [--port 8765] [--bind ADDR] [--domain D] [--backend B] [--topics REGEX] [--throttle TOPIC=HZ ...]
+// duet view [--port 8765] [--bind ADDR (default 127.0.0.1)] [--allow-origin URL] [--token T] [--max-clients N] [--domain D] [--backend B] [--topics REGEX] [--throttle TOPIC=HZ ...]
 //           [--deployment FILE] [--tf-hz HZ] [--robot-description FILE.urdf] [--www DIR] [--duration S] [--send-buffer MB]
 #include <fstream>
 #include <iostream>
@@ -29,6 +29,12 @@ int view_command(const std::vector<std::string>& args, std::ostream& out, std::o
       if (dds_flag(a, v, o.dds)) continue;
       if (a == "--port") o.port = static_cast<std::uint16_t>(cfg::parse_integer(a, v, 1, 65535));
       else if (a == "--bind") o.bind = v;
+      else if (a == "--allow-origin") o.allowed_origins.push_back(v);
+      else if (a == "--token") {
+        DUET_THROW_UNLESS(ConfigError, v.size() >= 16 && v.find_first_of("&#?/ ") == std::string::npos, "--token: expected at least 16 ",
+                          "characters, none of & # ? / or space (e.g. `openssl rand -hex 16`)");
+        o.token = v;
+      } else if (a == "--max-clients") o.max_clients = static_cast<std::size_t>(cfg::parse_integer(a, v, 1, 1000));
       else if (a == "--topics") o.topics_regex = v;
       else if (a == "--throttle") {
         const auto eq = v.rfind('=');
@@ -47,7 +53,8 @@ int view_command(const std::vector<std::string>& args, std::ostream& out, std::o
       else if (a == "--send-buffer") o.send_buffer_bytes = static_cast<std::size_t>(cfg::parse_number(a, v, 0.01, 1024) * 1e6);
       else if (a == "--status-period") o.status_period_s = cfg::parse_number(a, v, 0, 3600);
       else throw ConfigError("unknown option '" + a + "' (expected --port, --bind, --domain, --backend, --interface, --peer, --identity, "
-                             "--topics, --throttle, --deployment, --tf-hz, --robot-description, --www, --duration, --send-buffer, --status-period)");
+                             "--topics, --throttle, --deployment, --tf-hz, --robot-description, --www, --duration, --send-buffer, --status-period, "
+                             "--allow-origin, --token, --max-clients)");
     }
     install_signals();
     const view::ViewSummary s = view::run_view(o, g_stop, err);

@@ -217,13 +217,23 @@ void parse_yaml(const std::string& text, pb::Message& msg, const std::string& or
 }
 
 void load_yaml_file(const std::string& path, pb::Message& msg) {
+  namespace fs = std::filesystem;
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw ConfigError(path + ": is a directory, expected a YAML file");
-  std::ifstream in(path);
+  const fs::file_status st = fs::status(path, ec);
+  if (fs::is_directory(st)) throw ConfigError(path + ": is a directory, expected a YAML file");
+  // A device (/dev/zero), a FIFO or a socket would be read forever or block: regular files only.
+  if (fs::exists(st) && !fs::is_regular_file(st))
+    throw ConfigError(path + ": is not a regular file (a device, FIFO or socket), expected a YAML file");
+  std::ifstream in(path, std::ios::binary);
   if (!in.good()) throw ConfigError(path + ": cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  parse_yaml(ss.str(), msg, path);
+  // Read at most one byte more than the limit: a file that grows while it is read is refused as well.
+  std::string text;
+  char chunk[65536];
+  while (text.size() <= kMaxConfigFileBytes && in.read(chunk, sizeof chunk).gcount() > 0)
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxConfigFileBytes)
+    throw ConfigError(path + ": more than " + std::to_string(kMaxConfigFileBytes >> 20) + " MiB, expected a configuration file");
+  parse_yaml(text, msg, path);
 }
 
 }  // namespace duet::cfg

@@ -3,6 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 
 #include "duet/cfg/expression.hpp"
@@ -68,6 +73,26 @@ TEST(YamlProto, MissingFileIsAConfigError) {
   DUET_EXPECT_THROWS_MESSAGE(load_yaml_file("/nonexistent/robot.yaml", r), ConfigError, "/nonexistent/robot.yaml",
                              "cannot open");
   DUET_EXPECT_THROWS_MESSAGE(load_yaml_file("/tmp", r), ConfigError, "/tmp: is a directory, expected a YAML file");
+}
+
+// The hostile pass: `duet calibrate ball_in_hoop /dev/zero` grew to 1 GB and never ended. Devices, FIFOs (which
+// would block) and files beyond the size limit are refused before they are read.
+TEST(YamlProto, DevicesFifosAndHugeFilesAreRefused) {
+  RobotDescription r;
+  DUET_EXPECT_THROWS_MESSAGE(load_yaml_file("/dev/zero", r), ConfigError, "/dev/zero: is not a regular file");
+  const std::string dir = ::testing::TempDir() + "duet_yaml_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  const std::string fifo = dir + "/fifo.yaml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  DUET_EXPECT_THROWS_MESSAGE(load_yaml_file(fifo, r), ConfigError, "fifo.yaml: is not a regular file");
+  const std::string huge = dir + "/huge.yaml";
+  {
+    std::ofstream f(huge);
+    const std::string line = "# " + std::string(1022, 'x') + "\n";
+    for (std::size_t i = 0; i <= kMaxConfigFileBytes / line.size(); ++i) f << line;
+  }
+  DUET_EXPECT_THROWS_MESSAGE(load_yaml_file(huge, r), ConfigError, "huge.yaml: more than 16 MiB");
+  std::filesystem::remove_all(dir);
 }
 
 // Issue #11, class 8: a repeated key is an error at every level, for scalars and lists alike.

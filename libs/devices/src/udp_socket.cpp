@@ -9,6 +9,7 @@
 #include <time.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 
 #include "duet/error.hpp"
@@ -40,6 +41,12 @@ std::string Endpoint::to_string() const {
   char b[INET_ADDRSTRLEN] = {};
   inet_ntop(AF_INET, &addr.sin_addr, b, sizeof b);
   return std::string(b) + ":" + std::to_string(port());
+}
+
+void Endpoint::format(char* out, std::size_t n) const noexcept {
+  char b[INET_ADDRSTRLEN] = {};
+  inet_ntop(AF_INET, &addr.sin_addr, b, sizeof b);
+  std::snprintf(out, n, "%s:%u", b, static_cast<unsigned>(port()));
 }
 
 UdpSocket::UdpSocket(const Endpoint& local, bool reuse) {

@@ -14,8 +14,6 @@
 namespace duet::launch {
 namespace {
 
-constexpr const char* kToolIdentities[] = {"launch", "recorder", "view", "replay"};
-
 struct KindInfo {
   const char* executable;
 };
@@ -85,15 +83,21 @@ void secure_components(std::vector<ResolvedComponent>& all, const std::string& k
                       "0.10 fail when Fast DDS initiates: its DH public key is not ASN.1 encoded, upstream issues "
                       "eProsima/Fast-DDS#3802, eclipse-cyclonedds/cyclonedds#1547)");
   for (auto& c : all) {
-    for (const char* tool : kToolIdentities)
-      DUET_THROW_UNLESS(ConfigError, c.instance != tool, origin, ": security: instance '", c.instance,
-                        "' is the name of a tool's identity in the keystore (launch, recorder, view, replay): rename it");
+    check_not_a_tool_identity(c.instance, origin + ": security");
     std::erase_if(c.env, [](const auto& e) { return e.first == "DUET_SECURITY"; });
     c.env.emplace_back("DUET_SECURITY", r.enclave(c.instance));
   }
 }
 
 }  // namespace
+
+void check_not_a_tool_identity(const std::string& instance, const std::string& origin) {
+  std::string all;
+  for (const char* tool : kToolIdentities) all += (all.empty() ? "" : ", ") + std::string(tool);
+  for (const char* tool : kToolIdentities)
+    DUET_THROW_UNLESS(ConfigError, instance != tool, origin, ": instance '", instance, "' is the name of a tool's identity in the keystore (",
+                      all, "): rename it");
+}
 
 void use_keystore(ResolvedDeployment& d, const std::string& keystore) {
   secure_components(d.components, std::filesystem::absolute(keystore).lexically_normal().string(), d, d.path);
@@ -235,10 +239,17 @@ void override_dds(ResolvedDeployment& d, int domain, const std::string& backend)
 mw::Participant& ParticipantPool::get(const ResolvedComponent& c) {
   auto& p = pool_[{c.backend, c.domain}];
   if (!p) {
+    // On the network its components use: the deployment's interface and peers as they are given to them, else
+    // this process's environment.
     mw::ParticipantOptions o;
     o.backend = mw::parse_backend(c.backend);
     o.domain = c.domain;
     o.security_enclave = enclave_;
+    for (const auto& [k, v] : c.env) {
+      if (k == "DUET_INTERFACE") o.interface = v;
+      if (k == "DUET_PEERS") o.peers = mw::split_peers(v);
+    }
+    mw::fill_from_environment(o);
     p = mw::Participant::create(o);
   }
   return *p;

@@ -15,6 +15,7 @@ std::vector<security::Grant> grants_of(const ResolvedDeployment& d) {
   std::vector<security::Grant> grants;
   std::set<std::string> robots;
   for (const ResolvedComponent& c : d.components) {
+    check_not_a_tool_identity(c.instance, d.path);
     const std::string own = "duet/" + c.robot_name + "/" + c.instance + "/";
     robots.insert(c.robot_name);
     security::Grant g;
@@ -65,12 +66,18 @@ std::vector<int> domains_of(const ResolvedDeployment& d) {
 void check_security(const ResolvedDeployment& d) {
   if (d.keystore.empty()) return;
   const auto now = static_cast<std::int64_t>(std::time(nullptr));
+  std::string trusted;
+  try {
+    trusted = security::Keystore(d.keystore).ca_certificate();
+  } catch (const security::SecurityError& e) {
+    throw ConfigError(d.path + ": security: the keystore's CA certificate: " + e.what());
+  }
   std::vector<std::pair<std::string, int>> who;
   for (const ResolvedComponent& c : d.components) who.emplace_back(c.instance, c.domain);
   for (const int dom : domains_of(d)) who.emplace_back("launch", dom);
   for (const auto& [identity, domain] : who) {
     const std::string dir = d.enclave(identity);
-    const std::string why = security::check_enclave(dir, now, domain);
+    const std::string why = security::check_enclave(dir, now, domain, trusted);
     DUET_THROW_UNLESS(ConfigError, why.empty(), d.path, ": security: ", identity, ": ", why,
                       " (issue the deployment's identities with `duet keys issue ", d.keystore, " ", d.path,
                       "`, adding --domain D when launching with --domain D)");

@@ -41,10 +41,24 @@ struct Child {
   std::string partial;  // output not yet ended by a newline
   int restarts{0};
   bool up{false};
+  bool ever_up{false};  // heard at least once, in any of its runs
   bool failed{false};
-  Clock::time_point restart_at{};
+  Clock::time_point restart_at{}, started_at{};
   std::unique_ptr<mw::Subscriber<mw::ComponentHealth>> health;
 };
+
+// A component that keeps failing, or runs without ever being heard (its participant refused by DDS-Security, say),
+// fails the launch even when nothing waited for it: "" when every required one came up.
+std::string never_up(const std::vector<Child>& children, double up_timeout_s) {
+  for (const Child& c : children) {
+    if (c.spec->optional || c.up || c.ever_up || c.failed || (c.pid <= 0 && c.restart_at == Clock::time_point{})) continue;
+    const double running = std::chrono::duration<double>(Clock::now() - c.started_at).count();
+    if (c.restarts > 0 || running > up_timeout_s)
+      return c.spec->instance + " never came up (" + std::to_string(c.restarts) + " restarts; not heard from in " +
+             std::to_string(running) + " s)";
+  }
+  return "";
+}
 
 pid_t start(const ResolvedComponent& c, const std::string& exe, int& fd) {
   int p[2];
@@ -145,6 +159,7 @@ int supervise(const ResolvedDeployment& d, const SupervisorOptions& o, const std
   const auto launch = [&](Child& c) {
     c.pid = start(*c.spec, find_executable(c.spec->executable, o.bin_dir), c.fd);
     c.up = false;
+    c.started_at = Clock::now();
     log("started " + c.spec->instance + " (" + c.spec->kind + ", " + c.spec->backend + " domain " + std::to_string(c.spec->domain) +
         ") pid " + std::to_string(c.pid));
   };
@@ -208,6 +223,7 @@ int supervise(const ResolvedDeployment& d, const SupervisorOptions& o, const std
         mw::Subscriber<mw::ComponentHealth>* sub = reader();
         if (sub->wait_for_data(20000000) && sub->take(h) && mw::check_sample(h).ok()) {  // a malformed one proves nothing
           *up = true;
+          if (local) local->ever_up = true;
           log(dep + " is up" + where);
         }
       }
@@ -224,7 +240,7 @@ int supervise(const ResolvedDeployment& d, const SupervisorOptions& o, const std
       mw::ComponentHealth h;
       while (c.health->take(h))
         if (!c.up && mw::check_sample(h).ok()) {
-          c.up = true;
+          c.up = c.ever_up = true;
           log(c.spec->instance + " is up");
         }
       if (c.pid > 0) {
@@ -266,6 +282,7 @@ int supervise(const ResolvedDeployment& d, const SupervisorOptions& o, const std
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
+  if (failure.empty() && !stop) failure = never_up(children, o.up_timeout_s);
   stop_all();
   if (!failure.empty()) {
     log("FAILED: " + failure);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "duet/mw/participant.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
@@ -28,6 +29,33 @@ Backend backend_from_env(Backend fallback) {
   } catch (const ConfigError& e) {
     throw ConfigError(std::string("DUET_DDS: ") + e.what());
   }
+}
+
+std::vector<std::string> split_peers(const std::string& s) {
+  std::vector<std::string> v;
+  for (std::size_t at = 0; at <= s.size();) {
+    const std::size_t comma = std::min(s.find(',', at), s.size());
+    if (comma > at) v.push_back(s.substr(at, comma - at));
+    at = comma + 1;
+  }
+  return v;
+}
+
+void fill_from_environment(ParticipantOptions& o, bool backend_too) {
+  const auto env = [](const char* name) -> std::string {
+    const char* v = std::getenv(name);
+    return v ? v : "";
+  };
+  if (backend_too) o.backend = backend_from_env(o.backend);
+  if (const std::string d = env("DUET_DOMAIN"); !d.empty() && o.domain == 0) {
+    char* end = nullptr;
+    const long v = std::strtol(d.c_str(), &end, 10);
+    if (*end != 0 || v < 0 || v > 230) throw ConfigError("DUET_DOMAIN: '" + d + "', expected a DDS domain 0..230");
+    o.domain = static_cast<int>(v);
+  }
+  if (o.interface.empty()) o.interface = env("DUET_INTERFACE");
+  if (o.peers.empty()) o.peers = split_peers(env("DUET_PEERS"));
+  if (o.security_enclave.empty()) o.security_enclave = env("DUET_SECURITY");
 }
 
 const char* type_name(TypeId id) {
@@ -82,8 +110,19 @@ SecurityFiles security_files(const std::string& enclave_dir) {
           file("permissions_ca.cert.pem"), file("governance.p7s"), file("permissions.p7s")};
 }
 
-std::unique_ptr<Participant> Participant::create(const ParticipantOptions& o) {
-  DUET_THROW_UNLESS(ConfigError, o.domain >= 0 && o.domain <= 230, "DDS domain ", o.domain, ": expected 0..230");
+std::unique_ptr<Participant> Participant::create(const ParticipantOptions& given) {
+  DUET_THROW_UNLESS(ConfigError, given.domain >= 0 && given.domain <= 230, "DDS domain ", given.domain, ": expected 0..230");
+  // The network is one rule for every participant: one that names no interface or peers takes the environment's
+  // (a suite run with DUET_INTERFACE=lo keeps every participant on loopback, tools' and tests' own included).
+  ParticipantOptions o = given;
+  if (o.interface.empty()) {
+    const char* v = std::getenv("DUET_INTERFACE");
+    o.interface = v ? v : "";
+  }
+  if (o.peers.empty()) {
+    const char* v = std::getenv("DUET_PEERS");
+    o.peers = split_peers(v ? v : "");
+  }
   return o.backend == Backend::kFastDds ? backends::create_fastdds(o) : backends::create_cyclonedds(o);
 }
 

@@ -21,6 +21,8 @@ int sh(const std::string& cmd) { return std::system(cmd.c_str()); }
 class TwoHosts : public ::testing::Test {
  protected:
   void SetUp() override {
+    // The namespaces this test makes are its machines: their own interfaces, not the suite's loopback rule.
+    ::unsetenv("DUET_INTERFACE");
     if (geteuid() != 0) GTEST_SKIP() << "needs root for ip netns";
     if (sh("command -v ip >/dev/null 2>&1") != 0) GTEST_SKIP() << "needs iproute2";
     const std::string id = std::to_string(getpid());

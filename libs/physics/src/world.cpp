@@ -8,8 +8,10 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <map>
+#include <regex>
 #include <sstream>
 
 #include "duet/cfg/yaml_proto.hpp"
@@ -45,6 +47,64 @@ DualQuaternion pose_of(const google::protobuf::RepeatedField<double>& v, const s
 void in_range(double v, double lo, double hi, const std::string& origin, const std::string& field, const char* unit) {
   DUET_THROW_UNLESS(ConfigError, std::isfinite(v) && v >= lo && v <= hi, origin, ": ", field, ": ", v, ", expected ", lo, "..", hi,
                     " ", unit);
+}
+
+// A compiled scene with a non-finite or absurd number (a box of size 1e300, a body at "nan 0 1") steps to NaN at once;
+// MuJoCo's compiler accepts both. Refused at load, naming the element and the attribute. Lengths beyond 10 km and
+// masses beyond 1000 t are no robot cell's; unit quaternions have unit norm.
+constexpr double kMaxLength = 1e4, kMaxMass = 1e6;
+
+void check_numbers(const mjModel* m, mjtObj type, const char* element, int id, const char* attribute, const mjtNum* v, int n,
+                   double limit, const std::string& scene) {
+  for (int k = 0; k < n; ++k) {
+    if (std::isfinite(v[k]) && std::abs(v[k]) <= limit) continue;
+    const char* name = mj_id2name(m, type, id);
+    std::ostringstream o;
+    o << scene << ": " << element << " '" << (name ? std::string(name) : "#" + std::to_string(id)) << "': " << attribute << " = ";
+    for (int j = 0; j < n; ++j) o << (j ? " " : "") << v[j];
+    o << ", expected finite values of magnitude <= " << limit;
+    throw ModelError(o.str());
+  }
+}
+
+// MuJoCo 2.2's XML reader drops an attribute holding "nan" or "inf" with a warning and compiles the default instead
+// (a body written at "nan 0 1" stands at the origin): silently not what the file says. Refused from the text, with the
+// line, the element and the attribute.
+void check_scene_text(const std::string& scene) {
+  std::ifstream in(scene);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  static const std::regex tag(R"(<([A-Za-z_][\w.-]*)([^<>]*)>)"), attribute(R"re(([\w:.-]+)\s*=\s*"([^"]*)")re"),
+      non_finite(R"((^|\s)[+-]?(nan|inf|infinity)(\s|$))", std::regex::icase);
+  for (auto t = std::sregex_iterator(text.begin(), text.end(), tag); t != std::sregex_iterator(); ++t) {
+    const std::string attrs = (*t)[2].str();
+    for (auto a = std::sregex_iterator(attrs.begin(), attrs.end(), attribute); a != std::sregex_iterator(); ++a) {
+      if (!std::regex_search((*a)[2].str(), non_finite)) continue;
+      const long line = 1 + std::count(text.begin(), text.begin() + t->position(0), '\n');
+      std::smatch name;
+      const bool named = std::regex_search(attrs, name, std::regex(R"re(\bname\s*=\s*"([^"]*)")re"));
+      throw ModelError(scene + ":" + std::to_string(line) + ": <" + (*t)[1].str() + (named ? " name=\"" + name[1].str() + "\"" : "") +
+                       "> " + (*a)[1].str() + " = \"" + (*a)[2].str() + "\", expected finite numbers");
+    }
+  }
+}
+
+void check_scene_numbers(const mjModel* m, const std::string& scene) {
+  // Geoms first: a body's mass and inertia come from its geoms, so the cause is named, not its effect.
+  for (int g = 0; g < m->ngeom; ++g) {
+    check_numbers(m, mjOBJ_GEOM, "geom", g, "size", m->geom_size + 3 * g, 3, kMaxLength, scene);
+    check_numbers(m, mjOBJ_GEOM, "geom", g, "pos", m->geom_pos + 3 * g, 3, kMaxLength, scene);
+    check_numbers(m, mjOBJ_GEOM, "geom", g, "quat", m->geom_quat + 4 * g, 4, 1.0 + 1e-6, scene);
+  }
+  for (int b = 1; b < m->nbody; ++b) {  // 0 is the world
+    check_numbers(m, mjOBJ_BODY, "body", b, "pos", m->body_pos + 3 * b, 3, kMaxLength, scene);
+    check_numbers(m, mjOBJ_BODY, "body", b, "quat", m->body_quat + 4 * b, 4, 1.0 + 1e-6, scene);
+    check_numbers(m, mjOBJ_BODY, "body", b, "mass", m->body_mass + b, 1, kMaxMass, scene);
+    check_numbers(m, mjOBJ_BODY, "body", b, "inertia", m->body_inertia + 3 * b, 3, kMaxMass * kMaxLength * kMaxLength, scene);
+  }
+  for (int j = 0; j < m->njnt; ++j) {
+    const int nq = m->jnt_type[j] == mjJNT_FREE ? 7 : m->jnt_type[j] == mjJNT_BALL ? 4 : 1;
+    check_numbers(m, mjOBJ_JOINT, "joint", j, "qpos0", m->qpos0 + m->jnt_qposadr[j], nq, kMaxLength, scene);
+  }
 }
 
 Eigen::Matrix3d rotation(const mjtNum* xmat) {
@@ -289,12 +349,25 @@ World::World(const std::string& path, const std::string& bus_name) : cfg_(load_w
                     ": cannot serve duet_robot.xml from memory");
   std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), "duet_robot.xml")], robot_xml_.data(), robot_xml_.size());
   char err[2000] = "";
+  try {
+    check_scene_text(scene);
+  } catch (...) {
+    mj_deleteVFS(vfs.get());
+    throw;
+  }
   m_ = mj_loadXML(scene.c_str(), vfs.get(), err, sizeof err);
   mj_deleteVFS(vfs.get());
   if (!m_) {
     std::string e = err;
     std::replace(e.begin(), e.end(), '\n', ' ');
     throw ModelError(scene + ": MuJoCo: " + e + (e.find("duet_robot") == std::string::npos ? "" : " (the generated robot: duet_robot.xml)"));
+  }
+  try {
+    check_scene_numbers(m_, scene);
+  } catch (...) {  // no destructor runs for a constructor that throws
+    mj_deleteModel(m_);
+    m_ = nullptr;
+    throw;
   }
   m_->opt.timestep = cfg_.timestep_s();
   m_->opt.jacobian = mjJAC_DENSE;  // wrenches() reads efc_J as dense rows
@@ -475,6 +548,7 @@ void World::step(std::int64_t now_ns) noexcept {
       for (int k = 0; k < s.dof; ++k) q[k] = d_->qpos[s.qadr[k]], v[k] = d_->qvel[s.vadr[k]];
       bus_->write_state(s.slot, now_ns, q, v);
     }
+    bus_->header().unstable_steps.store(instabilities(), std::memory_order_relaxed);
     bus_->beat(now_ns);
   }
 }

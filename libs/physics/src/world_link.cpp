@@ -55,6 +55,7 @@ rt::DriverStatus WorldLink::connect(std::int64_t now_ns) noexcept {
       return rt::DriverStatus::fault("%s", why.c_str());
     }
     bus_->request_hold(slot_);
+    unstable_seen_ = bus_->header().unstable_steps.load(std::memory_order_relaxed);
     const std::int64_t age = now_ns - bus_->header().heartbeat_ns.load(std::memory_order_acquire);
     if (bus_->header().steps.load() > 0 && age > timeout_ns_)
       return rt::DriverStatus::fault("world %s has not stepped for %.1f ms", bus_->header().world_name, 1e-6 * static_cast<double>(age));
@@ -75,6 +76,15 @@ rt::DriverStatus WorldLink::read(std::int64_t now_ns, SlotState& out) noexcept {
     return rt::DriverStatus::fault("world %s silent for %.1f ms (limit %.1f ms): gone or stopped", h.world_name,
                                    1e-6 * static_cast<double>(now_ns - beat), 1e-6 * static_cast<double>(timeout_ns_));
   if (!bus_->read_state(slot_, out)) return rt::DriverStatus::fault("world %s: no consistent state for %s", h.world_name, instance_.c_str());
+  // An unstable step was reset by MuJoCo: the subsystem jumped, whatever it was doing is void. A fault until the
+  // component activates again (connect() takes the count anew).
+  const std::uint64_t unstable = h.unstable_steps.load(std::memory_order_relaxed);
+  if (unstable != unstable_seen_)
+    return rt::DriverStatus::fault("world %s went unstable (%llu steps reset by MuJoCo): %s's state is void", h.world_name,
+                                   static_cast<unsigned long long>(unstable), instance_.c_str());
+  for (int k = 0; k < out.dof; ++k)
+    if (!std::isfinite(out.q[k]) || !std::isfinite(out.qdot[k]))
+      return rt::DriverStatus::fault("world %s: non-finite state for %s (joint %d)", h.world_name, instance_.c_str(), k + 1);
   return rt::DriverStatus::ok();
 }
 

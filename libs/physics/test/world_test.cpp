@@ -16,6 +16,7 @@
 #include "duet/error.hpp"
 #include "duet/physics/world.hpp"
 #include "duet/physics/world_bus.hpp"
+#include "duet/physics/world_link.hpp"
 #include "duet/testing/paths.hpp"
 
 namespace {
@@ -116,6 +117,29 @@ TEST(World, ABadSceneIsRefusedNamingTheFileAndTheElement) {
   }
 }
 
+// The hostile pass: a free body of size 1e300, or at pos "nan 0 1", was accepted and stepped the arm to NaN.
+TEST(World, AbsurdOrNonFiniteSceneNumbersAreRefusedNamingTheElementAndAttribute) {
+  const struct {
+    const char* body;
+    const char* attribute;
+  } cases[] = {{"<body name=\"boulder\"><freejoint/><geom type=\"box\" size=\"1e300 1 1\"/></body>", "size"},
+               {"<body name=\"ghost\" pos=\"nan 0 1\"><freejoint/><geom size=\"0.1\"/></body>", "pos"},
+               {"<body name=\"lead\"><freejoint/><geom size=\"0.1\" mass=\"1e300\"/></body>", "mass"}};
+  for (const auto& c : cases) {
+    const std::string scene =
+        write("absurd_scene.xml", std::string("<mujoco>\n  <include file=\"duet_robot.xml\"/>\n  <worldbody>") + c.body + "</worldbody>\n</mujoco>\n");
+    try {
+      World w(world_file(scene), "");
+      FAIL() << "accepted: " << c.body;
+    } catch (const duet::ModelError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find(scene), std::string::npos) << m;
+      EXPECT_TRUE(m.find(std::string("': ") + c.attribute) != std::string::npos || m.find(std::string("> ") + c.attribute + " = ") != std::string::npos) << m;
+      EXPECT_NE(m.find("expected finite"), std::string::npos) << m;
+    }
+  }
+}
+
 TEST(World, AHeldObjectMustBeAFreeBodyOfTheScene) {
   const std::string scene = write("scene.xml", "<mujoco>\n  <include file=\"duet_robot.xml\"/>\n  <worldbody><body name=\"cup\"><geom size=\"0.1\"/></body></worldbody>\n</mujoco>\n");
   try {
@@ -189,4 +213,35 @@ TEST(WorldBus, AttachRefusesWhatIsNotAWorldBus) {
   std::filesystem::remove("/dev/shm" + name);
 }
 
+}  // namespace
+
+// The hostile pass: a world stepping NaN published q = NaN x7 through its `mujoco` arm with health `active`. The
+// driver's link refuses a non-finite state and a world that went unstable since it connected.
+namespace {
+TEST(WorldLink, ANonFiniteStateOrAnUnstableWorldIsAFaultUntilConnectedAgain) {
+  const std::string name = "/duet.test3." + std::to_string(::getpid());
+  auto world = duet::physics::WorldBus::create(name, "w", 0.001, {{"arm", duet::physics::SlotKind::kSerial, 2}});
+  duet::physics::WorldLink link(name, "arm", duet::physics::SlotKind::kSerial, 2, 1000000000000);
+  double q[2] = {0.1, 0.2}, v[2] = {0, 0};
+  world->write_state(0, 1, q, v);
+  world->beat(1);
+  ASSERT_TRUE(link.connect(2).is_ok());
+  duet::physics::SlotState st;
+  ASSERT_TRUE(link.read(3, st).is_ok());
+  q[1] = std::nan("");
+  world->write_state(0, 4, q, v);
+  duet::rt::DriverStatus s = link.read(5, st);
+  ASSERT_TRUE(s.is_fault());
+  EXPECT_NE(std::string(s.reason).find("non-finite"), std::string::npos) << s.reason;
+  q[1] = 0.2;
+  world->write_state(0, 6, q, v);
+  ASSERT_TRUE(link.read(7, st).is_ok());
+  world->header().unstable_steps = 1;  // MuJoCo reset a step
+  s = link.read(8, st);
+  ASSERT_TRUE(s.is_fault());
+  EXPECT_NE(std::string(s.reason).find("unstable"), std::string::npos) << s.reason;
+  EXPECT_TRUE(link.read(9, st).is_fault()) << "until the component activates again";
+  ASSERT_TRUE(link.connect(10).is_ok());
+  EXPECT_TRUE(link.read(11, st).is_ok());
+}
 }  // namespace

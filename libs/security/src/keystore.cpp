@@ -1,7 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "duet/security/keystore.hpp"
 
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <fstream>
 #include <sstream>
@@ -18,18 +23,28 @@ std::string read(const fs::path& p) {
   return s.str();
 }
 
-// Written beside and renamed over: a reader never sees half a key; keys are 0600 from their creation on.
+// Written beside and renamed over: a reader never sees half a key. Keys are 0600 from their creation on: the file
+// is made new here with that mode (a stale or planted .tmp is removed, never reused — whoever opened it before keeps
+// reading only what it held), not made with the umask's mode and narrowed afterwards.
 void write(const fs::path& p, const std::string& text, bool secret) {
   fs::create_directories(p.parent_path());
   const fs::path tmp = p.string() + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    DUET_THROW_UNLESS(SecurityError, f.good(), tmp.string(), ": cannot write");
-    if (secret) ::chmod(tmp.c_str(), 0600);
-    f << text;
-    f.flush();
-    DUET_THROW_UNLESS(SecurityError, f.good(), tmp.string(), ": write failed");
+  DUET_THROW_UNLESS(SecurityError, ::unlink(tmp.c_str()) == 0 || errno == ENOENT, tmp.string(), ": cannot remove: ", std::strerror(errno));
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, secret ? 0600 : 0644);
+  DUET_THROW_UNLESS(SecurityError, fd >= 0, tmp.string(), ": cannot create: ", std::strerror(errno));
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int e = errno;
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      throw SecurityError(tmp.string() + ": write failed: " + std::strerror(e));
+    }
+    done += static_cast<std::size_t>(n);
   }
+  DUET_THROW_UNLESS(SecurityError, ::fsync(fd) == 0 && ::close(fd) == 0, tmp.string(), ": write failed: ", std::strerror(errno));
   fs::rename(tmp, p);
 }
 
@@ -49,6 +64,8 @@ void Keystore::init(int days) {
 }
 
 Credentials Keystore::ca() const { return {read(root_ / kCaKey), read(root_ / kCaCert)}; }
+
+std::string Keystore::ca_certificate() const { return read(root_ / kCaCert); }
 
 std::vector<fs::path> Keystore::issue(const std::string& group, const std::vector<int>& domains, std::vector<Grant> grants,
                                       int days) {
@@ -82,11 +99,16 @@ EnclaveFiles enclave_files(const fs::path& dir) {
           dir / "permissions_ca.cert.pem", dir / "governance.p7s", dir / "permissions.p7s"};
 }
 
-std::string check_enclave(const fs::path& dir, std::int64_t now_s, int domain) {
+std::string check_enclave(const fs::path& dir, std::int64_t now_s, int domain, const std::string& trusted_ca_pem) {
   const EnclaveFiles f = enclave_files(dir);
   for (const fs::path& p : {f.identity_ca, f.certificate, f.private_key, f.permissions_ca, f.governance, f.permissions})
     if (!fs::is_regular_file(p)) return p.string() + ": missing (run `duet keys issue`)";
   try {
+    if (!trusted_ca_pem.empty())
+      for (const fs::path& p : {f.identity_ca, f.permissions_ca})
+        if (read(p) != trusted_ca_pem) return p.string() + ": not the keystore's CA (an enclave issued by another keystore)";
+    if (!key_matches_certificate(read(f.private_key), read(f.certificate)))
+      return f.private_key.string() + ": not the private key of " + f.certificate.filename().string() + " (a key of another enclave?)";
     if (const std::string why = verify_certificate(read(f.certificate), read(f.identity_ca), now_s); !why.empty())
       return f.certificate.string() + ": " + why;
     const std::string ca = read(f.permissions_ca);

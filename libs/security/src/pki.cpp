@@ -193,6 +193,16 @@ std::string verify_certificate(const std::string& cert_pem, const std::string& c
   }
 }
 
+bool key_matches_certificate(const std::string& key_pem, const std::string& cert_pem) {
+  try {
+    Own<X509> cert = read_cert(cert_pem, "identity");
+    Own<EVP_PKEY> key = read_key(key_pem);
+    return X509_check_private_key(cert.get(), key.get()) == 1;
+  } catch (const SecurityError&) {
+    return false;
+  }
+}
+
 std::string smime_sign(const std::string& document, const Credentials& signer) {
   Own<X509> cert = read_cert(signer.cert_pem, "signer");
   Own<EVP_PKEY> key = read_key(signer.key_pem);

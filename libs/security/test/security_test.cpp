@@ -125,3 +125,46 @@ TEST(Keystore, AnEnclaveOfAnotherCaIsRefused) {
   fs::remove_all(a);
   fs::remove_all(b);
 }
+
+// The hostile pass: `keys check` passed an enclave issued by another CA (its own copies of that CA agree with it)
+// and a key.pem copied from another enclave; the runtime then failed every handshake.
+TEST(Keystore, AKeyOfAnotherEnclaveAndAnEnclaveOfAnotherKeystoreAreRefused) {
+  const fs::path a = fresh_dir("trust_a"), b = fresh_dir("trust_b");
+  Keystore ka(a), kb(b);
+  ka.init(30);
+  kb.init(30);
+  const auto da = ka.issue("d", {44}, {Grant{"x", "", {}, {"duet/*"}}, Grant{"y", "", {}, {"duet/*"}}}, 7);
+  ASSERT_EQ(check_enclave(da[0], now(), 44, ka.ca_certificate()), "");
+  fs::copy_file(da[1] / "key.pem", da[0] / "key.pem", fs::copy_options::overwrite_existing);
+  const std::string why = check_enclave(da[0], now(), 44, ka.ca_certificate());
+  EXPECT_NE(why.find("key.pem: not the private key"), std::string::npos) << why;
+  // A complete enclave of keystore b, placed among a's: consistent in itself, not a's.
+  const auto db = kb.issue("d", {44}, {Grant{"z", "", {}, {"duet/*"}}}, 7);
+  EXPECT_EQ(check_enclave(db[0], now(), 44), "") << "self-consistent";
+  const std::string other = check_enclave(db[0], now(), 44, ka.ca_certificate());
+  EXPECT_NE(other.find("not the keystore's CA"), std::string::npos) << other;
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+// A private key is 0600 from its creation: the file is made new with that mode. Today's code opened whatever
+// key.pem.tmp was there (planted, or left by a crash) and narrowed its mode after writing — a reader who had it
+// open read the key.
+TEST(Keystore, APrivateKeyIsNeverWrittenIntoAFileSomeoneElseHoldsOpen) {
+  const fs::path dir = fresh_dir("planted");
+  Keystore ks(dir);
+  ks.init(30);
+  const fs::path enclave = ks.enclave("d", "x");
+  fs::create_directories(enclave);
+  { std::ofstream(enclave / "key.pem.tmp") << "planted\n"; }
+  fs::permissions(enclave / "key.pem.tmp", fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read | fs::perms::others_read);
+  std::ifstream spy(enclave / "key.pem.tmp");
+  ASSERT_TRUE(spy.good());
+  ks.issue("d", {44}, {Grant{"x", "", {}, {"duet/*"}}}, 7);
+  std::stringstream seen;
+  seen << spy.rdbuf();
+  EXPECT_EQ(seen.str().find("PRIVATE KEY"), std::string::npos) << "the key went into the planted file";
+  EXPECT_EQ(fs::status(enclave / "key.pem").permissions() & fs::perms::all, fs::perms::owner_read | fs::perms::owner_write);
+  EXPECT_FALSE(fs::exists(enclave / "key.pem.tmp"));
+  fs::remove_all(dir);
+}

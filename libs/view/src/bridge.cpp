@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <mutex>
@@ -70,7 +71,7 @@ std::string frame_transforms_json(const std::vector<Transform>& ts, std::uint64_
                  {"translation", {{"x", p.x}, {"y", p.y}, {"z", p.z}}},
                  {"rotation", {{"x", t.pose.p.x}, {"y", t.pose.p.y}, {"z", t.pose.p.z}, {"w", t.pose.p.w}}}});
   }
-  return nlohmann::json{{"transforms", a}}.dump();
+  return json_text(nlohmann::json{{"transforms", a}});
 }
 
 /// (kind, instance) of every component of a deployment.
@@ -101,6 +102,7 @@ struct Topic {
 class Bridge {
  public:
   Bridge(const ViewOptions& o, std::ostream& log) : o_(o), log_(log) {
+    check_exposure(log);
     if (!o.topics_regex.empty()) {
       try {
         regex_ = std::regex(o.topics_regex);
@@ -133,12 +135,17 @@ class Bridge {
       urdf_ = o.robot_description;
     }
     WsServer::Handlers h;
+    h.admit = [this](const WsServer::Request& r) { return admit(r); };
     h.on_open = [this](std::uint64_t c) { open(c); };
     h.on_close = [this](std::uint64_t c) { clients_.erase(c); };
     h.on_message = [this](std::uint64_t c, const std::string& payload, bool binary) { on_message(c, payload, binary); };
     h.on_http = [this](const std::string& path, std::string& body, std::string& type) { return http(path, body, type); };
     try {
-      server_ = std::make_unique<WsServer>(o.bind, o.port, std::vector<std::string>{kSubprotocol, kSubprotocolSdk}, std::move(h));
+      WsServer::Limits limits;
+      limits.max_connections = o.max_clients;
+      limits.max_message_bytes = o.max_message_bytes;
+      server_ = std::make_unique<WsServer>(o.bind, o.port, std::vector<std::string>{kSubprotocol, kSubprotocolSdk}, std::move(h), 10000,
+                                           limits);
     } catch (const std::runtime_error& e) {
       throw Error(std::string("duet view: ") + e.what());
     }
@@ -309,11 +316,66 @@ class Bridge {
     return out + "\"";
   }
 
+  static bool loopback(const std::string& bind) { return bind.rfind("127.", 0) == 0 || bind == "::1" || bind == "localhost"; }
+
+  // Beyond loopback anyone who reaches the port reads the domain: said once, and refused for a secure domain
+  // (decrypted data) unless a token guards it.
+  void check_exposure(std::ostream& log) const {
+    if (loopback(o_.bind)) return;
+    const bool secure = !o_.dds.security_enclave.empty();
+    DUET_THROW_UNLESS(ConfigError, !secure || !o_.token.empty(), "--bind ", o_.bind, " with --identity: the view would serve the secure ",
+                      "domain's decrypted data to anyone who reaches port ", o_.port, "; give --token (and reach it through a TLS ",
+                      "tunnel), or keep the default loopback bind");
+    log << "view: WARNING: listening on " << o_.bind << ":" << o_.port << (secure ? ": the secure domain's data, decrypted, " : ": the domain's data ")
+        << "goes to whoever reaches this port" << (o_.token.empty() ? " (no --token)" : " and presents the token") << std::endl;
+  }
+
+  // A WebSocket upgrade from a web page of another origin is refused (a page open in an operator's browser could
+  // read the stream), and with a token every upgrade must carry it. Static page files are public.
+  std::string admit(const WsServer::Request& r) const {
+    if (!r.websocket) return "";
+    if (!r.origin.empty() && !origin_allowed(r.origin)) return "origin " + r.origin + " is not allowed (duet view --allow-origin)";
+    if (!o_.token.empty() && !same_secret(query_value(r.resource, "token"), o_.token)) return "a valid ?token= is required";
+    return "";
+  }
+  bool origin_allowed(const std::string& origin) const {
+    const std::string port = ":" + std::to_string(o_.port);
+    for (const std::string& own : {"http://localhost" + port, "http://127.0.0.1" + port, "http://" + o_.bind + port})
+      if (origin == own) return true;
+    return std::find(o_.allowed_origins.begin(), o_.allowed_origins.end(), origin) != o_.allowed_origins.end();
+  }
+  static std::string query_value(const std::string& resource, const std::string& key) {
+    const auto q = resource.find('?');
+    if (q == std::string::npos) return "";
+    std::string query = resource.substr(q + 1);
+    for (std::size_t at = 0; at <= query.size();) {
+      const std::size_t amp = std::min(query.find('&', at), query.size());
+      const std::string kv = query.substr(at, amp - at);
+      if (kv.rfind(key + "=", 0) == 0) return kv.substr(key.size() + 1);
+      at = amp + 1;
+    }
+    return "";
+  }
+  static bool same_secret(const std::string& a, const std::string& b) {  // time independent of where they differ
+    unsigned char d = a.size() == b.size() ? 0 : 1;
+    for (std::size_t i = 0; i < b.size(); ++i) d |= static_cast<unsigned char>((i < a.size() ? a[i] : 0) ^ b[i]);
+    return d == 0;
+  }
+
   bool http(std::string path, std::string& body, std::string& type) const {
     if (o_.www_dir.empty()) return false;
     if (path == "/") path = "/index.html";
-    if (path.find("..") != std::string::npos || path.find('\\') != std::string::npos) return false;  // nothing outside the page
-    std::ifstream in(o_.www_dir + path, std::ios::binary);
+    // Only regular files inside the page directory, resolved (symbolic links and "..") before the check: a path
+    // without its leading '/' ("-secret.txt") named a file beside the directory, a link inside it led anywhere.
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (path.empty() || path[0] != '/' || path.find('\\') != std::string::npos) return false;
+    const fs::path root = fs::canonical(o_.www_dir, ec);
+    if (ec) return false;
+    const fs::path file = fs::weakly_canonical(root / path.substr(1), ec);
+    if (ec || !fs::is_regular_file(file, ec)) return false;
+    if (std::mismatch(root.begin(), root.end(), file.begin(), file.end()).first != root.end()) return false;  // outside
+    std::ifstream in(file, std::ios::binary);
     if (!in) return false;
     std::ostringstream b;
     b << in.rdbuf();
@@ -449,9 +511,8 @@ class Bridge {
       tm->channel = task_channel_.id;
       tm->receive_wall_ns = wall_ns();
       tm->receive_mono_ns = mono_ns();
-      tm->bytes = nlohmann::json{{"task", task_.task}, {"phase", task_.phase}, {"phase_index", task_.phase_index},
-                                 {"state", task_.state}, {"reason", task_.reason}, {"errors", e}}
-                      .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+      tm->bytes = json_text(nlohmann::json{{"task", task_.task}, {"phase", task_.phase}, {"phase_index", task_.phase_index},
+                                           {"state", task_.state}, {"reason", task_.reason}, {"errors", e}});
       dispatch(tm);
     }
     if (ts.empty()) return;
@@ -512,7 +573,7 @@ class Bridge {
     msg->channel = scene_channel_.id;
     msg->receive_wall_ns = now;
     msg->receive_mono_ns = mono_ns();
-    msg->bytes = nlohmann::json{{"deletions", nlohmann::json::array()}, {"entities", entities}}.dump();
+    msg->bytes = json_text(nlohmann::json{{"deletions", nlohmann::json::array()}, {"entities", entities}});
     dispatch(msg);
   }
 

@@ -39,10 +39,11 @@ bool names_of(const json& j, const char* field, std::vector<std::string>& out, s
 }
 }  // namespace
 
+std::string json_text(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
+
 std::string server_info(const std::string& name, const std::vector<std::string>& capabilities, const std::string& session_id) {
-  return json{{"op", "serverInfo"}, {"name", name}, {"capabilities", capabilities}, {"metadata", json::object()},
-              {"sessionId", session_id}}
-      .dump();
+  return json_text(json{{"op", "serverInfo"}, {"name", name}, {"capabilities", capabilities}, {"metadata", json::object()},
+                         {"sessionId", session_id}});
 }
 
 std::string advertise(const std::vector<Channel>& channels) {
@@ -50,13 +51,13 @@ std::string advertise(const std::vector<Channel>& channels) {
   for (const Channel& c : channels)
     a.push_back({{"id", c.id}, {"topic", c.topic}, {"encoding", c.encoding}, {"schemaName", c.schema_name}, {"schema", c.schema},
                  {"schemaEncoding", c.schema_encoding}});
-  return json{{"op", "advertise"}, {"channels", a}}.dump();
+  return json_text(json{{"op", "advertise"}, {"channels", a}});
 }
 
-std::string unadvertise(const std::vector<std::uint32_t>& ids) { return json{{"op", "unadvertise"}, {"channelIds", ids}}.dump(); }
+std::string unadvertise(const std::vector<std::uint32_t>& ids) { return json_text(json{{"op", "unadvertise"}, {"channelIds", ids}}); }
 
 std::string status(int level, const std::string& message) {
-  return json{{"op", "status"}, {"level", level}, {"message", message}}.dump(-1, ' ', false, json::error_handler_t::replace);
+  return json_text(json{{"op", "status"}, {"level", level}, {"message", message}});
 }
 
 std::string parameter_values(const std::vector<std::pair<std::string, std::string>>& params, const std::string& id) {
@@ -64,7 +65,7 @@ std::string parameter_values(const std::vector<std::pair<std::string, std::strin
   for (const auto& [name, value] : params) a.push_back({{"name", name}, {"value", json::parse(value)}});
   json j{{"op", "parameterValues"}, {"parameters", a}};
   if (!id.empty()) j["id"] = id;
-  return j.dump();
+  return json_text(j);
 }
 
 void message_data(std::uint32_t subscription, std::uint64_t receive_ns, const std::uint8_t* payload, std::size_t n, std::string& out) {

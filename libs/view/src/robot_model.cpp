@@ -90,6 +90,8 @@ RobotModel load_robot_model(const std::string& deployment_path) {
     const auto it = by_instance.find(s.instance());
     DUET_THROW_UNLESS(ConfigError, it != by_instance.end(), planner->config_path, ": subsystems: '", s.instance(),
                       "' is not a component of ", deployment_path);
+    // A person (chapter 5) is drawn from her own state topic, not as a link chain: her file is no arm's.
+    if (it->second->kind == "human_perception") continue;
     SubsystemModel sm;
     sm.instance = s.instance();
     sm.parent = s.parent();

@@ -2,7 +2,9 @@
 // Compiled as C++17 (websocketpp 0.8.2 does not build as C++20); see ws_server.hpp.
 #include "duet/view/ws_server.hpp"
 
+#include <algorithm>
 #include <map>
+#include <vector>
 #include <stdexcept>
 #include <websocketpp/config/asio_no_tls.hpp>
 #include <websocketpp/server.hpp>
@@ -20,6 +22,20 @@ struct WsServer::Impl {
   std::map<std::uint64_t, Handle> clients;
   std::map<const void*, std::uint64_t> ids;
   std::uint64_t next{1};
+  Limits limits;
+  std::vector<Handle> connections;  // every accepted TCP connection (HTTP and handshakes included) until it is gone
+  std::uint64_t refused{0};
+
+  std::size_t live() {
+    connections.erase(std::remove_if(connections.begin(), connections.end(), [](const Handle& c) { return c.expired(); }),
+                      connections.end());  // (C++17: no std::erase_if)
+    return connections.size();
+  }
+
+  std::string refusal(const Server::connection_ptr& con, bool websocket) const {
+    if (!h.admit) return "";
+    return h.admit({con->get_resource(), con->get_request_header("Origin"), websocket});
+  }
 
   std::uint64_t id_of(const Handle& hdl) const {
     const auto it = ids.find(hdl.lock().get());
@@ -35,18 +51,41 @@ struct WsServer::Impl {
 };
 
 WsServer::WsServer(const std::string& bind, std::uint16_t port, std::vector<std::string> subprotocols, Handlers h,
-                   long pong_timeout_ms)
+                   long pong_timeout_ms, Limits limits)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.h = std::move(h);
+  m.limits = limits;
   m.subprotocols = std::move(subprotocols);
   m.server.clear_access_channels(websocketpp::log::alevel::all);
   m.server.clear_error_channels(websocketpp::log::elevel::all);
   m.server.init_asio(&m.io);
   m.server.set_reuse_addr(true);
   m.server.set_pong_timeout(pong_timeout_ms);
+  // A message is refused by its header's length, before a byte of it is buffered or parsed (websocketpp's default,
+  // 32 MB, let 16 clients push the view to 863 MB).
+  m.server.set_max_message_size(limits.max_message_bytes);
+  m.server.set_max_http_body_size(limits.max_message_bytes);
+  m.server.set_open_handshake_timeout(5000);  // an idle connection that never finishes its handshake is closed
+  // The connection limit at accept: an idle flood cannot take the descriptors the view and its DDS need (at the
+  // descriptor limit, accept() failing in a loop spun a core).
+  m.server.set_tcp_post_init_handler([&m](Handle hdl) {
+    websocketpp::lib::error_code ec;
+    Server::connection_ptr con = m.server.get_con_from_hdl(hdl, ec);
+    if (ec || !con) return;
+    if (m.live() >= m.limits.max_connections) {
+      ++m.refused;
+      con->terminate(ec);
+      return;
+    }
+    m.connections.push_back(hdl);
+  });
   m.server.set_validate_handler([&m](Handle hdl) {
     Server::connection_ptr con = m.server.get_con_from_hdl(hdl);
+    if (const std::string why = m.refusal(con, true); !why.empty()) {
+      con->set_status(websocketpp::http::status_code::forbidden, why);
+      return false;
+    }
     for (const std::string& p : con->get_requested_subprotocols())
       for (const std::string& ours : m.subprotocols)
         if (p == ours) {
@@ -74,6 +113,11 @@ WsServer::WsServer(const std::string& bind, std::uint16_t port, std::vector<std:
   });
   m.server.set_http_handler([&m](Handle hdl) {
     Server::connection_ptr con = m.server.get_con_from_hdl(hdl);
+    if (const std::string why = m.refusal(con, false); !why.empty()) {
+      con->set_status(websocketpp::http::status_code::forbidden);
+      con->set_body(why + "\n");
+      return;
+    }
     std::string path = con->get_resource(), body, type;
     if (const auto q = path.find('?'); q != std::string::npos) path.resize(q);
     if (m.h.on_http && m.h.on_http(path, body, type)) {
@@ -121,6 +165,9 @@ std::size_t WsServer::buffered(std::uint64_t client) const {
   Server::connection_ptr con = impl_->server.get_con_from_hdl(it->second, ec);
   return ec || !con ? 0 : con->get_buffered_amount();
 }
+
+std::size_t WsServer::connections() { return impl_->live(); }
+std::uint64_t WsServer::refused_connections() const { return impl_->refused; }
 
 void WsServer::post(std::function<void()> f) { asio::post(impl_->io, std::move(f)); }
 

@@ -106,3 +106,11 @@ TEST(FairQueue, ABusyChannelNeverStarvesTheOthersAndDropsOnlyItsOwnOldest) {
 }
 
 }  // namespace
+
+// The hostile pass: one sample with a non-UTF-8 frame_id stopped `duet view` (nlohmann's type_error 316).
+TEST(Protocol, TextFromTheWireThatIsNotUtf8IsReplacedNotThrown) {
+  nlohmann::json j{{"frame_id", std::string("arm\xff\xfe", 5)}};
+  std::string text;
+  ASSERT_NO_THROW(text = duet::view::json_text(j));
+  EXPECT_EQ(text, "{\"frame_id\":\"arm\xef\xbf\xbd\xef\xbf\xbd\"}");
+}

@@ -117,8 +117,67 @@ function applyTf(msg) {
   }
   framesApplied++;
   window.duetFrames = framesApplied;
-  if (links.size && framesApplied > 2) window.duetReady = true;
+  if (links.size && framesApplied > 2) {
+    if (!window.duetReady) fitView();
+    else follow();
+    window.duetReady = true;
+  }
 }
+
+// ---- the camera: framed on what the deployment contains, following it as it moves ----
+// Fitted once the robot and its first frames are there (the robot and the person, whatever their place on the
+// floor), then shifted with the centre of what it frames (a mobile base driving away stays in view); the user may
+// orbit freely in between, and "reset view" (or the R key) fits again.
+function framedPoints() {
+  const pts = [];
+  for (const obj of links.values()) if (obj.visible && obj.name !== "world") pts.push(new THREE.Vector3().setFromMatrixPosition(obj.matrix));
+  for (const [name, g] of markers) if (/\/(hand|wrist|elbow)$/.test(name)) pts.push(new THREE.Vector3().setFromMatrixPosition(g.matrix));
+  return pts;
+}
+function centreOf(pts) {
+  const c = new THREE.Vector3();
+  for (const p of pts) c.add(p);
+  return pts.length ? c.divideScalar(pts.length) : c;
+}
+let followed = null;  // the centre the camera last followed
+function fitView() {
+  const pts = framedPoints();
+  if (!pts.length) return false;
+  const box = new THREE.Box3().setFromPoints(pts);
+  const centre = box.getCenter(new THREE.Vector3());
+  const radius = Math.max(0.4, 0.5 * box.getSize(new THREE.Vector3()).length() + 0.25);  // + the links' own size
+  const fov = THREE.MathUtils.degToRad(camera.fov), fit = Math.min(fov, 2 * Math.atan(Math.tan(fov / 2) * camera.aspect));
+  const distance = 1.15 * radius / Math.sin(fit / 2);
+  camera.position.copy(centre).add(new THREE.Vector3(1, -1, 0.7).normalize().multiplyScalar(distance));
+  camera.near = Math.max(0.01, distance / 200), camera.far = distance * 20;
+  camera.updateProjectionMatrix();
+  controls.target.copy(centre);
+  controls.update();
+  followed = centreOf(pts);
+  return true;
+}
+function follow() {
+  const pts = framedPoints();
+  if (!pts.length || !followed) return;
+  const now = centreOf(pts), delta = now.clone().sub(followed);
+  camera.position.add(delta);
+  controls.target.add(delta);
+  controls.update();
+  followed = now;
+}
+// For tests and the curious: the share of the framed points (link origins, the person) inside the viewport now.
+window.duetInView = () => {
+  const pts = framedPoints();
+  camera.updateMatrixWorld();
+  let inside = 0;
+  for (const p of pts) {
+    const n = p.clone().project(camera);
+    if (n.z > -1 && n.z < 1 && Math.abs(n.x) <= 1 && Math.abs(n.y) <= 1) inside++;
+  }
+  return { inside, total: pts.length };
+};
+document.getElementById("reset").addEventListener("click", fitView);
+window.addEventListener("keydown", (e) => { if (e.key === "r" || e.key === "R") fitView(); });
 
 function showTask(t) {
   document.getElementById("phase").textContent = `${t.phase_index + 1}. ${t.phase}`;
@@ -127,12 +186,13 @@ function showTask(t) {
 }
 
 // ---- the Foxglove WebSocket protocol (text: JSON with op; binary: opcode 0x01 | u32 sub | u64 time | payload) ----
-const ws = new WebSocket(`ws://${location.host}/`, ["foxglove.websocket.v1"]);
+// The page's own query (?token=...) goes on to the view: a guarded view admits only upgrades that carry it.
+const ws = new WebSocket(`ws://${location.host}/${location.search}`, ["foxglove.websocket.v1"]);
 ws.binaryType = "arraybuffer";
 const subs = new Map();
 let nextSub = 1;
 const decoder = new TextDecoder();
-ws.onopen = () => { document.getElementById("conn").textContent = `connected to ${location.host}`; };
+ws.onopen = () => { document.getElementById("conn").textContent = `connected to ${location.host}`; window.duetConnected = true; };
 ws.onclose = () => { document.getElementById("conn").textContent = "disconnected"; };
 ws.onmessage = (ev) => {
   if (typeof ev.data === "string") {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "duet/error.hpp"
 #include "duet/rt/clock.hpp"
@@ -13,6 +14,7 @@ namespace fri = dev::fri;
 
 namespace {
 constexpr std::int64_t kHoldAfterNs = 100000000;  // no write() for 100 ms (a stalled component): hold position
+constexpr std::int64_t kLimitFaultNs = 1000000000;  // a refused out-of-limit measurement keeps the link in fault this long
 double seconds(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
 const char* quality_name(std::uint16_t q) {
   static const char* const n[] = {"UNACCEPTABLE", "BAD", "OK", "PERFECT"};
@@ -25,7 +27,10 @@ FriArmDriver::FriArmDriver(const config::FriSettings& s, double rate_hz) : s_(s)
   DUET_THROW_UNLESS(ConfigError, s_.port() <= 65535, "fri.port: ", s_.port(), ", expected 1..65535");
   DUET_THROW_UNLESS(ConfigError, std::isfinite(s_.timeout_s()) && s_.timeout_s() >= 0 && s_.timeout_s() <= 10,
                     "fri.timeout_s: ", s_.timeout_s(), ", expected 0 (default) < t <= 10 s");
+  if (s_.bind().empty()) s_.set_bind("127.0.0.1");
   dev::Endpoint::parse(s_.bind(), 1, "fri.bind");  // the address is checked at load time, the socket at configure
+  if (!s_.krc().empty()) krc_ = s_.krc().find(':') == std::string::npos ? dev::Endpoint::parse(s_.krc(), 0, "fri.krc")
+                                                                         : dev::Endpoint::parse(s_.krc(), "fri.krc");
   latency_us_ = std::make_unique<std::array<float, kLatencyRing>>();
 }
 
@@ -42,6 +47,7 @@ void FriArmDriver::configure(const kin::SerialChain& chain, const VectorXq& q0) 
     upper_[i] = chain.upper_limits()[i];
     target_[i] = static_cast<float>(q0[i]);
   }
+  source_ = std::make_unique<dev::SourceLock>(krc_, static_cast<std::int64_t>(1e9 * timeout_s_locked()));
   socket_ = std::make_unique<dev::UdpSocket>(
       dev::Endpoint::parse(s_.bind(), static_cast<std::uint16_t>(s_.port()), "fri.bind"));
   running_ = true;
@@ -59,8 +65,18 @@ void FriArmDriver::receive_loop() noexcept {
     const fri::Parse p = n > static_cast<long>(sizeof buf) ? fri::Parse::kWrongSize
                                                             : fri::decode(buf, static_cast<std::size_t>(n), m);
     std::lock_guard<std::mutex> lock(m_);
+    if (!source_->admits(from, t)) {  // another sender: dropped unread, whatever it holds
+      ++counters_.foreign;
+      continue;
+    }
     if (p != fri::Parse::kOk) {
       ++counters_.refused[static_cast<std::size_t>(p)];
+      continue;
+    }
+    double value = 0;
+    if (const int j = outside_limits(m, value); j >= 0) {  // never taken, never answered: the KRC's own timeout stops it
+      ++counters_.out_of_limits;
+      limit_fault_at_ = t, limit_joint_ = j, limit_value_ = value;
       continue;
     }
     // A duplicated or reordered datagram is not a new measurement: answering it twice would integrate twice. After
@@ -70,8 +86,26 @@ void FriArmDriver::receive_loop() noexcept {
       ++counters_.out_of_order;
       continue;
     }
+    source_->taken(from, t);
     answer(m, from, t);
   }
+}
+
+int FriArmDriver::outside_limits(const fri::MsrData& m, double& value) const noexcept {
+  for (int i = 0; i < fri::kJoints; ++i) {
+    const double measured = m.data.msr_jnt_pos[i];
+    const double mirrored = static_cast<double>(m.data.cmd_jnt_pos[i]) + m.data.cmd_jnt_pos_fri_offset[i];
+    for (const double q : {measured, mirrored})
+      if (!(q >= lower_[i] - kLimitMarginRad && q <= upper_[i] + kLimitMarginRad)) {  // NaN fails too
+        value = q;
+        return i;
+      }
+  }
+  return -1;
+}
+
+float FriArmDriver::clamped(int joint, double q) const noexcept {
+  return static_cast<float>(std::clamp(q, lower_[joint], upper_[joint]));
 }
 
 void FriArmDriver::answer(const fri::MsrData& m, const dev::Endpoint& krc, std::int64_t t_rx) noexcept {
@@ -92,9 +126,9 @@ void FriArmDriver::answer(const fri::MsrData& m, const dev::Endpoint& krc, std::
   for (int i = 0; i < fri::kJoints; ++i) {
     if (!command_mode) {
       // Monitor mode: follow what the KRC commands itself, so command mode starts where the robot is.
-      target_[i] = m.data.cmd_jnt_pos[i] + m.data.cmd_jnt_pos_fri_offset[i];
+      target_[i] = clamped(i, static_cast<double>(m.data.cmd_jnt_pos[i]) + m.data.cmd_jnt_pos_fri_offset[i]);
     } else if (fresh) {
-      target_[i] = static_cast<float>(std::clamp(target_[i] + qdot_cmd_[i] * T, lower_[i], upper_[i]));
+      target_[i] = clamped(i, target_[i] + qdot_cmd_[i] * T);
     }  // command mode, not active or stale rates: hold the target — the arm stays where it is
   }
   msr_ = m;
@@ -126,6 +160,10 @@ rt::DriverStatus FriArmDriver::status_locked(std::int64_t now) const noexcept {
   if (!have_msr_)
     return rt::DriverStatus::fault("no FRI measurement received on UDP port %u (is the KRC's FRI program running?)",
                                    static_cast<unsigned>(s_.port()));
+  if (limit_joint_ >= 0 && now - limit_fault_at_ < kLimitFaultNs)
+    return rt::DriverStatus::fault("a measurement with joint %d at %.4g rad, outside its limits [%.3f, %.3f], was refused",
+                                   limit_joint_ + 1, limit_value_, lower_[static_cast<std::size_t>(limit_joint_)],
+                                   upper_[static_cast<std::size_t>(limit_joint_)]);
   const double silent = seconds(now - last_rx_);
   if (silent > timeout)
     return rt::DriverStatus::fault("no FRI measurement for %.1f ms (limit %.1f ms)", silent * 1e3, timeout * 1e3);
@@ -138,6 +176,13 @@ rt::DriverStatus FriArmDriver::status_locked(std::int64_t now) const noexcept {
   if (late_last_window_ >= kLateDegraded)
     return rt::DriverStatus::degraded("%u measurements came later than twice the sample time in the last second",
                                       static_cast<unsigned>(late_last_window_));
+  if (source_ && source_->foreign_within(now, 1000000000)) {
+    char krc[32], other[32];
+    source_->source().format(krc, sizeof krc);
+    source_->last_foreign().format(other, sizeof other);
+    return rt::DriverStatus::degraded("%llu datagrams from another sender (the last from %s) dropped; the KRC is %s",
+                                      static_cast<unsigned long long>(source_->foreign()), other, krc);
+  }
   if (active_ && msr_.intf.state != static_cast<std::uint16_t>(fri::State::kCmd))
     return rt::DriverStatus::degraded("monitor mode: command mode requested (quality %s)", quality_name(msr_.intf.quality));
   return rt::DriverStatus::ok();
@@ -153,7 +198,7 @@ rt::DriverStatus FriArmDriver::activate(std::int64_t) noexcept {
   // Start from the measured state: the target is the KRC's own commanded position, the rates zero.
   for (int i = 0; i < fri::kJoints; ++i) {
     if (msr_.intf.state != static_cast<std::uint16_t>(fri::State::kCmd))
-      target_[i] = msr_.data.cmd_jnt_pos[i] + msr_.data.cmd_jnt_pos_fri_offset[i];
+      target_[i] = clamped(i, static_cast<double>(msr_.data.cmd_jnt_pos[i]) + msr_.data.cmd_jnt_pos_fri_offset[i]);
     qdot_cmd_[i] = 0;
   }
   active_ = true;
@@ -192,7 +237,7 @@ void FriArmDriver::deactivate() noexcept {
 
 std::uint64_t FriArmDriver::device_rejected() const noexcept {
   std::lock_guard<std::mutex> lock(m_);
-  std::uint64_t n = counters_.out_of_order;
+  std::uint64_t n = counters_.out_of_order + counters_.foreign + counters_.out_of_limits;
   for (std::size_t i = 1; i < counters_.refused.size(); ++i) n += counters_.refused[i];
   return n;
 }

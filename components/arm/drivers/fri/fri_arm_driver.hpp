@@ -14,6 +14,11 @@
 // handshake (fri::kKrlRequestCommandMode) only while the component is active, the drives are on and the quality
 // is at least OK.
 //
+// One KRC only (dev::SourceLock): `fri.krc` names its address (and port), else the first valid sender is locked; every
+// other sender's datagrams are dropped unread and counted, and health is degraded while they arrive. A measurement
+// whose joint values lie outside the model's limits (beyond kLimitMarginRad) is never taken nor answered: a fault
+// for a second. What the driver commands — the mirrored position included — is clamped to the limits.
+//
 // Status: fault on silence (no valid measurement for timeout_s), drives off, or quality UNACCEPTABLE; degraded on
 // quality BAD, 5 or more measurements a second later than twice the sample time (missed cycle budgets), or monitor mode while the
 // component wants to move. Refused datagrams (wrong size or id, packetSize mismatch, bad enum, NaN, a
@@ -21,10 +26,12 @@
 #include <array>
 #include <atomic>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "../arm_driver.hpp"
 #include "duet/dev/fri.hpp"
+#include "duet/dev/source_lock.hpp"
 #include "duet/dev/udp_socket.hpp"
 
 namespace duet::components {
@@ -42,7 +49,7 @@ class FriArmDriver final : public ArmDriver {
   std::uint64_t device_rejected() const noexcept override;
 
   struct Counters {
-    std::uint64_t received{0}, answered{0}, out_of_order{0}, late{0};
+    std::uint64_t received{0}, answered{0}, out_of_order{0}, late{0}, foreign{0}, out_of_limits{0};
     std::array<std::uint64_t, dev::fri::kParseResults> refused{};  ///< by dev::fri::Parse
   };
   Counters counters() const;
@@ -54,16 +61,23 @@ class FriArmDriver final : public ArmDriver {
  private:
   void receive_loop() noexcept;
   void answer(const dev::fri::MsrData& m, const dev::Endpoint& krc, std::int64_t t_rx) noexcept;
+  /// The first joint (and its value) of `m` outside the limits, measured or mirrored; -1 when all are inside.
+  int outside_limits(const dev::fri::MsrData& m, double& value) const noexcept;
+  float clamped(int joint, double q) const noexcept;
   rt::DriverStatus status_locked(std::int64_t now) const noexcept;
   /// The silence limit: fri.timeout_s, or 3 cycles of the component (at least 3 KRC sample times).
   double timeout_s_locked() const noexcept;
 
   config::FriSettings s_;
+  std::optional<dev::Endpoint> krc_;  // fri.krc (port 0: any)
   double rate_hz_;
   std::unique_ptr<dev::UdpSocket> socket_;
   std::thread thread_;
   std::atomic<bool> running_{false};
   std::array<double, dev::fri::kJoints> lower_{}, upper_{};
+  /// How far beyond a model limit a measured joint may be (encoder noise at a limit, a model a little tighter than
+  /// the robot) before the measurement is refused: 0.02 rad (1.1°).
+  static constexpr double kLimitMarginRad = 0.02;
 
   mutable std::mutex m_;  // guards everything below
   dev::fri::MsrData msr_{};
@@ -72,6 +86,10 @@ class FriArmDriver final : public ArmDriver {
   std::uint32_t late_in_window_{0}, late_last_window_{0};
   std::int64_t last_rx_{0}, qdot_at_{0}, window_start_{0};
   std::uint16_t send_seq_{0}, last_seq_{0};
+  std::unique_ptr<dev::SourceLock> source_;
+  std::int64_t limit_fault_at_{0};
+  int limit_joint_{-1};
+  double limit_value_{0};
   std::array<float, dev::fri::kJoints> target_{};
   std::array<double, dev::fri::kJoints> qdot_cmd_{}, q_prev_{}, qdot_meas_{};
   Counters counters_;

@@ -7,6 +7,7 @@
 #include <google/protobuf/message.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cstddef>
 #include <string>
 
 namespace duet::cfg {
@@ -18,6 +19,9 @@ void yaml_to_message(const YAML::Node& node, google::protobuf::Message& msg, con
 
 /// Parses YAML text (`origin` names it) into `msg`. Throws ConfigError, also for YAML syntax errors.
 void parse_yaml(const std::string& text, google::protobuf::Message& msg, const std::string& origin);
+
+/// The largest configuration file read (16 MiB): every file of config/ is a few kB; a bigger one is a mistake.
+inline constexpr std::size_t kMaxConfigFileBytes = std::size_t{16} << 20;
 
 /// Reads and parses a YAML file into `msg`. Throws ConfigError (missing file, syntax, schema).
 void load_yaml_file(const std::string& path, google::protobuf::Message& msg);

@@ -17,6 +17,8 @@ struct Endpoint {
   static Endpoint parse(const std::string& host_port, const std::string& what);
   static Endpoint parse(const std::string& host, std::uint16_t port, const std::string& what);
   std::string to_string() const;
+  /// "a.b.c.d:port" into `out` without allocating (for health text in a loop); truncated to `n`.
+  void format(char* out, std::size_t n) const noexcept;
   std::uint16_t port() const { return ntohs(addr.sin_port); }
   bool operator==(const Endpoint& o) const {
     return addr.sin_addr.s_addr == o.addr.sin_addr.s_addr && addr.sin_port == o.addr.sin_port;

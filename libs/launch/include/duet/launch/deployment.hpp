@@ -38,6 +38,12 @@ struct ResolvedDeployment {
   std::vector<ResolvedComponent> components;  ///< in a valid start order (dependencies first)
 };
 
+/// The keystore identities of Duet's own tools (launch's watcher, the recorder, the view, `duet task event`'s
+/// operator, replay): no component instance may carry one of these names, or it would be given the tool's identity.
+inline constexpr const char* kToolIdentities[] = {"launch", "recorder", "view", "operator", "replay"};
+/// ConfigError (naming `origin`) when `instance` is one of kToolIdentities.
+void check_not_a_tool_identity(const std::string& instance, const std::string& origin);
+
 /// Loads FILE. Throws ConfigError naming the deployment file (and the component file) and the field path.
 ResolvedDeployment load_deployment(const std::string& path);
 

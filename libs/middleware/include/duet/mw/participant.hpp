@@ -49,6 +49,21 @@ struct ParticipantOptions {
   std::string security_enclave;
 };
 
+/// The environment's part of the one rule every participant Duet makes follows (docs/dds-vendors.md, "Which network
+/// interface"): a component's own file first, then the environment — DUET_DDS, DUET_DOMAIN, DUET_INTERFACE,
+/// DUET_PEERS (comma-separated addresses), DUET_SECURITY — then a tool's flags. Fills in what `o` leaves unset
+/// (domain 0, an empty interface, no peers, no enclave); the backend is DUET_DDS's only when `backend_too`.
+/// Throws ConfigError naming the variable for a bad value.
+void fill_from_environment(ParticipantOptions& o, bool backend_too = false);
+/// A tool's starting point: everything from the environment (then its flags override).
+inline ParticipantOptions options_from_environment() {
+  ParticipantOptions o;
+  fill_from_environment(o, true);
+  return o;
+}
+/// "a,b,,c" → {a, b, c}.
+std::vector<std::string> split_peers(const std::string& comma_separated);
+
 /// The six files of an enclave as absolute paths. Throws ConfigError naming a missing file.
 struct SecurityFiles {
   std::string identity_ca, certificate, private_key, permissions_ca, governance, permissions;
@@ -112,7 +127,8 @@ class ReaderImpl {
 
 class Participant {
  public:
-  /// Creates a participant. Throws MiddlewareError (with the vendor's code) or ConfigError.
+  /// Creates a participant. An empty interface or peer list is taken from DUET_INTERFACE / DUET_PEERS (see
+  /// fill_from_environment). Throws MiddlewareError (with the vendor's code) or ConfigError.
   static std::unique_ptr<Participant> create(const ParticipantOptions& options);
   virtual ~Participant() = default;
   virtual Backend backend() const = 0;

@@ -8,7 +8,7 @@
 // memory a few hundred nanoseconds and no thread. The world and its drivers then must share a host, as a real robot
 // controller and its interface PC share a cable.
 //
-// Layout (version 1): a header, then kMaxSlots slots, one per subsystem. Every number is a std::atomic (lock-free,
+// Layout (version 2): a header, then kMaxSlots slots, one per subsystem. Every number is a std::atomic (lock-free,
 // address-free), so the segment is valid across processes; each direction of a slot is a seqlock (odd = being
 // written), so a reader never sees half an update. The world writes state and the heartbeat; a driver writes its
 // slot's command and owns the slot (owner_pid, taken with compare-and-swap; a dead owner's slot is taken over).
@@ -22,7 +22,7 @@
 namespace duet::physics {
 
 inline constexpr std::uint64_t kBusMagic = 0x444C525754455544ULL;  // "DUETWRLD" little-endian
-inline constexpr std::uint32_t kBusVersion = 1;
+inline constexpr std::uint32_t kBusVersion = 2;
 inline constexpr int kBusMaxSlots = 16;
 inline constexpr int kBusMaxJoints = 16;
 inline constexpr int kBusNameSize = 64;
@@ -52,6 +52,7 @@ struct BusHeader {
   std::atomic<std::int64_t> world_pid;
   std::atomic<std::int64_t> heartbeat_ns;  // the world's clock at its last step
   std::atomic<std::uint64_t> steps;
+  std::atomic<std::uint64_t> unstable_steps;  // steps MuJoCo flagged unstable (and reset): a fault for the drivers
   double timestep_s;
   char world_name[kBusNameSize];
   BusSlot slots[kBusMaxSlots];

@@ -28,7 +28,8 @@ class WorldLink {
   /// (Re)attaches and claims the slot; fault with the reason when there is no world, no such subsystem, another
   /// driver owns it, or its kind/joint count differ from this component's.
   rt::DriverStatus connect(std::int64_t now_ns) noexcept;
-  /// The newest joint state; fault when not connected or the world's last step is older than the timeout.
+  /// The newest joint state; fault when not connected, the world's last step is older than the timeout, the world
+  /// went unstable since connect(), or a value is not finite (never handed on).
   rt::DriverStatus read(std::int64_t now_ns, SlotState& out) noexcept;
   /// A rate command valid until now + timeout (the world holds after that: a dead driver stops its subsystem).
   void write(std::int64_t now_ns, const double* qdot, int n) noexcept;
@@ -44,6 +45,7 @@ class WorldLink {
   std::int64_t timeout_ns_;
   std::unique_ptr<WorldBus> bus_;
   int slot_{-1};
+  std::uint64_t unstable_seen_{0};  // the world's unstable-step count at connect()
 };
 
 }  // namespace duet::physics

@@ -24,6 +24,8 @@ class Keystore {
   void init(int days);
   /// The CA's key and certificate. Throws SecurityError naming the missing file.
   Credentials ca() const;
+  /// The CA's certificate only (public/: what a robot host holds; the key stays off it).
+  std::string ca_certificate() const;
 
   /// Issues one enclave per grant under enclaves/<group>/ (replacing an older one of the same name): a fresh key,
   /// a certificate of subject "CN=<name>,OU=<group>,O=duet", the governance of `domains` and the grant's
@@ -47,9 +49,12 @@ struct EnclaveFiles {
 /// The file names inside an enclave directory (no check).
 EnclaveFiles enclave_files(const std::filesystem::path& dir);
 
-/// Empty when the enclave at `dir` is usable at `now_s`: every file present, the certificate issued by the
-/// identity CA and within its validity, both documents signed by the permissions CA, the permissions naming the
-/// certificate's subject and (domain >= 0) both documents covering `domain`. Else the first reason.
-std::string check_enclave(const std::filesystem::path& dir, std::int64_t now_s, int domain = -1);
+/// Empty when the enclave at `dir` is usable at `now_s`: every file present, the private key the certificate's, the
+/// certificate issued by the identity CA and within its validity, both documents signed by the permissions CA, the
+/// permissions naming the certificate's subject and (domain >= 0) both documents covering `domain`. Else the first
+/// reason. `trusted_ca_pem` (the keystore's own CA certificate): the enclave's two CA copies must be it — an enclave
+/// whose every file agrees with its own copied CA is still refused when that CA is not the keystore's.
+std::string check_enclave(const std::filesystem::path& dir, std::int64_t now_s, int domain = -1,
+                          const std::string& trusted_ca_pem = "");
 
 }  // namespace duet::security

@@ -45,6 +45,9 @@ Validity validity_of(const std::string& cert_pem);
 /// Empty when `cert_pem` was issued by `ca_cert_pem` and is valid at `now_s`; else the reason (expired, other CA, ...).
 std::string verify_certificate(const std::string& cert_pem, const std::string& ca_cert_pem, std::int64_t now_s);
 
+/// Whether `key_pem` is the private key of `cert_pem`'s public key (false for unreadable input).
+bool key_matches_certificate(const std::string& key_pem, const std::string& cert_pem);
+
 /// `document` signed by `signer` as clear-signed S/MIME (multipart/signed, text/plain content), the format both
 /// DDS vendors read for governance and permissions files (what `openssl smime -sign -text` writes).
 std::string smime_sign(const std::string& document, const Credentials& signer);

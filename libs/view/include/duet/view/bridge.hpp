@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <iosfwd>
 #include <map>
+#include <vector>
 #include <string>
 
 #include "duet/mw/participant.hpp"
@@ -20,7 +21,17 @@
 namespace duet::view {
 
 struct ViewOptions {
-  std::string bind{"0.0.0.0"};
+  /// Loopback unless told otherwise: what the view serves is what the DDS domain carries (decrypted, for a secure
+  /// one), and anyone who reaches the port reads it.
+  std::string bind{"127.0.0.1"};
+  /// Browsers' Origin values admitted besides the view's own page (http://localhost:PORT, http://127.0.0.1:PORT,
+  /// http://BIND:PORT). A request without Origin (a program, not a web page) is not a cross-site read.
+  std::vector<std::string> allowed_origins;
+  /// Non-empty: every request must carry ?token=TOKEN (the page passes its own on). Required to serve a secure
+  /// domain beyond loopback.
+  std::string token;
+  std::size_t max_clients{32};                ///< TCP connections at once
+  std::size_t max_message_bytes{65536};       ///< a client's WebSocket message (subscribe, ...) at most this long
   std::uint16_t port{8765};
   mw::ParticipantOptions dds;
   std::string topics_regex;                   ///< ECMAScript regex on topic names; empty = every Duet topic

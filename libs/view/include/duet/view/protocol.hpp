@@ -14,6 +14,8 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 namespace duet::view {
 
 inline constexpr const char* kSubprotocol = "foxglove.websocket.v1";
@@ -23,6 +25,10 @@ struct Channel {
   std::uint32_t id{0};
   std::string topic, encoding, schema_name, schema, schema_encoding;
 };
+
+/// JSON text of `j`. Strings from the wire may hold any bytes (a frame_id of a foreign publisher): what is not
+/// UTF-8 becomes U+FFFD instead of throwing, so no sample can stop the view.
+std::string json_text(const nlohmann::json& j);
 
 std::string server_info(const std::string& name, const std::vector<std::string>& capabilities, const std::string& session_id);
 std::string advertise(const std::vector<Channel>& channels);

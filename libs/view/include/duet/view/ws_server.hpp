@@ -13,19 +13,37 @@
 
 namespace duet::view {
 
+/// Bounds on what a client may cost before anything it sent is parsed.
+struct WsLimits {
+  std::size_t max_message_bytes{65536};  ///< a larger WebSocket message (or HTTP body) closes the connection
+  std::size_t max_connections{64};       ///< TCP connections at once (handshakes included); more are closed at accept
+};
+
 class WsServer {
  public:
+  /// What a client asked for, before it is admitted (a WebSocket upgrade or an HTTP GET).
+  struct Request {
+    std::string resource;  ///< path and query, as sent
+    std::string origin;    ///< the Origin header ("" when absent: not a browser)
+    bool websocket{false};
+  };
+  using Limits = WsLimits;
   struct Handlers {
     std::function<void(std::uint64_t client)> on_open, on_close;
     std::function<void(std::uint64_t client, const std::string& payload, bool binary)> on_message;
     /// An HTTP GET of `path`: fill body and content type and return true, or false for 404.
     std::function<bool(const std::string& path, std::string& body, std::string& content_type)> on_http;
+    /// Every request first: "" admits it, anything else refuses it with 403 and that text.
+    std::function<std::string(const Request&)> admit;
   };
   /// Listens on bind:port for WebSocket connections that offer one of `subprotocols` (others are refused with 400)
   /// and for plain HTTP. A client that does not answer pings within `pong_timeout_ms` is closed (a dead peer).
   /// Throws std::runtime_error when the address is bad or the port is taken.
   WsServer(const std::string& bind, std::uint16_t port, std::vector<std::string> subprotocols, Handlers h,
-           long pong_timeout_ms = 10000);
+           long pong_timeout_ms = 10000, Limits limits = {});
+  /// TCP connections open now, and how many were closed at accept for being over Limits::max_connections.
+  std::size_t connections();
+  std::uint64_t refused_connections() const;
   ~WsServer();
   WsServer(const WsServer&) = delete;
   WsServer& operator=(const WsServer&) = delete;
