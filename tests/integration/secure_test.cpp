@@ -246,7 +246,7 @@ TEST_P(Secure, LaunchRefusesMissingExpiredForeignAndMixedSetups) {
   args.back() = (root_ / "empty").string();
   r = run_process(args, "", 60);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("missing (run `duet keys issue`)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("ca.cert.pem: cannot read (run `duet keys init`"), std::string::npos) << r.err;  // not even a CA
   // The original deployment mixes vendors (its planner runs Fast DDS): a secure launch of it is refused with the reason.
   r = run_process({binary_path("tools/duet/duet"), "launch", source_path("deployments/assist_reach.yaml"), "--all-hosts",
                    "--keystore", (root_ / "ks").string()}, "", 60);

@@ -25,6 +25,24 @@ struct WsServer::Impl {
   Limits limits;
   std::vector<Handle> connections;  // every accepted TCP connection (HTTP and handshakes included) until it is gone
   std::uint64_t refused{0};
+  asio::ip::tcp::endpoint where;
+  bool listening{false}, shut{false};
+
+  // At the connection limit the listening socket is closed (new connections are refused by the kernel), and opened
+  // again when a connection has gone: accept() never runs at the descriptor limit (where it failed in a loop and
+  // spun a core), and an idle flood holds at most max_connections descriptors.
+  void listen_again() {
+    if (shut || listening || live() >= limits.max_connections) return;
+    websocketpp::lib::error_code ec;
+    server.listen(where, ec);
+    if (!ec) server.start_accept(ec);
+    listening = !ec;
+  }
+  void stop_listening() {
+    websocketpp::lib::error_code ec;
+    server.stop_listening(ec);
+    listening = false;
+  }
 
   std::size_t live() {
     connections.erase(std::remove_if(connections.begin(), connections.end(), [](const Handle& c) { return c.expired(); }),
@@ -73,12 +91,11 @@ WsServer::WsServer(const std::string& bind, std::uint16_t port, std::vector<std:
     websocketpp::lib::error_code ec;
     Server::connection_ptr con = m.server.get_con_from_hdl(hdl, ec);
     if (ec || !con) return;
+    m.connections.push_back(hdl);
     if (m.live() >= m.limits.max_connections) {
       ++m.refused;
-      con->terminate(ec);
-      return;
+      m.stop_listening();
     }
-    m.connections.push_back(hdl);
   });
   m.server.set_validate_handler([&m](Handle hdl) {
     Server::connection_ptr con = m.server.get_con_from_hdl(hdl);
@@ -133,10 +150,12 @@ WsServer::WsServer(const std::string& bind, std::uint16_t port, std::vector<std:
   const asio::ip::address addr = asio::ip::make_address(bind, ec);
   if (ec) throw std::runtime_error("'" + bind + "' is not an IP address");
   websocketpp::lib::error_code wec;
-  m.server.listen(asio::ip::tcp::endpoint(addr, port), wec);
+  m.where = asio::ip::tcp::endpoint(addr, port);
+  m.server.listen(m.where, wec);
   if (wec) throw std::runtime_error("cannot listen on " + bind + ":" + std::to_string(port) + ": " + wec.message());
   m.server.start_accept(wec);
   if (wec) throw std::runtime_error("cannot accept on " + bind + ":" + std::to_string(port) + ": " + wec.message());
+  m.listening = true;
 }
 
 WsServer::~WsServer() {
@@ -148,6 +167,7 @@ WsServer::~WsServer() {
 void WsServer::poll_for(std::chrono::milliseconds d) {
   impl_->io.restart();
   impl_->io.run_for(d);
+  impl_->listen_again();
 }
 
 bool WsServer::send(std::uint64_t client, const std::string& payload, bool binary) {
@@ -186,6 +206,7 @@ void WsServer::close(std::uint64_t client, const std::string& reason) {
 }
 
 void WsServer::shutdown(const std::string& reason) {
+  impl_->shut = true;
   websocketpp::lib::error_code ec;
   impl_->server.stop_listening(ec);
   for (const auto& [id, hdl] : impl_->clients) impl_->server.close(hdl, websocketpp::close::status::going_away, reason, ec);

@@ -16,7 +16,8 @@ namespace duet::view {
 /// Bounds on what a client may cost before anything it sent is parsed.
 struct WsLimits {
   std::size_t max_message_bytes{65536};  ///< a larger WebSocket message (or HTTP body) closes the connection
-  std::size_t max_connections{64};       ///< TCP connections at once (handshakes included); more are closed at accept
+  std::size_t max_connections{64};       ///< TCP connections at once (handshakes included); at the limit the server
+                                         ///< stops listening until one has gone
 };
 
 class WsServer {
@@ -41,7 +42,7 @@ class WsServer {
   /// Throws std::runtime_error when the address is bad or the port is taken.
   WsServer(const std::string& bind, std::uint16_t port, std::vector<std::string> subprotocols, Handlers h,
            long pong_timeout_ms = 10000, Limits limits = {});
-  /// TCP connections open now, and how many were closed at accept for being over Limits::max_connections.
+  /// TCP connections open now, and how many times the limit stopped the listening.
   std::size_t connections();
   std::uint64_t refused_connections() const;
   ~WsServer();
