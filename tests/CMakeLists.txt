@@ -17,3 +17,10 @@ if(DUET_BUILD_TESTS)
   add_test(NAME js_engines_test COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/js/check_engines.py ${PROJECT_SOURCE_DIR}/tests/js/package-lock.json)
   set_tests_properties(js_engines_test PROPERTIES LABELS unit)
 endif()
+# The guide: no dead relative link, no cited *.md outside the repository, no issue number in its prose, every
+# `duet` command line of its shell blocks a verb and options duet accepts; and the checker itself finds planted ones.
+if(DUET_BUILD_TESTS)
+  add_test(NAME docs_test COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/docs/check_docs.py ${PROJECT_SOURCE_DIR} $<TARGET_FILE:duet>)
+  add_test(NAME docs_checker_self_test COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/docs/check_docs.py --self-test $<TARGET_FILE:duet>)
+  set_tests_properties(docs_test docs_checker_self_test PROPERTIES LABELS unit)
+endif()

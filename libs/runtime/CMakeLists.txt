@@ -4,4 +4,4 @@
 duet_add_library(NAME runtime SRCS src/periodic_loop.cpp src/log.cpp src/command_gate.cpp src/health_reporter.cpp
   src/dds_settings.cpp src/rate.cpp src/wakeup.cpp src/driver_status.cpp src/realtime.cpp DEPS duet::mw duet::dq duet::core duet::proto)
 add_library(duet::rt ALIAS duet_runtime)
-duet_add_test(NAME runtime_test SRCS test/command_gate_test.cpp test/periodic_loop_test.cpp test/state_set_trigger_test.cpp DEPS duet::rt duet::alloc_counter)
+duet_add_test(NAME runtime_test SRCS test/command_gate_test.cpp test/periodic_loop_test.cpp test/state_set_trigger_test.cpp test/dds_settings_test.cpp DEPS duet::rt duet::alloc_counter)
