@@ -21,7 +21,9 @@ find_package(Protobuf REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(nlohmann_json REQUIRED)  # duet view (Foxglove bridge), with websocketpp + standalone asio
-find_package(orocos_kdl REQUIRED)  # the peer of the kinematics tests and benchmarks
+if(DUET_BUILD_TESTS OR DUET_BUILD_BENCH)
+  find_package(orocos_kdl REQUIRED)  # the peer of the kinematics tests and benchmarks
+endif()
 if(DUET_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

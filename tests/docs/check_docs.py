@@ -126,8 +126,25 @@ def bad_commands(root, duet):
                         yield f"{os.path.relpath(path, root)}:{n}: `duet {verb}` given {opt}, which no duet verb accepts"
 
 
+def bad_verb_help(root, duet):
+    """`duet help VERB` for every verb of the overview: its synopsis and an example whose options duet accepts."""
+    overview = subprocess.run([duet, "--help"], capture_output=True, text=True).stdout
+    options = cli_options(root)
+    for name in re.findall(r"^  ([a-z][a-z_]*(?: [a-z][a-z_]*)?)\s{2,}", overview, re.M):
+        r = subprocess.run([duet, "help"] + name.split(), capture_output=True, text=True)
+        example = re.search(r"example: (.*duet .*)", r.stdout)
+        if r.returncode != 0 or not example or not r.stdout.startswith("duet " + name):
+            yield f"`duet help {name}`: no synopsis and example (exit {r.returncode})"
+            continue
+        for opt in re.findall(r"(?<![\w-])(--[a-z][a-z0-9-]*)", example.group(1)):
+            if opt not in options:
+                yield f"`duet help {name}`: its example gives {opt}, which no duet verb accepts"
+
+
 def check(root, duet):
     problems = list(dead_links(root)) + list(missing_citations(root)) + list(issue_numbers(root)) + list(bad_commands(root, duet))
+    if os.path.isdir(os.path.join(root, "libs", "cli", "src")):  # (not in the self-test's scratch tree)
+        problems += list(bad_verb_help(root, duet))
     for p in problems:
         print(p, file=sys.stderr)
     return problems

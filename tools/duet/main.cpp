@@ -11,42 +11,11 @@
 
 #include "duet/cli/commands.hpp"
 #include "duet/lockstep/simulation.hpp"
+#include "help.hpp"
 
 int dispatch(const std::string& verb, const std::vector<std::string>& args);
 
 namespace {
-constexpr const char* kUsage =
-    "usage: duet <verb> [args]\n"
-    "  kinematics --robot FILE [--robot FILE]     JSON lines {\"q\":[..]} -> fkm and Jacobians\n"
-    "  kinematics --base holonomic|differential [--wheel-radius R --track-width L]\n"
-    "  demo broom [--out DIR] [--gain G] [--steps N]   example 3.4, augmented vs prioritized, with plots\n"
-    "  task event NAME --robot R [--planner P]   a named event for the running task (x_task frozen at a grasp)\n"
-    "  demo ball_in_hoop [--subjects N] [--trials M] [--out DIR] [--seed S]   section 5.5.4: simulated subjects, table 7, figs. 52-55\n"
-    "  demo mobile_pouring [--out DIR] [--domain D] [--backend B]   sections 4.3-4.4 over DDS, figs. 40-41\n"
-    "  record -o FILE.mcap (-a | TOPIC... | --regex RE) [--compression zstd|lz4|none] [--split-size MB]\n"
-    "        [--split-duration S] [--duration S] [DDS flags]   DDS traffic to MCAP, loss counted from Header.seq\n"
-    "  replay FILE [--rate R] [--loop] [--start-offset S] [--topics A,B] [--remap FROM:=TO] [DDS flags]\n"
-    "  bag info FILE | export FILE [--topics T] [-o OUT.jsonl] | recover FILE [-o OUT.mcap]\n"
-    "  topic list | echo T | hz T | bw T | info T  [--backend fastdds|cyclonedds] [--domain D] [--interface I]\n"
-    "        [--peer IP] [--identity ENCLAVE] [--wait S] [--count N] [--duration S] [--json]   (DUET_DDS, DUET_DOMAIN,\n"
-    "        DUET_SECURITY as defaults; DDS flags of record, replay, view are the same)\n"
-    "  launch FILE --all-hosts | --host NAME [--until-task-done] [--duration S] [--domain D] [--backend B]\n"
-    "        supervise a deployment's components (a scenario: exit 0 when the planner completes its task)\n"
-    "  sim FILE [--until-task-done] [--duration S] [--out DIR] [--record F.mcap] [--seed N] [--delay-ticks K] [--realtime]\n"
-    "        the same components in one process on simulated time, in lockstep (deterministic; fast)\n"    "  deploy render FILE --out DIR [--bin-dir D] [--root R]   systemd units + compose files per host\n"
-    "  deploy status FILE [--wait S]                  every component's health, over DDS\n"
-    "  keys init KEYSTORE [--days N]                  a DDS-Security CA (identity + permissions CA)\n"
-    "  keys issue KEYSTORE FILE [--days N] [--domain D]   an identity + permissions per component of a deployment\n"
-    "  keys check KEYSTORE FILE [--domain D]          every enclave present, valid, signed, for the domain\n"
-    "  calibrate ball_in_hoop MEASURES.yaml [-o F]    thesis algorithm C.2: tracker measures -> x_T^M, x_task, x_wrist^H\n"
-    "  view [--deployment FILE] [--port 8765] [--domain D] [--backend B] [--topics REGEX] [--throttle TOPIC=HZ]\n"
-    "        a Foxglove WebSocket server for every Duet topic, and the built-in 3D page on http://host:port/\n"
-    "  bench latency [--seconds S] [--rate HZ]     ping-pong through Duet vs raw vendor APIs vs ddsperf\n"
-    "  bench kinematics [google-benchmark flags]   fkm/Jacobians/CDTS/whole-body step vs KDL\n"
-    "  bench fri [--seconds S] [--rate HZ]         the FRI driver's answer latency on loopback vs a bare UDP echo\n"
-    "  bench mujoco [--seconds S] [--rounds N]     physics real-time factor vs bare mj_step; world bus vs DDS; rates\n"
-    "  bench load [--robots 1,2,4,8] [--backend B]   N ASSIST-like robots on one domain: discovery, rates, latency, CPU\n";
-
 // `duet bench <what>` runs the benchmark binary duet_bench_<what>, found beside this binary (installed) or in
 // the build tree (bench/), else on the PATH. Benchmarks are separate binaries so that `duet` itself does not
 // link the raw vendor baselines.
@@ -76,8 +45,18 @@ int run_bench(const std::vector<std::string>& args) {
 int main(int argc, char** argv) {
   std::ios::sync_with_stdio(false);
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
-    std::cout << kUsage;
+    duet::tool::print_overview(argc < 2 ? std::cerr : std::cout);
     return argc < 2 ? 2 : 0;
+  }
+  if (std::string(argv[1]) == "help") {
+    const std::vector<std::string> words(argv + 2, argv + argc);
+    if (words.empty()) {
+      duet::tool::print_overview(std::cout);
+      return 0;
+    }
+    if (duet::tool::print_verb_help(words, std::cout)) return 0;
+    std::cerr << "duet help: no verb '" << words[0] << "' (duet --help lists them)\n";
+    return 2;
   }
   const std::string verb = argv[1];
   const std::vector<std::string> args(argv + 2, argv + argc);
@@ -106,6 +85,7 @@ int dispatch(const std::string& verb, const std::vector<std::string>& args) {
   if (verb == "keys") return duet::cli::keys_command(args, std::cout, std::cerr);
   if (verb == "calibrate") return duet::cli::calibrate_command(args, std::cout, std::cerr);
   if (verb == "task") return duet::cli::task_command(args, std::cout, std::cerr);
-  std::cerr << "duet: unknown verb '" << verb << "'\n" << kUsage;
+  std::cerr << "duet: unknown verb '" << verb << "'\n";
+  duet::tool::print_overview(std::cerr);
   return 2;
 }
