@@ -8,11 +8,12 @@
 #include "duet/rt/log.hpp"
 #include "duet/rt/periodic_loop.hpp"
 #include "duet/rt/sole_writer_guard.hpp"
+#include "duet/mw/topics.hpp"
 
 namespace duet::components {
 
 ArmTopics arm_topics(const config::ArmComponentConfig& c) {
-  const std::string base = "duet/" + c.robot_name() + "/" + c.instance() + "/";
+  const std::string base = mw::instance_prefix(c.robot_name(), c.instance());
   return {base + "state", base + "command", base + "health"};
 }
 

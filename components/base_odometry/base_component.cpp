@@ -8,6 +8,7 @@
 #include "duet/rt/log.hpp"
 #include "duet/rt/periodic_loop.hpp"
 #include "duet/rt/sole_writer_guard.hpp"
+#include "duet/mw/topics.hpp"
 
 namespace duet::components {
 
@@ -17,7 +18,7 @@ BaseComponent::BaseComponent(const config::BaseComponentConfig& c, const std::st
 void BaseComponent::run(const std::atomic<bool>& stop) {
   const config::BaseComponentConfig& cfg = core_.config();
   const std::string& me = cfg.instance();
-  const std::string base = "duet/" + cfg.robot_name() + "/" + me + "/";
+  const std::string base = mw::instance_prefix(cfg.robot_name(), me);
   rt::PeriodicLoop loop(cfg.rate_hz(), &stop);
   // In phase with every other subsystem of this rate on the host: an event-driven planner gets one set of states.
   loop.align_to_clock();

@@ -12,6 +12,7 @@
 #include "duet/rt/health_reporter.hpp"
 #include "duet/rt/log.hpp"
 #include "duet/rt/periodic_loop.hpp"
+#include "duet/mw/topics.hpp"
 #include "human_core.hpp"
 
 namespace duet::components {
@@ -21,7 +22,7 @@ int run_human(const std::string& path) {
   const config::HumanComponentConfig c = load_human_config(path);
   HumanCore core(c, path, std::filesystem::path(path).parent_path().string());
   auto p = mw::Participant::create(rt::participant_options(c.dds(), path));
-  const std::string base = "duet/" + c.robot_name() + "/" + c.instance() + "/";
+  const std::string base = mw::instance_prefix(c.robot_name(), c.instance());
   rt::PeriodicLoop loop(c.rate_hz(), &stop);
   mw::Publisher<mw::HumanState> pub(*p, base + "state", mw::state_qos(loop.period_ns()));
   mw::Subscriber<mw::FesCommand> fes(*p, base + "fes", mw::command_reader_qos());

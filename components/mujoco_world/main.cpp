@@ -17,6 +17,7 @@
 #include "duet/rt/health_reporter.hpp"
 #include "duet/rt/log.hpp"
 #include "duet/rt/periodic_loop.hpp"
+#include "duet/mw/topics.hpp"
 
 namespace duet::components {
 namespace {
@@ -33,7 +34,7 @@ int run(const std::string& path, bool print_mjcf) {
   physics::World world(path, physics::bus_name(po.domain, c.instance()));
   world.bus()->beat(rt::mono_ns());
   auto p = mw::Participant::create(po);
-  const std::string base = "duet/" + c.robot_name() + "/" + c.instance() + "/";
+  const std::string base = mw::instance_prefix(c.robot_name(), c.instance());
   rt::PeriodicLoop loop(c.realtime_factor() / c.timestep_s(), &stop);
   std::vector<mw::Wrench> wrenches;
   world.wrenches(rt::wall_ns(), wrenches);

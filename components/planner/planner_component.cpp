@@ -17,6 +17,7 @@
 #include "duet/rt/sole_writer_guard.hpp"
 #include "duet/rt/state_set_trigger.hpp"
 #include "duet/rt/wakeup.hpp"
+#include "duet/mw/topics.hpp"
 
 namespace duet::components {
 namespace {
@@ -64,10 +65,10 @@ void check_writers(std::vector<Link>& links, plan::Inputs& in, plan::Planner& pl
   }
 }
 
-// How long a planner listens before its first command, counted from the cycle it has heard every subsystem: DDS
-// discovery of an existing commander takes tens of ms on a LAN, and the subsystems' own participants found is the
-// proof that discovery runs (on a loaded machine it took longer than a window counted from the start: a clean-clone
-// run's second planner commanded before it saw the first).
+// How long a planner listens before its first command: DDS discovery of an existing commander takes tens of ms on a
+// LAN. And never before it has heard every subsystem: their participants found is the proof that discovery has run
+// (on a loaded machine it took longer than this window: a clean-clone run's second planner commanded before it saw
+// the first).
 constexpr std::int64_t kDiscoverySettleNs = 500000000;
 constexpr std::int64_t kSettleLimitNs = 3000000000;
 
@@ -91,7 +92,7 @@ std::unique_ptr<Wiring> wire(const plan::Planner& planner, std::int64_t period_n
   w->links.resize(planner.subsystems().size());
   for (std::size_t i = 0; i < w->links.size(); ++i) {
     Link& l = w->links[i];
-    const std::string base = "duet/" + pc.robot_name() + "/" + planner.subsystems()[i] + "/";
+    const std::string base = mw::instance_prefix(pc.robot_name(), planner.subsystems()[i]);
     const auto& ref = pc.subsystems(static_cast<int>(i));
     const std::string topic = ref.state_topic().empty() ? "state" : ref.state_topic();
     // A subsystem with its own stale limit (a person at the tracker's rate) publishes slower than the planner runs:
@@ -109,16 +110,16 @@ std::unique_ptr<Wiring> wire(const plan::Planner& planner, std::int64_t period_n
   // Frames named by `from` references. No deadline or lease: a tracker's rate is its own (10 Hz here), and the age
   // check is the planner's.
   for (const std::string& f : planner.frame_sources())
-    w->frames.push_back(std::make_unique<mw::Subscriber<mw::HumanState>>(participant, "duet/" + pc.robot_name() + "/" + f + "/state",
+    w->frames.push_back(std::make_unique<mw::Subscriber<mw::HumanState>>(participant, mw::topic(pc.robot_name(), f, "state"),
                                                                         mw::Qos{mw::Reliability::kBestEffort, mw::Durability::kVolatile, 1, 0, 0}));
   // FES of the people an action commands (hand open at the end of algorithm 5.1's reaching).
   for (const std::string& f : planner.fes_targets())
-    w->fes.push_back(std::make_unique<mw::Publisher<mw::FesCommand>>(participant, "duet/" + pc.robot_name() + "/" + f + "/fes", mw::command_qos()));
+    w->fes.push_back(std::make_unique<mw::Publisher<mw::FesCommand>>(participant, mw::topic(pc.robot_name(), f, "fes"), mw::command_qos()));
   mw::Qos eq = mw::command_reader_qos();
-  w->events = std::make_unique<mw::Subscriber<mw::TaskEvent>>(participant, "duet/" + pc.robot_name() + "/" + pc.instance() + "/event", eq);
-  w->status = std::make_unique<mw::Publisher<mw::TaskStatus>>(participant, "duet/" + pc.robot_name() + "/" + pc.instance() + "/status",
+  w->events = std::make_unique<mw::Subscriber<mw::TaskEvent>>(participant, mw::topic(pc.robot_name(), pc.instance(), "event"), eq);
+  w->status = std::make_unique<mw::Publisher<mw::TaskStatus>>(participant, mw::topic(pc.robot_name(), pc.instance(), "status"),
                                                              mw::command_qos());
-  w->health = std::make_unique<rt::HealthReporter>(participant, "duet/" + pc.robot_name() + "/" + pc.instance() + "/health",
+  w->health = std::make_unique<rt::HealthReporter>(participant, mw::topic(pc.robot_name(), pc.instance(), "health"),
                                                    pc.instance(), "planner", pc.rate_hz());
   return w;
 }
@@ -214,9 +215,9 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
     }
     w->health->maybe_publish(wake, loop, 0, 0, "active", planner.last_reason());
     if (heard_all_at == 0 && std::all_of(in.states.begin(), in.states.end(), [](const auto& s) { return s.have; })) heard_all_at = wake;
-    // (A subsystem never heard does not hold the planner back for more than kSettleLimitNs: it then runs and reports
-    // what is stale, as before.)
-    const bool settling = heard_all_at == 0 ? wake - started < kSettleLimitNs : wake - heard_all_at < kDiscoverySettleNs;
+    // At least kDiscoverySettleNs from joining, and until every subsystem has been heard (a subsystem never heard
+    // does not hold the planner back for more than kSettleLimitNs: it then runs and reports what is stale).
+    const bool settling = wake - started < kDiscoverySettleNs || (heard_all_at == 0 && wake - started < kSettleLimitNs);
     const bool young = commanding_since == 0 || wake - commanding_since < rt::SoleWriterGuard<mw::JointVelocityCommand>::kEstablishNs;
     if (young || loop.cycles() % 50 == 1)  // one commander, one publisher each: every cycle until established
       check_writers(w->links, in, planner, out, wake, commanding_since, me, reported);

@@ -223,52 +223,12 @@ TEST(View, DerivedFramesAndTheGeneratedUrdfAgreeWithTheKinematics) {
   std::remove(urdf_file.c_str());
 }
 
-std::int64_t now_wall_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
-
-TEST(View, ThePageDrawsTheMovingRobotInHeadlessChromium) {
-  Bridge s(166, {"--deployment", source_path("deployments/kuka_setpoint.yaml")});
-  // The arm moves while the page is watched: this test commands it (two joints swinging) at 100 Hz.
-  duet::mw::ParticipantOptions o;
-  o.domain = s.domain;
-  auto p = duet::mw::Participant::create(o);
-  duet::mw::Publisher<duet::mw::JointVelocityCommand> cmd(*p, "duet/kuka/arm/command", duet::mw::command_qos());
-  std::atomic<bool> done{false};
-  std::thread mover([&] {
-    duet::mw::JointVelocityCommand c;
-    c.target = "arm";
-    c.qdot.assign(7, 0.0);
-    const auto t0 = std::chrono::steady_clock::now();
-    while (!done) {
-      const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      c.qdot[0] = 0.8 * std::cos(1.5 * t);
-      c.qdot[1] = 0.4 * std::sin(1.5 * t);
-      ++c.header.seq;
-      c.header.stamp_ns = now_wall_ns();
-      c.valid_until_ns = c.header.stamp_ns + 100000000;
-      cmd.publish(c);
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));  // the command rate, not a synchronisation
-    }
-  });
-  const std::string out = ::testing::TempDir();
-  const auto r = run_process({"node", source_path("tests/js/view_page.mjs"), "http://127.0.0.1:" + std::to_string(s.port) + "/", out}, "", 300);
-  done = true;
-  mover.join();
-  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(r.out, m, std::regex("page\t([0-9]+)\t([0-9]+)\t([0-9]+)\t([0-9]+)"))) << r.out;
-  const long lit_a = std::stol(m[1].str()), lit_b = std::stol(m[2].str()), changed = std::stol(m[3].str());
-  std::printf("[ measured ] page: %ld / %ld lit pixels, %ld changed in 1 s, %s frames of /tf\n", lit_a, lit_b, changed, m[4].str().c_str());
-  EXPECT_GT(lit_a, 5000) << "the canvas shows the robot and the grid, not a blank";
-  EXPECT_GT(lit_b, 5000);
-  EXPECT_GT(changed, 200) << "two screenshots a second apart differ while the robot moves";
-}
-
-// The hostile pass: for the main demo the page showed an empty floor (the robot, the person and the glass out of
-// view). The camera frames what the deployment contains and follows the base: every link origin and the person's
-// markers are inside the viewport during the reaching and after the task. Domain 167.
-TEST(View, ThePageFramesTheMobileRobotAndThePersonWhileTheBaseDrives) {
+// The built-in page in Debian's headless Chromium, beside the main demo's deployment on simulated time run at real
+// time: the robot is drawn (lit pixels), two screenshots 20 s apart differ (it moved), and — the hostile pass found
+// an empty floor for this deployment, the robot and the person out of view — the camera frames what the deployment
+// contains and follows the base: every link origin and the person's markers are inside the viewport during the
+// reaching and after the base drove. Domain 167.
+TEST(View, ThePageDrawsTheMobileRobotAndThePersonInViewWhileTheBaseDrives) {
   setenv("DUET_DOMAIN", "167", 1);
   setenv("DUET_DDS", "cyclonedds", 1);
   const int port = free_tcp_port();
@@ -276,18 +236,22 @@ TEST(View, ThePageFramesTheMobileRobotAndThePersonWhileTheBaseDrives) {
   ChildProcess view({binary_path("tools/duet/duet"), "view", "--port", std::to_string(port), "--status-period", "0", "--deployment", dep,
                      "--domain", "167", "--backend", "cyclonedds"});
   ASSERT_TRUE(view.wait_for_output("page on http://", 30)) << view.output();
-  ChildProcess page({"node", source_path("tests/js/view_page.mjs"), "http://127.0.0.1:" + std::to_string(port) + "/", ::testing::TempDir(), "25"});
+  ChildProcess page({"node", source_path("tests/js/view_page.mjs"), "http://127.0.0.1:" + std::to_string(port) + "/", ::testing::TempDir(), "20"});
   ASSERT_TRUE(page.wait_for_output("connected", 180)) << page.output();
   ChildProcess sim({binary_path("tools/duet/duet"), "sim", dep, "--realtime", "--until-task-done", "--domain", "167", "--backend", "cyclonedds"});
   ASSERT_EQ(page.wait(300), 0) << page.output();
   std::smatch m;
   const std::string out = page.output();
-  ASSERT_TRUE(std::regex_search(out, m, std::regex("page\t[0-9]+\t[0-9]+\t[0-9]+\t[0-9]+\t([0-9]+)/([0-9]+)\t([0-9]+)/([0-9]+)"))) << out;
-  std::printf("[ measured ] mobile_pouring page: %s/%s framed points in view at the start, %s/%s 25 s later\n", m[1].str().c_str(),
-              m[2].str().c_str(), m[3].str().c_str(), m[4].str().c_str());
-  EXPECT_GE(std::stoi(m[2].str()), 10) << "the robot's links and the person";
-  EXPECT_EQ(m[1].str(), m[2].str()) << "in view during the reaching";
-  EXPECT_EQ(m[3].str(), m[4].str()) << "in view after the base drove";
+  ASSERT_TRUE(std::regex_search(out, m, std::regex("page\t([0-9]+)\t([0-9]+)\t([0-9]+)\t[0-9]+\t([0-9]+)/([0-9]+)\t([0-9]+)/([0-9]+)"))) << out;
+  const long lit_a = std::stol(m[1].str()), lit_b = std::stol(m[2].str()), changed = std::stol(m[3].str());
+  std::printf("[ measured ] mobile_pouring page: %ld / %ld lit pixels, %ld changed; %s/%s framed points in view at the start, "
+              "%s/%s 20 s later\n", lit_a, lit_b, changed, m[4].str().c_str(), m[5].str().c_str(), m[6].str().c_str(), m[7].str().c_str());
+  EXPECT_GT(lit_a, 5000) << "the canvas shows the robot and the grid, not a blank";
+  EXPECT_GT(lit_b, 5000);
+  EXPECT_GT(changed, 200) << "two screenshots apart differ while the robot moves";
+  EXPECT_GE(std::stoi(m[5].str()), 10) << "the robot's links and the person";
+  EXPECT_EQ(m[4].str(), m[5].str()) << "in view during the reaching";
+  EXPECT_EQ(m[6].str(), m[7].str()) << "in view after the base drove";
   EXPECT_EQ(sim.wait(120), 0) << sim.output();
   view.send_signal(SIGTERM);
   view.wait(30);
@@ -465,7 +429,7 @@ TEST(ViewHostile, OnlyRegularFilesInsideThePageDirectoryAreServed) {
   ChildProcess view({binary_path("tools/duet/duet"), "view", "--port", std::to_string(port), "--status-period", "0", "--www", root + "/www"});
   ASSERT_TRUE(view.wait_for_output("page on http://", 30)) << view.output();
   EXPECT_EQ(status_line(http_exchange(port, get("/index.html"))), "HTTP/1.1 200 OK");
-  for (const std::string& bad : {"-secret.txt", "/../outside.txt", "/sub", "/sub/", "/link.txt", "/%2e%2e/outside.txt"}) {
+  for (const char* bad : {"-secret.txt", "/../outside.txt", "/sub", "/sub/", "/link.txt", "/%2e%2e/outside.txt"}) {
     const std::string r = http_exchange(port, get(bad));
     EXPECT_EQ(r.find("secret"), std::string::npos) << bad << ": " << r;
     EXPECT_NE(status_line(r), "HTTP/1.1 200 OK") << bad;

@@ -19,6 +19,7 @@
 #include "duet/rt/health_reporter.hpp"
 #include "duet/rt/log.hpp"
 #include "duet/rt/periodic_loop.hpp"
+#include "duet/mw/topics.hpp"
 #include "fri_krc.hpp"
 
 namespace duet::emulators {
@@ -71,7 +72,7 @@ int run(const std::string& path) {
 
   auto participant = mw::Participant::create(rt::participant_options(c.dds(), path));
   rt::PeriodicLoop loop(1.0 / c.sample_time_s(), &stop);
-  rt::HealthReporter health(*participant, "duet/" + c.robot_name() + "/" + c.instance() + "/health", c.instance(),
+  rt::HealthReporter health(*participant, mw::topic(c.robot_name(), c.instance(), "health"), c.instance(),
                             "emulator", 1.0 / c.sample_time_s());
   rt::log_info(c.instance(), "FRI 1.0 KRC emulator on " + socket.local().to_string() + " → remote " + remote.to_string() +
                                  ", sample time " + std::to_string(c.sample_time_s() * 1e3) + " ms");

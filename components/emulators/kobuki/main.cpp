@@ -24,6 +24,7 @@
 #include "duet/rt/health_reporter.hpp"
 #include "duet/rt/log.hpp"
 #include "duet/rt/periodic_loop.hpp"
+#include "duet/mw/topics.hpp"
 
 namespace duet::emulators {
 namespace {
@@ -81,7 +82,7 @@ int run(const std::string& path) {
   const config::KobukiEmulatorConfig c = load(path);
   auto participant = mw::Participant::create(rt::participant_options(c.dds(), path));
   rt::PeriodicLoop loop(50.0, &stop);
-  rt::HealthReporter health(*participant, "duet/" + c.robot_name() + "/" + c.instance() + "/health", c.instance(), "emulator", 50.0);
+  rt::HealthReporter health(*participant, mw::topic(c.robot_name(), c.instance(), "health"), c.instance(), "emulator", 50.0);
   std::mt19937_64 rng(c.seed());
   std::normal_distribution<double> noise(0, 1);
   std::uniform_real_distribution<double> u(0, 1);

@@ -24,6 +24,7 @@
 #include "duet/rt/health_reporter.hpp"
 #include "duet/rt/log.hpp"
 #include "duet/rt/periodic_loop.hpp"
+#include "duet/mw/topics.hpp"
 #include "human_core.hpp"
 
 namespace duet::emulators {
@@ -94,7 +95,7 @@ int run(const std::string& path) {
   }
   auto participant = mw::Participant::create(rt::participant_options(c.dds(), path));
   rt::PeriodicLoop loop(c.rate_hz(), &stop);
-  rt::HealthReporter health(*participant, "duet/" + c.robot_name() + "/" + c.instance() + "/health", c.instance(), "emulator",
+  rt::HealthReporter health(*participant, mw::topic(c.robot_name(), c.instance(), "health"), c.instance(), "emulator",
                             c.rate_hz());
   rt::log_info(c.instance(), "NatNet " + std::to_string(c.version(0)) + "." + std::to_string(c.version(1)) + " server at " +
                                  std::to_string(c.rate_hz()) + " Hz, command port " + command.local().to_string() + ", " +

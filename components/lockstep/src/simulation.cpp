@@ -20,6 +20,7 @@
 #include "duet/plan/planner.hpp"
 #include "duet/rt/clock.hpp"
 #include "duet/rt/dds_settings.hpp"
+#include "duet/mw/topics.hpp"
 #include "human_core.hpp"
 #include "pipe.hpp"
 #include "status_csv.hpp"
@@ -274,7 +275,7 @@ SimResult run_simulation(const launch::ResolvedDeployment& d, const SimOptions& 
     if (o.has_seed) sim.set_seed(sim.seed() + o.seed);
   };
   const auto topic = [](const launch::ResolvedComponent& c, const char* what) {
-    return "duet/" + c.robot_name + "/" + c.instance + "/" + what;
+    return mw::topic(c.robot_name, c.instance, what);
   };
   const mw::Qos status_qos = mw::command_qos();
   for (const launch::ResolvedComponent& c : d.components) {
@@ -359,31 +360,31 @@ SimResult run_simulation(const launch::ResolvedDeployment& d, const SimOptions& 
   }
   // Wire each planner to the topics it reads and writes (as its process would subscribe and publish).
   for (PlannerNode* p : planners) {
-    const std::string base = "duet/" + p->planner.setup().planner.robot_name() + "/";
+    const std::string& robot = p->planner.setup().planner.robot_name();
     for (std::size_t i = 0; i < p->planner.subsystems().size(); ++i) {
       const std::string& s = p->planner.subsystems()[i];
       const std::string& own = p->planner.setup().planner.subsystems(static_cast<int>(i)).state_topic();
-      const std::string state = base + s + "/" + (own.empty() ? "state" : own);
+      const std::string state = mw::topic(robot, s, own.empty() ? "state" : own);
       auto it = state_topics.topics.find(state);
       DUET_THROW_UNLESS(ConfigError, it != state_topics.topics.end(), p->planner.setup().origin, ": subsystems[", i, "]: '", s,
                         "' is not a component of ", d.path, " (nothing would publish ", state, ")");
       it->second->subscribers.push_back(&p->states[i]);
-      health_topics.topics.at(base + s + "/health")->subscribers.push_back(&p->health[i]);
-      auto& cmd = command_topics.get(base + s + "/command", &taps, mw::command_qos());
+      health_topics.topics.at(mw::topic(robot, s, "health"))->subscribers.push_back(&p->health[i]);
+      auto& cmd = command_topics.get(mw::topic(robot, s, "command"), &taps, mw::command_qos());
       p->commands.push_back(&cmd);
-      if (cmd.subscribers.empty()) cmd.subscribers.push_back(command_inputs.at(base + s + "/command"));
+      if (cmd.subscribers.empty()) cmd.subscribers.push_back(command_inputs.at(mw::topic(robot, s, "command")));
     }
     for (const std::string& f : p->planner.fes_targets()) {
-      auto in = fes_inputs.find(base + f + "/fes");
+      auto in = fes_inputs.find(mw::topic(robot, f, "fes"));
       DUET_THROW_UNLESS(ConfigError, in != fes_inputs.end(), p->planner.setup().origin, ": an action commands the FES of '", f,
                         "', which is not a human_perception component of ", d.path);
-      auto& t = fes_topics.get(base + f + "/fes", &taps, mw::command_qos());
+      auto& t = fes_topics.get(mw::topic(robot, f, "fes"), &taps, mw::command_qos());
       if (t.subscribers.empty()) t.subscribers.push_back(in->second);
       p->fes.push_back(&t);
     }
     for (std::size_t f = 0; f < p->planner.frame_sources().size(); ++f) {
       const std::string& s = p->planner.frame_sources()[f];
-      auto it = human_topics.topics.find(base + s + "/state");
+      auto it = human_topics.topics.find(mw::topic(robot, s, "state"));
       DUET_THROW_UNLESS(ConfigError, it != human_topics.topics.end(), p->planner.setup().origin, ": a `from` reference names '", s,
                         "', which is not a human_perception component of ", d.path);
       it->second->subscribers.push_back(&p->frames[f]);

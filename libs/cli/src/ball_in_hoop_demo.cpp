@@ -21,6 +21,7 @@
 #include "duet/lockstep/simulation.hpp"
 #include "duet/mw/cdr.hpp"
 #include "duet/scenarios/plot.hpp"
+#include "duet/mw/topics.hpp"
 
 namespace duet::cli {
 namespace {
@@ -65,8 +66,8 @@ struct Recorded {
 Recorded read_trial(const std::string& mcap, const std::string& robot) {
   Recorded r;
   std::map<std::uint16_t, std::string> topics;
-  const std::string hand = "duet/" + robot + "/human/hand_state", arm = "duet/" + robot + "/arm_right/state",
-                    fes = "duet/" + robot + "/human/fes", command = "duet/" + robot + "/human/command";
+  const std::string hand = mw::topic(robot, "human", "hand_state"), arm = mw::topic(robot, "arm_right", "state"),
+                    fes = mw::topic(robot, "human", "fes"), command = mw::topic(robot, "human", "command");
   mw::KinematicState k;
   mw::FesCommand f;
   mw::JointVelocityCommand c;

@@ -21,6 +21,7 @@
 #include "duet/mw/participant.hpp"
 #include "duet/mw/sample_check.hpp"
 #include "duet/scenarios/plot.hpp"
+#include "duet/mw/topics.hpp"
 
 namespace duet::cli {
 namespace {
@@ -63,10 +64,10 @@ LawResult run_law(const BroomPhysicsOptions& o, const std::string& law, int doma
   po.domain = planner->domain;
   auto participant = mw::Participant::create(po);
   mw::Qos q{mw::Reliability::kBestEffort, mw::Durability::kVolatile, 1000, 0, 0};
-  mw::Subscriber<mw::Wrench> wrench_sub(*participant, "duet/" + world->robot_name + "/" + world->instance + "/broom/wrench", q);
+  mw::Subscriber<mw::Wrench> wrench_sub(*participant, mw::topic(world->robot_name, world->instance, "broom/wrench"), q);
   mw::Qos sq = mw::command_qos();
   sq.depth = 1000;
-  mw::Subscriber<mw::TaskStatus> status_sub(*participant, "duet/" + planner->robot_name + "/" + planner->instance + "/status", sq);
+  mw::Subscriber<mw::TaskStatus> status_sub(*participant, mw::topic(planner->robot_name, planner->instance, "status"), sq);
   std::mutex m;
   std::int64_t t0 = -1, t_end = -1;
   bool have0 = false;

@@ -19,6 +19,7 @@
 #include "duet/mw/sample_check.hpp"
 #include "duet/scenarios/plot.hpp"
 #include "duet/scenarios/pouring_report.hpp"
+#include "duet/mw/topics.hpp"
 
 namespace duet::cli {
 namespace {
@@ -59,9 +60,9 @@ int mobile_pouring_demo(const PouringDemoOptions& o, std::ostream& out) {
   po.domain = planner->domain;
   auto participant = mw::Participant::create(po);
   const mw::Qos watch{mw::Reliability::kBestEffort, mw::Durability::kVolatile, 1, 0, 0};
-  mw::Subscriber<mw::TaskStatus> status_sub(*participant, "duet/" + robot + "/" + planner->instance + "/status", mw::command_qos());
-  mw::Subscriber<mw::BaseOdometry> base_sub(*participant, "duet/" + robot + "/base/odometry", watch);
-  mw::Subscriber<mw::HumanState> human_sub(*participant, "duet/" + robot + "/human/state", watch);
+  mw::Subscriber<mw::TaskStatus> status_sub(*participant, mw::topic(robot, planner->instance, "status"), mw::command_qos());
+  mw::Subscriber<mw::BaseOdometry> base_sub(*participant, mw::topic(robot, "base", "odometry"), watch);
+  mw::Subscriber<mw::HumanState> human_sub(*participant, mw::topic(robot, "human", "state"), watch);
 
   out << "Mobile pouring (sections 4.3-4.4, table 4): " << d.name << ", " << d.components.size()
       << " processes over DDS (" << planner->backend << ", domain " << planner->domain << ").\n"

@@ -12,6 +12,7 @@
 #include "duet/cli/commands.hpp"
 #include "duet/mw/sample_check.hpp"
 #include "duet/rt/clock.hpp"
+#include "duet/mw/topics.hpp"
 
 namespace duet::cli {
 
@@ -42,11 +43,11 @@ int task_command(const std::vector<std::string>& args, std::ostream& out, std::o
     cfg::check_name(planner, "duet task event", "--planner");
     DUET_THROW_UNLESS(ConfigError, timeout > 0 && timeout <= 3600, "--timeout: ", timeout, ", expected 0 < S <= 3600");
     auto p = mw::Participant::create(po);
-    const std::string topic = "duet/" + robot + "/" + planner + "/event";
+    const std::string topic = mw::topic(robot, planner, "event");
     mw::Qos q = mw::command_qos();
     q.depth = 16;
     mw::Publisher<mw::TaskEvent> pub(*p, topic, q);
-    mw::Subscriber<mw::TaskStatus> status(*p, "duet/" + robot + "/" + planner + "/status", mw::command_qos());
+    mw::Subscriber<mw::TaskStatus> status(*p, mw::topic(robot, planner, "status"), mw::command_qos());
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
     while (pub.status().matched_readers < 1) {
       DUET_THROW_UNLESS(Error, std::chrono::steady_clock::now() < deadline, "no planner reads ", topic, " within ", timeout,

@@ -10,6 +10,7 @@
 #include "duet/config/planner.pb.h"
 #include "duet/config/world.pb.h"
 #include "duet/error.hpp"
+#include "duet/mw/topics.hpp"
 
 namespace duet::launch {
 namespace {
@@ -171,7 +172,7 @@ ResolvedDeployment load_deployment(const std::string& path) {
       if (!d.dds().interface().empty()) rc.env.emplace_back("DUET_INTERFACE", d.dds().interface());
       if (!peers.empty()) rc.env.emplace_back("DUET_PEERS", peers);
       for (const auto& e : s.env()) rc.env.emplace_back(e.name(), e.value());
-      rc.health_topic = "duet/" + robot + "/" + rc.instance + "/health";
+      rc.health_topic = mw::topic(robot, rc.instance, "health");
       all.push_back(std::move(rc));
     }
   }

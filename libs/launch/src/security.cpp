@@ -8,6 +8,7 @@
 #include "duet/cfg/yaml_proto.hpp"
 #include "duet/config/planner.pb.h"
 #include "duet/security/keystore.hpp"
+#include "duet/mw/topics.hpp"
 
 namespace duet::launch {
 
@@ -16,14 +17,14 @@ std::vector<security::Grant> grants_of(const ResolvedDeployment& d) {
   std::set<std::string> robots;
   for (const ResolvedComponent& c : d.components) {
     check_not_a_tool_identity(c.instance, d.path);
-    const std::string own = "duet/" + c.robot_name + "/" + c.instance + "/";
+    const std::string own = mw::instance_prefix(c.robot_name, c.instance);
     robots.insert(c.robot_name);
     security::Grant g;
     g.name = c.instance;
     if (c.kind == "planner") {
       config::PlannerConfig p;
       cfg::load_yaml_file(c.config_path, p);
-      for (const auto& s : p.subsystems()) g.publish.push_back("duet/" + c.robot_name + "/" + s.instance() + "/command");
+      for (const auto& s : p.subsystems()) g.publish.push_back(mw::topic(c.robot_name, s.instance(), "command"));
       // The FES its task's actions command (chapter 5: the hand opened at the end of the reaching).
       if (!p.task().empty()) {
         const std::filesystem::path task = std::filesystem::path(p.task()).is_absolute()
@@ -34,12 +35,12 @@ std::vector<security::Grant> grants_of(const ResolvedDeployment& d) {
         std::set<std::string> fes;
         for (const auto& ph : t.phases())
           for (const auto& a : ph.on_done())
-            if (!a.fes().empty() && fes.insert(a.fes()).second) g.publish.push_back("duet/" + c.robot_name + "/" + a.fes() + "/fes");
+            if (!a.fes().empty() && fes.insert(a.fes()).second) g.publish.push_back(mw::topic(c.robot_name, a.fes(), "fes"));
       }
       g.publish.push_back(own + "status");
       g.publish.push_back(own + "health");
       // It reads the states, health and frames of its robot, and its command topics (the sole-commander check).
-      g.subscribe.push_back("duet/" + c.robot_name + "/*");
+      g.subscribe.push_back(mw::robot_pattern(c.robot_name));
     } else {
       g.publish = {own + "state", own + "hand_state", own + "health", own + "odometry", own + "*/wrench"};
       // Its own state too: a second writer of it (a duplicated component) is detected by reading it.

@@ -362,13 +362,7 @@ World::World(const std::string& path, const std::string& bus_name) : cfg_(load_w
     std::replace(e.begin(), e.end(), '\n', ' ');
     throw ModelError(scene + ": MuJoCo: " + e + (e.find("duet_robot") == std::string::npos ? "" : " (the generated robot: duet_robot.xml)"));
   }
-  try {
-    check_scene_numbers(m_, scene);
-  } catch (...) {  // no destructor runs for a constructor that throws
-    mj_deleteModel(m_);
-    m_ = nullptr;
-    throw;
-  }
+  check_scene_numbers(m_, scene);  // (a throw frees the model: mj_ owns it)
   m_->opt.timestep = cfg_.timestep_s();
   m_->opt.jacobian = mjJAC_DENSE;  // wrenches() reads efc_J as dense rows
   d_ = mj_makeData(m_);
@@ -485,10 +479,12 @@ void World::place_and_weld() {
   }
 }
 
-World::~World() {
-  if (d_) mj_deleteData(d_);
-  if (m_) mj_deleteModel(m_);
+World::Mujoco::~Mujoco() {
+  if (data) mj_deleteData(data);
+  if (model) mj_deleteModel(model);
 }
+
+World::~World() = default;
 
 double World::timestep() const { return m_->opt.timestep; }
 double World::time() const { return d_->time; }

@@ -6,6 +6,7 @@
 // a second driver of one subsystem refused.
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
+#include <malloc.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -154,6 +155,21 @@ TEST(World, AHeldObjectMustBeAFreeBodyOfTheScene) {
   } catch (const duet::Error& e) {
     EXPECT_NE(std::string(e.what()).find("freejoint"), std::string::npos) << e.what();
   }
+}
+
+// A constructor that throws after MuJoCo allocated the model and data frees them (World's own destructor does not
+// run then): 30 refused worlds leave the heap as it was, where each used to leak its model and data (MBs).
+TEST(World, AConstructorThatThrowsAfterLoadingTheSceneFreesTheModelAndData) {
+  const std::string scene = write("leak_scene.xml", "<mujoco>\n  <include file=\"duet_robot.xml\"/>\n  <worldbody><body name=\"cup\"><geom size=\"0.1\"/></body></worldbody>\n</mujoco>\n");
+  const std::string file = world_file(scene, "held_objects: [{body: cup, grasps: [arm]}]\n");  // no freejoint: refused late
+  const auto heap = [] {
+    const struct mallinfo2 m = mallinfo2();
+    return static_cast<double>(m.uordblks + m.hblkhd);
+  };
+  EXPECT_THROW(World(file, ""), duet::ModelError);  // warm: the first load sets up what stays
+  const double before = heap();
+  for (int i = 0; i < 30; ++i) EXPECT_THROW(World(file, ""), duet::ModelError);
+  EXPECT_LT(heap() - before, 1e6) << "bytes kept by 30 refused worlds";
 }
 
 TEST(World, BadWorldFilesNameTheField) {

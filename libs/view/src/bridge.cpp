@@ -21,6 +21,7 @@
 #include "duet/view/fair_queue.hpp"
 #include "duet/view/protocol.hpp"
 #include "duet/launch/deployment.hpp"
+#include "duet/mw/topics.hpp"
 #include "duet/view/robot_model.hpp"
 #include "duet/view/ws_server.hpp"
 
@@ -115,18 +116,18 @@ class Bridge {
       model_ = load_robot_model(o.deployment);
       urdf_ = o.robot_description.empty() ? urdf_of(model_) : o.robot_description;
       typed_ = mw::Participant::create(o.dds);  // typed readers need their own participant (Fast DDS: typed or serialized)
-      const std::string base = "duet/" + model_.robot_name + "/";
+      const std::string& robot = model_.robot_name;
       for (const SubsystemModel& sm : model_.subsystems) {
         auto& st = states_[sm.instance];
         st.model = &sm;
-        st.sub = std::make_unique<mw::Subscriber<mw::KinematicState>>(*typed_, base + sm.instance + "/state", mw::state_qos(1000000000));
+        st.sub = std::make_unique<mw::Subscriber<mw::KinematicState>>(*typed_, mw::topic(robot, sm.instance, "state"), mw::state_qos(1000000000));
       }
       for (const auto& c : launch_components(o.deployment)) {
         if (c.first == "human_perception")
-          humans_.push_back({c.second, std::make_unique<mw::Subscriber<mw::HumanState>>(*typed_, base + c.second + "/state",
+          humans_.push_back({c.second, std::make_unique<mw::Subscriber<mw::HumanState>>(*typed_, mw::topic(robot, c.second, "state"),
                                                                                         mw::state_qos(1000000000))});
         if (c.first == "planner")
-          status_ = std::make_unique<mw::Subscriber<mw::TaskStatus>>(*typed_, base + c.second + "/status", mw::command_qos());
+          status_ = std::make_unique<mw::Subscriber<mw::TaskStatus>>(*typed_, mw::topic(robot, c.second, "status"), mw::command_qos());
       }
       tf_channel_ = {next_channel_++, "/tf", "json", "foxglove.FrameTransforms", kFrameTransformsSchema, "jsonschema"};
       task_channel_ = {next_channel_++, "/task", "json", "duet.TaskSummary", kTaskSummarySchema, "jsonschema"};

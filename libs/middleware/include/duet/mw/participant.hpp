@@ -147,11 +147,15 @@ class Participant {
 };
 
 /// Typed publisher. publish() is allocation-free once the vendor sample buffers have grown to the sample size.
+/// Lifetime: it uses the Participant it was made from until it is destroyed — destroy it first (declare the
+/// participant before its endpoints, or hold both in one owner that orders them).
 template <typename T>
 class Publisher {
  public:
   Publisher(Participant& p, const std::string& topic, const Qos& qos)
       : impl_(p.create_writer(TypeTraits<T>::id, topic, qos)), topic_(topic) {}
+  Publisher(const Publisher&) = delete;
+  Publisher& operator=(const Publisher&) = delete;
   bool publish(const T& sample) { return impl_->write(&sample); }
   WriterStatus status() { return impl_->status(); }
   /// With write batching (ParticipantOptions::write_batch): send the samples still held back.
@@ -163,12 +167,18 @@ class Publisher {
   std::string topic_;
 };
 
-/// Typed subscriber: take one, take the latest, wait with a timeout, or a callback per sample.
+/// Typed subscriber: take one, take the latest, wait with a timeout, or a callback per sample. Destroy it before its
+/// Participant (as Publisher). Neither copyable nor movable: an on_sample callback refers to this object, so a
+/// moved-from one would be called on the middleware's thread after it has gone.
 template <typename T>
 class Subscriber {
  public:
   Subscriber(Participant& p, const std::string& topic, const Qos& qos)
       : impl_(p.create_reader(TypeTraits<T>::id, topic, qos)), topic_(topic) {}
+  Subscriber(const Subscriber&) = delete;
+  Subscriber& operator=(const Subscriber&) = delete;
+  Subscriber(Subscriber&&) = delete;
+  Subscriber& operator=(Subscriber&&) = delete;
   /// Takes the oldest available sample into `out`; false when none.
   bool take(T& out, SampleInfo* info = nullptr) { return impl_->take(&out, info); }
   /// Takes everything available and keeps the newest in `out`; false when none.

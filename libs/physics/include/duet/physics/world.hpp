@@ -68,10 +68,21 @@ class World {
   struct Subsystem;
   struct Held;
   void place_and_weld();
+  /// MuJoCo's model and data, freed by this member's destructor: also when the constructor throws after allocating
+  /// them (the members built so far are destroyed then; ~World is not run).
+  struct Mujoco {
+    mjModel_* model{nullptr};
+    mjData_* data{nullptr};
+    Mujoco() = default;
+    Mujoco(const Mujoco&) = delete;
+    Mujoco& operator=(const Mujoco&) = delete;
+    ~Mujoco();
+  };
   config::WorldConfig cfg_;
   std::string path_, robot_xml_;
-  mjModel_* m_{nullptr};
-  mjData_* d_{nullptr};
+  Mujoco mj_;
+  mjModel_*& m_ = mj_.model;
+  mjData_*& d_ = mj_.data;
   std::vector<Subsystem> subs_;
   std::vector<Held> held_;
   std::unique_ptr<WorldBus> bus_;
