@@ -227,9 +227,13 @@ class FaultSuite : public ::testing::Test {
 
   // Stops everything and checks P1–P4 over the run, and prints each fault's row.
   void verify() {
+    // The robot's recorder stops first and the planner's after it: the components still run meanwhile, and a state
+    // the robot's recorder wrote after the planner's recorder had stopped moved under a command that recorder never
+    // got (no gap in its seq could show it: it was after its last one) — "unexplained" states at the very end of a
+    // run, seen in two clean-clone runs.
     robot_rec_->send_signal(SIGINT);
-    brain_rec_->send_signal(SIGINT);
     ASSERT_EQ(robot_rec_->wait(30), 0) << robot_rec_->output();
+    brain_rec_->send_signal(SIGINT);
     ASSERT_EQ(brain_rec_->wait(30), 0) << brain_rec_->output();
     const Recording robot = read_recording((dir_ / "robot.mcap").string(), "kuka");
     const Recording brain = read_recording((dir_ / "brain.mcap").string(), "kuka");
@@ -290,7 +294,8 @@ class FaultSuite : public ::testing::Test {
                 where = std::to_string((s.stamp - f.begin) / 1000000) + " ms after '" + f.name + "' began";
             std::cout << "[fault] P1: a state " << where << " moves at a rate no recorded command carried (qdot = ";
             for (double v : s.qdot) std::cout << v << ' ';
-            std::cout << ")\n";
+            std::cout << "), " << static_cast<double>(brain.commands.back().received - s.stamp) * 1e-6
+                      << " ms before the planner's recorder's last command\n";
           }
         }
       } else if (s.stamp > it->second + 1'000'000) {
