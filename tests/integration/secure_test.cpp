@@ -62,6 +62,10 @@ std::vector<std::string> outside_permissions(const std::string& bytes) {
       const std::size_t close_after = bytes.find("</permissions>", at);
       // The identity token of discovery (spec §9.3.2.1, "dds.cert.sn") carries the certificate's subject in clear.
       if (at >= 3 && bytes.compare(at - 3, 3, "CN=") == 0) continue;
+      // A <topic> element is permissions XML, whether or not the capture holds that document's opening tag: the
+      // c.perm token is fragmented (DATA_FRAG) and a resent fragment can come without the first one (seen in a
+      // clean-clone run: "<topics><topic>duet/assist/base/state" with no "<permissions>" before it).
+      if (at >= 7 && bytes.compare(at - 7, 7, "<topic>") == 0) continue;
       const bool inside = open != std::string::npos && (close_before == std::string::npos || close_before < open) &&
                           close_after != std::string::npos && close_after - open < 8192;
       if (!inside) {
