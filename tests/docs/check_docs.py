@@ -157,9 +157,9 @@ def self_test(duet):
         open(os.path.join(t, "libs", "cli", "x.cpp"), "w").write('// see docs/here.md\nif (a == "--port") {}\n')
         open(os.path.join(t, "docs", "here.md"), "w").write("# here\n")
         open(os.path.join(t, "README.md"), "w").write(
-            "[ok](docs/here.md) [dead](docs/gone.md)\n\nSee DESIGN.md.\n\n```sh\nduet view --port 1\nduet view --frobnicate 2\n```\n")
+            "[ok](docs/here.md) [dead](docs/gone.md)\n\nSee PLANTED-MISSING.md.\n\n```sh\nduet view --port 1\nduet view --frobnicate 2\n```\n")
         found = check(t, duet)
-        want = ["link to 'docs/gone.md'", "cites 'DESIGN.md'", "given --frobnicate"]
+        want = ["link to 'docs/gone.md'", "cites 'PLANTED-MISSING.md'", "given --frobnicate"]
         missing = [w for w in want if not any(w in p for p in found)]
         extra = [p for p in found if not any(w in p for w in want) and "docs/gone.md" not in p]
         if missing or extra:

@@ -357,16 +357,21 @@ TEST(View, RefusesBadOptionsAndClientsWithoutTheSubprotocol) {
 namespace {
 
 // One raw HTTP exchange on loopback: the request as given, the response up to `max` bytes or the server's close.
-std::string http_exchange(int port, const std::string& request, std::size_t max = 4096, int timeout_ms = 3000) {
+// A TCP connection to 127.0.0.1:port, or -1.
+int connect_loopback(int port) {
   const int fd = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
   sockaddr_in a{};
   a.sin_family = AF_INET;
   a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   a.sin_port = htons(static_cast<std::uint16_t>(port));
-  if (connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-    close(fd);
-    return "connect failed";
-  }
+  if (connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0) return fd;
+  close(fd);
+  return -1;
+}
+
+std::string http_exchange(int port, const std::string& request, std::size_t max = 4096, int timeout_ms = 3000) {
+  const int fd = connect_loopback(port);
+  if (fd < 0) return "connect failed";
   timeval tv{timeout_ms / 1000, (timeout_ms % 1000) * 1000};
   setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
   (void)!write(fd, request.data(), request.size());
@@ -450,12 +455,8 @@ TEST(ViewHostile, AHugeMessageIsRefusedByItsHeaderAndAConnectionFloodNeitherSpin
   // 16 clients each announcing a 30 MB text frame (masked, as clients must) and sending its first megabyte.
   std::vector<int> fds;
   for (int c = 0; c < 16; ++c) {
-    const int fd = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    a.sin_port = htons(static_cast<std::uint16_t>(port));
-    ASSERT_EQ(connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+    const int fd = connect_loopback(port);
+    ASSERT_GE(fd, 0);
     const std::string u = upgrade("/");
     ASSERT_EQ(write(fd, u.data(), u.size()), static_cast<ssize_t>(u.size()));
     char b[1024];
@@ -479,13 +480,7 @@ TEST(ViewHostile, AHugeMessageIsRefusedByItsHeaderAndAConnectionFloodNeitherSpin
   // 200 idle connections at a descriptor limit of 128.
   std::vector<int> idle;
   for (int c = 0; c < 200; ++c) {
-    const int fd = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    a.sin_port = htons(static_cast<std::uint16_t>(port));
-    if (connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0) idle.push_back(fd);
-    else close(fd);
+    if (const int fd = connect_loopback(port); fd >= 0) idle.push_back(fd);
   }
   const double cpu0 = cpu_seconds(view.pid());
   const auto t0 = std::chrono::steady_clock::now();

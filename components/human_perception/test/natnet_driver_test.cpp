@@ -50,6 +50,17 @@ std::vector<std::uint8_t> frame31(std::int32_t number, float x, float y, float z
   return o.b;
 }
 
+// The driver on the NatNet 3.1 multicast stream of a loopback "Motive", hand = rigid body 1.
+duet::config::NatNetSettings multicast_settings(std::uint16_t data_port) {
+  duet::config::NatNetSettings s;
+  s.set_multicast(true);
+  s.set_local_address("127.0.0.1");
+  s.set_data_port(data_port);
+  s.add_version(3), s.add_version(1);
+  s.set_hand_id(1);
+  return s;
+}
+
 std::uint16_t free_port() {
   UdpSocket s(Endpoint::parse("127.0.0.1", 0, "probe"));
   return s.local().port();
@@ -134,12 +145,7 @@ TEST(NatNetDriver, UnicastConnectsAdoptsTheServersVersionAndPublishesEachTracked
 
 TEST(NatNetDriver, ReceivesTheMulticastStream) {
   const std::uint16_t data_port = free_port();
-  duet::config::NatNetSettings s;
-  s.set_multicast(true);
-  s.set_local_address("127.0.0.1");
-  s.set_data_port(data_port);
-  s.add_version(3), s.add_version(1);
-  s.set_hand_id(1);
+  const duet::config::NatNetSettings s = multicast_settings(data_port);
   auto driver = duet::components::make_natnet_driver(s, "test", 100);
   UdpSocket motive(Endpoint::parse("127.0.0.1", 0, "motive"));
   in_addr iface{};
@@ -167,12 +173,7 @@ struct MulticastMotive : ::testing::Test {
   Endpoint group = Endpoint::parse("239.255.42.99", data_port, "group");
   duet::mw::HumanState st;
   void SetUp() override {
-    duet::config::NatNetSettings s;
-    s.set_multicast(true);
-    s.set_local_address("127.0.0.1");
-    s.set_data_port(data_port);
-    s.add_version(3), s.add_version(1);
-    s.set_hand_id(1);
+    duet::config::NatNetSettings s = multicast_settings(data_port);
     s.set_timeout_s(5);
     driver = duet::components::make_natnet_driver(s, "test", 100);
     for (UdpSocket* u : {&motive, &forger}) {

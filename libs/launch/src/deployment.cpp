@@ -240,8 +240,8 @@ void override_dds(ResolvedDeployment& d, int domain, const std::string& backend)
 mw::Participant& ParticipantPool::get(const ResolvedComponent& c) {
   auto& p = pool_[{c.backend, c.domain}];
   if (!p) {
-    // On the network its components use: the deployment's interface and peers as they are given to them, else
-    // this process's environment.
+    // On the network its components use: the deployment's interface and peers as they are given to them (else
+    // Participant::create takes this process's environment, as for every participant).
     mw::ParticipantOptions o;
     o.backend = mw::parse_backend(c.backend);
     o.domain = c.domain;
@@ -250,7 +250,6 @@ mw::Participant& ParticipantPool::get(const ResolvedComponent& c) {
       if (k == "DUET_INTERFACE") o.interface = v;
       if (k == "DUET_PEERS") o.peers = mw::split_peers(v);
     }
-    mw::fill_from_environment(o);
     p = mw::Participant::create(o);
   }
   return *p;

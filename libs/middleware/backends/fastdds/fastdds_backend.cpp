@@ -391,7 +391,7 @@ class FastParticipant final : public Participant {
       pq.transport().user_transports.push_back(udp);
     }
     if (!o.peers.empty()) {
-      // Unicast peers, and keep the multicast locator: unicast-only SPDP slows Cyclone discovery (DDS-NOTES §2).
+      // Unicast peers, and keep the multicast locator: unicast-only SPDP slows Cyclone discovery (docs/dds-vendors.md §2).
       for (const std::string& ip : o.peers) {
         eprosima::fastrtps::rtps::Locator_t loc;
         eprosima::fastrtps::rtps::IPLocator::setIPv4(loc, ip);
