@@ -15,7 +15,7 @@ add_dependencies(multihost_test duet duet_netns_probe duet_arm duet_base_odometr
 set_tests_properties(multihost_test PROPERTIES LABELS "dds;netns;launch")
 duet_add_test(NAME record_replay_test SRCS record_replay_test.cpp DEPS duet::bag duet::mw duet::testing util TIMEOUT 900)
 add_dependencies(record_replay_test duet duet_mw_peer duet_arm duet_base_odometry duet_human_perception duet_planner)
-# Alone (RUN_SERIAL): it checks replay timing (median inter-arrival error < 0.5 ms), which six 1 kHz processes of a
+# Alone (RUN_SERIAL): it checks replay timing (median lateness of a written message < 0.25 ms), which six 1 kHz processes of a
 # scenario test beside it on 2 cores pushed to 1.2 ms in a clean-clone CI run.
 set_tests_properties(record_replay_test PROPERTIES LABELS "dds;bag" RUN_SERIAL TRUE)
 # duet view (issue #16): Foxglove's client and decoder against the bridge beside a live arm.

@@ -81,6 +81,7 @@ bool wait_for_count(ChildProcess& rec, const std::string& topic, std::uint64_t n
 struct Recorded {
   std::string topic;
   std::uint64_t log_time;
+  std::uint64_t publish_time;  // the writer's source timestamp
   std::vector<std::uint8_t> bytes;
 };
 
@@ -89,7 +90,7 @@ std::vector<Recorded> read_all(const std::string& file, duet::bag::ScanResult* r
   std::vector<Recorded> v;
   const auto r = duet::bag::scan_mcap(file, {nullptr, [&](const duet::bag::Channel& c) { topics[c.id] = c.topic; },
                                              [&](const duet::bag::Message& m) {
-                                               v.push_back({topics[m.channel_id], m.log_time,
+                                               v.push_back({topics[m.channel_id], m.log_time, m.publish_time,
                                                             std::vector<std::uint8_t>(m.data, m.data + m.size)});
                                                return true;
                                              }});
@@ -217,31 +218,43 @@ TEST_P(RecordReplay, ReplayOfARecordingRecordsToIdenticalPayloadsOnTime) {
   rec.send_signal(SIGINT);
   ASSERT_EQ(rec.wait(30), 0) << rec.output();
   const auto a = read_all(first), b = read_all(second);
-  for (const char* topic : {"duet/test/rr_state", "duet/test/rr_status"}) {
-    std::vector<const Recorded*> x, y;
-    for (const auto& r : a) if (r.topic == topic) x.push_back(&r);
-    for (const auto& r : b) if (r.topic == topic) y.push_back(&r);
-    ASSERT_EQ(x.size(), y.size()) << topic;
-    std::vector<double> err_ms;
-    for (std::size_t i = 0; i < x.size(); ++i) {
+  // Payloads: the same messages, topic by topic, in the same order.
+  std::map<std::string, std::vector<const Recorded*>> x, y;
+  for (const auto& r : a) x[r.topic].push_back(&r);
+  for (const auto& r : b) y[r.topic].push_back(&r);
+  ASSERT_EQ(x.size(), 2u);
+  std::vector<double> sent_ms, arrived_ms;  // against the recording's log time, offset by an unknown constant
+  for (const auto& [topic, xs] : x) {
+    const auto& ys = y[topic];
+    ASSERT_EQ(xs.size(), ys.size()) << topic;
+    for (std::size_t i = 0; i < xs.size(); ++i) {
       // Fast DDS replays the recorded bytes as they are; Cyclone DDS 0.10 (no public raw write) re-encodes them,
       // which zeroes padding that Fast DDS had left uninitialised: compare exactly, or modulo padding.
-      if (std::string(c.recorder) == "fastdds") ASSERT_EQ(x[i]->bytes, y[i]->bytes) << topic << " message " << i;
-      else ASSERT_EQ(canonical(x[i]->bytes, topic), y[i]->bytes) << topic << " message " << i;
-      if (i == 0) continue;
-      const double d1 = static_cast<double>(x[i]->log_time - x[i - 1]->log_time) * 1e-6;
-      const double d2 = static_cast<double>(y[i]->log_time - y[i - 1]->log_time) * 1e-6;
-      err_ms.push_back(std::abs(d2 - d1));
+      if (std::string(c.recorder) == "fastdds") ASSERT_EQ(xs[i]->bytes, ys[i]->bytes) << topic << " message " << i;
+      else ASSERT_EQ(canonical(xs[i]->bytes, topic), ys[i]->bytes) << topic << " message " << i;
+      sent_ms.push_back(static_cast<double>(static_cast<std::int64_t>(ys[i]->publish_time - xs[i]->log_time)) * 1e-6);
+      arrived_ms.push_back(static_cast<double>(static_cast<std::int64_t>(ys[i]->log_time - xs[i]->log_time)) * 1e-6);
     }
-    std::sort(err_ms.begin(), err_ms.end());
-    // Inter-arrival times of the re-recording against the recording: median within 0.5 ms, 99th percentile
-    // within 10 ms (both recordings' receive-time jitter counts; two recorders and a player share a 2-core
-    // machine with the other tests).
-    EXPECT_LT(err_ms[err_ms.size() / 2], 0.5) << topic;
-    EXPECT_LT(err_ms[err_ms.size() * 99 / 100], 10.0) << topic;
-    std::printf("%s %s: inter-arrival error p50 %.3f ms, p99 %.3f ms, max %.3f ms\n", c.name, topic, err_ms[err_ms.size() / 2],
-                err_ms[err_ms.size() * 99 / 100], err_ms.back());
   }
+  // Timing, message by message: how late the player wrote each (the re-recording's source timestamps) and how
+  // late it arrived (its receive time), both against the schedule — the recording's log times — taking the
+  // earliest message as on time (the player never writes early: it waits for the due time). Median within
+  // 0.25 ms written, 1 ms arrived; 99th percentile within 20 ms: this 2-core VM loses 6-9 % of its CPU time to the
+  // host (steal, /proc/stat) in bursts of milliseconds, which no user-space player can make up.
+  // (Comparing inter-arrival times instead counts each such burst twice and, for the 200 Hz topic, 5 ms apart,
+  // nearly every burst: its median error went past 0.5 ms on a player that was late 0.1 ms at the median.)
+  for (auto* v : {&sent_ms, &arrived_ms}) {
+    const double on_time = *std::min_element(v->begin(), v->end());
+    for (double& d : *v) d -= on_time;
+    std::sort(v->begin(), v->end());
+  }
+  const auto pct = [](const std::vector<double>& v, double p) { return v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())))]; };
+  std::printf("%s: written late p50 %.3f ms, p99 %.3f ms, max %.3f ms; arrived late p50 %.3f ms, p99 %.3f ms, max %.3f ms\n", c.name,
+              pct(sent_ms, 0.5), pct(sent_ms, 0.99), sent_ms.back(), pct(arrived_ms, 0.5), pct(arrived_ms, 0.99), arrived_ms.back());
+  EXPECT_LT(pct(sent_ms, 0.5), 0.25);
+  EXPECT_LT(pct(sent_ms, 0.99), 20.0);
+  EXPECT_LT(pct(arrived_ms, 0.5), 1.0);
+  EXPECT_LT(pct(arrived_ms, 0.99), 20.0);
   std::filesystem::remove_all(dir);
 }
 

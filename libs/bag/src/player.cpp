@@ -9,12 +9,14 @@
 #include <algorithm>
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <set>
 #include <thread>
 
 #include "duet/bag/channel_info.hpp"
 #include "duet/bag/mcap_reader.hpp"
+#include "message_prefetch.hpp"
 
 namespace duet::bag {
 namespace {
@@ -123,64 +125,59 @@ ReplaySummary replay(const ReplayOptions& o, const std::atomic<bool>& stop, std:
   const std::uint64_t offset_ns = static_cast<std::uint64_t>(o.start_offset_s * 1e9);
   bool paused = false, quit = false;
   do {
-    Clock::time_point start = Clock::now();
+    // The schedule starts at the pass's first message, once it has been read: reading the file's first chunk
+    // would otherwise make it, and every message after it until the player caught up, late.
     const std::uint64_t base = first_time + offset_ns;
-    scan_mcap(o.file, {nullptr, nullptr, [&](const Message& m) {
-                         if (stop || quit) return false;
-                         if (m.log_time < base) return true;
-                         auto it = outs.find(m.channel_id);
-                         if (it == outs.end()) return true;
-                         const auto target = start + std::chrono::nanoseconds(static_cast<std::int64_t>(
-                                                         static_cast<double>(m.log_time - base) / o.rate));
-                         bool step = false;
-                         for (;;) {  // keys, pause, then sleep to the target (the last kSpinUs spinning)
-                           const int k = keys.poll(0);
-                           if (k == ' ') {
-                             paused = !paused;
-                             status << (paused ? "replay: paused\n" : "replay: resumed\n") << std::flush;
-                           } else if (k == 'q') {
-                             quit = true;
-                             return false;
-                           } else if (k == 's' && paused) {
-                             step = true;
-                           }
-                           if (stop) return false;
-                           if (paused && !step) {
-                             const auto p0 = Clock::now();
-                             std::this_thread::sleep_for(std::chrono::milliseconds(10));
-                             start += Clock::now() - p0;  // paused time does not count
-                             continue;
-                           }
-                           // Long waits (a gap in the recording, a slow --rate) sleep in 10 ms slices so that a
-                           // signal or a key is seen at once (issue #11, class 5), not after the gap.
-                           const auto t_sleep = start + std::chrono::nanoseconds(static_cast<std::int64_t>(
-                                                            static_cast<double>(m.log_time - base) / o.rate)) -
-                                                std::chrono::microseconds(kSpinUs);
-                           // Never past t_sleep: a 10 ms slice that overslept would make the message late (the
-                           // replay-timing test saw the median inter-arrival error go from 0.1 to 1.2 ms).
-                           if (!step && Clock::now() + std::chrono::milliseconds(10) < t_sleep) {
-                             std::this_thread::sleep_until(std::min(Clock::now() + std::chrono::milliseconds(10), t_sleep -
-                                                                        std::chrono::milliseconds(2)));
-                             continue;
-                           }
-                           break;
-                         }
-                         if (!step) {
-                           const auto t_sleep = target - std::chrono::microseconds(kSpinUs);
-                           if (Clock::now() < t_sleep) std::this_thread::sleep_until(t_sleep);
-                           while (Clock::now() < target) {
-                           }
-                           late_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - target).count());
-                         } else {
-                           start = Clock::now() - std::chrono::nanoseconds(static_cast<std::int64_t>(
-                                                      static_cast<double>(m.log_time - base) / o.rate));
-                         }
-                         mw::SerializedSample s;
-                         s.bytes.assign(m.data, m.data + m.size);
-                         if (it->second.pub->publish(s)) ++sum.published;
-                         else ++sum.failed;
-                         return true;
-                       }});
+    MessagePrefetch ahead(o.file, [&](std::uint16_t ch, std::uint64_t t) { return t >= base && outs.count(ch); });
+    PrefetchedMessage m;
+    std::optional<Clock::time_point> start;
+    while (!stop && !quit && ahead.next(m)) {
+      if (!start) start = Clock::now();
+      const auto due = [&] {
+        return *start + std::chrono::nanoseconds(static_cast<std::int64_t>(static_cast<double>(m.log_time - base) / o.rate));
+      };
+      bool step = false;
+      for (;;) {  // keys, pause, then sleep to the target (the last kSpinUs spinning)
+        const int k = keys.poll(0);
+        if (k == ' ') {
+          paused = !paused;
+          status << (paused ? "replay: paused\n" : "replay: resumed\n") << std::flush;
+        } else if (k == 'q') {
+          quit = true;
+        } else if (k == 's' && paused) {
+          step = true;
+        }
+        if (stop || quit) break;
+        if (paused && !step) {
+          const auto p0 = Clock::now();
+          std::this_thread::sleep_for(std::chrono::milliseconds(10));
+          *start += Clock::now() - p0;  // paused time does not count
+          continue;
+        }
+        // Long waits (a gap in the recording, a slow --rate) sleep in 10 ms slices so that a signal or a key
+        // is seen at once, not after the gap; never past the spin start (an overslept slice makes it late).
+        const auto t_sleep = due() - std::chrono::microseconds(kSpinUs);
+        if (!step && Clock::now() + std::chrono::milliseconds(10) < t_sleep) {
+          std::this_thread::sleep_until(std::min(Clock::now() + std::chrono::milliseconds(10), t_sleep - std::chrono::milliseconds(2)));
+          continue;
+        }
+        break;
+      }
+      if (stop || quit) break;
+      if (!step) {
+        const auto target = due();
+        if (Clock::now() < target - std::chrono::microseconds(kSpinUs)) std::this_thread::sleep_until(target - std::chrono::microseconds(kSpinUs));
+        while (Clock::now() < target) {
+        }
+        late_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - target).count());
+      } else {
+        *start = Clock::now() - std::chrono::nanoseconds(static_cast<std::int64_t>(static_cast<double>(m.log_time - base) / o.rate));
+      }
+      mw::SerializedSample s;
+      s.bytes = std::move(m.bytes);
+      if (outs.at(m.channel_id).pub->publish(s)) ++sum.published;
+      else ++sum.failed;
+    }
   } while (o.loop && !stop && !quit);
   // Reliable samples still in flight: give the readers a moment to acknowledge before the writers go away.
   const auto drain_end = Clock::now() + std::chrono::milliseconds(300);
