@@ -177,7 +177,7 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
   std::int64_t heard_all_at = 0;  // the first cycle with a state from every subsystem
   std::int64_t commanding_since = 0;
   int rewires = 0;
-  while (!stop && planner.verdict() < 0) {
+  while (!stop && !planner.finished()) {
     std::int64_t wake = 0;
     if (on_states) {
       for (wake = rt::mono_ns(), take_all(wake); !stop && !trigger.due(wake); wake = rt::mono_ns(), take_all(wake))
@@ -222,10 +222,10 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
     if (young || loop.cycles() % 50 == 1)  // one commander, one publisher each: every cycle until established
       check_writers(w->links, in, planner, out, wake, commanding_since, me, reported);
     if (settling || commanding_since == 0) {
-      if (planner.verdict() >= 0) {  // refused before its first command: say so, write no command at all
+      if (planner.finished()) {  // refused before its first command: say so, write no command at all
         for (auto& c : out.commands) c.send = false;
         emit(out, w->links, w->fes, *w->status, me);
-        return planner.verdict();
+        return plan::exit_code(planner.verdict());
       }
       if (settling) {
         loop.end_cycle(rt::mono_ns());
@@ -233,7 +233,7 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
       }
     }
     if (commanding_since == 0) commanding_since = wake;
-    if (planner.verdict() < 0) {
+    if (!planner.finished()) {
       const auto t0 = rt::mono_ns();
       planner.step(in, out);
       out.status.compute_time_us = static_cast<double>(rt::mono_ns() - t0) / 1e3;
@@ -252,7 +252,7 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
     if (planner.applied_everywhere(in)) break;
     std::this_thread::sleep_for(std::chrono::nanoseconds(std::min<std::int64_t>(loop.period_ns(), 1000000)));  // a bounded poll
   }
-  return planner.verdict() < 0 ? 0 : planner.verdict();
+  return plan::exit_code(planner.verdict());
 }
 
 }  // namespace duet::components

@@ -180,7 +180,7 @@ struct PlannerNode final : Node {
       : planner(std::move(s)), in(planner.make_inputs()), out(planner.make_outputs()),
         states(planner.subsystems().size()), frames(planner.frame_sources().size()), health(planner.subsystems().size()) {}
   void cycle(std::int64_t now, std::int64_t wall) override {
-    if (planner.verdict() >= 0) return;
+    if (planner.finished()) return;
     for (std::size_t i = 0; i < states.size(); ++i)
       while (const auto* s = states[i].pop_due(now)) {
         scratch_state = *s;
@@ -412,7 +412,7 @@ SimResult run_simulation(const launch::ResolvedDeployment& d, const SimOptions& 
   const auto all_done = [&] {
     if (planners.empty()) return false;
     for (PlannerNode* p : planners)
-      if (p->planner.verdict() < 0) return false;
+      if (!p->planner.finished()) return false;
     return true;
   };
   for (; now <= end && !all_done(); now += tick, ++r.ticks) {
@@ -430,11 +430,11 @@ SimResult run_simulation(const launch::ResolvedDeployment& d, const SimOptions& 
   taps.close();
   int failed = 0, running = 0;
   for (PlannerNode* p : planners) {
-    const int v = p->planner.verdict();
-    if (v == 1) ++failed;
-    if (v < 0) ++running;
-    out << "[sim] task " << (v == 0 ? "done" : v == 1 ? "FAILED" : "not finished") << ": " << p->instance
-        << (v == 1 ? " (" + p->planner.last_reason() + ")" : "") << '\n';
+    const plan::Verdict v = p->planner.verdict();
+    if (v == plan::Verdict::kFailed) ++failed;
+    if (v == plan::Verdict::kRunning) ++running;
+    out << "[sim] task " << (v == plan::Verdict::kDone ? "done" : v == plan::Verdict::kFailed ? "FAILED" : "not finished") << ": "
+        << p->instance << (v == plan::Verdict::kFailed ? " (" + p->planner.last_reason() + ")" : "") << '\n';
   }
   char line[160];
   std::snprintf(line, sizeof line, "[sim] %.3f s simulated in %.3f s wall (%.1fx real time, %llu ticks)\n", r.simulated_s, r.wall_s,

@@ -4,199 +4,476 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <map>
 
 #include "duet/dq/decompositional.hpp"
-#include "duet/kin/robot_description.hpp"
-#include "task_names.hpp"
+#include "duet/error.hpp"
+#include "hold_reason.hpp"
 
 namespace duet::plan {
 namespace {
 
-bool frame_part(const mw::HumanState& m, Planner::Part p, dq::DualQuaternion& x) {
+bool frame_part(const mw::HumanState& m, Part p, dq::DualQuaternion& x) {
   switch (p) {
-    case Planner::Part::kHand: x = m.hand.to_dq(); return true;
-    case Planner::Part::kWrist: x = m.wrist.to_dq(); return m.has_wrist;
-    case Planner::Part::kElbow: x = m.elbow.to_dq(); return m.has_elbow;
+    case Part::kHand: x = m.hand.to_dq(); return true;
+    case Part::kWrist: x = m.wrist.to_dq(); return m.has_wrist;
+    case Part::kElbow: x = m.elbow.to_dq(); return m.has_elbow;
   }
   return false;
 }
 
+PlannerState initial_state(const TaskPlan& p) {
+  PlannerState s;
+  s.poses.resize(p.poses.size());
+  for (std::size_t i = 0; i < p.poses.size(); ++i) s.poses[i].value = p.poses[i].value;
+  s.dof.assign(p.slots.size(), 0);
+  s.command_seq.assign(p.slots.size(), 0);
+  s.fes_active.assign(p.fes_names.size(), false);
+  s.fes_hand_open.assign(p.fes_names.size(), false);
+  s.fes_seq.assign(p.fes_names.size(), 0);
+  s.x0.reserve(p.most_primitives);
+  s.c1.reserve(p.most_primitives);
+  s.status.task = p.setup.task.name();
+  s.status.errors.reserve(p.most_primitives);
+  s.reason.reserve(512);
+  s.last_reason.reserve(512);
+  s.status.reason.reserve(512);
+  return s;
+}
+
 }  // namespace
 
-Planner::Planner(PlannerSetup setup) : setup_(std::move(setup)) {
-  const config::PlannerConfig& pc = setup_.planner;
-  const std::string& origin = setup_.origin;
-  period_s_ = 1.0 / pc.rate_hz();
-  std::map<std::string, int> index;
-  slots_.resize(static_cast<std::size_t>(pc.subsystems_size()));
-  for (int i = 0; i < pc.subsystems_size(); ++i) {
-    Slot& s = slots_[static_cast<std::size_t>(i)];
-    const auto& ref = pc.subsystems(i);
-    subsystem_names_.push_back(ref.instance());
-    s.parent = ref.parent().empty() ? -1 : index.at(ref.parent());
-    s.mount = kin::frame_from_config(ref.mount(), origin, "mount");
-    index[ref.instance()] = i;
-  }
-  for (std::size_t i = 0; i < slots_.size(); ++i) {
-    for (int k = static_cast<int>(i); k >= 0; k = slots_[static_cast<std::size_t>(k)].parent) slots_[i].path.push_back(k);
-    std::reverse(slots_[i].path.begin(), slots_[i].path.end());
-  }
-  if (!pc.left_arm().empty()) left_ = index.at(pc.left_arm()), right_ = index.at(pc.right_arm());
-  // Coupled subsystems: the grasp's pair, or all; a source with its own (slower) rate or a state topic of its own —
-  // a person's hand — is never held to the planner's cycle.
-  const CoherencePlan co = coherence_plan(pc);
-  apply_delay_ns_ = co.apply_delay_ns;
-  max_skew_ns_ = co.max_skew_ns;
-  max_wait_ns_ = co.max_wait_ns;
-  const auto own_rate = [&](int i) { return pc.subsystems(i).stale_after_s() > 0 || !pc.subsystems(i).state_topic().empty(); };
-  if (co.couple == "pair" && left_ >= 0 && !own_rate(left_) && !own_rate(right_)) coupled_ = {std::min(left_, right_), std::max(left_, right_)};
-  if (co.couple == "all")
-    for (int i = 0; i < pc.subsystems_size(); ++i)
-      if (!own_rate(i)) coupled_.push_back(i);
-  // Frames of other components named by `from` references, one source per component.
-  std::map<std::string, int> frame_index;
-  for (const auto& ph : setup_.task.phases())
-    for (const auto& l : ph.levels())
-      for (const auto& p : l.primitives()) {
-        if (!p.has_from() || frame_index.count(p.from().instance())) continue;
-        frame_index[p.from().instance()] = static_cast<int>(frame_names_.size());
-        frame_names_.push_back(p.from().instance());
-      }
-  // Task poses (x_task), then the FES targets of the actions.
-  std::map<std::string, int> pose_index;
-  for (const auto& tp : setup_.task.poses()) {
-    PoseState& ps = poses_.emplace_back();
-    ps.name = tp.name();
-    ps.value = kin::frame_from_config(tp.value(), origin, "poses." + tp.name() + ".value");
-    ps.freeze_on = tp.freeze_on();
-    ps.base_p = dq::translation(ps.value).vec3();
-    if (tp.has_mirror()) {
-      ps.mirror_of = index.at(tp.mirror().of());
-      ps.from_axis = detail::axis_of(tp.mirror().from_axis(), 0, "mirror.from_axis");
-      ps.to_axis = detail::axis_of(tp.mirror().to_axis(), 2, "mirror.to_axis");
-      ps.gain = tp.mirror().gain() != 0 ? tp.mirror().gain() : 2.0;
-    }
-    pose_index[tp.name()] = static_cast<int>(poses_.size()) - 1;
-  }
-  std::map<std::string, int> fes_index;
-  for (const auto& ph : setup_.task.phases())
-    for (const auto& a : ph.on_done())
-      if (!a.fes().empty() && !fes_index.count(a.fes())) {
-        fes_index[a.fes()] = static_cast<int>(fes_names_.size());
-        fes_names_.push_back(a.fes());
-      }
-  fes_active_.assign(fes_names_.size(), false);
-  fes_hand_open_.assign(fes_names_.size(), false);
-  fes_seq_.assign(fes_names_.size(), 0);
-  for (const std::string& f : fes_names_) fes_slot_.push_back(index.count(f) ? index.at(f) : -1);  // the arm, when in the chain
-  const auto condition = [&](const config::Condition& c, PhasePlan& plan) {
-    ConditionPlan cp;
-    cp.present = true;
-    cp.event = c.event();
-    if (c.has_measure()) cp.measure = parse_primitive(c.measure(), index, frame_index, pose_index, plan);
-    cp.below = c.below();
-    return cp;
-  };
-  std::size_t most_primitives = 1;
-  for (const auto& ph : setup_.task.phases()) {
-    PhasePlan& plan = plans_.emplace_back();
-    plan.needs_frame.assign(frame_names_.size(), false);
-    for (const auto& l : ph.levels()) {
-      plan.level_sizes.push_back(l.primitives_size());
-      for (const auto& p : l.primitives()) plan.primitives.push_back(parse_primitive(p, index, frame_index, pose_index, plan));
-      plan.level_when.push_back(l.has_when() ? condition(l.when(), plan) : ConditionPlan{});
-      auto& lm = plan.level_move.emplace_back();
-      for (const auto& m : l.move()) lm.push_back(index.at(m));
-    }
-    if (ph.has_until()) plan.until = condition(ph.until(), plan);
-    for (const auto& a : ph.on_done()) {
-      ActionPlan ap;
-      ap.fes = a.fes().empty() ? -1 : fes_index.at(a.fes());
-      ap.hand_open = a.hand_open();
-      ap.event = a.event();
-      plan.on_done.push_back(ap);
-    }
-    most_primitives = std::max(most_primitives, plan.primitives.size());
-    for (const auto& m : ph.move()) plan.move.push_back(index.at(m));
-    for (const auto& h : ph.hold_joints()) plan.hold.push_back(detail::held_joint(h, index, "hold_joints"));
-    plan.solver.inverse.kind = ph.inverse() == "pinv" ? ctrl::InverseKind::kPseudoInverse : ctrl::InverseKind::kDampedLeastSquares;
-    plan.solver.inverse.damping = ph.damping() > 0 ? ph.damping() : 0.01;
-    plan.tolerance = ph.tolerance() > 0 ? ph.tolerance() : 1e-3;
-    plan.dwell_s = ph.dwell_s() > 0 ? ph.dwell_s() : 0.2;
-    plan.timeout_s = ph.timeout_s() > 0 ? ph.timeout_s() : 60;
-    plan.duration_s = ph.duration_s();
-  }
-  blocks_.reserve(slots_.size());
-  levels_.reserve(most_primitives);
-  prims_.reserve(most_primitives);
-  x0_.reserve(most_primitives);
-  st_.task = setup_.task.name();
-  st_.errors.reserve(most_primitives);
-  reason_.reserve(512);
-  last_reason_.reserve(512);
-  st_.reason.reserve(512);
+Planner::Planner(PlannerSetup setup)
+    : plan_(std::make_shared<const TaskPlan>(make_task_plan(std::move(setup)))), state_(initial_state(*plan_)) {
+  ws_.slots.resize(plan_->slots.size());
+  ws_.blocks.reserve(plan_->slots.size());
+  ws_.levels.reserve(plan_->most_primitives);
+  ws_.prims.reserve(plan_->most_primitives);
 }
 
-Planner::PrimitivePlan Planner::parse_primitive(const config::Primitive& p, const std::map<std::string, int>& index,
-                                                const std::map<std::string, int>& frame_index,
-                                                const std::map<std::string, int>& pose_index, PhasePlan& plan) const {
-  const std::string& origin = setup_.origin;
-  const auto variable_of = [&](const std::string& v) { return v == "relative" ? kRelative : v == "absolute" ? kAbsolute : index.at(v); };
-  PrimitivePlan pp;
-  pp.kind = detail::kind_of(p.kind(), "primitive");
-  pp.variable = variable_of(p.variable());
-  pp.target = kin::frame_from_config(p.target(), origin, "target");
-  pp.motion = kin::frame_from_config(p.motion(), origin, "motion");
-  pp.ref = p.target_size()     ? PrimitivePlan::Ref::kTarget
-           : p.motion_size()   ? PrimitivePlan::Ref::kMotion
-           : p.has_from()      ? PrimitivePlan::Ref::kFrame
-           : p.has_of()        ? PrimitivePlan::Ref::kOf
-           : !p.pose().empty() ? PrimitivePlan::Ref::kPose
-                               : PrimitivePlan::Ref::kHold;
-  if (p.has_from()) {
-    pp.offset = kin::frame_from_config(p.from().offset(), origin, "from.offset");
-    pp.part = detail::part_of(p.from().part(), "from.part");
-    pp.frame = frame_index.at(p.from().instance());
-    pp.part_name = p.from().instance() + "." + (p.from().part().empty() ? "hand" : p.from().part());
-    plan.needs_frame[static_cast<std::size_t>(pp.frame)] = true;
-  }
-  if (p.has_of()) {
-    pp.of = variable_of(p.of().variable());
-    pp.offset = kin::frame_from_config(p.of().offset(), origin, "of.offset");
-    pp.pose = p.of().pose().empty() ? -1 : pose_index.at(p.of().pose());
-    pp.conjugate = p.of().conjugate();
-    if (p.of().has_cooperation()) {
-      pp.c1 = true;
-      pp.posture = p.of().cooperation().posture() == "facing" ? hrc::Posture::kFacing : hrc::Posture::kMimicking;
-      const auto& r = p.of().cooperation().r_tv_m();
-      if (r.size() == 4) {
-        const double n = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);  // checked unit at load
-        pp.r_tv_m = dq::Quaternion{r[0] / n, r[1] / n, r[2] / n, r[3] / n};
-      }
-    }
-  }
-  if (!p.pose().empty()) pp.pose = pose_index.at(p.pose());
-  pp.gain = p.gain() > 0 ? p.gain() : 1.0;
-  pp.feedforward = p.feedforward();
-  pp.error_name = p.variable() + ":" + (p.kind().empty() ? "dual_position" : p.kind());
-  return pp;
+void Planner::restore(const PlannerState& s) {
+  const TaskPlan& p = *plan_;
+  DUET_THROW_UNLESS(ConfigError,
+                    s.poses.size() == p.poses.size() && s.dof.size() == p.slots.size() && s.command_seq.size() == p.slots.size() &&
+                        s.fes_active.size() == p.fes_names.size() && s.fes_hand_open.size() == p.fes_names.size() &&
+                        s.fes_seq.size() == p.fes_names.size() && s.phase <= p.phases.size() && s.x0.size() == s.c1.size(),
+                    "planner restore: the state does not belong to a planner of task '", p.setup.task.name(), "' (",
+                    p.setup.origin, ")");
+  state_ = s;
 }
 
-dq::DualQuaternion Planner::reference(const PrimitivePlan& pp, const dq::DualQuaternion& x0, const kin::CdtsState& cdts,
-                                      const hrc::CooperationFrames* c1) {
+// ---- The step -----------------------------------------------------------------------------------------------
+
+void Planner::step(const Inputs& in, Outputs& out) {
+  begin_step(out);
+  if (finished()) return;
+  demand_sized(in);
+  if (!inputs_fresh(in, out) || !coupled_in_step(in, out)) return;
+  resume_after_hold(in.now_ns, out);
+  if (!read_subsystems(in, out)) return;
+  follow_task_poses(in, out);
+  if (!state_.phase_started) start_phase(in.now_ns, out);
+  if (!build_levels(in, out) || !solve_levels(in, out)) return;
+  write_commands(in, out);
+  emit_fes(in, out);
+  complete_or_go_on(in, out);
+}
+
+void Planner::begin_step(Outputs& out) const {
+  out.status_due = false;
+  out.log_count = 0;
+  for (CommandOutput& c : out.commands) c.send = false;
+  for (FesOutput& f : out.fes) f.send = false;
+  out.verdict = state_.verdict;
+}
+
+void Planner::demand_sized(const Inputs& in) const {
+  DUET_DEMAND(in.states.size() == plan_->slots.size());
+  DUET_DEMAND(in.frames.size() == plan_->frame_names.size());
+}
+
+// 1. Freshness. Every received sample was checked on the way in (Inputs::offer_*): a rejected one makes its source
+// stale until a good one arrives; two writers of one state topic too. The first cause found is named.
+bool Planner::inputs_fresh(const Inputs& in, Outputs& out) {
+  const TaskPlan& p = *plan_;
+  const PhasePlan& phase = p.phases[state_.phase];
+  const auto n = static_cast<int>(p.slots.size());
+  for (int i = 0; i < n; ++i)
+    if (in.states[static_cast<std::size_t>(i)].live_writers > 1) return hold(HoldCause::kDuplicate, i, in, out);
+  for (int i = 0; i < n; ++i)
+    if (in.states[static_cast<std::size_t>(i)].problem) return hold(HoldCause::kRejectedState, i, in, out);
+  for (std::size_t f = 0; f < p.frame_names.size(); ++f)
+    if (phase.needs_frame[f] && in.frames[f].problem) return hold(HoldCause::kRejectedFrame, static_cast<int>(f), in, out);
+  // A subsystem in fault is stale whatever its last state says (the driver's own verdict comes first).
+  for (int i = 0; i < n; ++i)
+    if (in.states[static_cast<std::size_t>(i)].fault) return hold(HoldCause::kFault, i, in, out);
+  for (int i = 0; i < n; ++i) {
+    const StateInput& s = in.states[static_cast<std::size_t>(i)];
+    const double own = p.slots[static_cast<std::size_t>(i)].stale_after_s;
+    if (!s.have || static_cast<double>(in.now_ns - s.received_ns) * 1e-9 > (own > 0 ? own : p.state_stale_s))
+      return hold(HoldCause::kStaleState, i, in, out);
+  }
+  // Only a phase that references a frame needs it fresh (filling the glass does not need the person).
+  for (std::size_t f = 0; f < p.frame_names.size(); ++f) {
+    const FrameInput& fr = in.frames[f];
+    if (phase.needs_frame[f] && (!fr.have || static_cast<double>(in.now_ns - fr.received_ns) * 1e-9 > p.frame_stale_s))
+      return hold(HoldCause::kStaleFrame, static_cast<int>(f), in, out);
+  }
+  return true;
+}
+
+// 1b. Coherence: compute only from a set of states that describe one instant under one cycle. Otherwise send
+// nothing: the coupled subsystems go on with their last common cycle (a straggler catches up), and a pair out of
+// step for longer than max_wait stops altogether — no subsystem moves on alone.
+bool Planner::coupled_in_step(const Inputs& in, Outputs& out) {
+  const int behind = out_of_step(in);
+  if (behind < 0) {
+    state_.out_of_step_since_ns = 0;
+    return true;
+  }
+  if (state_.out_of_step_since_ns == 0) state_.out_of_step_since_ns = in.now_ns;
+  if (in.now_ns - state_.out_of_step_since_ns > plan_->max_wait_ns) return hold(HoldCause::kOutOfStep, behind, in, out);
+  ++state_.waited_steps;
+  return false;
+}
+
+void Planner::resume_after_hold(std::int64_t now, Outputs& out) {
+  if (!state_.stale) return;
+  if (state_.phase_started) state_.phase_start_ns += now - state_.stale_since_ns;  // stale time does not count
+  state_.stale = false;
+  state_.cause = HoldCause::kNone;
+  char line[64];
+  std::snprintf(line, sizeof line, "states fresh again: resuming phase %zu", state_.phase + 1);
+  log(out, LogLevel::kInfo, line);
+}
+
+// 2. Subsystem blocks from the published x_i, J_i (sizes were checked against each other on the way in), and the
+// cooperative variables.
+bool Planner::read_subsystems(const Inputs& in, Outputs& out) {
+  int total = 0;
+  for (const StateInput& s : in.states) total += static_cast<int>(s.msg.qdot.size());
+  if (total > kMaxBodyDof) {
+    end_failed("the subsystems have " + std::to_string(total) + " joints together, more than the " +
+                   std::to_string(kMaxBodyDof) + " a whole body may have", in.stamp_ns, out);
+    return false;
+  }
+  ws_.total = 0;
+  for (std::size_t i = 0; i < plan_->slots.size(); ++i) {
+    Workspace::SlotView& s = ws_.slots[i];
+    const mw::KinematicState& m = in.states[i].msg;
+    const int dof = state_.dof[i] = static_cast<int>(m.qdot.size());
+    s.column = ws_.total;
+    ws_.total += dof;
+    s.x = m.pose.to_dq();
+    s.J.resize(8, dof);
+    for (int r = 0; r < 8; ++r)
+      for (int c = 0; c < dof; ++c) s.J(r, c) = m.jacobian[static_cast<std::size_t>(r * dof + c)];
+    s.vmax = VectorXq::Map(m.velocity_limits.data(), dof);
+  }
+  ws_.cdts = kin::CdtsState{};
+  if (plan_->left >= 0) {
+    dq::DualQuaternion x1, x2;
+    Jacobian8 J1, J2;
+    pose_of(plan_->left, x1, J1);
+    pose_of(plan_->right, x2, J2);
+    kin::cooperative_task_space(x1, J1, x2, J2, ws_.cdts);
+    state_.status.x_r = mw::DualQuaternion::from(ws_.cdts.x_r);
+    state_.status.x_a = mw::DualQuaternion::from(ws_.cdts.x_a);
+  }
+  return true;
+}
+
+// Task poses that follow a subsystem (5.7), then the events received since the last step.
+void Planner::follow_task_poses(const Inputs& in, Outputs& out) {
+  for (std::size_t i = 0; i < plan_->poses.size(); ++i) {
+    const PosePlan& pp = plan_->poses[i];
+    PoseValue& pv = state_.poses[i];
+    if (pp.mirror_of < 0 || pv.frozen) continue;
+    dq::DualQuaternion x;
+    Jacobian8 J;
+    pose_of(pp.mirror_of, x, J);
+    const Vector3d p = dq::translation(x).vec3();
+    if (!pv.have_p0) pv.have_p0 = true, pv.p0 = p;
+    Vector3d t = pp.base_p;
+    t[pp.to_axis] += pp.gain * (p[pp.from_axis] - pv.p0[pp.from_axis]);
+    pv.value = dq::from_rotation_translation(pv.value.p, dq::Quaternion::pure(t));
+  }
+  for (const std::string& e : in.events) raise_event(e, out);
+}
+
+// 3. Phase start: capture x_0 of every primitive, and set algorithm C.1 up (lines 1–4) the first time a phase
+// uses it: the hand's first measure and the robot hand then.
+void Planner::start_phase(std::int64_t now, Outputs& out) {
+  const PhasePlan& phase = plan_->phases[state_.phase];
+  state_.phase_started = true;
+  state_.phase_start_ns = now;
+  state_.within = false;
+  state_.x0.clear();
+  state_.c1.clear();
+  state_.status.errors.resize(phase.primitives.size());
+  for (std::size_t k = 0; k < phase.primitives.size(); ++k) {
+    const PrimitivePlan& pp = phase.primitives[k];
+    dq::DualQuaternion x;
+    Jacobian8 J;
+    variable(pp.variable, x, J);
+    state_.x0.push_back(x);
+    int link = -1;
+    if (pp.c1 && pp.of >= 0) {
+      for (std::size_t l = 0; l < state_.c1_links.size(); ++l)
+        if (state_.c1_links[l].of == pp.of && state_.c1_links[l].variable == pp.variable) link = static_cast<int>(l);
+      if (link < 0) {
+        dq::DualQuaternion hand0;
+        Jacobian8 Jh;
+        pose_of(pp.of, hand0, Jh);
+        state_.c1_links.push_back({pp.of, pp.variable, hrc::CooperationFrames(pp.r_tv_m, hand0, x, pp.posture)});
+        link = static_cast<int>(state_.c1_links.size()) - 1;
+      }
+    }
+    state_.c1.push_back(link);
+    state_.status.errors[k].name = pp.error_name;
+    state_.status.errors[k].error_norm = 0;
+  }
+  log(out, LogLevel::kInfo,
+      "phase " + std::to_string(state_.phase + 1) + "/" + std::to_string(plan_->phases.size()) + " '" + phase.name + "'");
+}
+
+// 4. Tasks per level: the primitives' tasks with the columns of subsystems not allowed to move removed, stacked
+// within a level (augmented), one task per enabled level (prioritized). A level acts only while its condition
+// holds; its errors are reported either way.
+bool Planner::build_levels(const Inputs& in, Outputs& out) {
+  const PhasePlan& phase = plan_->phases[state_.phase];
+  VectorXq mask = VectorXq::Ones(ws_.total);  // fixed capacity: no allocation
+  if (!phase.move.empty()) {
+    mask.setZero();
+    for (const int m : phase.move) mask.segment(ws_.slots[static_cast<std::size_t>(m)].column, state_.dof[static_cast<std::size_t>(m)]).setOnes();
+  }
+  for (std::size_t h = 0; h < phase.hold.size(); ++h) {
+    const auto [sub, joint] = phase.hold[h];
+    const int dof = state_.dof[static_cast<std::size_t>(sub)];
+    if (joint >= dof) {
+      end_failed("phase '" + phase.name + "': hold_joints " + phase.hold_names[h] + " (the subsystem has " + std::to_string(dof) + " joints)",
+                 in.stamp_ns, out);
+      return false;
+    }
+    mask[ws_.slots[static_cast<std::size_t>(sub)].column + joint] = 0.0;
+  }
+  ws_.levels.clear();
+  ws_.moving = VectorXq::Zero(ws_.total);
+  ws_.worst = 0;
+  int missing_part = -1;
+  std::size_t k = 0;
+  for (std::size_t level = 0; level < phase.level_sizes.size(); ++level) {
+    double when_error = 0;
+    const bool enabled = !phase.level_when[level].present || condition_holds(phase.level_when[level], when_error);
+    VectorXq level_mask = mask;
+    if (!phase.level_move[level].empty()) {
+      level_mask.setZero();
+      for (const int m : phase.level_move[level]) {
+        const int c = ws_.slots[static_cast<std::size_t>(m)].column, n = state_.dof[static_cast<std::size_t>(m)];
+        level_mask.segment(c, n) = mask.segment(c, n);
+      }
+    }
+    ws_.prims.clear();
+    for (int n = 0; n < phase.level_sizes[level]; ++n, ++k) {
+      ws_.prims.push_back(primitive_task(k, in, missing_part));
+      ws_.prims.back().J = ws_.prims.back().J * level_mask.asDiagonal();
+    }
+    if (!enabled || ws_.prims.empty()) continue;
+    ws_.moving = ws_.moving.cwiseMax(level_mask);
+    if (ws_.prims.size() == 1) {
+      ws_.levels.push_back(ws_.prims[0]);
+      continue;
+    }
+    ctrl::Task s = ws_.prims[0];
+    for (std::size_t i = 1; i < ws_.prims.size(); ++i) s = ctrl::stack_tasks({&s, &ws_.prims[i]});
+    ws_.levels.push_back(s);
+  }
+  if (missing_part >= 0) return hold(HoldCause::kMissingPart, missing_part, in, out);
+  return true;
+}
+
+ctrl::Task Planner::primitive_task(std::size_t k, const Inputs& in, int& missing_part) {
+  const PrimitivePlan& pp = plan_->phases[state_.phase].primitives[k];
+  dq::DualQuaternion x;
+  Jacobian8 J;
+  variable(pp.variable, x, J);
+  dq::DualQuaternion xd;
+  ctrl::VectorXt feedforward;
+  if (pp.ref != PrimitivePlan::Ref::kFrame) {
+    const int link = state_.c1[k];
+    xd = reference(pp, state_.x0[k], link >= 0 ? &state_.c1_links[static_cast<std::size_t>(link)].frames : nullptr);
+  } else {
+    const FrameInput& f = in.frames[static_cast<std::size_t>(pp.frame)];
+    dq::DualQuaternion frame, before;
+    if (!frame_part(f.msg, pp.part, frame)) {
+      if (missing_part < 0) missing_part = static_cast<int>(k);
+      frame = dq::DualQuaternion::identity();
+    }
+    xd = frame * pp.offset;
+    // u̇_d from the last two frame samples, by their source stamps (held between tracker samples).
+    const double dt = static_cast<double>(f.msg.header.stamp_ns - f.prev.header.stamp_ns) * 1e-9;
+    if (pp.feedforward && f.have_prev && dt > 0 && dt <= 1.0 && frame_part(f.prev, pp.part, before))
+      feedforward = (ctrl::primitive_value(pp.kind, xd) - ctrl::primitive_value(pp.kind, before * pp.offset)) / dt;
+  }
+  ctrl::Task t = ctrl::make_task(pp.kind, x, J, xd, pp.gain);
+  t.feedforward = feedforward;
+  const double e = t.error.norm();
+  if (!(e <= ws_.worst)) ws_.worst = e;  // NaN propagates (std::max would drop it) and then never reads as done
+  mw::PrimitiveError& pe = state_.status.errors[k];
+  pe.error_norm = e;
+  const ctrl::VectorXt u = ctrl::primitive_value(pp.kind, x), ud = ctrl::primitive_value(pp.kind, xd);
+  pe.value.assign(u.data(), u.data() + u.size());
+  pe.reference.assign(ud.data(), ud.data() + ud.size());
+  return t;
+}
+
+// Velocity limits scale the whole solution; position limits lock a joint that would reach its limit within
+// limit_horizon_s (q + q̇·h beyond the limit). The solver tests q + Δq, so q and the limits are given over h.
+ctrl::StepLimits Planner::step_limits(const Inputs& in) const {
+  ctrl::StepLimits lim;
+  lim.max_step.resize(ws_.total);
+  lim.q.resize(ws_.total);
+  lim.lower.resize(ws_.total);
+  lim.upper.resize(ws_.total);
+  const double h = plan_->limit_horizon_s;
+  for (std::size_t i = 0; i < plan_->slots.size(); ++i) {
+    const int column = ws_.slots[i].column, dof = state_.dof[i];
+    const mw::KinematicState& m = in.states[i].msg;
+    lim.max_step.segment(column, dof) = ws_.slots[i].vmax;
+    const bool limited = static_cast<int>(m.lower_limits.size()) == dof && static_cast<int>(m.upper_limits.size()) == dof &&
+                         static_cast<int>(m.q.size()) == dof;
+    for (int j = 0; j < dof; ++j) {
+      const auto u = static_cast<std::size_t>(j);
+      lim.q[column + j] = limited ? m.q[u] / h : 0.0;
+      lim.lower[column + j] = limited ? m.lower_limits[u] / h : -HUGE_VAL;
+      lim.upper[column + j] = limited ? m.upper_limits[u] / h : HUGE_VAL;
+    }
+  }
+  return lim;
+}
+
+// The solution is a joint velocity: the gains are in 1/s (continuous law 3.53 with ẋ_d = 0).
+bool Planner::solve_levels(const Inputs& in, Outputs& out) {
+  ctrl::SolveResult& r = ws_.solution;
+  if (ws_.levels.empty()) r = ctrl::SolveResult{VectorXq::Zero(ws_.total)};  // every level waits for its condition: hold still
+  else r = ctrl::solve(ws_.levels, plan_->phases[state_.phase].solver, step_limits(in));
+  // A joint that no acting level may move stays exactly still (the inverse of a masked Jacobian leaves ~1e-17 there):
+  // the robot's law (5.2) and the person's (5.5) are independent, and a gated level moves nothing.
+  r.dq.head(ws_.total) = r.dq.head(ws_.total).cwiseProduct(ws_.moving);
+  // Inputs are checked, but a degenerate configuration could still give a non-finite error or solution: never
+  // publish one, never count it as progress.
+  if (!std::isfinite(ws_.worst)) return hold(HoldCause::kNotFinite, 0, in, out);
+  if (!r.dq.head(ws_.total).allFinite()) return hold(HoldCause::kNotFinite, 1, in, out);
+  return true;
+}
+
+// 5. Commands: one cycle number and one application time for all of them.
+void Planner::write_commands(const Inputs& in, Outputs& out) {
+  const std::int64_t apply_at = plan_->coupled.empty() ? 0 : in.stamp_ns + plan_->apply_delay_ns;
+  ++state_.cycle;
+  const VectorXq& dq = ws_.solution.dq;
+  for (std::size_t i = 0; i < plan_->slots.size(); ++i) {
+    CommandOutput& c = out.commands[i];
+    const int dof = state_.dof[i], column = ws_.slots[i].column;
+    c.send = dof > 0;  // a tracked-only person has nothing to command
+    if (!c.send) continue;
+    // The stamp of the state this command was computed from (the subsystem measures state → command latency
+    // from it); validity is counted from now.
+    c.msg.header.stamp_ns = in.states[i].msg.header.stamp_ns;
+    c.msg.header.seq = ++state_.command_seq[i];
+    c.msg.qdot.assign(dq.data() + column, dq.data() + column + dof);
+    c.msg.valid_until_ns = in.stamp_ns + kCommandValidityNs;
+    c.msg.cycle = state_.cycle;
+    c.msg.apply_at_ns = apply_at;
+  }
+}
+
+// 6. Completion (a condition, a duration, or every error within tolerance for dwell_s), timeout, the periodic
+// "running" status.
+void Planner::complete_or_go_on(const Inputs& in, Outputs& out) {
+  const PhasePlan& phase = plan_->phases[state_.phase];
+  const std::int64_t now = in.now_ns;
+  const double t_phase = static_cast<double>(now - state_.phase_start_ns) * 1e-9;
+  const bool timed = phase.duration_s > 0;
+  double until_error = 0;
+  const bool until = phase.until.present && condition_holds(phase.until, until_error);
+  if (until || (!phase.until.present && (timed ? t_phase >= phase.duration_s : ws_.worst < phase.tolerance))) {
+    if (!state_.within) state_.within = true, state_.within_since_ns = now;
+    if (until || timed || static_cast<double>(now - state_.within_since_ns) * 1e-9 >= phase.dwell_s)
+      return finish_phase(in, t_phase, until ? until_error : ws_.worst, out);
+  } else {
+    state_.within = false;
+  }
+  if (!timed && t_phase > phase.timeout_s)
+    return end_failed("phase '" + phase.name + "' timed out after " + std::to_string(phase.timeout_s) + " s, error " +
+                          std::to_string(ws_.worst), in.stamp_ns, out);
+  if (!state_.have_running_status || now - state_.last_running_status_ns >= kRunningStatusPeriodNs) {
+    state_.have_running_status = true;
+    state_.last_running_status_ns = now;
+    publish_status(RunState::kRunning, "", in.stamp_ns, out);
+  }
+}
+
+// The phase's actions (FES, events), then the next phase or, after the last, the stop and "done".
+void Planner::finish_phase(const Inputs& in, double t_phase, double error, Outputs& out) {
+  const PhasePlan& phase = plan_->phases[state_.phase];
+  log(out, LogLevel::kInfo, "phase '" + phase.name + "' done in " + std::to_string(t_phase) + " s, error " + std::to_string(error));
+  for (const ActionPlan& a : phase.on_done) {
+    if (a.fes >= 0) {
+      const auto f = static_cast<std::size_t>(a.fes);
+      state_.fes_active[f] = true;
+      state_.fes_hand_open[f] = a.hand_open;
+      log(out, LogLevel::kInfo, "FES of '" + plan_->fes_names[f] + "': " + (a.hand_open ? "hand open" : "hand closed"));
+    }
+    if (!a.event.empty()) raise_event(a.event, out);
+  }
+  emit_fes(in, out);
+  ++state_.phase;
+  state_.phase_started = false;
+  if (state_.phase < plan_->phases.size()) return;
+  zero_commands(in.stamp_ns, out, true);  // the end of a motion: the pair stops together, like it moved
+  publish_status(RunState::kDone, "all phases complete", in.stamp_ns, out);
+  state_.verdict = out.verdict = Verdict::kDone;
+}
+
+// ---- Pieces -------------------------------------------------------------------------------------------------
+
+bool Planner::condition_holds(const ConditionPlan& c, double& e) {
+  if (!c.event.empty()) return std::find(state_.raised.begin(), state_.raised.end(), c.event) != state_.raised.end();
+  dq::DualQuaternion x;
+  Jacobian8 J;
+  variable(c.measure.variable, x, J);
+  e = ctrl::make_task(c.measure.kind, x, J, reference(c.measure, x), 1.0).error.norm();
+  return e < c.below;  // NaN never holds
+}
+
+void Planner::pose_of(int i, dq::DualQuaternion& x, Jacobian8& J) {
+  ws_.blocks.clear();
+  for (int k : plan_->slots[static_cast<std::size_t>(i)].path) {
+    const Workspace::SlotView& s = ws_.slots[static_cast<std::size_t>(k)];
+    ws_.blocks.push_back({plan_->slots[static_cast<std::size_t>(k)].mount, s.x, &s.J, s.column});
+  }
+  kin::compose_chain(ws_.blocks, ws_.total, x, J);
+}
+
+void Planner::variable(int v, dq::DualQuaternion& x, Jacobian8& J) {
+  if (v == kRelative) x = ws_.cdts.x_r, J = ws_.cdts.J_r;
+  else if (v == kAbsolute) x = ws_.cdts.x_a, J = ws_.cdts.J_a;
+  else pose_of(v, x, J);
+}
+
+dq::DualQuaternion Planner::reference(const PrimitivePlan& pp, const dq::DualQuaternion& x0, const hrc::CooperationFrames* c1) {
   switch (pp.ref) {
     case PrimitivePlan::Ref::kTarget: return pp.target;
     case PrimitivePlan::Ref::kMotion: return dq::dec_mul(x0, pp.motion);
     case PrimitivePlan::Ref::kHold: return x0;
-    case PrimitivePlan::Ref::kPose: return poses_[static_cast<std::size_t>(pp.pose)].value;
+    case PrimitivePlan::Ref::kPose: return state_.poses[static_cast<std::size_t>(pp.pose)].value;
     case PrimitivePlan::Ref::kOf: {
       dq::DualQuaternion base;
       Jacobian8 J;
-      if (pp.of == kRelative) base = cdts.x_r;
-      else if (pp.of == kAbsolute) base = cdts.x_a;
+      if (pp.of == kRelative) base = ws_.cdts.x_r;
+      else if (pp.of == kAbsolute) base = ws_.cdts.x_a;
       else pose_of(pp.of, base, J);
-      const dq::DualQuaternion off = pp.pose >= 0 ? poses_[static_cast<std::size_t>(pp.pose)].value : pp.offset;
+      const dq::DualQuaternion off = pp.pose >= 0 ? state_.poses[static_cast<std::size_t>(pp.pose)].value : pp.offset;
       if (pp.c1 && c1) base = c1->hand_in_torso(base);  // (C.1): the tracker's measure as the virtual hand in F_Tv
       return base * (pp.conjugate ? dq::conj(off) : off);
     }
@@ -206,26 +483,27 @@ dq::DualQuaternion Planner::reference(const PrimitivePlan& pp, const dq::DualQua
 }
 
 dq::DualQuaternion Planner::task_pose(const std::string& name) const {
-  for (const PoseState& p : poses_)
-    if (p.name == name) return p.value;
+  for (std::size_t i = 0; i < plan_->poses.size(); ++i)
+    if (plan_->poses[i].name == name) return state_.poses[i].value;
   return dq::DualQuaternion::identity();
 }
 
 bool Planner::task_pose_frozen(const std::string& name) const {
-  for (const PoseState& p : poses_)
-    if (p.name == name) return p.frozen;
+  for (std::size_t i = 0; i < plan_->poses.size(); ++i)
+    if (plan_->poses[i].name == name) return state_.poses[i].frozen;
   return false;
 }
 
 // A task event: every pose frozen on it takes the measured relative pose x_r now (the grasp keeps the pair's
 // configuration as it is); a second time changes nothing.
-void Planner::raise_event(const std::string& name, const kin::CdtsState& cdts, Outputs& out) {
-  if (std::find(raised_.begin(), raised_.end(), name) == raised_.end()) raised_.push_back(name);
+void Planner::raise_event(const std::string& name, Outputs& out) {
+  if (std::find(state_.raised.begin(), state_.raised.end(), name) == state_.raised.end()) state_.raised.push_back(name);
   bool any = false;
-  for (PoseState& p : poses_) {
-    if (p.freeze_on != name || p.frozen) continue;
+  for (std::size_t i = 0; i < plan_->poses.size(); ++i) {
+    PoseValue& p = state_.poses[i];
+    if (plan_->poses[i].freeze_on != name || p.frozen) continue;
     p.frozen = true;
-    p.value = cdts.x_r;
+    p.value = ws_.cdts.x_r;
     any = true;
   }
   log(out, LogLevel::kInfo, "event '" + name + "'" + (any ? ": task poses frozen at the measured relative pose" : ""));
@@ -235,16 +513,16 @@ void Planner::raise_event(const std::string& name, const kin::CdtsState& cdts, O
 // the elbow held at its measured angle (the planner's rate commands, when it commands the arm, take precedence
 // in the arm's driver).
 void Planner::emit_fes(const Inputs& in, Outputs& out) {
-  for (std::size_t f = 0; f < fes_names_.size(); ++f) {
+  for (std::size_t f = 0; f < plan_->fes_names.size(); ++f) {
     FesOutput& o = out.fes[f];
     const bool replacing = o.send;  // one command per target per step: the phase's end replaces the cycle's own
-    o.send = fes_active_[f];
+    o.send = state_.fes_active[f];
     if (!o.send) continue;
     o.msg.header.stamp_ns = in.stamp_ns;
-    if (!replacing) o.msg.header.seq = ++fes_seq_[f];
-    o.msg.hand_open = fes_hand_open_[f];
+    if (!replacing) o.msg.header.seq = ++state_.fes_seq[f];
+    o.msg.hand_open = state_.fes_hand_open[f];
     o.msg.elbow_flexion_angle = 0;
-    if (const int i = fes_slot_[f]; i >= 0 && !in.states[static_cast<std::size_t>(i)].msg.q.empty())
+    if (const int i = plan_->fes_slot[f]; i >= 0 && !in.states[static_cast<std::size_t>(i)].msg.q.empty())
       o.msg.elbow_flexion_angle = in.states[static_cast<std::size_t>(i)].msg.q[0];
     o.msg.valid_until_ns = in.stamp_ns + kCommandValidityNs;
   }
@@ -252,20 +530,20 @@ void Planner::emit_fes(const Inputs& in, Outputs& out) {
 
 Inputs Planner::make_inputs() const {
   Inputs in;
-  in.states.resize(slots_.size());
-  in.frames.resize(frame_names_.size());
+  in.states.resize(plan_->slots.size());
+  in.frames.resize(plan_->frame_names.size());
   return in;
 }
 
 Outputs Planner::make_outputs() const {
   Outputs out;
-  out.commands.resize(slots_.size());
-  for (std::size_t i = 0; i < slots_.size(); ++i) {
-    out.commands[i].msg.target = subsystem_names_[i];
+  out.commands.resize(plan_->slots.size());
+  for (std::size_t i = 0; i < plan_->slots.size(); ++i) {
+    out.commands[i].msg.target = plan_->subsystem_names[i];
     out.commands[i].msg.qdot.reserve(kMaxChainDof);
   }
-  out.fes.resize(fes_names_.size());
-  out.status = st_;
+  out.fes.resize(plan_->fes_names.size());
+  out.status = state_.status;
   for (LogLine& l : out.log) l.text.reserve(256);
   return out;
 }
@@ -284,9 +562,21 @@ void Planner::zero(std::int64_t stamp_ns, Outputs& out) {
   zero_commands(stamp_ns, out, true);
 }
 
+void Planner::fail(const std::string& reason, std::int64_t stamp_ns, Outputs& out) {
+  zero(stamp_ns, out);
+  publish_status(RunState::kFailed, reason, stamp_ns, out);
+  state_.verdict = out.verdict = Verdict::kFailed;
+}
+
+void Planner::end_failed(const std::string& reason, std::int64_t stamp_ns, Outputs& out) {
+  zero_commands(stamp_ns, out);
+  publish_status(RunState::kFailed, reason, stamp_ns, out);
+  state_.verdict = out.verdict = Verdict::kFailed;
+}
+
 bool Planner::applied_everywhere(const Inputs& in) const {
-  for (std::size_t i = 0; i < slots_.size(); ++i)
-    if (slots_[i].dof > 0 && in.states[i].have && in.states[i].msg.applied_cycle != cycle_) return false;
+  for (std::size_t i = 0; i < plan_->slots.size(); ++i)
+    if (state_.dof[i] > 0 && in.states[i].have && in.states[i].msg.applied_cycle != state_.cycle) return false;
   return true;
 }
 
@@ -294,26 +584,26 @@ void Planner::zero_commands(std::int64_t stamp_ns, Outputs& out, bool together) 
   // A stop is a cycle of its own: at once for a safety stop, at one application time at the end of a motion.
   bool replacing_any = false;
   for (const CommandOutput& c : out.commands) replacing_any = replacing_any || c.send;
-  if (!replacing_any) ++cycle_;
-  for (std::size_t i = 0; i < slots_.size(); ++i) {
+  if (!replacing_any) ++state_.cycle;
+  for (std::size_t i = 0; i < plan_->slots.size(); ++i) {
     CommandOutput& c = out.commands[i];
     // A command already produced this step (the last moving one before "done") is replaced, not followed: one
     // command per subsystem per step, and no gap in its Header.seq.
     const bool replacing = c.send;
-    c.send = slots_[i].dof > 0;
+    c.send = state_.dof[i] > 0;
     if (!c.send) continue;
     c.msg.header.stamp_ns = stamp_ns;
-    if (!replacing) c.msg.header.seq = ++slots_[i].command_seq;
-    c.msg.qdot.assign(static_cast<std::size_t>(slots_[i].dof), 0.0);
+    if (!replacing) c.msg.header.seq = ++state_.command_seq[i];
+    c.msg.qdot.assign(static_cast<std::size_t>(state_.dof[i]), 0.0);
     c.msg.valid_until_ns = stamp_ns + kCommandValidityNs;
-    c.msg.cycle = cycle_;
-    c.msg.apply_at_ns = together && !coupled_.empty() ? stamp_ns + apply_delay_ns_ : 0;
+    c.msg.cycle = state_.cycle;
+    c.msg.apply_at_ns = together && !plan_->coupled.empty() ? stamp_ns + plan_->apply_delay_ns : 0;
   }
 }
 
 int Planner::out_of_step(const Inputs& in) const {
   int first = -1;
-  for (const int i : coupled_) {
+  for (const int i : plan_->coupled) {
     if (in.states[static_cast<std::size_t>(i)].msg.qdot.empty()) continue;  // nothing to command: nothing to keep in step
     if (first < 0) {
       first = i;
@@ -324,445 +614,56 @@ int Planner::out_of_step(const Inputs& in) const {
     // Under different cycles: the one behind is the straggler. Measured too far apart: the older one.
     if (a.applied_cycle != b.applied_cycle) return a.applied_cycle < b.applied_cycle ? first : i;
     const std::int64_t skew = a.header.stamp_ns - b.header.stamp_ns;
-    if (skew > max_skew_ns_ || -skew > max_skew_ns_) return skew > 0 ? i : first;
+    if (skew > plan_->max_skew_ns || -skew > plan_->max_skew_ns) return skew > 0 ? i : first;
   }
   return -1;
 }
 
 // TaskStatus is numbered per published sample (a receiver counts gaps in Header.seq as losses). `detail` (a
 // running count) is published but does not make a new log line.
-void Planner::publish_status(const char* state, const std::string& reason, std::int64_t stamp_ns, Outputs& out,
-                             const char* detail) {
-  st_.header.stamp_ns = stamp_ns;
-  ++st_.header.seq;
-  st_.state = state;
-  st_.reason = reason;
-  st_.reason += detail;
-  st_.phase_index = static_cast<std::uint32_t>(phase_);
-  st_.phase = phase_ < static_cast<std::size_t>(setup_.task.phases_size()) ? setup_.task.phases(static_cast<int>(phase_)).name() : "";
-  const bool stale_begins = st_.state == "stale" && !stale_;
-  if ((reason != last_reason_ || stale_begins) && !reason.empty()) {
-    if (out.log_count < out.log.size()) {
-      LogLine& l = out.log[out.log_count++];
-      l.level = st_.state == "failed" ? LogLevel::kError : LogLevel::kInfo;
-      l.text = state;
-      l.text += ": ";
-      l.text += reason;
-    }
+void Planner::publish_status(RunState state, const std::string& reason, std::int64_t stamp_ns, Outputs& out, const char* detail) {
+  mw::TaskStatus& st = state_.status;
+  st.header.stamp_ns = stamp_ns;
+  ++st.header.seq;
+  const bool stale_begins = state == RunState::kStale && !state_.stale;
+  st.state = run_state_name(state);
+  st.reason = reason;
+  st.reason += detail;
+  st.phase_index = static_cast<std::uint32_t>(state_.phase);
+  st.phase = state_.phase < plan_->phases.size() ? plan_->phases[state_.phase].name : "";
+  if ((reason != state_.last_reason || stale_begins) && !reason.empty() && out.log_count < out.log.size()) {
+    LogLine& l = out.log[out.log_count++];
+    l.level = state == RunState::kFailed ? LogLevel::kError : LogLevel::kInfo;
+    l.text = st.state;
+    l.text += ": ";
+    l.text += reason;
   }
-  last_reason_ = reason;
-  out.status = st_;
+  state_.last_reason = reason;
+  out.status = st;
   out.status_due = true;
-}
-
-void Planner::fail(const std::string& reason, std::int64_t stamp_ns, Outputs& out) {
-  zero(stamp_ns, out);
-  publish_status("failed", reason, stamp_ns, out);
-  verdict_ = 1;
-  out.verdict = verdict_;
 }
 
 // All commands zero, a "stale" status naming the cause; x_0 of the phase is kept (a `motion` reference must not
 // shift) and stale time does not count towards the phase's timeout.
-void Planner::hold_stale(Cause cause, int which, const Inputs& in, Outputs& out) {
-  const config::PlannerConfig& pc = setup_.planner;
+bool Planner::hold(HoldCause cause, int which, const Inputs& in, Outputs& out) {
+  const auto w = static_cast<std::size_t>(which);
   // A rejection names the sample's own problem, which may differ from one sample to the next.
-  if (cause != cause_ || which != cause_which_ || cause == Cause::kRejectedState || cause == Cause::kRejectedFrame ||
-      (cause == Cause::kFault && reason_.find(in.states[static_cast<std::size_t>(which)].fault_reason) == std::string::npos)) {
-    cause_ = cause;
-    cause_which_ = which;
-    reason_.clear();
-    const auto w = static_cast<std::size_t>(which);
-    switch (cause) {
-      case Cause::kRejectedState:
-        reason_ = "state of '" + subsystem_names_[w] + "' rejected: " + in.states[w].problem.text() + ": all commands zero";
-        break;
-      case Cause::kRejectedFrame:
-        reason_ = "frame of '" + frame_names_[w] + "' rejected: " + in.frames[w].problem.text() + ": all commands zero";
-        break;
-      case Cause::kOutOfStep:
-        reason_ = "'" + subsystem_names_[w] + "' is out of step with the subsystems coupled to it (applied cycle " +
-                  std::to_string(in.states[w].msg.applied_cycle) + ", measured at a different instant or under an older command) for more than " +
-                  std::to_string(static_cast<double>(max_wait_ns_) * 1e-9) + " s: all commands zero";
-        break;
-      case Cause::kDuplicate:
-        reason_ = std::to_string(in.states[w].live_writers) + " live writers publish the state of '" + subsystem_names_[w] +
-                  "' (two processes of one instance, or a replay onto a live domain): all commands zero";
-        break;
-      case Cause::kFault:
-        reason_ = "'" + subsystem_names_[w] + "' reports a fault (" + in.states[w].fault_reason + "): all commands zero";
-        break;
-      case Cause::kStaleState:
-        reason_ = "state of '" + subsystem_names_[w] + "' is missing or older than " +
-                  (pc.subsystems(which).stale_after_s() > 0 ? std::to_string(pc.subsystems(which).stale_after_s()) + " s"
-                                                            : std::to_string(pc.stale_after_periods()) + " periods") +
-                  ": all commands zero";
-        break;
-      case Cause::kStaleFrame:
-        reason_ = "frame of '" + frame_names_[w] + "' is missing or older than " + std::to_string(pc.frame_stale_s()) +
-                  " s: all commands zero";
-        break;
-      case Cause::kMissingPart:
-        reason_ = "frame '" + plans_[phase_].primitives[w].part_name + "' is not provided by its tracker: all commands zero";
-        break;
-      case Cause::kNotFinite:
-        reason_ = std::string("the ") + (which ? "solution" : "task error") + " is not finite this cycle: all commands zero";
-        break;
-      case Cause::kNone: break;
-    }
+  if (cause != state_.cause || which != state_.cause_which || cause == HoldCause::kRejectedState || cause == HoldCause::kRejectedFrame ||
+      (cause == HoldCause::kFault && state_.reason.find(in.states[w].fault_reason) == std::string::npos)) {
+    state_.cause = cause;
+    state_.cause_which = which;
+    state_.reason = detail::hold_reason(cause, which, *plan_, state_.phase, in);
   }
-  char detail[48] = "";
-  if (cause == Cause::kRejectedState)
-    std::snprintf(detail, sizeof detail, " (%llu rejected so far)", static_cast<unsigned long long>(in.states[static_cast<std::size_t>(which)].rejected));
-  else if (cause == Cause::kRejectedFrame)
-    std::snprintf(detail, sizeof detail, " (%llu rejected so far)", static_cast<unsigned long long>(in.frames[static_cast<std::size_t>(which)].rejected));
+  char count[48] = "";
+  if (cause == HoldCause::kRejectedState)
+    std::snprintf(count, sizeof count, " (%llu rejected so far)", static_cast<unsigned long long>(in.states[w].rejected));
+  else if (cause == HoldCause::kRejectedFrame)
+    std::snprintf(count, sizeof count, " (%llu rejected so far)", static_cast<unsigned long long>(in.frames[w].rejected));
   zero_commands(in.stamp_ns, out);
-  publish_status("stale", reason_, in.stamp_ns, out, detail);
-  if (!stale_) stale_ = true, stale_since_ = in.now_ns;
-  within_ = false;
-}
-
-void Planner::pose_of(int i, dq::DualQuaternion& x, Jacobian8& J) {
-  blocks_.clear();
-  for (int k : slots_[static_cast<std::size_t>(i)].path) {
-    const Slot& s = slots_[static_cast<std::size_t>(k)];
-    blocks_.push_back({s.mount, s.x, &s.J, s.column});
-  }
-  kin::compose_chain(blocks_, total_, x, J);
-}
-
-void Planner::step(const Inputs& in, Outputs& out) {
-  out.status_due = false;
-  out.log_count = 0;
-  for (CommandOutput& c : out.commands) c.send = false;
-  for (FesOutput& f : out.fes) f.send = false;
-  out.verdict = verdict_;
-  if (verdict_ >= 0) return;
-  const config::PlannerConfig& pc = setup_.planner;
-  const std::int64_t now = in.now_ns;
-  // 1. Freshness. Every received sample was checked on the way in (Inputs::offer_*): a rejected one makes its
-  // source stale until a good one arrives; two writers of one state topic too. The first cause found is named.
-  for (std::size_t i = 0; i < slots_.size(); ++i)
-    if (in.states[i].live_writers > 1) return hold_stale(Cause::kDuplicate, static_cast<int>(i), in, out);
-  for (std::size_t i = 0; i < slots_.size(); ++i)
-    if (in.states[i].problem) return hold_stale(Cause::kRejectedState, static_cast<int>(i), in, out);
-  const PhasePlan& plan = plans_[phase_];
-  for (std::size_t f = 0; f < frame_names_.size(); ++f)
-    if (plan.needs_frame[f] && in.frames[f].problem) return hold_stale(Cause::kRejectedFrame, static_cast<int>(f), in, out);
-  // A subsystem in fault is stale whatever its last state says (the driver's own verdict comes first).
-  for (std::size_t i = 0; i < slots_.size(); ++i)
-    if (in.states[i].fault) return hold_stale(Cause::kFault, static_cast<int>(i), in, out);
-  const double state_stale_s = pc.stale_after_periods() * period_s_ + 0.002;
-  for (std::size_t i = 0; i < slots_.size(); ++i) {
-    const StateInput& s = in.states[i];
-    const double own = pc.subsystems(static_cast<int>(i)).stale_after_s();
-    if (!s.have || static_cast<double>(now - s.received_ns) * 1e-9 > (own > 0 ? own : state_stale_s))
-      return hold_stale(Cause::kStaleState, static_cast<int>(i), in, out);
-  }
-  // Only a phase that references a frame needs it fresh (filling the glass does not need the person).
-  for (std::size_t f = 0; f < frame_names_.size(); ++f) {
-    const FrameInput& fr = in.frames[f];
-    if (plan.needs_frame[f] && (!fr.have || static_cast<double>(now - fr.received_ns) * 1e-9 > pc.frame_stale_s()))
-      return hold_stale(Cause::kStaleFrame, static_cast<int>(f), in, out);
-  }
-  // 1b. Coherence: compute only from a set of states that describe one instant under one cycle. Otherwise send
-  // nothing: the coupled subsystems go on with their last common cycle (a straggler catches up), and a pair out of
-  // step for longer than max_wait stops altogether — no subsystem moves on alone.
-  if (const int behind = out_of_step(in); behind >= 0) {
-    if (out_of_step_since_ == 0) out_of_step_since_ = now;
-    if (now - out_of_step_since_ > max_wait_ns_) return hold_stale(Cause::kOutOfStep, behind, in, out);
-    ++waited_steps_;
-    return;
-  }
-  out_of_step_since_ = 0;
-  if (stale_) {
-    if (phase_started_) phase_start_ += now - stale_since_;
-    stale_ = false;
-    cause_ = Cause::kNone;
-    char line[64];
-    std::snprintf(line, sizeof line, "states fresh again: resuming phase %zu", phase_ + 1);
-    log(out, LogLevel::kInfo, line);
-  }
-  // 2. Subsystem blocks from the published x_i, J_i (sizes were checked against each other on the way in).
-  int total = 0;
-  for (const StateInput& s : in.states) total += static_cast<int>(s.msg.qdot.size());
-  if (total > kMaxBodyDof) {
-    zero_commands(in.stamp_ns, out);
-    publish_status("failed", "the subsystems have " + std::to_string(total) + " joints together, more than the " +
-                                 std::to_string(kMaxBodyDof) + " a whole body may have", in.stamp_ns, out);
-    verdict_ = out.verdict = 1;
-    return;
-  }
-  total_ = 0;
-  for (std::size_t i = 0; i < slots_.size(); ++i) {
-    Slot& s = slots_[i];
-    const mw::KinematicState& m = in.states[i].msg;
-    s.dof = static_cast<int>(m.qdot.size());
-    s.column = total_;
-    total_ += s.dof;
-    s.x = m.pose.to_dq();
-    s.J.resize(8, s.dof);
-    for (int r = 0; r < 8; ++r)
-      for (int c = 0; c < s.dof; ++c) s.J(r, c) = m.jacobian[static_cast<std::size_t>(r * s.dof + c)];
-    s.vmax = VectorXq::Map(m.velocity_limits.data(), s.dof);
-  }
-  kin::CdtsState cdts;
-  if (left_ >= 0) {
-    dq::DualQuaternion x1, x2;
-    Jacobian8 J1, J2;
-    pose_of(left_, x1, J1);
-    pose_of(right_, x2, J2);
-    kin::cooperative_task_space(x1, J1, x2, J2, cdts);
-    st_.x_r = mw::DualQuaternion::from(cdts.x_r);
-    st_.x_a = mw::DualQuaternion::from(cdts.x_a);
-  }
-  const config::Phase& ph = setup_.task.phases(static_cast<int>(phase_));
-  const auto variable = [&](int v, dq::DualQuaternion& x, Jacobian8& J) {
-    if (v == kRelative) x = cdts.x_r, J = cdts.J_r;
-    else if (v == kAbsolute) x = cdts.x_a, J = cdts.J_a;
-    else pose_of(v, x, J);
-  };
-  // Task poses that follow a subsystem (5.7), then the events received since the last step.
-  for (PoseState& ps : poses_) {
-    if (ps.mirror_of < 0 || ps.frozen) continue;
-    dq::DualQuaternion x;
-    Jacobian8 J;
-    pose_of(ps.mirror_of, x, J);
-    const Vector3d p = dq::translation(x).vec3();
-    if (!ps.have_p0) ps.have_p0 = true, ps.p0 = p;
-    Vector3d t = ps.base_p;
-    t[ps.to_axis] += ps.gain * (p[ps.from_axis] - ps.p0[ps.from_axis]);
-    ps.value = dq::from_rotation_translation(ps.value.p, dq::Quaternion::pure(t));
-  }
-  for (const std::string& e : in.events) raise_event(e, cdts, out);
-  const auto condition_holds = [&](const ConditionPlan& c, double& e) {
-    if (!c.event.empty()) return std::find(raised_.begin(), raised_.end(), c.event) != raised_.end();
-    dq::DualQuaternion x;
-    Jacobian8 J;
-    variable(c.measure.variable, x, J);
-    e = ctrl::make_task(c.measure.kind, x, J, reference(c.measure, x, cdts), 1.0).error.norm();
-    return e < c.below;  // NaN never holds
-  };
-  // 3. Phase start: capture x_0 of every primitive.
-  if (!phase_started_) {
-    phase_started_ = true;
-    phase_start_ = now;
-    within_ = false;
-    x0_.clear();
-    c1_.clear();
-    st_.errors.resize(plan.primitives.size());
-    for (std::size_t k = 0; k < plan.primitives.size(); ++k) {
-      dq::DualQuaternion x;
-      Jacobian8 J;
-      variable(plan.primitives[k].variable, x, J);
-      x0_.push_back(x);
-      // Algorithm C.1, lines 1–4, the first time a phase uses it: the hand's first measure and the robot hand then.
-      const PrimitivePlan& pp = plan.primitives[k];
-      int link = -1;
-      if (pp.c1 && pp.of >= 0) {
-        for (std::size_t l = 0; l < c1_links_.size(); ++l)
-          if (c1_links_[l].of == pp.of && c1_links_[l].variable == pp.variable) link = static_cast<int>(l);
-        if (link < 0) {
-          dq::DualQuaternion hand0;
-          Jacobian8 Jh;
-          pose_of(pp.of, hand0, Jh);
-          c1_links_.push_back({pp.of, pp.variable, hrc::CooperationFrames(pp.r_tv_m, hand0, x, pp.posture)});
-          link = static_cast<int>(c1_links_.size()) - 1;
-        }
-      }
-      c1_.push_back(link);
-      st_.errors[k].name = plan.primitives[k].error_name;
-      st_.errors[k].error_norm = 0;
-    }
-    log(out, LogLevel::kInfo,
-        "phase " + std::to_string(phase_ + 1) + "/" + std::to_string(setup_.task.phases_size()) + " '" + ph.name() + "'");
-  }
-  // 4. Tasks per level; columns of subsystems not allowed to move are removed.
-  VectorXq mask = VectorXq::Ones(total_);  // fixed capacity: no allocation
-  if (!plan.move.empty()) {
-    mask.setZero();
-    for (const int m : plan.move) {
-      const Slot& s = slots_[static_cast<std::size_t>(m)];
-      mask.segment(s.column, s.dof).setOnes();
-    }
-  }
-  for (std::size_t h = 0; h < plan.hold.size(); ++h) {
-    const auto [sub, joint] = plan.hold[h];
-    const Slot& s = slots_[static_cast<std::size_t>(sub)];
-    if (joint < s.dof) {
-      mask[s.column + joint] = 0.0;
-      continue;
-    }
-    zero_commands(in.stamp_ns, out);
-    publish_status("failed", "phase '" + ph.name() + "': hold_joints " + ph.hold_joints(static_cast<int>(h)) + " (the subsystem has " +
-                                 std::to_string(s.dof) + " joints)", in.stamp_ns, out);
-    verdict_ = out.verdict = 1;
-    return;
-  }
-  levels_.clear();
-  VectorXq moving = VectorXq::Zero(total_);  // columns some enabled level may move
-  double worst = 0;
-  int missing_part = -1;
-  std::size_t k = 0;
-  for (std::size_t level = 0; level < plan.level_sizes.size(); ++level) {
-    const int level_size = plan.level_sizes[level];
-    prims_.clear();
-    // A level acts only while its condition holds; its errors are reported either way.
-    double when_error = 0;
-    const bool enabled = !plan.level_when[level].present || condition_holds(plan.level_when[level], when_error);
-    VectorXq level_mask = mask;
-    if (!plan.level_move[level].empty()) {
-      level_mask.setZero();
-      for (const int m : plan.level_move[level]) {
-        const Slot& s = slots_[static_cast<std::size_t>(m)];
-        level_mask.segment(s.column, s.dof) = mask.segment(s.column, s.dof);
-      }
-    }
-    for (int n = 0; n < level_size; ++n, ++k) {
-      const PrimitivePlan& pp = plan.primitives[k];
-      dq::DualQuaternion x;
-      Jacobian8 J;
-      variable(pp.variable, x, J);
-      dq::DualQuaternion xd;
-      ctrl::VectorXt feedforward;
-      switch (pp.ref) {
-        case PrimitivePlan::Ref::kTarget:
-        case PrimitivePlan::Ref::kMotion:
-        case PrimitivePlan::Ref::kHold:
-        case PrimitivePlan::Ref::kOf:
-        case PrimitivePlan::Ref::kPose:
-          xd = reference(pp, x0_[k], cdts, c1_[k] >= 0 ? &c1_links_[static_cast<std::size_t>(c1_[k])].frames : nullptr);
-          break;
-        case PrimitivePlan::Ref::kFrame: {
-          const FrameInput& f = in.frames[static_cast<std::size_t>(pp.frame)];
-          dq::DualQuaternion frame, before;
-          if (!frame_part(f.msg, pp.part, frame)) {
-            if (missing_part < 0) missing_part = static_cast<int>(k);
-            frame = dq::DualQuaternion::identity();
-          }
-          xd = frame * pp.offset;
-          // u̇_d from the last two frame samples, by their source stamps (held between tracker samples).
-          const double dt = static_cast<double>(f.msg.header.stamp_ns - f.prev.header.stamp_ns) * 1e-9;
-          if (pp.feedforward && f.have_prev && dt > 0 && dt <= 1.0 && frame_part(f.prev, pp.part, before))
-            feedforward = (ctrl::primitive_value(pp.kind, xd) - ctrl::primitive_value(pp.kind, before * pp.offset)) / dt;
-          break;
-        }
-      }
-      ctrl::Task t = ctrl::make_task(pp.kind, x, J, xd, pp.gain);
-      t.J = t.J * level_mask.asDiagonal();
-      t.feedforward = feedforward;
-      const double e = t.error.norm();
-      if (!(e <= worst)) worst = e;  // NaN propagates (std::max would drop it) and then never reads as done
-      mw::PrimitiveError& pe = st_.errors[k];
-      pe.error_norm = e;
-      const ctrl::VectorXt u = ctrl::primitive_value(pp.kind, x), ud = ctrl::primitive_value(pp.kind, xd);
-      pe.value.assign(u.data(), u.data() + u.size());
-      pe.reference.assign(ud.data(), ud.data() + ud.size());
-      prims_.push_back(t);
-    }
-    if (!enabled || prims_.empty()) continue;
-    moving = moving.cwiseMax(level_mask);
-    if (prims_.size() == 1) levels_.push_back(prims_[0]);
-    else {
-      ctrl::Task s = prims_[0];
-      for (std::size_t i = 1; i < prims_.size(); ++i) s = ctrl::stack_tasks({&s, &prims_[i]});
-      levels_.push_back(s);
-    }
-  }
-  if (missing_part >= 0) return hold_stale(Cause::kMissingPart, missing_part, in, out);
-  // Velocity limits scale the whole solution; position limits lock a joint that would reach its limit within
-  // limit_horizon_s (q + q̇·h beyond the limit). The solver tests q + Δq, so q and the limits are given over h.
-  ctrl::StepLimits lim;
-  lim.max_step.resize(total_);
-  lim.q.resize(total_);
-  lim.lower.resize(total_);
-  lim.upper.resize(total_);
-  const double h = pc.limit_horizon_s();
-  for (std::size_t i = 0; i < slots_.size(); ++i) {
-    const Slot& s = slots_[i];
-    const mw::KinematicState& m = in.states[i].msg;
-    lim.max_step.segment(s.column, s.dof) = s.vmax;
-    const bool limited = static_cast<int>(m.lower_limits.size()) == s.dof && static_cast<int>(m.upper_limits.size()) == s.dof &&
-                         static_cast<int>(m.q.size()) == s.dof;
-    for (int j = 0; j < s.dof; ++j) {
-      const auto u = static_cast<std::size_t>(j);
-      lim.q[s.column + j] = limited ? m.q[u] / h : 0.0;
-      lim.lower[s.column + j] = limited ? m.lower_limits[u] / h : -HUGE_VAL;
-      lim.upper[s.column + j] = limited ? m.upper_limits[u] / h : HUGE_VAL;
-    }
-  }
-  // The solution is a joint velocity: the gains are in 1/s (continuous law 3.53 with ẋ_d = 0).
-  ctrl::SolveResult r;
-  if (levels_.empty()) r.dq = VectorXq::Zero(total_);  // every level waits for its condition: hold still
-  else r = ctrl::solve(levels_, plan.solver, lim);
-  // A joint that no acting level may move stays exactly still (the inverse of a masked Jacobian leaves ~1e-17 there):
-  // the robot's law (5.2) and the person's (5.5) are independent, and a gated level moves nothing.
-  r.dq.head(total_) = r.dq.head(total_).cwiseProduct(moving);
-  // Inputs are checked, but a degenerate configuration could still give a non-finite error or solution: never
-  // publish one, never count it as progress.
-  if (!std::isfinite(worst)) return hold_stale(Cause::kNotFinite, 0, in, out);
-  if (!r.dq.head(total_).allFinite()) return hold_stale(Cause::kNotFinite, 1, in, out);
-  // 5. Commands: one cycle number and one application time for all of them.
-  const std::int64_t apply_at = coupled_.empty() ? 0 : in.stamp_ns + apply_delay_ns_;
-  ++cycle_;
-  for (std::size_t i = 0; i < slots_.size(); ++i) {
-    Slot& s = slots_[i];
-    CommandOutput& c = out.commands[i];
-    // The stamp of the state this command was computed from (the subsystem measures state → command latency
-    // from it); validity is counted from now.
-    c.send = s.dof > 0;  // a tracked-only person has nothing to command
-    if (!c.send) continue;
-    c.msg.header.stamp_ns = in.states[i].msg.header.stamp_ns;
-    c.msg.header.seq = ++s.command_seq;
-    c.msg.qdot.assign(r.dq.data() + s.column, r.dq.data() + s.column + s.dof);
-    c.msg.valid_until_ns = in.stamp_ns + kCommandValidityNs;
-    c.msg.cycle = cycle_;
-    c.msg.apply_at_ns = apply_at;
-  }
-  emit_fes(in, out);
-  // 6. Completion (a condition, a duration, or every error within tolerance for dwell_s), timeout.
-  const double t_phase = static_cast<double>(now - phase_start_) * 1e-9;
-  const bool timed = plan.duration_s > 0;
-  double until_error = 0;
-  const bool until = plan.until.present && condition_holds(plan.until, until_error);
-  if (until || (!plan.until.present && (timed ? t_phase >= plan.duration_s : worst < plan.tolerance))) {
-    if (!within_) within_ = true, within_since_ = now;
-    if (until || timed || static_cast<double>(now - within_since_) * 1e-9 >= plan.dwell_s) {
-      log(out, LogLevel::kInfo, "phase '" + ph.name() + "' done in " + std::to_string(t_phase) + " s, error " +
-                                    std::to_string(until ? until_error : worst));
-      for (const ActionPlan& a : plan.on_done) {
-        if (a.fes >= 0) {
-          fes_active_[static_cast<std::size_t>(a.fes)] = true;
-          fes_hand_open_[static_cast<std::size_t>(a.fes)] = a.hand_open;
-          log(out, LogLevel::kInfo, "FES of '" + fes_names_[static_cast<std::size_t>(a.fes)] + "': " + (a.hand_open ? "hand open" : "hand closed"));
-        }
-        if (!a.event.empty()) raise_event(a.event, cdts, out);
-      }
-      emit_fes(in, out);
-      ++phase_;
-      phase_started_ = false;
-      if (phase_ == static_cast<std::size_t>(setup_.task.phases_size())) {
-        zero_commands(in.stamp_ns, out, true);  // the end of a motion: the pair stops together, like it moved
-        publish_status("done", "all phases complete", in.stamp_ns, out);
-        verdict_ = out.verdict = 0;
-      }
-      return;
-    }
-  } else {
-    within_ = false;
-  }
-  if (!timed && t_phase > plan.timeout_s) {
-    zero_commands(in.stamp_ns, out);
-    publish_status("failed", "phase '" + ph.name() + "' timed out after " + std::to_string(plan.timeout_s) + " s, error " +
-                                 std::to_string(worst), in.stamp_ns, out);
-    verdict_ = out.verdict = 1;
-    return;
-  }
-  if (!have_running_status_ || now - last_running_status_ >= kRunningStatusPeriodNs) {
-    have_running_status_ = true;
-    last_running_status_ = now;
-    publish_status("running", "", in.stamp_ns, out);
-  }
+  publish_status(RunState::kStale, state_.reason, in.stamp_ns, out, count);
+  if (!state_.stale) state_.stale = true, state_.stale_since_ns = in.now_ns;
+  state_.within = false;
+  return false;
 }
 
 }  // namespace duet::plan

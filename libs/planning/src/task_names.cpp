@@ -31,10 +31,10 @@ std::pair<int, int> held_joint(const std::string& h, const std::map<std::string,
   return {it->second, joint};
 }
 
-Planner::Part part_of(const std::string& p, const std::string& where) {
-  if (p.empty() || p == "hand") return Planner::Part::kHand;
-  if (p == "wrist") return Planner::Part::kWrist;
-  if (p == "elbow") return Planner::Part::kElbow;
+Part part_of(const std::string& p, const std::string& where) {
+  if (p.empty() || p == "hand") return Part::kHand;
+  if (p == "wrist") return Part::kWrist;
+  if (p == "elbow") return Part::kElbow;
   throw ConfigError(where + ": '" + p + "', expected hand, wrist or elbow");
 }
 

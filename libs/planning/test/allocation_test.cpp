@@ -18,7 +18,7 @@ TEST(Allocation, APlannerStepAllocatesNothingOnceWarm) {
   std::vector<mw::KinematicState> states;
   for (const Arm& a : r.arms) states.push_back(a.state(r.now));
   for (int i = 0; i < 10; ++i) r.step();  // warm: phase start, first status
-  ASSERT_EQ(r.planner.verdict(), -1);
+  ASSERT_EQ(r.planner.verdict(), plan::Verdict::kRunning);
   std::size_t running = 0, stale = 0;
   {
     duet::testing::AllocationScope scope;

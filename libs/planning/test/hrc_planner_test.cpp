@@ -108,8 +108,8 @@ struct HrcRig {
       if (f.send) fes.push_back(f);
     for (std::size_t l = 0; l < out.log_count; ++l) log.push_back(out.log[l].text);
   }
-  int run(double seconds) {
-    for (std::int64_t end = now + static_cast<std::int64_t>(seconds * 1e9); now < end && planner.verdict() < 0;) step();
+  Verdict run(double seconds) {
+    for (std::int64_t end = now + static_cast<std::int64_t>(seconds * 1e9); now < end && !planner.finished();) step();
     return planner.verdict();
   }
   bool logged(const std::string& part) const {
@@ -172,7 +172,7 @@ TEST(HrcPlanner, RobotLaw_5_2_IsThePseudoInverseOfJRTimesTheErrorToXHXTaskConj) 
   // The tracked person has no joint: nothing is commanded to it.
   EXPECT_FALSE(r.out.commands[0].send);
   // Run to the end: the measured relative pose x_R* x_H reaches x_task.
-  ASSERT_EQ(r.run(30), 0) << (r.log.empty() ? "" : r.log.back());
+  ASSERT_EQ(r.run(30), Verdict::kDone) << (r.log.empty() ? "" : r.log.back());
   const dq::DualQuaternion rel = dq::conj(r.pose(1)) * r.pose(0);
   EXPECT_LT((rel.vec8() - water_pouring_task().vec8()).norm(), 2e-4);
 }
@@ -300,7 +300,7 @@ TEST(HrcPlanner, BallInHoop_Algorithm5_1_GatesTheRobotOnDcollEndsOnDeltaStopAndO
   EXPECT_NE(r.out.commands[0].msg.qdot[0], 0.0);
   EXPECT_TRUE(r.fes.empty());
   // On to the end: δ_stop reached, the hand opens (the elbow held at its angle), the last phase holds, done.
-  ASSERT_EQ(r.run(30), 0) << (r.log.empty() ? "" : r.log.back());
+  ASSERT_EQ(r.run(30), Verdict::kDone) << (r.log.empty() ? "" : r.log.back());
   EXPECT_TRUE(r.logged("phase 'reaching' done"));
   EXPECT_TRUE(r.logged("FES of 'human': hand open"));
   ASSERT_FALSE(r.fes.empty());
@@ -320,7 +320,7 @@ TEST(HrcPlanner, TheRobotMovesOnlyOnceTheHandIsWithinDcoll_5_8) {
   HrcRig r(write_setup(hrc_planner(), ball_in_hoop_task(x_task, 0.05, 0.001)), {forearm_part(0.3), arm_part()});
   const Vector3d p_hd = dq::translation(arm_tip(kQ0) * x_task).vec3();
   bool robot_moved_outside = false, robot_moved_inside = false;
-  for (int i = 0; i < 1500 && r.planner.verdict() < 0; ++i) {
+  for (int i = 0; i < 1500 && !r.planner.finished(); ++i) {
     const double d = (p_hd - dq::translation(r.pose(0)).vec3()).norm();
     r.step();
     double speed = 0;
@@ -333,7 +333,7 @@ TEST(HrcPlanner, TheRobotMovesOnlyOnceTheHandIsWithinDcoll_5_8) {
     if (speed > 0 && d < 0.05) robot_moved_inside = true;
   }
   EXPECT_FALSE(robot_moved_outside);
-  EXPECT_TRUE(robot_moved_inside) << "waited " << r.planner.waited_steps() << " verdict " << r.planner.verdict() << " phase " << r.planner.phase()
+  EXPECT_TRUE(robot_moved_inside) << "waited " << r.planner.waited_steps() << " verdict " << static_cast<int>(r.planner.verdict()) << " phase " << r.planner.phase()
                                   << (r.log.empty() ? "" : r.log.back());
 }
 

@@ -8,6 +8,7 @@
 
 #include "duet/dq/decompositional.hpp"
 #include "duet/error.hpp"
+#include "duet/mw/introspection.hpp"
 #include "plant.hpp"
 
 namespace duet::plan {
@@ -44,7 +45,7 @@ double error_to(const Arm& a, const dq::DualQuaternion& xd) {
 
 TEST(Planner, ReachesASetPointAndSaysDone_Example3_2) {
   Rig r(write_setup(kOneArm, setpoint_task()), {Arm("arm", kQ0)});
-  ASSERT_EQ(r.run(40), 0);
+  ASSERT_EQ(r.run(40), Verdict::kDone);
   EXPECT_LT(error_to(r.arms[0], pose_at(kQTarget)), 2.1e-3);
   ASSERT_FALSE(r.statuses.empty());
   EXPECT_EQ(r.statuses.back().state, "done");
@@ -78,7 +79,7 @@ TEST(Planner, VelocityLimitsBoundEveryCommand) {
   Rig r(write_setup(kOneArm, setpoint_task()), {Arm("arm", kQ0)});
   const VectorXq vmax = r.arms[0].chain.velocity_limits();
   double peak_ratio = 0;
-  for (int i = 0; i < 500 && r.planner.verdict() < 0; ++i) {
+  for (int i = 0; i < 500 && !r.planner.finished(); ++i) {
     r.step();
     for (int j = 0; j < vmax.size(); ++j)
       peak_ratio = std::max(peak_ratio, std::abs(r.out.commands[0].msg.qdot[static_cast<std::size_t>(j)]) / vmax[j]);
@@ -95,7 +96,7 @@ TEST(Planner, AJointNeverCrossesItsPositionLimit) {
   const std::string task = "name: t\nphases:\n  - name: reach\n    levels:\n      - primitives:\n          - {variable: arm, target: " +
                            pose_yaml(pose_at(beyond)) + ", gain: 3}\n    timeout_s: 4\n";
   Rig r(write_setup(kOneArm, task), {Arm("arm", kQ0)});
-  EXPECT_EQ(r.run(10), 1);
+  EXPECT_EQ(r.run(10), Verdict::kFailed);
   EXPECT_LE(r.arms[0].q[3], probe.chain.upper_limits()[3] + 1e-9);
   EXPECT_EQ(r.statuses.back().state, "failed");
   EXPECT_NE(r.statuses.back().reason.find("timed out after 4"), std::string::npos) << r.statuses.back().reason;
@@ -121,18 +122,18 @@ TEST(Planner, AMissingStateZeroesEveryCommandAndNamesTheSubsystemThenResumes) {
   EXPECT_EQ(r.log.size(), lines);
   r.step();
   EXPECT_TRUE(r.logged("states fresh again: resuming phase 1"));
-  EXPECT_EQ(r.run(40), 0);
+  EXPECT_EQ(r.run(40), Verdict::kDone);
 }
 
 TEST(Planner, StaleTimeDoesNotCountTowardsTheTimeout) {
   Rig r(write_setup(kOneArm, setpoint_task("timeout_s: 1")), {Arm("arm", kQ0)});
   r.step();
   for (int i = 0; i < 1500; ++i) r.step(false);  // 3 s without states
-  EXPECT_EQ(r.planner.verdict(), -1);
+  EXPECT_EQ(r.planner.verdict(), plan::Verdict::kRunning);
   for (int i = 0; i < 400; ++i) r.step();  // 0.8 s moving: still within the 1 s of phase time
-  EXPECT_EQ(r.planner.verdict(), -1) << r.statuses.back().reason;
+  EXPECT_EQ(r.planner.verdict(), plan::Verdict::kRunning) << r.statuses.back().reason;
   r.run(1);
-  EXPECT_EQ(r.planner.verdict(), 1);
+  EXPECT_EQ(r.planner.verdict(), plan::Verdict::kFailed);
 }
 
 TEST(Planner, ARejectedStateIsNamedCountedAndStopsTheRobot) {
@@ -185,7 +186,7 @@ TEST(Planner, ASubsystemInFaultStopsTheRobotWithItsReasonAndTheTaskResumesWhenIt
   h.last_error.clear();
   r.in.offer_health(0, h);
   EXPECT_FALSE(r.in.states[0].fault);
-  EXPECT_EQ(r.run(40), 0);
+  EXPECT_EQ(r.run(40), Verdict::kDone);
   EXPECT_TRUE(r.logged("stale: 'arm' reports a fault (FRI quality BAD)"));
   EXPECT_TRUE(r.logged("states fresh again"));
 }
@@ -203,7 +204,7 @@ TEST(Planner, AFailureFoundOutsideEndsTheTask) {
   Rig r(write_setup(kOneArm, setpoint_task()), {Arm("arm", kQ0)});
   r.step();
   r.planner.fail("another commander writes duet/t/arm/command", r.now, r.out);
-  EXPECT_EQ(r.planner.verdict(), 1);
+  EXPECT_EQ(r.planner.verdict(), plan::Verdict::kFailed);
   EXPECT_EQ(r.out.status.state, "failed");
   for (double v : r.out.commands[0].msg.qdot) EXPECT_EQ(v, 0.0);
   r.step();
@@ -220,7 +221,7 @@ TEST(Planner, HoldKeepsAndMotionMovesFromThePoseAtPhaseStart) {
   const dq::DualQuaternion x0 = pose_at(kQ0);
   for (int i = 0; i < 200; ++i) r.step();
   EXPECT_LT(error_to(r.arms[0], x0), 1e-9);  // hold from rest: nothing moves
-  ASSERT_EQ(r.run(30), 0);
+  ASSERT_EQ(r.run(30), Verdict::kDone);
   EXPECT_TRUE(r.logged("phase 'hold' done in 0.5"));
   dq::DualQuaternion x;
   Jacobian8 J;
@@ -246,7 +247,7 @@ TEST(Planner, HoldingAJointTheSubsystemLacksFailsWithTheReason) {
                            "    hold_joints: [arm:9]\n";
   Rig r(write_setup(kOneArm, task), {Arm("arm", kQ0)});
   r.step();
-  EXPECT_EQ(r.planner.verdict(), 1);
+  EXPECT_EQ(r.planner.verdict(), plan::Verdict::kFailed);
   EXPECT_EQ(r.out.status.reason, "phase 'p': hold_joints arm:9 (the subsystem has 7 joints)");
 }
 
@@ -260,13 +261,13 @@ TEST(Planner, AFrameReferenceFollowsTheTrackerAndGoesStaleWithoutIt) {
   const dq::DualQuaternion goal = pose_at(kQTarget);
   mw::HumanState h;
   h.hand = mw::DualQuaternion::from(goal);
-  for (int i = 0; i < 15000 && r.planner.verdict() < 0; ++i) {  // a tracker at the planner's rate
+  for (int i = 0; i < 15000 && !r.planner.finished(); ++i) {  // a tracker at the planner's rate
     mw::HumanState copy = h;
     copy.header.stamp_ns = r.now;
     r.in.offer_frame(0, copy, r.now);
     r.step();
   }
-  ASSERT_EQ(r.planner.verdict(), 0) << r.statuses.back().reason;
+  ASSERT_EQ(r.planner.verdict(), plan::Verdict::kDone) << r.statuses.back().reason;
   dq::DualQuaternion x;
   Jacobian8 J;
   r.arms[0].chain.fkm_and_jacobian(r.arms[0].q, x, J);
@@ -292,7 +293,7 @@ TEST(Planner, OrientationAndDistancePrimitivesReachTheirOwnValueOnly) {
     const std::string task = "name: t\nphases:\n  - name: p\n    levels:\n      - primitives:\n          - {variable: arm, kind: " +
                              std::string(kind) + ", target: " + pose_yaml(goal) + ", gain: 4}\n    tolerance: 1.0e-4\n    timeout_s: 30\n";
     Rig r(write_setup(kOneArm, task), {Arm("arm", kQ0)});
-    ASSERT_EQ(r.run(30), 0) << kind << ": " << r.statuses.back().reason;
+    ASSERT_EQ(r.run(30), Verdict::kDone) << kind << ": " << r.statuses.back().reason;
     dq::DualQuaternion x;
     Jacobian8 J;
     r.arms[0].chain.fkm_and_jacobian(r.arms[0].q, x, J);
@@ -350,7 +351,7 @@ TEST(Planner, PrioritizedKeepsTheGraspWhileTheAbsolutePoseTurns_Examples3_4_3_5)
   const auto run = [](const std::string& law) {
     Rig r(load_planner(duet::testing::source_path("config/planner/broom_" + law + ".yaml")),
           {Arm("arm_left", {0.46, 1.08, 0.0, -1.01, 0.26, 0.78, 0.27}), Arm("arm_right", {-0.35, 0.21, -0.43, -1.74, 0.04, 1.16, -0.20})});
-    EXPECT_EQ(r.run(10), 0);
+    EXPECT_EQ(r.run(10), Verdict::kDone);
     double peak = 0;
     const Vector3d p0 = dq::translation(r.statuses.front().x_r.to_dq()).vec3();
     for (const auto& s : r.statuses) peak = std::max(peak, (dq::translation(s.x_r.to_dq()).vec3() - p0).norm());
@@ -391,7 +392,7 @@ TEST(Planner, CommandsOfACycleShareItsNumberAndApplicationTimeAndAStragglerHolds
   EXPECT_EQ(r.out.commands[0].msg.apply_at_ns, 0);  // a stop takes effect at once
   // It receives again: both apply the stop, the pair is in step, the task resumes and completes.
   r.arms[1].frozen = false;
-  EXPECT_EQ(r.run(10), 0) << r.statuses.back().reason;
+  EXPECT_EQ(r.run(10), Verdict::kDone) << r.statuses.back().reason;
   // The end of the motion stops the pair together (one application time), and the process may leave once both
   // report that stop's cycle.
   EXPECT_EQ(r.out.commands[0].msg.apply_at_ns, r.now + 2000000);
@@ -439,6 +440,46 @@ TEST(PlannerSetup, ATriggerOtherThanStatesOrTimerIsRefused) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("trigger: 'sometimes', expected states or timer"), std::string::npos) << e.what();
   }
+}
+
+
+// The planner's state is a value: a snapshot restored into another planner of the same files (and the same
+// plant) steps exactly as the original — every command bit for bit, every status — through a phase change.
+TEST(Planner, ASnapshotOfItsStateRestoresTheRunExactly) {
+  const std::string task = "name: t\nphases:\n  - name: reach\n    levels:\n      - primitives:\n          - {variable: arm, target: " +
+                           pose_yaml(pose_at(kQTarget)) + ", gain: 3}\n    tolerance: 2.0e-3\n  - name: back\n    levels:\n" +
+                           "      - primitives:\n          - {variable: arm, target: " + pose_yaml(pose_at(kQ0)) + ", gain: 3}\n" +
+                           "    tolerance: 2.0e-3\n";
+  Rig a(write_setup(kOneArm, task), {Arm("arm", kQ0)});
+  for (int i = 0; i < 200; ++i) a.step();
+  ASSERT_EQ(a.planner.phase(), 0u);
+  const PlannerState snapshot = a.planner.state();
+  Rig b(write_setup(kOneArm, task), {Arm("arm", kQ0)});
+  b.planner.restore(snapshot);
+  b.arms = a.arms;
+  b.in = a.in;
+  b.now = a.now;
+  std::size_t compared = 0;
+  bool changed_phase = false;
+  while (!a.planner.finished() && compared < 20000) {
+    a.step();
+    b.step();
+    ASSERT_EQ(a.out.commands[0].send, b.out.commands[0].send) << "step " << compared;
+    ASSERT_EQ(a.out.commands[0].msg.qdot, b.out.commands[0].msg.qdot) << "step " << compared;
+    ASSERT_EQ(a.out.commands[0].msg.header.seq, b.out.commands[0].msg.header.seq);
+    ASSERT_EQ(a.out.commands[0].msg.cycle, b.out.commands[0].msg.cycle);
+    ASSERT_EQ(a.out.status_due, b.out.status_due);
+    if (a.out.status_due) ASSERT_EQ(mw::dump(a.out.status), mw::dump(b.out.status));
+    changed_phase = changed_phase || a.planner.phase() > 0;
+    ++compared;
+  }
+  EXPECT_TRUE(changed_phase);
+  EXPECT_EQ(a.planner.verdict(), Verdict::kDone);
+  EXPECT_EQ(b.planner.verdict(), Verdict::kDone);
+  // A state of another task's planner does not fit.
+  Rig two(write_setup("robot_name: t\nsubsystems:\n  - {instance: arm}\n  - {instance: other}\nrate_hz: 500\n", task),
+          {Arm("arm", kQ0), Arm("other", kQ0)});
+  EXPECT_THROW(two.planner.restore(snapshot), ConfigError);
 }
 
 }  // namespace

@@ -100,8 +100,8 @@ struct Rig {
     for (std::size_t l = 0; l < out.log_count; ++l) log.push_back(out.log[l].text);
   }
   /// Steps until the task ends or `seconds` of simulated time pass; returns the verdict.
-  int run(double seconds) {
-    for (std::int64_t end = now + static_cast<std::int64_t>(seconds * 1e9); now < end && planner.verdict() < 0;) step();
+  Verdict run(double seconds) {
+    for (std::int64_t end = now + static_cast<std::int64_t>(seconds * 1e9); now < end && !planner.finished();) step();
     return planner.verdict();
   }
   bool logged(const std::string& part) const {

@@ -64,6 +64,11 @@ struct CommandOutput {
 };
 
 enum class LogLevel { kInfo, kWarn, kError };
+
+/// Where the task stands: the caller steps while it is running.
+enum class Verdict { kRunning, kDone, kFailed };
+/// A process's exit status for a verdict: 0 done (or still running when stopped), 1 failed.
+inline int exit_code(Verdict v) { return v == Verdict::kFailed ? 1 : 0; }
 struct LogLine {
   LogLevel level{LogLevel::kInfo};
   std::string text;
@@ -83,7 +88,7 @@ struct Outputs {
   /// What the planner would log this step (transitions only: phase start/end, stale, fresh again).
   std::array<LogLine, 8> log;
   std::size_t log_count{0};
-  int verdict{-1};  ///< -1 running, 0 the task completed, 1 it failed (the caller stops stepping)
+  Verdict verdict{Verdict::kRunning};  ///< the caller stops stepping once it is not kRunning
 };
 
 }  // namespace duet::plan
