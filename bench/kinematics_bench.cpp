@@ -228,7 +228,7 @@ void BM_Duet_PlannerStep17(benchmark::State& s) {
     planner_ptr->step(in, out);
     benchmark::DoNotOptimize(out.commands[0].msg.qdot.data());
   }
-  if (planner_ptr->verdict() >= 0 || !out.commands[3].send) s.SkipWithError("the planner stopped stepping");
+  if (planner_ptr->finished() || !out.commands[3].send) s.SkipWithError("the planner stopped stepping");
 }
 BENCHMARK(BM_Duet_PlannerStep17);
 

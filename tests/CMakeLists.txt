@@ -24,3 +24,13 @@ if(DUET_BUILD_TESTS)
   add_test(NAME docs_checker_self_test COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/docs/check_docs.py --self-test $<TARGET_FILE:duet>)
   set_tests_properties(docs_test docs_checker_self_test PROPERTIES LABELS unit)
 endif()
+# The cores link no DDS vendor: a binary of the planner and the physics world alone has no Fast DDS or Cyclone
+# DDS library among its NEEDED entries (and duet_mw_peer, the control, does).
+if(DUET_BUILD_TESTS)
+  add_executable(cores_only link/cores_only.cpp)
+  target_link_libraries(cores_only PRIVATE duet::plan duet::physics_world)
+  duet_target_defaults(cores_only)
+  add_test(NAME cores_link_no_dds_test COMMAND sh ${PROJECT_SOURCE_DIR}/tests/link/check_no_dds.sh $<TARGET_FILE:duet_mw_peer> --
+           $<TARGET_FILE:cores_only>)
+  set_tests_properties(cores_link_no_dds_test PROPERTIES LABELS unit)
+endif()

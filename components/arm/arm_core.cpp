@@ -4,9 +4,11 @@
 #include <utility>
 #include <filesystem>
 
+#include "duet/cfg/file_paths.hpp"
 #include "duet/cfg/yaml_proto.hpp"
 #include "duet/error.hpp"
 #include "duet/kin/robot_description.hpp"
+#include "duet/mw/jacobian_layout.hpp"
 #include "duet/rt/rate.hpp"
 #include "duet/rt/realtime.hpp"
 
@@ -33,7 +35,7 @@ config::ArmComponentConfig load_arm_config(const std::string& path) {
 
 namespace {
 std::string robot_path(const config::ArmComponentConfig& c, const std::string& dir) {
-  return std::filesystem::path(c.robot()).is_absolute() ? c.robot() : (std::filesystem::path(dir) / c.robot()).string();
+  return cfg::path_in(dir, c.robot());
 }
 void assign(std::vector<double>& dst, const VectorXq& v) { dst.assign(v.data(), v.data() + v.size()); }
 }  // namespace
@@ -107,8 +109,7 @@ const mw::KinematicState* ArmCore::step(std::int64_t now, std::int64_t stamp_ns,
   state_.header.stamp_ns = stamp_ns;
   ++state_.header.seq;
   state_.pose = mw::DualQuaternion::from(x);
-  for (int r = 0; r < 8; ++r)
-    for (int c = 0; c < n; ++c) state_.jacobian[static_cast<std::size_t>(r * n + c)] = J(r, c);
+  mw::pack_jacobian(J, state_.jacobian);
   assign(state_.q, q_);
   assign(state_.qdot, qdot_);
   state_.applied_cycle = gate_.applied_cycle();

@@ -7,11 +7,12 @@
 #include "drivers/kobuki/kobuki_base_driver.hpp"
 #include "drivers/mujoco/mujoco_base_driver.hpp"
 #include "drivers/sim/sim_base_driver.hpp"
-#include "duet/rt/dds_settings.hpp"
 #include "duet/cfg/yaml_proto.hpp"
 #include "duet/error.hpp"
-#include "duet/rt/realtime.hpp"
+#include "duet/mw/jacobian_layout.hpp"
+#include "duet/rt/dds_settings.hpp"
 #include "duet/rt/rate.hpp"
+#include "duet/rt/realtime.hpp"
 
 namespace duet::components {
 
@@ -124,8 +125,7 @@ bool BaseCore::step(std::int64_t now, std::int64_t stamp_ns, std::int64_t tick_n
   state_.header.stamp_ns = stamp_ns;
   ++state_.header.seq;
   state_.pose = mw::DualQuaternion::from(x);
-  for (int r = 0; r < 8; ++r)
-    for (int c = 0; c < n; ++c) state_.jacobian[static_cast<std::size_t>(r * n + c)] = J(r, c);
+  mw::pack_jacobian(J, state_.jacobian);
   state_.q.assign(pose.data(), pose.data() + 3);
   state_.qdot.assign(u_.data(), u_.data() + n);
   state_.applied_cycle = gate_->applied_cycle();

@@ -5,10 +5,11 @@
 #include <cmath>
 #include <filesystem>
 
+#include "duet/cfg/file_paths.hpp"
 #include "duet/cfg/yaml_proto.hpp"
 #include "duet/config/calibration.pb.h"
-#include "duet/kin/robot_description.hpp"
 #include "duet/error.hpp"
+#include "duet/kin/robot_description.hpp"
 #include "duet/rt/command_gate.hpp"
 #include "duet/rt/rate.hpp"
 
@@ -39,9 +40,7 @@ HumanCore::HumanCore(const config::HumanComponentConfig& c, const std::string& o
                       "' (fes_arm models the arm in the robot's frame; natnet has natnet.tracker_pose)");
     dq::DualQuaternion x_t_m;
     if (!c.tracker().calibration().empty()) {
-      const std::string f = std::filesystem::path(c.tracker().calibration()).is_absolute()
-                                ? c.tracker().calibration()
-                                : (std::filesystem::path(dir) / c.tracker().calibration()).string();
+      const std::string f = cfg::path_in(dir, c.tracker().calibration());
       config::BallInHoopCalibrationFile cal;
       cfg::load_yaml_file(f, cal);
       x_t_m = kin::frame_from_config(cal.x_t_m(), f, "x_T_M");

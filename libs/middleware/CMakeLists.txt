@@ -1,4 +1,8 @@
 # SPDX-License-Identifier: Apache-2.0
+# duet::msg — the wire types without a transport: the plain message structs (messages.hpp), their checks
+# (sample_check), CDR (cdr.hpp), introspection and the topic scheme. Cores (planning, physics) link only this.
+duet_add_library(NAME msg SRCS src/sample_check.cpp DEPS duet::dq duet::core)
+
 # duet::mw — vendor-neutral DDS. Vendor headers only in backends/* (each its own OBJECT library, so the two
 # generated duet_msgs.h never meet in one translation unit).
 add_library(duet_mw_fastdds OBJECT backends/fastdds/fastdds_backend.cpp)
@@ -13,8 +17,8 @@ target_link_libraries(duet_mw_cyclonedds PRIVATE duet::idl_cyclonedds duet::dq)
 duet_target_defaults(duet_mw_cyclonedds)
 set_target_properties(duet_mw_cyclonedds PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-duet_add_library(NAME middleware SRCS src/participant.cpp src/sample_check.cpp $<TARGET_OBJECTS:duet_mw_fastdds> $<TARGET_OBJECTS:duet_mw_cyclonedds>
-  DEPS duet::dq duet::core PRIVATE_DEPS duet::idl_fastdds duet::idl_cyclonedds)
+duet_add_library(NAME middleware SRCS src/participant.cpp $<TARGET_OBJECTS:duet_mw_fastdds> $<TARGET_OBJECTS:duet_mw_cyclonedds>
+  DEPS duet::msg duet::dq duet::core PRIVATE_DEPS duet::idl_fastdds duet::idl_cyclonedds)
 add_library(duet::mw ALIAS duet_middleware)
 
 if(DUET_BUILD_TESTS)

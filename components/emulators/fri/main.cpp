@@ -7,6 +7,7 @@
 #include <iostream>
 #include <random>
 
+#include "duet/cfg/file_paths.hpp"
 #include "duet/cfg/yaml_proto.hpp"
 #include "duet/config/emulators.pb.h"
 #include "duet/dev/udp_socket.hpp"
@@ -57,8 +58,7 @@ config::FriEmulatorConfig load(const std::string& path) {
 int run(const std::string& path) {
   auto& stop = rt::install_stop_signals();
   const config::FriEmulatorConfig c = load(path);
-  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  const kin::SerialChain chain = kin::load_robot(std::filesystem::path(c.robot()).is_absolute() ? c.robot() : (dir / c.robot()).string());
+  const kin::SerialChain chain = kin::load_robot(cfg::path_beside(path, c.robot()));
   DUET_THROW_UNLESS(ConfigError, chain.dof() == fri::kJoints, path, ": robot: ", chain.name(), " has ", chain.dof(),
                     " joints, an LWR 4 has 7");
   VectorXq q0 = VectorXq::Zero(7);

@@ -10,6 +10,7 @@
 
 #include "../human_driver.hpp"
 #include "natnet_human_driver.hpp"
+#include "duet/cfg/file_paths.hpp"
 #include "duet/cfg/yaml_proto.hpp"
 #include "duet/config/calibration.pb.h"
 #include "duet/error.hpp"
@@ -146,7 +147,7 @@ class ReplayHuman final : public HumanDriver {
  public:
   ReplayHuman(const config::ReplayHumanSettings& s, const std::string& origin, const std::string& dir) : loop_(s.loop()) {
     DUET_THROW_UNLESS(ConfigError, !s.file().empty(), origin, ": replay.file: missing (a CSV tracker log)");
-    const std::string path = std::filesystem::path(s.file()).is_absolute() ? s.file() : (std::filesystem::path(dir) / s.file()).string();
+    const std::string path = cfg::path_in(dir, s.file());
     std::ifstream in(path);
     DUET_THROW_UNLESS(ConfigError, in.good(), origin, ": replay.file: ", path, ": cannot open");
     std::string line;
@@ -309,8 +310,7 @@ class FesArm final : public HumanDriver {
     if (s.calibration().empty())
       return frame_or(s.elbow_pose(), origin, "fes_arm.elbow_pose", dq::from_translation(Vector3d(0.5, 0.3, 1.0)));
     DUET_THROW_UNLESS(ConfigError, s.elbow_pose_size() == 0, origin, ": fes_arm: give elbow_pose or calibration, not both");
-    const std::string path = std::filesystem::path(s.calibration()).is_absolute() ? s.calibration()
-                                                                                  : (std::filesystem::path(dir) / s.calibration()).string();
+    const std::string path = cfg::path_in(dir, s.calibration());
     config::BallInHoopCalibrationFile cal;
     cfg::load_yaml_file(path, cal);
     return kin::frame_from_config(cal.x_elbow_t(), path, "x_elbow_T");

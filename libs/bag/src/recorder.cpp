@@ -13,14 +13,13 @@
 
 #include "duet/bag/channel_info.hpp"
 #include "duet/bag/schema.hpp"
+#include "duet/rt/clock.hpp"
 
 namespace duet::bag {
 namespace {
 
-std::uint64_t wall_ns() {
-  return static_cast<std::uint64_t>(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
-}
+// Receive times are wall-clock (MCAP log_time: ns since the Unix epoch).
+std::uint64_t wall_ns() { return static_cast<std::uint64_t>(rt::wall_ns()); }
 double mono_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 struct Item {

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <ostream>
 
+#include "duet/cfg/file_paths.hpp"
 #include "duet/cfg/yaml_proto.hpp"
 #include "duet/cli/commands.hpp"
 #include "duet/config/calibration.pb.h"
@@ -89,9 +90,7 @@ int calibrate_command(const std::vector<std::string>& args, std::ostream& out, s
     config::BallInHoopMeasuresFile m;
     cfg::load_yaml_file(file, m);
     DUET_THROW_UNLESS(ConfigError, !m.robot().empty(), file, ": robot: missing (the arm holding the hoop)");
-    const std::filesystem::path robot_path =
-        std::filesystem::path(m.robot()).is_absolute() ? std::filesystem::path(m.robot())
-                                                       : std::filesystem::absolute(file).parent_path() / m.robot();
+    const std::filesystem::path robot_path = cfg::path_beside(std::filesystem::absolute(file).string(), m.robot());
     const kin::SerialChain arm = [&] {
       try {
         return kin::load_robot(robot_path.string());

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
+#include "duet/cfg/file_paths.hpp"
 #include "duet/kin/robot_description.hpp"
 
 #include <filesystem>
@@ -64,10 +65,7 @@ SerialChain robot_from_description(const config::RobotDescription& d, const std:
     DUET_THROW_UNLESS(ConfigError, !u.file().empty(), origin, ": urdf.file: missing");
     DUET_THROW_UNLESS(ConfigError, !u.base_link().empty(), origin, ": urdf.base_link: missing");
     DUET_THROW_UNLESS(ConfigError, !u.tip_link().empty(), origin, ": urdf.tip_link: missing");
-    const std::filesystem::path p = std::filesystem::path(u.file()).is_absolute()
-                                        ? std::filesystem::path(u.file())
-                                        : std::filesystem::path(dir) / u.file();
-    const SerialChain c = load_urdf_chain(p.string(), u.base_link(), u.tip_link());
+    const SerialChain c = load_urdf_chain(cfg::path_in(dir, u.file()), u.base_link(), u.tip_link());
     joints = c.joints();
     tail = c.effector();  // fixed joints after the last moving one
   } else {

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
+#include "duet/cfg/file_paths.hpp"
 #include "duet/kin/whole_body.hpp"
 
 #include <array>
@@ -70,9 +71,7 @@ WholeBody load_body(const std::string& path) {
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
   const auto load = [&](const config::MountedRobot& m, const std::string& field) {
     DUET_THROW_UNLESS(ConfigError, !m.file().empty(), path, ": ", field, ".file: missing");
-    const std::filesystem::path p =
-        std::filesystem::path(m.file()).is_absolute() ? std::filesystem::path(m.file()) : dir / m.file();
-    return load_robot(p.string());
+    return load_robot(cfg::path_beside(path, m.file()));
   };
   std::optional<BaseModel> base;
   switch (d.base().kind()) {

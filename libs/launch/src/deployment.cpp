@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
+#include "duet/cfg/file_paths.hpp"
 #include "duet/launch/deployment.hpp"
 
 #include <filesystem>
@@ -151,9 +152,7 @@ ResolvedDeployment load_deployment(const std::string& path) {
       rc.host = host.name();
       rc.kind = s.kind();
       rc.executable = k->second.executable;
-      rc.config_path = (std::filesystem::path(s.config()).is_absolute() ? std::filesystem::path(s.config()) : dir / s.config())
-                           .lexically_normal()
-                           .string();
+      rc.config_path = cfg::path_in(dir.string(), s.config());
       const auto [instance, robot] = identify(s.kind(), rc.config_path);
       rc.instance = s.instance().empty() ? instance : s.instance();
       DUET_THROW_UNLESS(ConfigError, rc.instance == instance, path, ": ", cp, ".instance: '", s.instance(), "' but ",
@@ -177,8 +176,7 @@ ResolvedDeployment load_deployment(const std::string& path) {
     }
   }
   if (!d.security().keystore().empty()) {
-    const std::filesystem::path ks(d.security().keystore());
-    secure_components(all, (ks.is_absolute() ? ks : dir / ks).lexically_normal().string(), r, path);
+    secure_components(all, cfg::path_in(dir.string(), d.security().keystore()), r, path);
   }
   // Unique instances, existing dependencies, start order by depth-first topological sort (cycles rejected).
   std::map<std::string, std::size_t> index;

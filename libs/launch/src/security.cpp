@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
+#include "duet/cfg/file_paths.hpp"
 #include "duet/launch/security.hpp"
 
 #include <ctime>
@@ -27,9 +28,7 @@ std::vector<security::Grant> grants_of(const ResolvedDeployment& d) {
       for (const auto& s : p.subsystems()) g.publish.push_back(mw::topic(c.robot_name, s.instance(), "command"));
       // The FES its task's actions command (chapter 5: the hand opened at the end of the reaching).
       if (!p.task().empty()) {
-        const std::filesystem::path task = std::filesystem::path(p.task()).is_absolute()
-                                               ? std::filesystem::path(p.task())
-                                               : std::filesystem::path(c.config_path).parent_path() / p.task();
+        const std::filesystem::path task = cfg::path_beside(c.config_path, p.task());
         config::Task t;
         cfg::load_yaml_file(task.string(), t);
         std::set<std::string> fes;

@@ -52,6 +52,31 @@ TEST_P(InProcess, KeepLastOneStateHoldsOnlyTheNewestSample) {
   EXPECT_FALSE(latest.take(got));
 }
 
+TEST_P(InProcess, EndpointsThatOutliveTheirParticipantStaySafe) {
+  // The vendor participant is owned jointly by the Participant object and its endpoints (Fast DDS: a shared
+  // FastDomain; Cyclone DDS: handles, which a deleted parent invalidates): an endpoint kept past its Participant
+  // publishes, takes and tears down without touching freed memory.
+  auto pp = make(GetParam().pub);
+  auto pub = std::make_unique<Publisher<KinematicState>>(*pp, "duet/test/outlive", command_qos());
+  auto sub = std::make_unique<Subscriber<KinematicState>>(*pp, "duet/test/outlive", command_qos());
+  pp.reset();
+  (void)pub->publish(test::kinematic_state(1));
+  KinematicState got;
+  (void)sub->take(got);
+  (void)pub->status();
+  (void)sub->status();
+  sub.reset();
+  pub.reset();
+  // The domain is usable afterwards: a new pair on the same topic matches and delivers.
+  auto p2 = make(GetParam().pub);
+  Publisher<KinematicState> pub2(*p2, "duet/test/outlive", command_qos());
+  Subscriber<KinematicState> sub2(*p2, "duet/test/outlive", command_qos());
+  ASSERT_TRUE(eventually([&] { return pub2.status().matched_readers == 1; }));
+  ASSERT_TRUE(pub2.publish(test::kinematic_state(2)));
+  ASSERT_TRUE(eventually([&] { return sub2.take(got); }));
+  EXPECT_EQ(got.header.seq, 2u);
+}
+
 TEST_P(InProcess, PublishAndTakeAllocateNothingInSteadyState) {
   auto pp = make(GetParam().pub), sp = make(GetParam().sub);
   const bool reliable = std::getenv("DUET_ALLOC_RELIABLE") != nullptr;

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
+#include "duet/cfg/file_paths.hpp"
 #include "duet/physics/world.hpp"
 
 #include <mujoco/mujoco.h>
@@ -31,9 +32,7 @@ using dq::DualQuaternion;
 // does not wind up a jump for when it is freed.
 constexpr double kWindup = 0.2;
 
-std::string relative_to(const std::string& file, const std::string& p) {
-  return fs::path(p).is_absolute() ? p : (fs::path(file).parent_path() / p).lexically_normal().string();
-}
+std::string relative_to(const std::string& file, const std::string& p) { return cfg::path_beside(file, p); }
 
 DualQuaternion pose_of(const google::protobuf::RepeatedField<double>& v, const std::string& origin, const std::string& field) {
   if (v.empty()) return DualQuaternion::identity();

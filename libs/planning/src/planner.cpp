@@ -7,6 +7,7 @@
 
 #include "duet/dq/decompositional.hpp"
 #include "duet/error.hpp"
+#include "duet/mw/jacobian_layout.hpp"
 #include "hold_reason.hpp"
 
 namespace duet::plan {
@@ -164,9 +165,7 @@ bool Planner::read_subsystems(const Inputs& in, Outputs& out) {
     s.column = ws_.total;
     ws_.total += dof;
     s.x = m.pose.to_dq();
-    s.J.resize(8, dof);
-    for (int r = 0; r < 8; ++r)
-      for (int c = 0; c < dof; ++c) s.J(r, c) = m.jacobian[static_cast<std::size_t>(r * dof + c)];
+    mw::unpack_jacobian(m.jacobian, dof, s.J);
     s.vmax = VectorXq::Map(m.velocity_limits.data(), dof);
   }
   ws_.cdts = kin::CdtsState{};

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
+#include "duet/cfg/file_paths.hpp"
 #include "duet/plan/setup.hpp"
 
 #include <algorithm>
@@ -35,10 +36,7 @@ namespace {
 
 using Index = std::map<std::string, int>;
 
-/// A file named in another, relative to that file's folder unless absolute.
-std::string beside(const std::string& name, const std::string& file) {
-  return std::filesystem::path(name).is_absolute() ? name : (std::filesystem::path(file).parent_path() / name).string();
-}
+std::string beside(const std::string& name, const std::string& file) { return cfg::path_beside(file, name); }
 
 // The planner file's own fields: defaults filled in, bounds checked.
 void check_planner_fields(config::PlannerConfig& p, const std::string& path) {

@@ -18,6 +18,7 @@
 
 #include "duet/bag/schema.hpp"
 #include "duet/error.hpp"
+#include "duet/rt/clock.hpp"
 #include "duet/view/fair_queue.hpp"
 #include "duet/view/protocol.hpp"
 #include "duet/launch/deployment.hpp"
@@ -28,13 +29,9 @@
 namespace duet::view {
 namespace {
 
-std::int64_t mono_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-std::uint64_t wall_ns() {
-  return static_cast<std::uint64_t>(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
-}
+using rt::mono_ns;
+// Foxglove's timestamps and receive times are unsigned wall-clock nanoseconds.
+std::uint64_t wall_ns() { return static_cast<std::uint64_t>(rt::wall_ns()); }
 
 // The JSON schema of foxglove.FrameTransforms as Duet sends it (Foxglove's published schema, the fields used).
 const char* const kFrameTransformsSchema = R"({"title":"foxglove.FrameTransforms","type":"object","properties":{"transforms":{"type":"array","items":{"type":"object","properties":{"timestamp":{"type":"object","properties":{"sec":{"type":"integer"},"nsec":{"type":"integer"}}},"parent_frame_id":{"type":"string"},"child_frame_id":{"type":"string"},"translation":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}}},"rotation":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"},"w":{"type":"number"}}}}}}}})";
@@ -297,26 +294,9 @@ class Bridge {
     std::vector<std::pair<std::string, std::string>> out;
     const bool all = names.empty();
     const bool want = all || std::find(names.begin(), names.end(), "/robot_description") != names.end();
-    if (want && !urdf_.empty()) out.emplace_back("/robot_description", nlohmann_quote(urdf_));
+    if (want && !urdf_.empty()) out.emplace_back("/robot_description", json_text(nlohmann::json(urdf_)));  // a JSON string, as the protocol wants
     return out;
   }
-  static std::string nlohmann_quote(const std::string& s) {
-    std::string out = "\"";
-    for (const unsigned char ch : s) {
-      if (ch == '"') out += "\\\"";
-      else if (ch == '\\') out += "\\\\";
-      else if (ch == '\n') out += "\\n";
-      else if (ch == '\r') out += "\\r";
-      else if (ch == '\t') out += "\\t";
-      else if (ch < 0x20) {
-        char b[8];
-        std::snprintf(b, sizeof b, "\\u%04x", ch);
-        out += b;
-      } else out += static_cast<char>(ch);
-    }
-    return out + "\"";
-  }
-
   static bool loopback(const std::string& bind) { return bind.rfind("127.", 0) == 0 || bind == "::1" || bind == "localhost"; }
 
   // Beyond loopback anyone who reaches the port reads the domain: said once, and refused for a secure domain

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
+#include "duet/cfg/file_paths.hpp"
 #include "duet/view/robot_model.hpp"
 
 #include <Eigen/Geometry>
@@ -102,10 +103,7 @@ RobotModel load_robot_model(const std::string& deployment_path) {
     } else {
       config::ArmComponentConfig a;
       cfg::load_yaml_file(c.config_path, a);
-      const std::filesystem::path robot = std::filesystem::path(a.robot()).is_absolute()
-                                              ? std::filesystem::path(a.robot())
-                                              : std::filesystem::path(c.config_path).parent_path() / a.robot();
-      sm.chain = kin::load_robot(robot.string());
+      sm.chain = kin::load_robot(cfg::path_beside(c.config_path, a.robot()));
     }
     m.subsystems.push_back(std::move(sm));
   }

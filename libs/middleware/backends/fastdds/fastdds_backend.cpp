@@ -15,6 +15,7 @@
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <cstring>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <sstream>
 
@@ -206,11 +207,24 @@ std::uint64_t writer_id(const fdds::InstanceHandle_t& h) {
   return a ^ (b * 0x9E3779B97F4A7C15ULL);
 }
 
+// The DDS participant and its topics, owned jointly by the Participant and every endpoint made from it: whichever
+// goes last deletes them, so an endpoint that outlives its Participant object still tears down safely (its
+// publisher or subscriber first, then — if it was the last — the topics and the participant).
+struct FastDomain {
+  fdds::DomainParticipant* participant{nullptr};
+  std::map<std::string, fdds::Topic*> topics;
+  ~FastDomain() {
+    if (!participant) return;
+    for (auto& [name, t] : topics) participant->delete_topic(t);
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+  }
+};
+
 class FastWriter final : public detail::WriterImpl {
  public:
-  FastWriter(fdds::DomainParticipant* p, fdds::Topic* topic, TypeId id, const Qos& q, bool serialized)
-      : slot_(slot_for(id, serialized)) {
-    publisher_ = p->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  FastWriter(std::shared_ptr<FastDomain> d, fdds::Topic* topic, TypeId id, const Qos& q, bool serialized)
+      : slot_(slot_for(id, serialized)), domain_(std::move(d)) {
+    publisher_ = domain_->participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     if (!publisher_) throw MiddlewareError("fastdds: create_publisher failed");
     fdds::DataWriterQos wq = fdds::DATAWRITER_QOS_DEFAULT;
     apply(q, wq);
@@ -218,12 +232,14 @@ class FastWriter final : public detail::WriterImpl {
     wq.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
     wq.data_sharing().off();
     writer_ = publisher_->create_datawriter(topic, wq);
-    if (!writer_) throw MiddlewareError("fastdds: create_datawriter(" + topic->get_name() + ") failed");
-    participant_ = p;
+    if (!writer_) {
+      domain_->participant->delete_publisher(publisher_);
+      throw MiddlewareError("fastdds: create_datawriter(" + topic->get_name() + ") failed");
+    }
   }
   ~FastWriter() override {
     publisher_->delete_datawriter(writer_);
-    participant_->delete_publisher(publisher_);
+    domain_->participant->delete_publisher(publisher_);
   }
   bool write(const void* value) override {
     slot_->from_value(value);
@@ -242,17 +258,16 @@ class FastWriter final : public detail::WriterImpl {
 
  private:
   std::unique_ptr<SampleSlot> slot_;
-  fdds::DomainParticipant* participant_{nullptr};
+  std::shared_ptr<FastDomain> domain_;
   fdds::Publisher* publisher_{nullptr};
   fdds::DataWriter* writer_{nullptr};
 };
 
 class FastReader final : public detail::ReaderImpl, public fdds::DataReaderListener {
  public:
-  FastReader(fdds::DomainParticipant* p, fdds::Topic* topic, TypeId id, const Qos& q, bool serialized)
-      : slot_(slot_for(id, serialized)) {
-    participant_ = p;
-    subscriber_ = p->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  FastReader(std::shared_ptr<FastDomain> d, fdds::Topic* topic, TypeId id, const Qos& q, bool serialized)
+      : slot_(slot_for(id, serialized)), domain_(std::move(d)) {
+    subscriber_ = domain_->participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
     if (!subscriber_) throw MiddlewareError("fastdds: create_subscriber failed");
     fdds::DataReaderQos rq = fdds::DATAREADER_QOS_DEFAULT;
     apply(q, rq);
@@ -262,7 +277,10 @@ class FastReader final : public detail::ReaderImpl, public fdds::DataReaderListe
     // first match on, and on_data_ (below) is read under cb_mutex_ — a planner crashed (SIGSEGV at start-up, once
     // in a CI run) when the listener was installed on a reader already receiving 4 kHz of states.
     reader_ = subscriber_->create_datareader(topic, rq, this, fdds::StatusMask::data_available());
-    if (!reader_) throw MiddlewareError("fastdds: create_datareader(" + topic->get_name() + ") failed");
+    if (!reader_) {
+      domain_->participant->delete_subscriber(subscriber_);
+      throw MiddlewareError("fastdds: create_datareader(" + topic->get_name() + ") failed");
+    }
   }
   ~FastReader() override {
     {
@@ -271,7 +289,7 @@ class FastReader final : public detail::ReaderImpl, public fdds::DataReaderListe
     }
     reader_->set_listener(nullptr);
     subscriber_->delete_datareader(reader_);
-    participant_->delete_subscriber(subscriber_);
+    domain_->participant->delete_subscriber(subscriber_);
   }
   bool take(void* value, SampleInfo* info) override {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -321,7 +339,7 @@ class FastReader final : public detail::ReaderImpl, public fdds::DataReaderListe
   std::mutex mutex_, status_mutex_, cb_mutex_;
   std::uint64_t liveliness_lost_{0};
   std::function<void()> on_data_;
-  fdds::DomainParticipant* participant_{nullptr};
+  std::shared_ptr<FastDomain> domain_;
   fdds::Subscriber* subscriber_{nullptr};
   fdds::DataReader* reader_{nullptr};
 };
@@ -424,33 +442,31 @@ class FastParticipant final : public Participant {
       set("dds.sec.access.builtin.Access-Permissions.permissions", "file://" + f.permissions);
       set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
     }
-    participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
+    dds_->participant = fdds::DomainParticipantFactory::get_instance()->create_participant(
         static_cast<fdds::DomainId_t>(o.domain), pq, &discovery_, fdds::StatusMask::none());
+    participant_ = dds_->participant;
     if (!participant_)
       throw MiddlewareError("fastdds: create_participant(domain " + std::to_string(o.domain) + ") failed" +
                             (o.security_enclave.empty() ? std::string()
                                                         : " (security enclave " + o.security_enclave +
                                                               ": a certificate, key or signed document the plugins refused)"));
   }
-  ~FastParticipant() override {
-    participant_->set_listener(nullptr);
-    for (auto& [name, t] : topics_) participant_->delete_topic(t);
-    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
-  }
+  // The discovery listener is this object's: detached here; the participant itself goes with its last endpoint.
+  ~FastParticipant() override { participant_->set_listener(nullptr); }
   Backend backend() const override { return Backend::kFastDds; }
   int domain() const override { return domain_; }
   std::vector<EndpointInfo> endpoints() override { return discovery_.snapshot(); }
   std::unique_ptr<detail::WriterImpl> create_writer(TypeId t, const std::string& topic, const Qos& q) override {
-    return std::make_unique<FastWriter>(participant_, topic_for(t, topic, false), t, q, false);
+    return std::make_unique<FastWriter>(dds_, topic_for(t, topic, false), t, q, false);
   }
   std::unique_ptr<detail::ReaderImpl> create_reader(TypeId t, const std::string& topic, const Qos& q) override {
-    return std::make_unique<FastReader>(participant_, topic_for(t, topic, false), t, q, false);
+    return std::make_unique<FastReader>(dds_, topic_for(t, topic, false), t, q, false);
   }
   std::unique_ptr<detail::WriterImpl> create_serialized_writer(TypeId t, const std::string& topic, const Qos& q) override {
-    return std::make_unique<FastWriter>(participant_, topic_for(t, topic, true), t, q, true);
+    return std::make_unique<FastWriter>(dds_, topic_for(t, topic, true), t, q, true);
   }
   std::unique_ptr<detail::ReaderImpl> create_serialized_reader(TypeId t, const std::string& topic, const Qos& q) override {
-    return std::make_unique<FastReader>(participant_, topic_for(t, topic, true), t, q, true);
+    return std::make_unique<FastReader>(dds_, topic_for(t, topic, true), t, q, true);
   }
 
  private:
@@ -460,21 +476,21 @@ class FastParticipant final : public Participant {
     if (kind != serialized_types_.end() && kind->second != serialized)
       throw MiddlewareError(std::string("fastdds: type ") + type_name(t) + " is used both typed and serialized in one participant; "
                             "give the serialized endpoints a participant of their own");
-    if (auto it = topics_.find(name); it != topics_.end()) return it->second;
+    if (auto it = dds_->topics.find(name); it != dds_->topics.end()) return it->second;
     fdds::TypeSupport ts = serialized ? make_serialized_type(t) : make_type(t);
     if (participant_->find_type(ts.get_type_name()).empty()) ts.register_type(participant_);
     serialized_types_[type_name(t)] = serialized;
     fdds::Topic* topic = participant_->create_topic(name, ts.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
     if (!topic) throw MiddlewareError("fastdds: create_topic(" + name + ", " + ts.get_type_name() + ") failed");
-    topics_[name] = topic;
+    dds_->topics[name] = topic;
     return topic;
   }
   int domain_;
   DiscoveryListener discovery_;
   std::mutex mutex_;
-  std::map<std::string, fdds::Topic*> topics_;
   std::map<std::string, bool> serialized_types_;  // type name → registered serialized
-  fdds::DomainParticipant* participant_{nullptr};
+  std::shared_ptr<FastDomain> dds_ = std::make_shared<FastDomain>();
+  fdds::DomainParticipant* participant_{nullptr};  // dds_->participant, for this object's own calls
 };
 
 }  // namespace

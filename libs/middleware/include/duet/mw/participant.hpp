@@ -147,8 +147,9 @@ class Participant {
 };
 
 /// Typed publisher. publish() is allocation-free once the vendor sample buffers have grown to the sample size.
-/// Lifetime: it uses the Participant it was made from until it is destroyed — destroy it first (declare the
-/// participant before its endpoints, or hold both in one owner that orders them).
+/// Lifetime: destroy it before its Participant (declare the participant first, or hold both in one owner that orders
+/// them). One kept longer stays safe — the vendor participant lives until its last endpoint goes — but is cut
+/// off from discovery's bookkeeping (Participant::endpoints) once the Participant object has gone.
 template <typename T>
 class Publisher {
  public:
