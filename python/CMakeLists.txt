@@ -1,0 +1,31 @@
+# SPDX-License-Identifier: Apache-2.0
+# `import duet`: a pybind11 module over the C++ libraries (Debian's pybind11-dev, python3-numpy). Built when
+# pybind11 is there (scripts/packages-test.txt installs it); importable from build/python, installed by
+# `cmake --install` into the interpreter's dist-packages.
+# The interpreter is Debian's (/usr/bin/python3, whose numpy the tests use), not whatever python3 comes first on PATH.
+find_program(DUET_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT DUET_PYTHON)
+  find_program(DUET_PYTHON NAMES python3)
+endif()
+set(PYTHON_EXECUTABLE ${DUET_PYTHON} CACHE FILEPATH "The Python the duet module is built for" FORCE)
+find_package(pybind11 CONFIG QUIET)
+if(NOT pybind11_FOUND)
+  message(STATUS "pybind11 not found: no Python module (apt-get install pybind11-dev python3-numpy)")
+  return()
+endif()
+set(DUET_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
+pybind11_add_module(duet_python MODULE src/module.cpp src/dq_bindings.cpp src/kinematics_bindings.cpp)
+target_link_libraries(duet_python PRIVATE duet::kinematics duet::dq duet::core)
+set_target_properties(duet_python PROPERTIES OUTPUT_NAME _duet LIBRARY_OUTPUT_DIRECTORY ${DUET_PYTHON_DIR}/duet)
+target_compile_options(duet_python PRIVATE ${DUET_WARNINGS})
+target_compile_features(duet_python PRIVATE cxx_std_20)
+configure_file(duet/__init__.py ${DUET_PYTHON_DIR}/duet/__init__.py COPYONLY)
+execute_process(COMMAND ${DUET_PYTHON} -c "import sysconfig; print(sysconfig.get_path('platlib', vars={'platbase': ''}).lstrip('/'))"
+                OUTPUT_VARIABLE DUET_PYTHON_SITE OUTPUT_STRIP_TRAILING_WHITESPACE)
+install(TARGETS duet_python LIBRARY DESTINATION ${DUET_PYTHON_SITE}/duet)
+install(FILES duet/__init__.py DESTINATION ${DUET_PYTHON_SITE}/duet)
+if(DUET_BUILD_TESTS)
+  add_test(NAME python_test COMMAND ${DUET_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python_test PROPERTIES LABELS unit
+                       ENVIRONMENT "PYTHONPATH=${DUET_PYTHON_DIR};DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+endif()
