@@ -16,3 +16,5 @@ if(TARGET arm_component_test)
   add_dependencies(arm_component_test duet_arm)
   set_tests_properties(arm_component_test PROPERTIES LABELS "dds;components")
 endif()
+# Linked into the Python module too (a shared object): position-independent.
+set_target_properties(duet_arm_component PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -83,7 +83,6 @@ void ArmCore::offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, st
 }
 
 const mw::KinematicState* ArmCore::step(std::int64_t now, std::int64_t stamp_ns, std::int64_t tick_ns) {
-  const int n = chain_.dof();
   // activate()'s transition (a driver that refused from the start) is reported with this first cycle's.
   const bool activated = std::exchange(activation_changed_, false);
   bool recovered = false;

@@ -16,3 +16,5 @@ endif()
 duet_add_test(NAME base_sim_driver_test SRCS test/sim_base_driver_test.cpp DEPS duet_base_component duet::alloc_counter)
 duet_add_test(NAME base_kobuki_driver_test SRCS test/kobuki_driver_test.cpp DEPS duet_base_component)
 duet_add_test(NAME base_mujoco_driver_test SRCS test/mujoco_base_driver_test.cpp DEPS duet_base_component duet::physics_world duet::testing)
+# Linked into the Python module too (a shared object): position-independent.
+set_target_properties(duet_base_component PROPERTIES POSITION_INDEPENDENT_CODE ON)

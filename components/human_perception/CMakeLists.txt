@@ -13,3 +13,5 @@ if(TARGET human_component_test)
 endif()
 duet_add_test(NAME human_natnet_driver_test SRCS test/natnet_driver_test.cpp DEPS duet_human_component)
 duet_add_test(NAME human_core_test SRCS test/human_core_test.cpp DEPS duet_human_component duet::mw)
+# Linked into the Python module too (a shared object): position-independent.
+set_target_properties(duet_human_component PROPERTIES POSITION_INDEPENDENT_CODE ON)

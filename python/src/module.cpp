@@ -23,4 +23,5 @@ PYBIND11_MODULE(_duet, m) {
   });
   duet::python::bind_dq(m);
   duet::python::bind_kinematics(m);
+  duet::python::bind_runs(m);
 }
