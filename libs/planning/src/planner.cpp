@@ -2,6 +2,7 @@
 #include "duet/plan/planner.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 
@@ -415,7 +416,11 @@ void Planner::complete_or_go_on(const Inputs& in, Outputs& out) {
 // The phase's actions (FES, events), then the next phase or, after the last, the stop and "done".
 void Planner::finish_phase(const Inputs& in, double t_phase, double error, Outputs& out) {
   const PhasePlan& phase = plan_->phases[state_.phase];
-  log(out, LogLevel::kInfo, "phase '" + phase.name + "' done in " + std::to_string(t_phase) + " s, error " + std::to_string(error));
+  // The error in its shortest exact form: rounded to 6 decimals, an error just below a condition's bound printed as
+  // the bound itself (0.01 for 0.0099999996), and a reader comparing it with the bound saw the phase end too early.
+  char e[32];
+  const auto end = std::to_chars(e, e + sizeof e, error).ptr;
+  log(out, LogLevel::kInfo, "phase '" + phase.name + "' done in " + std::to_string(t_phase) + " s, error " + std::string(e, end));
   for (const ActionPlan& a : phase.on_done) {
     if (a.fes >= 0) {
       const auto f = static_cast<std::size_t>(a.fes);
