@@ -24,4 +24,5 @@ PYBIND11_MODULE(_duet, m) {
   duet::python::bind_dq(m);
   duet::python::bind_kinematics(m);
   duet::python::bind_runs(m);
+  duet::python::bind_wire(m);
 }
