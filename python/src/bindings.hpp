@@ -9,5 +9,6 @@ void bind_dq(pybind11::module_& m);
 void bind_kinematics(pybind11::module_& m);
 void bind_runs(pybind11::module_& m);
 void bind_wire(pybind11::module_& m);
+void bind_planner(pybind11::module_& m);
 
 }  // namespace duet::python

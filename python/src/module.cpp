@@ -25,4 +25,5 @@ PYBIND11_MODULE(_duet, m) {
   duet::python::bind_kinematics(m);
   duet::python::bind_runs(m);
   duet::python::bind_wire(m);
+  duet::python::bind_planner(m);
 }
