@@ -22,13 +22,24 @@ target_compile_features(duet_python PRIVATE cxx_std_20)
 foreach(f __init__.py sim.py bag.py wire.py)
   configure_file(duet/${f} ${DUET_PYTHON_DIR}/duet/${f} COPYONLY)
 endforeach()
-execute_process(COMMAND ${DUET_PYTHON} -c "import sysconfig; print(sysconfig.get_path('platlib', vars={'platbase': ''}).lstrip('/'))"
-                OUTPUT_VARIABLE DUET_PYTHON_SITE OUTPUT_STRIP_TRAILING_WHITESPACE)
+# lib/python3.X/dist-packages under the prefix: on sys.path of Debian's interpreter for /usr/local (the default)
+# and for /usr.
+execute_process(COMMAND ${DUET_PYTHON} -c "import sys; print('%d.%d' % sys.version_info[:2])"
+                OUTPUT_VARIABLE DUET_PYTHON_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE)
+set(DUET_PYTHON_SITE lib/python${DUET_PYTHON_VERSION}/dist-packages)
 install(TARGETS duet_python LIBRARY DESTINATION ${DUET_PYTHON_SITE}/duet)
 install(FILES duet/__init__.py duet/sim.py duet/bag.py duet/wire.py DESTINATION ${DUET_PYTHON_SITE}/duet)
 if(DUET_BUILD_TESTS)
   add_test(NAME python_test COMMAND ${DUET_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python_test PROPERTIES LABELS unit
-                       ENVIRONMENT "PYTHONPATH=${DUET_PYTHON_DIR};DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR};DUET_BINARY=$<TARGET_FILE:duet>;PYTHONDONTWRITEBYTECODE=1")
+                       ENVIRONMENT "${DUET_TEST_NETWORK_ENV};PYTHONPATH=${DUET_PYTHON_DIR};DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR};DUET_BINARY=$<TARGET_FILE:duet>;PYTHONDONTWRITEBYTECODE=1")
   add_dependencies(duet_python duet)
+  add_test(NAME python_install_test COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_install.sh ${CMAKE_BINARY_DIR} ${DUET_PYTHON}
+           ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python_install_test PROPERTIES LABELS unit ENVIRONMENT "${DUET_TEST_NETWORK_ENV}")
+  # examples/duet_tour.ipynb executed with Debian's nbclient and ipykernel (matplotlib figures into build/examples).
+  add_test(NAME python_notebook_test COMMAND ${DUET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_notebook.py
+           ${PROJECT_SOURCE_DIR}/examples/duet_tour.ipynb ${CMAKE_BINARY_DIR}/examples)
+  set_tests_properties(python_notebook_test PROPERTIES LABELS unit
+                       ENVIRONMENT "${DUET_TEST_NETWORK_ENV};PYTHONPATH=${DUET_PYTHON_DIR};DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
 endif()

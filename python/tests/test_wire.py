@@ -31,7 +31,7 @@ def test_a_python_writer_is_read_by_the_cli(backend, domain):
     echo = subprocess.Popen([DUET, "topic", "echo", topic, "--count", "3", "--json", "--wait", "20", "--domain", str(domain),
                              "--backend", backend], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
-        p = duet.Participant(domain, backend)
+        p = duet.Participant(domain, backend, interface="lo")
         w = p.writer(topic, "KinematicState", qos="reliable")
         assert duet.wait_matched(w, 20), "the CLI's reader never matched"
         lines = []
@@ -56,7 +56,7 @@ def test_a_python_writer_is_read_by_the_cli(backend, domain):
 @pytest.mark.parametrize("backend,domain", CASES)
 def test_a_publisher_process_is_read_by_python(backend, domain):
     topic = "duet/pytest/peer/state"
-    p = duet.Participant(domain, backend)
+    p = duet.Participant(domain, backend, interface="lo")
     r = p.reader(topic, "KinematicState")
     peer = subprocess.Popen([PEER, "pub", "--backend", backend, "--domain", str(domain), "--topic", topic, "--type", "KinematicState",
                              "--count", "1000000", "--period-us", "2000", "--qos", "reliable", "--interface", "lo", "--timeout-s", "60"],
@@ -80,8 +80,8 @@ def test_a_publisher_process_is_read_by_python(backend, domain):
 
 def test_python_to_python_across_the_vendors_is_exact():
     domain = 226
-    a = duet.Participant(domain, "cyclonedds")
-    b = duet.Participant(domain, "fastdds")
+    a = duet.Participant(domain, "cyclonedds", interface="lo")
+    b = duet.Participant(domain, "fastdds", interface="lo")
     w = a.writer("duet/pytest/cross/state", "KinematicState")
     r = b.reader("duet/pytest/cross/state", "KinematicState", qos="reliable")
     assert duet.wait_matched(w, 20) and duet.wait_matched(r, 20)
@@ -94,7 +94,7 @@ def test_python_to_python_across_the_vendors_is_exact():
 
 
 def test_bad_samples_and_names_are_clear_errors():
-    p = duet.Participant(226, "cyclonedds")
+    p = duet.Participant(226, "cyclonedds", interface="lo")
     w = p.writer("duet/pytest/bad/state", "KinematicState")
     with pytest.raises(ValueError, match="no field 'posture'"):
         w.publish({"posture": 1})
