@@ -12,6 +12,7 @@
 #include "duet/kin/robot_description.hpp"
 #include "duet/kin/serial_chain.hpp"
 #include "duet/kin/task_jacobians.hpp"
+#include "duet/kin/whole_body.hpp"
 
 namespace py = pybind11;
 
@@ -83,6 +84,27 @@ py::dict cdts(const DualQuaternion& x1, const Matrix8X& J1, const DualQuaternion
   return d;
 }
 
+// A whole body evaluated at one configuration: the arms' poses and the cooperative variables with their
+// Jacobians over ν = [base inputs; torso; left; right].
+py::dict evaluate_body(const kin::WholeBody& b, const Eigen::Vector3d& base, const Eigen::VectorXd& torso, const Eigen::VectorXd& left,
+                       const Eigen::VectorXd& right) {
+  const auto sized = [](const Eigen::VectorXd& v, int n, const char* what) {
+    if (v.size() != n) throw py::value_error(std::string(what) + ": " + std::to_string(v.size()) + " values, expected " + std::to_string(n));
+    return VectorXq(v);
+  };
+  kin::BodyConfiguration c;
+  c.base = base;
+  c.torso = sized(torso, b.torso_dof(), "torso");
+  c.left = sized(left, b.left().dof(), "left");
+  c.right = sized(right, b.right().dof(), "right");
+  kin::BodyKinematics k;
+  b.evaluate(c, k);
+  py::dict d;
+  d["x1"] = k.x1, d["x2"] = k.x2, d["x_r"] = k.x_r, d["x_a"] = k.x_a;
+  d["J1"] = dense(k.J1), d["J2"] = dense(k.J2), d["J_r"] = dense(k.J_r), d["J_a"] = dense(k.J_a);
+  return d;
+}
+
 }  // namespace
 
 void bind_kinematics(py::module_& m) {
@@ -106,6 +128,17 @@ void bind_kinematics(py::module_& m) {
            "Poses (N × 8) and pose Jacobians (N × 8 × n) of an (N × n) array of configurations.")
       .def("__repr__", [](const kin::SerialChain& c) { return "Robot('" + c.name() + "', " + std::to_string(c.dof()) + " joints)"; });
   m.def("load_robot", &kin::load_robot, py::arg("path"), "Loads a robot or body file (config/robots/*.yaml).");
+  py::class_<kin::WholeBody>(m, "Body", "A whole body: [mobile base] → [torso] → two arms (the extended CDTS, definition 4.1).")
+      .def_property_readonly("name", &kin::WholeBody::name)
+      .def_property_readonly("dof", &kin::WholeBody::dof, "Columns of the whole-body Jacobians: base inputs + torso + left + right.")
+      .def_property_readonly("base_dof", &kin::WholeBody::base_dof)
+      .def_property_readonly("torso_dof", &kin::WholeBody::torso_dof)
+      .def_property_readonly("left", &kin::WholeBody::left)
+      .def_property_readonly("right", &kin::WholeBody::right)
+      .def("evaluate", &evaluate_body, py::arg("base") = Eigen::Vector3d::Zero(), py::arg("torso") = Eigen::VectorXd(),
+           py::arg("left"), py::arg("right"),
+           "x1, x2, x_r, x_a and J1, J2, J_r, J_a (8 × dof, exact J_a) at base [x y φ] and the chains' joints.");
+  m.def("load_body", &kin::load_body, py::arg("path"), "Loads a whole-body file (config/robots/assist_robot.yaml, ...).");
 
   m.def("translation_jacobian", [](const Matrix8X& J, const DualQuaternion& x) { return Eigen::MatrixXd(kin::translation_jacobian(Jacobian8(J), x)); },
         py::arg("J"), py::arg("x"), "Jacobian (4 × n) of the translation quaternion of x.");

@@ -97,3 +97,23 @@ def test_bad_input_is_a_clear_error(lwr4, tmp_path):
         duet.load_robot(str(bad))
     with pytest.raises(ValueError, match="columns"):
         duet.cdts(duet.DQ([1.0]), np.zeros((8, 3)), duet.DQ([1.0]), np.zeros((8, 4)))
+
+
+def test_a_whole_body_composes_base_torso_and_arms():
+    body = duet.load_body(os.path.join(SOURCE, "config", "robots", "assist_robot.yaml"))
+    nb, nt, nl, nr = body.base_dof, body.torso_dof, body.left.dof, body.right.dof
+    assert body.dof == nb + nt + nl + nr
+    rng = np.random.default_rng(6)
+    torso, left, right = rng.uniform(-0.5, 0.5, nt), rng.uniform(-1, 1, nl), rng.uniform(-1, 1, nr)
+    base = np.array([0.2, -0.1, 0.3])
+    k = body.evaluate(base=base, torso=torso, left=left, right=right)
+    assert k["J_r"].shape == (8, body.dof)
+    # The trunk (base and torso) cannot change the relative pose: its columns of J_r vanish.
+    assert np.allclose(k["J_r"][:, : nb + nt], 0, atol=1e-12)
+    # Joint columns (torso and arms) of J_a against central differences of x_a.
+    def x_a(v):
+        return body.evaluate(base=base, torso=v[:nt], left=v[nt:nt + nl], right=v[nt + nl:])["x_a"].vec8()
+    v = np.concatenate([torso, left, right])
+    assert np.allclose(k["J_a"][:, nb:], numerical_jacobian(x_a, v), atol=1e-7)
+    with pytest.raises(ValueError, match="left"):
+        body.evaluate(base=base, torso=torso, left=left[:-1], right=right)
