@@ -65,6 +65,23 @@ void check_writers(std::vector<Link>& links, plan::Inputs& in, plan::Planner& pl
   }
 }
 
+// A commander already at work is visible in its subsystems' states before DDS discovery shows its writer: their
+// applied cycle advances while this planner, which has never commanded, listens. Discovery alone was not enough — in
+// a clean-clone run a second planner saw the first's command writer 1 s after joining, past its settling, and
+// commanded beside it. A restarted planner is not fooled by its predecessor: expired commands change no cycle.
+void check_applied_cycles(std::vector<Link>& links, const plan::Inputs& in, plan::Planner& planner, plan::Outputs& out,
+                          std::vector<std::int64_t>& first_applied) {
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    if (!in.states[i].have) continue;
+    const auto c = static_cast<std::int64_t>(in.states[i].msg.applied_cycle);
+    if (first_applied[i] < 0) first_applied[i] = c;
+    else if (c != first_applied[i])
+      return planner.fail("another commander writes " + links[i].commanders->topic() + " ('" + planner.subsystems()[i] +
+                              "' applies commands this planner never sent): refusing to command alongside it",
+                          rt::wall_ns(), out);
+  }
+}
+
 // How long a planner listens before its first command: DDS discovery of an existing commander takes tens of ms on a
 // LAN. And never before it has heard every subsystem: their participants found is the proof that discovery has run
 // (on a loaded machine it took longer than this window: a clean-clone run's second planner commanded before it saw
@@ -176,6 +193,7 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
   std::int64_t started = rt::mono_ns();
   std::int64_t heard_all_at = 0;  // the first cycle with a state from every subsystem
   std::int64_t commanding_since = 0;
+  std::vector<std::int64_t> first_applied(w->links.size(), -1);  // per subsystem: the applied cycle first heard
   int rewires = 0;
   while (!stop && !planner.finished()) {
     std::int64_t wake = 0;
@@ -208,6 +226,7 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
         started = rt::mono_ns();
         heard_all_at = 0;
         commanding_since = 0;
+        first_applied.assign(w->links.size(), -1);
         reported = 1;
         loop.end_cycle(rt::mono_ns());
         continue;
@@ -221,6 +240,7 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
     const bool young = commanding_since == 0 || wake - commanding_since < rt::SoleWriterGuard<mw::JointVelocityCommand>::kEstablishNs;
     if (young || loop.cycles() % 50 == 1)  // one commander, one publisher each: every cycle until established
       check_writers(w->links, in, planner, out, wake, commanding_since, me, reported);
+    if (commanding_since == 0 && planner.state().cycle == 0) check_applied_cycles(w->links, in, planner, out, first_applied);
     if (settling || commanding_since == 0) {
       if (planner.finished()) {  // refused before its first command: say so, write no command at all
         for (auto& c : out.commands) c.send = false;
