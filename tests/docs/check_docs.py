@@ -156,12 +156,15 @@ def self_test(duet):
         os.makedirs(os.path.join(t, "libs", "cli"))
         open(os.path.join(t, "libs", "cli", "x.cpp"), "w").write('// see docs/here.md\nif (a == "--port") {}\n')
         open(os.path.join(t, "docs", "here.md"), "w").write("# here\n")
+        # The planted names are made from the scratch folder's random name, so they exist nowhere.
+        token = os.path.basename(t).lstrip("tmp").upper() or "X"
+        gone, cited = f"docs/gone-{token}" + ".md", f"NOWHERE-{token}" + ".md"
         open(os.path.join(t, "README.md"), "w").write(
-            "[ok](docs/here.md) [dead](docs/gone.md)\n\nSee PLANTED-MISSING.md.\n\n```sh\nduet view --port 1\nduet view --frobnicate 2\n```\n")
+            f"[ok](docs/here.md) [dead]({gone})\n\nSee {cited}.\n\n```sh\nduet view --port 1\nduet view --frobnicate 2\n```\n")
         found = check(t, duet)
-        want = ["link to 'docs/gone.md'", "cites 'PLANTED-MISSING.md'", "given --frobnicate"]
+        want = [f"link to '{gone}'", f"cites '{cited}'", "given --frobnicate"]
         missing = [w for w in want if not any(w in p for p in found)]
-        extra = [p for p in found if not any(w in p for w in want) and "docs/gone.md" not in p]
+        extra = [p for p in found if not any(w in p for w in want) and gone not in p]
         if missing or extra:
             print(f"self-test: not found {missing}; unexpected {extra}", file=sys.stderr)
             return 1
