@@ -32,7 +32,6 @@ using dq::DualQuaternion;
 // does not wind up a jump for when it is freed.
 constexpr double kWindup = 0.2;
 
-std::string relative_to(const std::string& file, const std::string& p) { return cfg::path_beside(file, p); }
 
 DualQuaternion pose_of(const google::protobuf::RepeatedField<double>& v, const std::string& origin, const std::string& field) {
   if (v.empty()) return DualQuaternion::identity();
@@ -122,7 +121,7 @@ config::WorldConfig load_world_config(const std::string& path) {
   cfg::check_name(c.instance(), path, "instance");
   cfg::check_name(c.robot_name(), path, "robot_name");
   DUET_THROW_UNLESS(ConfigError, !c.scene().empty(), path, ": scene: missing (an MJCF file under config/scenes/)");
-  DUET_THROW_UNLESS(ConfigError, fs::exists(relative_to(path, c.scene())), path, ": scene: ", relative_to(path, c.scene()),
+  DUET_THROW_UNLESS(ConfigError, fs::exists(cfg::path_beside(path, c.scene())), path, ": scene: ", cfg::path_beside(path, c.scene()),
                     " does not exist");
   DUET_THROW_UNLESS(ConfigError, !c.planner().empty(), path, ": planner: missing (the planner file whose subsystems give the mounts)");
   DUET_THROW_UNLESS(ConfigError, c.subsystems_size() > 0, path, ": subsystems: expected at least one");
@@ -195,7 +194,7 @@ struct World::Held {
 
 World::World(const std::string& path, const std::string& bus_name) : cfg_(load_world_config(path)), path_(path) {
   // The tree: parents and mounts from the planner file.
-  const std::string planner_path = relative_to(path, cfg_.planner());
+  const std::string planner_path = cfg::path_beside(path, cfg_.planner());
   config::PlannerConfig planner;
   cfg::load_yaml_file(planner_path, planner);
   std::map<std::string, std::pair<std::string, DualQuaternion>> tree;  // instance → (parent, mount)
@@ -216,7 +215,7 @@ World::World(const std::string& path, const std::string& bus_name) : cfg_(load_w
   for (int i = 0; i < cfg_.subsystems_size(); ++i) {
     const config::WorldSubsystem& ws = cfg_.subsystems(i);
     const std::string f = "subsystems[" + std::to_string(i) + "].component";
-    const std::string cpath = relative_to(path, ws.component());
+    const std::string cpath = cfg::path_beside(path, ws.component());
     DUET_THROW_UNLESS(ConfigError, fs::exists(cpath), path, ": ", f, ": ", cpath, " does not exist");
     Built& b = built[i];
     b.base = ws.kind() == "planar_base";
@@ -233,7 +232,7 @@ World::World(const std::string& path, const std::string& bus_name) : cfg_(load_w
       config::ArmComponentConfig ac;
       cfg::load_yaml_file(cpath, ac);
       b.instance = ac.instance();
-      b.chain = kin::load_robot(relative_to(cpath, ac.robot()));
+      b.chain = kin::load_robot(cfg::path_beside(cpath, ac.robot()));
       b.q0.assign(b.chain.dof(), 0.0);
       DUET_THROW_UNLESS(ConfigError, ac.initial_q_size() == 0 || ac.initial_q_size() == b.chain.dof(), cpath, ": initial_q: ",
                         ac.initial_q_size(), " numbers for the ", b.chain.dof(), " joints of ", b.chain.name());
@@ -341,7 +340,7 @@ World::World(const std::string& path, const std::string& bus_name) : cfg_(load_w
   robot_xml_ = robot.str();
 
   // Compile: the scene from its file, the generated robot from memory.
-  const std::string scene = relative_to(path, cfg_.scene());
+  const std::string scene = cfg::path_beside(path, cfg_.scene());
   auto vfs = std::make_unique<mjVFS>();
   mj_defaultVFS(vfs.get());
   DUET_THROW_UNLESS(ModelError, mj_makeEmptyFileVFS(vfs.get(), "duet_robot.xml", static_cast<int>(robot_xml_.size())) == 0, scene,
@@ -427,7 +426,7 @@ void World::place_and_weld() {
     Held h;
     h.body = hs.body();
     h.body_id = mj_name2id(m_, mjOBJ_BODY, h.body.c_str());
-    const std::string scene = relative_to(path_, cfg_.scene());
+    const std::string scene = cfg::path_beside(path_, cfg_.scene());
     DUET_THROW_UNLESS(ModelError, h.body_id >= 0, scene, ": held_objects[", i, "].body: no body '", h.body, "' in the scene");
     const int jnt = m_->body_jntadr[h.body_id];
     DUET_THROW_UNLESS(ModelError, jnt >= 0 && m_->jnt_type[jnt] == mjJNT_FREE && m_->body_jntnum[h.body_id] == 1, scene, ": body '", h.body,

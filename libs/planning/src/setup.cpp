@@ -36,8 +36,6 @@ namespace {
 
 using Index = std::map<std::string, int>;
 
-std::string beside(const std::string& name, const std::string& file) { return cfg::path_beside(file, name); }
-
 // The planner file's own fields: defaults filled in, bounds checked.
 void check_planner_fields(config::PlannerConfig& p, const std::string& path) {
   if (p.instance().empty()) p.set_instance("planner");
@@ -136,7 +134,7 @@ void TaskChecker::check_pose(int i) {
   DUET_THROW_UNLESS(ConfigError, poses_.emplace(tp.name(), i).second, w, ".name: '", tp.name(), "' appears twice");
   DUET_THROW_UNLESS(ConfigError, tp.value_size() == 0 || tp.file().empty(), w, ": give value or file, not both");
   if (!tp.file().empty()) {
-    const std::string f = beside(tp.file(), task_path_);
+    const std::string f = cfg::path_beside(task_path_, tp.file());
     config::BallInHoopCalibrationFile cal;
     cfg::load_yaml_file(f, cal);
     DUET_THROW_UNLESS(ConfigError, cal.x_task_size() == 8, f, ": x_task: ", cal.x_task_size(),
@@ -273,7 +271,7 @@ PlannerSetup load_planner(const std::string& path) {
   check_coherence(p, path);
   const Index index = check_subsystems(p, path);
   DUET_THROW_UNLESS(ConfigError, !p.task().empty(), path, ": task: missing (a file in config/tasks/)");
-  const std::string task_path = beside(p.task(), path);
+  const std::string task_path = cfg::path_beside(path, p.task());
   cfg::load_yaml_file(task_path, s.task);
   TaskChecker(s.task, task_path, p, index).check();
   return s;
