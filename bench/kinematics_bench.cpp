@@ -203,12 +203,12 @@ void BM_Duet_PlannerStep17(benchmark::State& s) {
   for (const char* a : {"torso", "arm_left", "arm_right"})
     arms.push_back(std::make_unique<duet::components::ArmCore>(duet::components::load_arm_config(dir + a + ".yaml"), dir + a + ".yaml", dir));
   std::int64_t now = 1000000000;
-  base.step(now, now);
+  base.step(duet::rt::MonoTime(now), duet::rt::WallTime(now));
   {
     duet::mw::KinematicState k = base.state();
     in.offer_state(0, k, "base", now);
     for (std::size_t i = 0; i < arms.size(); ++i) {
-      k = *arms[i]->step(now, now);
+      k = *arms[i]->step(duet::rt::MonoTime(now), duet::rt::WallTime(now));
       in.offer_state(i + 1, k, first.subsystems()[i + 1], now);
     }
   }

@@ -43,27 +43,27 @@ void ArmComponent::run(const std::atomic<bool>& stop) {
                          gate.last_rejection(), me);
   };
 
-  core_.activate(rt::mono_ns());
+  core_.activate(rt::mono_now());
   rt::log_info(me, "active: " + core_.chain().name() + " (" + std::to_string(core_.chain().dof()) + " joints) at " +
                        std::to_string(cfg.rate_hz()) + " Hz, driver " + (cfg.driver().empty() ? "sim" : cfg.driver()) + ", " +
                        mw::backend_name(participant_->backend()) + " domain " + std::to_string(participant_->domain()) +
                        ", state on " + topics_.state);
   while (!stop) {
-    const std::int64_t wake = loop.wait_next();
-    const std::int64_t now = rt::wall_ns();
+    const rt::MonoTime wake(loop.wait_next());
+    const rt::WallTime now = rt::wall_now();
     // This cycle's instant on the host's tick grid, in wall time: every aligned subsystem of the host judges a
     // command's application time against the same instant, however late its own process woke.
-    const std::int64_t tick = loop.scheduled_ns() + (now - rt::mono_ns());
+    const rt::WallTime tick(loop.scheduled_ns() + (now.ns - rt::mono_ns()));
     while (cmd_sub.take(cmd, &cmd_info)) core_.offer(cmd, now, cmd_info.writer_id, tick);
-    gate.log_rejections(me, wake);
+    gate.log_rejections(me, wake.ns);
     // One publisher per instance: a newcomer refuses, an established component reports the intruder.
-    refusal = sole.component_poll(loop.cycles(), wake, me, participant_->domain());
+    refusal = sole.component_poll(loop.cycles(), wake.ns, me, participant_->domain());
     if (!refusal.empty()) break;
     if (const mw::KinematicState* s = core_.step(wake, now, tick)) state_pub.publish(*s);
-    report(wake);
+    report(wake.ns);
     loop.end_cycle(rt::mono_ns());
   }
-  core_.deactivate(rt::mono_ns());
+  core_.deactivate(rt::mono_now());
   if (!refusal.empty()) {
     health.publish(rt::mono_ns(), loop, gate.accepted(), core_.rejected(), "error", refusal);
     throw ConfigError(refusal);

@@ -72,17 +72,17 @@ ArmCore::ArmCore(const config::ArmComponentConfig& c, const std::string& origin,
   qdot_ = VectorXq::Zero(n);
 }
 
-void ArmCore::activate(std::int64_t now) { activation_changed_ = health_.report(driver_->activate(now), now); }
+void ArmCore::activate(rt::MonoTime now) { activation_changed_ = health_.report(driver_->activate(now), now); }
 
-void ArmCore::offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, std::uint64_t writer, std::int64_t tick_ns) {
+void ArmCore::offer(const mw::JointVelocityCommand& c, rt::WallTime received, std::uint64_t writer, rt::WallTime tick) {
   if (health_.in_fault()) {
     ++refused_in_fault_;  // nothing moves a subsystem in fault; the gate keeps no command for after it
     return;
   }
-  gate_.offer(c, stamp_ns, writer, tick_ns);
+  gate_.offer(c, received.ns, writer, tick.ns);
 }
 
-const mw::KinematicState* ArmCore::step(std::int64_t now, std::int64_t stamp_ns, std::int64_t tick_ns) {
+const mw::KinematicState* ArmCore::step(rt::MonoTime now, rt::WallTime stamp, rt::WallTime tick) {
   // activate()'s transition (a driver that refused from the start) is reported with this first cycle's.
   const bool activated = std::exchange(activation_changed_, false);
   bool recovered = false;
@@ -90,7 +90,7 @@ const mw::KinematicState* ArmCore::step(std::int64_t now, std::int64_t stamp_ns,
   health_changed_ = recovered || activated;
   if (!run) return nullptr;
   if (health_changed_) gate_.reset();  // nothing from before the fault is executed after it
-  const rt::DriverStatus w = driver_->write(now, gate_.output(stamp_ns, tick_ns));
+  const rt::DriverStatus w = driver_->write(now, gate_.output(stamp.ns, tick.ns));
   const rt::DriverStatus rd = driver_->read(now, q_, qdot_);
   rt::DriverStatus st = w.worst(rd);
   // Whatever the driver (a world gone unstable, a device's garbage): a non-finite joint value is never published.
@@ -98,14 +98,14 @@ const mw::KinematicState* ArmCore::step(std::int64_t now, std::int64_t stamp_ns,
     st = rt::DriverStatus::fault("the driver returned a non-finite joint position or rate");
   health_changed_ = health_.report(st, now) || health_changed_;
   if (st.is_fault()) {
-    driver_->deactivate();  // at rest by the driver's own means
+    driver_->deactivate(now);  // at rest by the driver's own means
     gate_.reset();
     return nullptr;
   }
   dq::DualQuaternion x;
   Jacobian8 J;
   chain_.fkm_and_jacobian(q_, x, J);
-  state_.header.stamp_ns = stamp_ns;
+  state_.header.stamp_ns = stamp.ns;
   ++state_.header.seq;
   state_.pose = mw::DualQuaternion::from(x);
   mw::pack_jacobian(J, state_.jacobian);
@@ -115,9 +115,9 @@ const mw::KinematicState* ArmCore::step(std::int64_t now, std::int64_t stamp_ns,
   return &state_;
 }
 
-void ArmCore::deactivate(std::int64_t now) {
+void ArmCore::deactivate(rt::MonoTime now) {
   driver_->write(now, VectorXq::Zero(chain_.dof()));
-  driver_->deactivate();
+  driver_->deactivate(now);
 }
 
 }  // namespace duet::components

@@ -10,6 +10,7 @@
 #include "duet/kin/serial_chain.hpp"
 #include "duet/mw/messages.hpp"
 #include "duet/rt/command_gate.hpp"
+#include "duet/rt/clock.hpp"
 #include "duet/rt/driver_status.hpp"
 
 namespace duet::components {
@@ -22,21 +23,22 @@ class ArmCore {
   /// configure: load the robot (relative to `dir`), check initial_q, create and configure the driver.
   ArmCore(const config::ArmComponentConfig& c, const std::string& origin, const std::string& dir);
   /// Enables motion (rt::DriverStatus contract); a failed activation puts the core in fault, retried by step.
-  void activate(std::int64_t now);
+  void activate(rt::MonoTime now);
   /// A received command (the gate checks target, size, limits, validity and its single owner); refused in fault.
-  void offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, std::uint64_t writer, std::int64_t tick_ns = 0);
-  /// One cycle at `now` (the driver's clock) stamped `stamp_ns`: the gate's output to the driver, the measured
+  /// `received`: when it arrived (validity deadlines are judged on it); `tick`: as step's.
+  void offer(const mw::JointVelocityCommand& c, rt::WallTime received, std::uint64_t writer, rt::WallTime tick = {});
+  /// One cycle at `now` (the driver's clock) stamped `stamp`: the gate's output to the driver, the measured
   /// state read back, x_i and J_i computed — or, in fault, the subsystem held at rest and nullptr (no measurement
-  /// to publish). Allocation-free. `tick_ns` (wall clock) is the instant of this cycle on the host's common tick
-  /// grid, against which commands' application times are judged (0: stamp_ns).
-  const mw::KinematicState* step(std::int64_t now, std::int64_t stamp_ns, std::int64_t tick_ns = 0);
+  /// to publish). Allocation-free. `tick` is the instant of this cycle on the host's common tick grid, against
+  /// which commands' application times are judged (zero: `stamp`).
+  const mw::KinematicState* step(rt::MonoTime now, rt::WallTime stamp, rt::WallTime tick = {});
   /// Whether the last step or offer changed the driver's level (ok / degraded / fault): report it at once.
   bool health_changed() const { return health_changed_; }
   const rt::DriverHealth& driver_health() const { return health_; }
   /// Commands refused (gate rejections plus those refused in fault).
   std::uint64_t rejected() const { return gate_.rejected() + refused_in_fault_; }
   /// Brings the subsystem to rest.
-  void deactivate(std::int64_t now);
+  void deactivate(rt::MonoTime now);
   std::uint64_t device_rejected() const { return driver_->device_rejected(); }
   ArmDriver& driver() { return *driver_; }
 

@@ -38,26 +38,26 @@ void BaseComponent::run(const std::atomic<bool>& stop) {
     health.report_driver(at, loop, core_.driver_health(), core_.health_changed(), gate.accepted(), core_.rejected(),
                          gate.last_rejection(), me);
   };
-  core_.activate(rt::mono_ns());
+  core_.activate(rt::mono_now());
   rt::log_info(me, std::string("active: ") + cfg.kind() + " base at " + std::to_string(cfg.rate_hz()) + " Hz, " +
                        mw::backend_name(participant_->backend()) + " domain " + std::to_string(participant_->domain()));
   while (!stop) {
-    const std::int64_t wake = loop.wait_next();
-    const std::int64_t now = rt::wall_ns();
-    const std::int64_t tick = loop.scheduled_ns() + (now - rt::mono_ns());  // as the arm: the host's common tick
+    const rt::MonoTime wake(loop.wait_next());
+    const rt::WallTime now = rt::wall_now();
+    const rt::WallTime tick(loop.scheduled_ns() + (now.ns - rt::mono_ns()));  // as the arm: the host's common tick
     while (cmd_sub.take(cmd, &cmd_info)) core_.offer(cmd, now, cmd_info.writer_id, tick);
-    gate.log_rejections(me, wake);
+    gate.log_rejections(me, wake.ns);
     // One publisher per instance: a newcomer refuses, an established component reports the intruder.
-    refusal = sole.component_poll(loop.cycles(), wake, me, participant_->domain());
+    refusal = sole.component_poll(loop.cycles(), wake.ns, me, participant_->domain());
     if (!refusal.empty()) break;
     if (core_.step(wake, now, tick)) {
       state_pub.publish(core_.state());
       odom_pub.publish(core_.odometry());
     }
-    report(wake);
+    report(wake.ns);
     loop.end_cycle(rt::mono_ns());
   }
-  core_.deactivate(rt::mono_ns());
+  core_.deactivate(rt::mono_now());
   if (!refusal.empty()) {
     health.publish(rt::mono_ns(), loop, gate.accepted(), core_.rejected(), "error", refusal);
     throw ConfigError(refusal);

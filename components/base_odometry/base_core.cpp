@@ -85,17 +85,17 @@ BaseCore::BaseCore(const config::BaseComponentConfig& c, const std::string& orig
   u_ = VectorXq::Zero(n);
 }
 
-void BaseCore::activate(std::int64_t now) { activation_changed_ = health_.report(driver_->activate(now), now); }
+void BaseCore::activate(rt::MonoTime now) { activation_changed_ = health_.report(driver_->activate(now), now); }
 
-void BaseCore::offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, std::uint64_t writer, std::int64_t tick_ns) {
+void BaseCore::offer(const mw::JointVelocityCommand& c, rt::WallTime received, std::uint64_t writer, rt::WallTime tick) {
   if (health_.in_fault()) {
     ++refused_in_fault_;
     return;
   }
-  gate_->offer(c, stamp_ns, writer, tick_ns);
+  gate_->offer(c, received.ns, writer, tick.ns);
 }
 
-bool BaseCore::step(std::int64_t now, std::int64_t stamp_ns, std::int64_t tick_ns) {
+bool BaseCore::step(rt::MonoTime now, rt::WallTime stamp, rt::WallTime tick) {
   const int n = inputs();
   // activate()'s transition (a driver that refused from the start) is reported with this first cycle's.
   const bool activated = std::exchange(activation_changed_, false);
@@ -104,7 +104,7 @@ bool BaseCore::step(std::int64_t now, std::int64_t stamp_ns, std::int64_t tick_n
   health_changed_ = recovered || activated;
   if (!run) return false;
   if (health_changed_) gate_->reset();  // nothing from before the fault is executed after it
-  const rt::DriverStatus w = driver_->write(now, gate_->output(stamp_ns, tick_ns));
+  const rt::DriverStatus w = driver_->write(now, gate_->output(stamp.ns, tick.ns));
   Vector3d pose;
   const rt::DriverStatus rd = driver_->read(now, pose, u_);
   const rt::DriverStatus st = w.worst(rd);
@@ -122,7 +122,7 @@ bool BaseCore::step(std::int64_t now, std::int64_t stamp_ns, std::int64_t tick_n
         J = m.pose_jacobian(pose);
       },
       model_);
-  state_.header.stamp_ns = stamp_ns;
+  state_.header.stamp_ns = stamp.ns;
   ++state_.header.seq;
   state_.pose = mw::DualQuaternion::from(x);
   mw::pack_jacobian(J, state_.jacobian);
@@ -140,6 +140,6 @@ bool BaseCore::step(std::int64_t now, std::int64_t stamp_ns, std::int64_t tick_n
   return true;
 }
 
-void BaseCore::deactivate(std::int64_t now) { driver_->deactivate(now); }
+void BaseCore::deactivate(rt::MonoTime now) { driver_->deactivate(now); }
 
 }  // namespace duet::components

@@ -11,23 +11,18 @@
 #include "duet/kin/mobile_base.hpp"
 #include "duet/mw/messages.hpp"
 #include "duet/rt/command_gate.hpp"
-#include "duet/rt/driver_status.hpp"
+#include "duet/rt/clock.hpp"
+#include "duet/rt/driver.hpp"
 
 namespace duet::components {
 
-/// Driver of a base: inputs in, configuration [x y φ] and input rates out, with the status of rt::DriverStatus
-/// (the contract of components/arm/drivers/arm_driver.hpp). `sim` is built in; hardware drivers implement the
-/// same interface. read/write: no allocation, no throw.
-class BaseDriver {
+/// Driver of a base: inputs in, configuration [x y φ] and input rates out, in the lifecycle every Duet driver follows
+/// (rt/driver.hpp: configured by its constructor, activate → read/write → deactivate on rt::MonoTime). `sim` is built
+/// in; hardware drivers implement the same interface. read/write: no allocation, no throw.
+class BaseDriver : public rt::Driver {
  public:
-  virtual ~BaseDriver() = default;
-  virtual rt::DriverStatus activate(std::int64_t /*now_ns*/) noexcept { return rt::DriverStatus::ok(); }
-  virtual rt::DriverStatus read(std::int64_t now_ns, Vector3d& pose, VectorXq& inputs) noexcept = 0;
-  virtual rt::DriverStatus write(std::int64_t now_ns, const VectorXq& inputs) noexcept = 0;
-  /// Brings the base to rest.
-  virtual void deactivate(std::int64_t now_ns) noexcept = 0;
-  /// Frames refused from the device so far (bad checksum, bad sub-payload): on the health topic.
-  virtual std::uint64_t device_rejected() const noexcept { return 0; }
+  virtual rt::DriverStatus read(rt::MonoTime now, Vector3d& pose, VectorXq& inputs) noexcept = 0;
+  virtual rt::DriverStatus write(rt::MonoTime now, const VectorXq& inputs) noexcept = 0;
 };
 
 /// Loads and validates a base component file. Throws ConfigError naming the file and field.
@@ -36,16 +31,16 @@ config::BaseComponentConfig load_base_config(const std::string& path);
 class BaseCore {
  public:
   BaseCore(const config::BaseComponentConfig& c, const std::string& origin);
-  void activate(std::int64_t now);
+  void activate(rt::MonoTime now);
   /// A received command (the gate's checks); refused in fault.
-  void offer(const mw::JointVelocityCommand& c, std::int64_t stamp_ns, std::uint64_t writer, std::int64_t tick_ns = 0);
-  /// One cycle at `now` (the driver's clock) stamped `stamp_ns`: true when state() and odometry() hold a new
-  /// measurement, false in fault (the base held at rest, nothing to publish).
-  bool step(std::int64_t now, std::int64_t stamp_ns, std::int64_t tick_ns = 0);  ///< tick_ns: as ArmCore::step
+  void offer(const mw::JointVelocityCommand& c, rt::WallTime received, std::uint64_t writer, rt::WallTime tick = {});
+  /// One cycle at `now` (the driver's clock) stamped `stamp`: true when state() and odometry() hold a new
+  /// measurement, false in fault (the base held at rest, nothing to publish). `tick`: as ArmCore::step.
+  bool step(rt::MonoTime now, rt::WallTime stamp, rt::WallTime tick = {});
   bool health_changed() const { return health_changed_; }
   const rt::DriverHealth& driver_health() const { return health_; }
   std::uint64_t rejected() const { return gate_->rejected() + refused_in_fault_; }
-  void deactivate(std::int64_t now);
+  void deactivate(rt::MonoTime now);
   std::uint64_t device_rejected() const { return driver_->device_rejected(); }
   BaseDriver& driver() { return *driver_; }
   int inputs() const { return holonomic_ ? 3 : 2; }

@@ -36,31 +36,32 @@ int run_human(const std::string& path) {
   mw::FesCommand incoming;
   mw::SampleInfo info;
   const bool wait_for_reader = c.driver() == "replay";
-  std::int64_t t0 = wait_for_reader ? -1 : rt::mono_ns();
+  bool activated = !wait_for_reader;
+  if (activated) core.activate(rt::mono_now());
   rt::log_info(c.instance(), "active: driver " + (c.driver().empty() ? std::string("sim") : c.driver()) + " at " +
                                  std::to_string(c.rate_hz()) + " Hz, " + mw::backend_name(p->backend()) + " domain " +
                                  std::to_string(p->domain()) + ", state on " + base + "state");
   while (!stop) {
-    const std::int64_t wake = loop.wait_next();
-    const std::int64_t now = rt::wall_ns();
-    if (t0 < 0) {
+    const rt::MonoTime wake(loop.wait_next());
+    const rt::WallTime now = rt::wall_now();
+    if (!activated) {
       // The script starts when someone listens: to the person (HumanState) or to the hand as a subsystem.
       if (pub.status().matched_readers < 1 && hand_pub.status().matched_readers < 1) continue;
-      t0 = wake;
+      core.activate(wake);
+      activated = true;
     }
-    const double t = static_cast<double>(wake - t0) * 1e-9;
     while (fes.take(incoming, &info)) {
       const std::string warning = core.offer_fes(incoming, now, info.writer_id);
       if (!warning.empty()) rt::log_warn(c.instance(), warning);
       if (core.hand_changed()) rt::log_info(c.instance(), core.hand_open() ? "FES: hand open" : "FES: hand closed");
     }
     while (rates.take(rate_in, &info)) core.offer_rates(rate_in, now, info.writer_id);
-    if (core.step(t, now)) {
+    if (core.step(wake, now)) {
       pub.publish(core.state());
       hand_pub.publish(core.hand_state());
     }
-    if (core.health_changed() || health.due(wake)) health.set_device_rejected(core.device_rejected());
-    health.report_driver(wake, loop, core.driver_health(), core.health_changed(), core.accepted(), core.rejected(),
+    if (core.health_changed() || health.due(wake.ns)) health.set_device_rejected(core.device_rejected());
+    health.report_driver(wake.ns, loop, core.driver_health(), core.health_changed(), core.accepted(), core.rejected(),
                          core.last_error(), c.instance());
     loop.end_cycle(rt::mono_ns());
   }

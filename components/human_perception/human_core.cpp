@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <utility>
 
 #include "duet/cfg/file_paths.hpp"
 #include "duet/cfg/yaml_proto.hpp"
@@ -73,11 +74,17 @@ HumanCore::HumanCore(const config::HumanComponentConfig& c, const std::string& o
   }
 }
 
-void HumanCore::offer_rates(const mw::JointVelocityCommand& c, std::int64_t now, std::uint64_t writer) {
-  if (gate_->offer(c, now, writer) != rt::CommandVerdict::kAccepted) last_error_ = gate_->last_rejection();
+void HumanCore::activate(rt::MonoTime now) {
+  activated_at_ = now;
+  activation_changed_ = health_.report(driver_->activate(now), now);  // reported with the first step's
 }
 
-std::string HumanCore::offer_fes(const mw::FesCommand& c, std::int64_t now, std::uint64_t writer) {
+void HumanCore::offer_rates(const mw::JointVelocityCommand& c, rt::WallTime received, std::uint64_t writer) {
+  if (gate_->offer(c, received.ns, writer) != rt::CommandVerdict::kAccepted) last_error_ = gate_->last_rejection();
+}
+
+std::string HumanCore::offer_fes(const mw::FesCommand& c, rt::WallTime received, std::uint64_t writer) {
+  const std::int64_t now = received.ns;
   now_ = now;
   if (owned_ && writer != owner_ && now - owner_last_ > rt::CommandGate::kOwnerReleaseNs) owned_ = false;
   if (owned_ && writer != owner_) {
@@ -104,14 +111,18 @@ std::string HumanCore::offer_fes(const mw::FesCommand& c, std::int64_t now, std:
   return last_error_;
 }
 
-bool HumanCore::step(double t, std::int64_t stamp_ns) {
+bool HumanCore::step(rt::MonoTime now, rt::WallTime stamp) {
+  const double t = now.seconds_since(activated_at_);  // the dropouts' time line
+  const std::int64_t stamp_ns = stamp.ns;
   // A tracker dropout: no pose, so no closed loop on the arm — stimulation off, nothing published.
   bool silent = false;
   for (const auto& d : cfg_.tracker().dropouts()) silent = silent || (t >= d.at_s() && t < d.at_s() + d.for_s());
-  if (!silent && driver_->dof() > 0 && gate_->in_force(stamp_ns)) driver_->command_rates(t, gate_->output(stamp_ns));
-  driver_->command(t, cmd_, !silent && stamp_ns <= cmd_until_);
-  const bool fresh = driver_->read(t, state_);
-  health_changed_ = health_.report(silent ? rt::DriverStatus::fault("tracker dropout: no pose") : driver_->status(), stamp_ns);
+  rt::DriverStatus st = rt::DriverStatus::ok();
+  if (!silent && driver_->dof() > 0 && gate_->in_force(stamp_ns)) st = driver_->write(now, gate_->output(stamp_ns));
+  driver_->stimulate(now, cmd_, !silent && stamp_ns <= cmd_until_);
+  bool fresh = false;
+  st = st.worst(driver_->read(now, state_, fresh));
+  health_changed_ = health_.report(silent ? rt::DriverStatus::fault("tracker dropout: no pose") : st, now) || std::exchange(activation_changed_, false);
   if (silent && !in_dropout_) last_error_ = "tracker dropout at t = " + std::to_string(t) + " s: nothing published, stimulation off";
   in_dropout_ = silent;
   if (!fresh || silent) return false;

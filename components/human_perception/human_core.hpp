@@ -10,6 +10,7 @@
 
 #include "duet/config/components.pb.h"
 #include "duet/mw/messages.hpp"
+#include "duet/rt/clock.hpp"
 #include "duet/rt/command_gate.hpp"
 #include "duet/rt/driver_status.hpp"
 #include "human_driver.hpp"
@@ -22,17 +23,19 @@ config::HumanComponentConfig load_human_config(const std::string& path);
 class HumanCore {
  public:
   HumanCore(const config::HumanComponentConfig& c, const std::string& origin, const std::string& dir);
-  /// A received FES command at `now`; returns a line worth logging when it was rejected ("" otherwise).
-  std::string offer_fes(const mw::FesCommand& c, std::int64_t now, std::uint64_t writer);
+  /// Starts the driver (and the time line of the configured tracker dropouts) at `now`.
+  void activate(rt::MonoTime now);
+  /// A received FES command at `received`; returns a line worth logging when it was rejected ("" otherwise).
+  std::string offer_fes(const mw::FesCommand& c, rt::WallTime received, std::uint64_t writer);
   /// A received joint-rate command θ̇_H (the person as a subsystem of the planner, (5.5)): judged by the same gate as
   /// an arm's (one owner, validity, size, limits, order). A tracked-only person has no joint: every one is refused.
-  void offer_rates(const mw::JointVelocityCommand& c, std::int64_t now, std::uint64_t writer);
+  void offer_rates(const mw::JointVelocityCommand& c, rt::WallTime received, std::uint64_t writer);
   /// The hand as a subsystem, x_H and J_H (8 × 0 for a tracked-only person, 8 × 1 for fes_arm), on its own topic;
   /// valid after a step that returned true.
   const mw::KinematicState& hand_state() const { return hand_; }
-  /// One cycle at `t` s since activation, stamped `stamp_ns`: true when a state was produced (a replayed log
+  /// One cycle at `now` (the driver's clock), stamped `stamp`: true when a state was produced (a replayed log
   /// publishes only at its own times).
-  bool step(double t, std::int64_t stamp_ns);
+  bool step(rt::MonoTime now, rt::WallTime stamp);
   const mw::HumanState& state() const { return state_; }
   const config::HumanComponentConfig& config() const { return cfg_; }
   std::uint64_t accepted() const { return accepted_ + gate_->accepted(); }
@@ -53,6 +56,7 @@ class HumanCore {
   mw::HumanState state_;
   mw::KinematicState hand_;
   std::unique_ptr<rt::CommandGate> gate_;
+  rt::MonoTime activated_at_;
   double last_t_{-1};
   mw::FesCommand cmd_;
   std::uint64_t owner_{0};
@@ -62,6 +66,7 @@ class HumanCore {
   std::string last_error_;
   rt::DriverHealth health_;
   bool health_changed_{false};
+  bool activation_changed_{false};  // activate() found a transition the next step() reports
   bool in_dropout_{false};
   bool hand_open_{false}, hand_changed_{false};
   bool in_m_{false};                      // the driver's poses are in the tracker's frame M

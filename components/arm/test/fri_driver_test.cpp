@@ -18,6 +18,8 @@
 
 namespace {
 
+using duet::rt::MonoTime;
+
 using namespace duet::test::fri_layout;
 using duet::components::FriArmDriver;
 using duet::dev::Endpoint;
@@ -69,13 +71,13 @@ TEST_F(Krc, MonitorModeAnswersEveryMeasurementMirroringCmdJntPosPlusOffset) {
   const Bytes b = exchange(measurement(101, kMon, kPerfect, 0.001f, kQ, kOffset));
   EXPECT_EQ(b.get_u16(kReflSeq), 101);
   EXPECT_EQ(b.get_u16(kSendSeq), static_cast<std::uint16_t>(a.get_u16(kSendSeq) + 1)) << "the remote's own counter";
-  EXPECT_FALSE(driver->read(0, q, qdot).is_fault());  // (degraded: this KRC sends slower than its sample time)
+  EXPECT_FALSE(driver->read(MonoTime(0), q, qdot).is_fault());  // (degraded: this KRC sends slower than its sample time)
   EXPECT_NEAR(q[0], kQ[0] + kOffset[0], 1e-6);  // msrJntPos
 }
 
 TEST_F(Krc, CommandModeIsRequestedOnlyWhileActiveAndAtQualityOkOrBetter) {
   ASSERT_EQ(exchange(measurement(1, kMon, kPerfect, 0.001f, kQ)).get_u16(kCmdBoolData) & 1, 0);
-  ASSERT_TRUE(driver->activate(0).is_ok());
+  ASSERT_TRUE(driver->activate(MonoTime(0)).is_ok());
   EXPECT_EQ(exchange(measurement(2, kMon, kPerfect, 0.001f, kQ)).get_u16(kCmdBoolData) & 1, 1);
   EXPECT_EQ(exchange(measurement(3, kMon, kOk, 0.001f, kQ)).get_u16(kCmdBoolData) & 1, 1);
   EXPECT_EQ(exchange(measurement(4, kMon, kBad, 0.001f, kQ)).get_u16(kCmdBoolData) & 1, 0);
@@ -84,17 +86,17 @@ TEST_F(Krc, CommandModeIsRequestedOnlyWhileActiveAndAtQualityOkOrBetter) {
   off.u16(kPower, 0);
   EXPECT_EQ(exchange(off).get_u16(kCmdBoolData) & 1, 0) << "drives off";
   EXPECT_EQ(exchange(measurement(7, kMon, kPerfect, 0.001f, kQ)).get_u16(kCmdBoolData) & 1, 1);
-  driver->deactivate();
+  driver->deactivate({});
   EXPECT_EQ(exchange(measurement(8, kMon, kPerfect, 0.001f, kQ)).get_u16(kCmdBoolData) & 1, 0);
 }
 
 TEST_F(Krc, CommandModeIntegratesTheComponentsRatesFromTheMirroredPosition) {
   exchange(measurement(1, kMon, kPerfect, 0.002f, kQ, kOffset));
-  ASSERT_TRUE(driver->activate(0).is_ok());
+  ASSERT_TRUE(driver->activate(MonoTime(0)).is_ok());
   duet::VectorXq rate = duet::VectorXq::Zero(7);
   rate[0] = 0.5;
   rate[6] = -0.25;
-  ASSERT_TRUE(driver->write(0, rate).is_ok());
+  ASSERT_TRUE(driver->write(MonoTime(0), rate).is_ok());
   for (std::uint16_t k = 1; k <= 10; ++k) {
     const Bytes a = exchange(measurement(static_cast<std::uint16_t>(1 + k), kCmd, kPerfect, 0.002f, kQ, kOffset));
     ASSERT_EQ(a.get_u16(kReflSeq), 1 + k);
@@ -104,12 +106,12 @@ TEST_F(Krc, CommandModeIntegratesTheComponentsRatesFromTheMirroredPosition) {
   }
   // The target never leaves the joint limits, however long the rate is held.
   rate[0] = 1e6;
-  driver->write(0, rate);
+  driver->write(MonoTime(0), rate);
   const Bytes a = exchange(measurement(12, kCmd, kPerfect, 0.002f, kQ, kOffset));
   EXPECT_LE(a.get_f32(kJntPos), chain.upper_limits()[0] + 1e-6);
   // NaN from above is never integrated.
   rate[0] = std::numeric_limits<double>::quiet_NaN();
-  driver->write(0, rate);
+  driver->write(MonoTime(0), rate);
   const float before = a.get_f32(kJntPos);
   EXPECT_FLOAT_EQ(exchange(measurement(13, kCmd, kPerfect, 0.002f, kQ, kOffset)).get_f32(kJntPos), before);
 }
@@ -149,29 +151,29 @@ TEST_F(Krc, DuplicatedReorderedAndMalformedDatagramsAreNeverAnsweredAndAreCounte
 
 TEST_F(Krc, StatusFollowsSilencePowerAndQuality) {
   using Level = duet::rt::DriverStatus::Level;
-  duet::rt::DriverStatus st = driver->activate(0);
+  duet::rt::DriverStatus st = driver->activate(MonoTime(0));
   ASSERT_TRUE(st.is_fault());
   EXPECT_NE(std::string(st.reason).find("no FRI measurement received"), std::string::npos) << st.reason;
   exchange(measurement(1, kMon, kPerfect, 0.001f, kQ));
-  EXPECT_TRUE(driver->activate(0).is_ok());
+  EXPECT_TRUE(driver->activate(MonoTime(0)).is_ok());
   // Silence: the 50 ms timeout of this test passes without a measurement.
-  ASSERT_TRUE(duet::testing::eventually([&] { return driver->read(0, q, qdot).is_fault(); }, 5));
-  st = driver->read(0, q, qdot);
+  ASSERT_TRUE(duet::testing::eventually([&] { return driver->read(MonoTime(0), q, qdot).is_fault(); }, 5));
+  st = driver->read(MonoTime(0), q, qdot);
   EXPECT_NE(std::string(st.reason).find("no FRI measurement for"), std::string::npos) << st.reason;
   Bytes off = measurement(2, kMon, kPerfect, 0.001f, kQ);
   off.u16(kPower, 0);
   exchange(off);
-  st = driver->read(0, q, qdot);
+  st = driver->read(MonoTime(0), q, qdot);
   EXPECT_TRUE(st.is_fault());
   EXPECT_NE(std::string(st.reason).find("drives off"), std::string::npos) << st.reason;
   exchange(measurement(3, kMon, kUnacceptable, 0.001f, kQ));
-  EXPECT_TRUE(driver->read(0, q, qdot).is_fault());
+  EXPECT_TRUE(driver->read(MonoTime(0), q, qdot).is_fault());
   exchange(measurement(4, kCmd, kBad, 0.001f, kQ));
-  EXPECT_EQ(driver->read(0, q, qdot).level, Level::kDegraded);
+  EXPECT_EQ(driver->read(MonoTime(0), q, qdot).level, Level::kDegraded);
   exchange(measurement(5, kCmd, kPerfect, 0.001f, kQ));
-  EXPECT_EQ(driver->read(0, q, qdot).level, Level::kOk);
+  EXPECT_EQ(driver->read(MonoTime(0), q, qdot).level, Level::kOk);
   exchange(measurement(6, kMon, kPerfect, 0.001f, kQ));
-  st = driver->read(0, q, qdot);
+  st = driver->read(MonoTime(0), q, qdot);
   EXPECT_EQ(st.level, Level::kDegraded) << "active but in monitor mode";
   EXPECT_NE(std::string(st.reason).find("monitor mode"), std::string::npos) << st.reason;
 }
@@ -181,9 +183,9 @@ TEST_F(Krc, StatusFollowsSilencePowerAndQuality) {
 namespace {
 TEST_F(Krc, AfterASilenceARestartedKrcsSequenceCounterIsTaken) {
   ASSERT_EQ(exchange(measurement(500, kMon, kPerfect, 0.001f, kQ)).get_u16(kReflSeq), 500);
-  ASSERT_TRUE(duet::testing::eventually([&] { return driver->read(0, q, qdot).is_fault(); }, 5));  // 50 ms of silence
+  ASSERT_TRUE(duet::testing::eventually([&] { return driver->read(MonoTime(0), q, qdot).is_fault(); }, 5));  // 50 ms of silence
   EXPECT_EQ(exchange(measurement(1, kMon, kPerfect, 0.001f, kQ)).get_u16(kReflSeq), 1) << "the restarted KRC is answered";
-  EXPECT_FALSE(driver->read(0, q, qdot).is_fault());
+  EXPECT_FALSE(driver->read(MonoTime(0), q, qdot).is_fault());
 }
 }  // namespace
 
@@ -193,7 +195,7 @@ TEST_F(Krc, AfterASilenceARestartedKrcsSequenceCounterIsTaken) {
 namespace {
 TEST_F(Krc, AnotherSendersMeasurementsAreDroppedUnreadCountedAndReported) {
   ASSERT_EQ(exchange(measurement(10, kMon, kPerfect, 0.001f, kQ)).get_u16(kReflSeq), 10);
-  ASSERT_TRUE(driver->activate(0).is_ok());
+  ASSERT_TRUE(driver->activate(MonoTime(0)).is_ok());
   UdpSocket forger{Endpoint::parse("127.0.0.1", 0, "forger")};
   float forged_q[7];
   std::copy(std::begin(kQ), std::end(kQ), forged_q);
@@ -209,7 +211,7 @@ TEST_F(Krc, AnotherSendersMeasurementsAreDroppedUnreadCountedAndReported) {
   const Bytes a = exchange(measurement(11, kMon, kPerfect, 0.001f, kQ));
   ASSERT_EQ(a.get_u16(kReflSeq), 11);
   EXPECT_FLOAT_EQ(a.get_f32(kJntPos), kQ[0]);
-  const duet::rt::DriverStatus st = driver->read(0, q, qdot);
+  const duet::rt::DriverStatus st = driver->read(MonoTime(0), q, qdot);
   EXPECT_NEAR(q[0], kQ[0], 1e-6);
   EXPECT_EQ(st.level, duet::rt::DriverStatus::Level::kDegraded);
   EXPECT_NE(std::string(st.reason).find("from another sender"), std::string::npos) << st.reason;
@@ -251,7 +253,7 @@ TEST_F(Krc, AMeasurementOutsideTheJointLimitsIsAFaultNeverPublishedAndTheMirrorI
   absurd.f32(kMsrJntPos + 4, 3.4e38f);
   EXPECT_TRUE(exchange(absurd, 300).b.empty()) << "an out-of-limit measurement was answered";
   EXPECT_EQ(driver->counters().out_of_limits, 1u);
-  const duet::rt::DriverStatus st = driver->read(0, q, qdot);
+  const duet::rt::DriverStatus st = driver->read(MonoTime(0), q, qdot);
   EXPECT_TRUE(st.is_fault());
   EXPECT_NE(std::string(st.reason).find("joint 2"), std::string::npos) << st.reason;
   EXPECT_NEAR(q[1], kQ[1], 1e-6) << "the absurd value was published";

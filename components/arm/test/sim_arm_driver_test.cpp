@@ -11,6 +11,8 @@
 namespace duet::components {
 namespace {
 
+using duet::rt::MonoTime;
+
 constexpr std::int64_t kMs = 1000000;
 kin::SerialChain lwr4() { return kin::load_robot(duet::testing::source_path("config/robots/kuka_lwr4.yaml")); }
 
@@ -21,17 +23,17 @@ TEST(SimArmDriver, IntegratesRatesAndRespectsVelocityAndPositionLimits) {
   VectorXq v = VectorXq::Zero(7), q, qd;
   v[0] = 0.5;
   v[1] = 100.0;  // far above the 1.92 rad/s limit: clamped
-  d.write(1000 * kMs, v);
-  d.read(1000 * kMs, q, qd);
+  d.write(MonoTime(1000 * kMs), v);
+  d.read(MonoTime(1000 * kMs), q, qd);
   EXPECT_NEAR(q[0], 0.0, 1e-12);
-  d.read(1200 * kMs, q, qd);
+  d.read(MonoTime(1200 * kMs), q, qd);
   EXPECT_NEAR(q[0], 0.1, 1e-9);
   EXPECT_NEAR(qd[1], 1.92, 1e-12);
-  d.read(3000 * kMs, q, qd);
+  d.read(MonoTime(3000 * kMs), q, qd);
   EXPECT_NEAR(q[1], 2.094, 1e-12);  // stopped at the upper limit
   EXPECT_EQ(qd[1], 0.0);
-  d.deactivate();
-  d.read(3100 * kMs, q, qd);
+  d.deactivate({});
+  d.read(MonoTime(3100 * kMs), q, qd);
   EXPECT_TRUE(qd.isZero());
 }
 
@@ -43,17 +45,17 @@ TEST(SimArmDriver, LatencyDelaysCommandsAndDropsLoseThem) {
   d.configure(arm, VectorXq::Zero(7));
   VectorXq v = VectorXq::Zero(7), q, qd;
   v[0] = 1.0;
-  d.write(1000 * kMs, v);
-  d.read(1040 * kMs, q, qd);
+  d.write(MonoTime(1000 * kMs), v);
+  d.read(MonoTime(1040 * kMs), q, qd);
   EXPECT_EQ(q[0], 0.0);  // not yet applied
-  d.read(1150 * kMs, q, qd);
+  d.read(MonoTime(1150 * kMs), q, qd);
   EXPECT_NEAR(q[0], 0.1, 1e-9);  // applied from 1050 ms on
   config::SimArmSettings lossy;
   lossy.set_drop_probability(1.0);
   SimArmDriver l(lossy);
   l.configure(arm, VectorXq::Zero(7));
-  l.write(1000 * kMs, v);
-  l.read(2000 * kMs, q, qd);
+  l.write(MonoTime(1000 * kMs), v);
+  l.read(MonoTime(2000 * kMs), q, qd);
   EXPECT_EQ(q[0], 0.0);
 }
 
@@ -74,8 +76,8 @@ TEST(SimArmDriver, BadKnobsAreConfigErrorsAndTheLoopAllocatesNothing) {
   VectorXq v = VectorXq::Constant(7, 0.1), q(7), qd(7);
   duet::testing::AllocationScope scope;
   for (int i = 0; i < 5000; ++i) {
-    d.write(i * kMs, v);
-    d.read(i * kMs, q, qd);
+    d.write(MonoTime(i * kMs), v);
+    d.read(MonoTime(i * kMs), q, qd);
   }
   EXPECT_EQ(scope.allocations(), 0u);
 }

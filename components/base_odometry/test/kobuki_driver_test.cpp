@@ -14,6 +14,8 @@
 
 namespace {
 
+using duet::rt::MonoTime;
+
 using duet::components::KobukiBaseDriver;
 using duet::testing::eventually;
 
@@ -66,26 +68,26 @@ struct Kobuki : ::testing::Test {
 
 TEST_F(Kobuki, AnswersEachFeedbackFrameWithTheBaseControlBytesOfTheComponentsWheelRates) {
   wait_open();
-  ASSERT_TRUE(driver->activate(0).is_ok());
+  ASSERT_TRUE(driver->activate(MonoTime(0)).is_ok());
   // Both wheels at 0.2 m / 0.035 m = 5.714 rad/s: 200 mm/s straight.
   rates << 0.2 / 0.035, 0.2 / 0.035;
-  driver->write(0, rates);
+  driver->write(MonoTime(0), rates);
   EXPECT_EQ(exchange(feedback(ts += 20, 0, 0)),
             (std::vector<std::uint8_t>{0xAA, 0x55, 0x06, 0x01, 0x04, 0xC8, 0x00, 0x00, 0x00, 0xCB}));
   // Turning in place at 1 rad/s: ω_r = -ω_l = w · 0.115 / 0.035 → radius 1, speed 115 mm/s.
   rates << 0.115 / 0.035, -0.115 / 0.035;
-  driver->write(0, rates);
+  driver->write(MonoTime(0), rates);
   EXPECT_EQ(exchange(feedback(ts += 20, 0, 0)),
             (std::vector<std::uint8_t>{0xAA, 0x55, 0x06, 0x01, 0x04, 0x73, 0x00, 0x01, 0x00, 0x71}));
-  driver->deactivate(0);
+  driver->deactivate(MonoTime(0));
   EXPECT_EQ(exchange(feedback(ts += 20, 0, 0))[5], 0) << "deactivated: speed 0";
 }
 
 TEST_F(Kobuki, TheDriversOwnCommandTimeoutStopsTheBase) {
   wait_open();
-  ASSERT_TRUE(driver->activate(0).is_ok());
+  ASSERT_TRUE(driver->activate(MonoTime(0)).is_ok());
   rates << 5.0, 5.0;
-  driver->write(0, rates);
+  driver->write(MonoTime(0), rates);
   EXPECT_NE(exchange(feedback(ts += 20, 0, 0))[5], 0);
   // No write for longer than the 0.1 s default: the next answers stop the base.
   ASSERT_TRUE(eventually([&] { return exchange(feedback(ts += 20, 0, 0))[5] == 0; }, 5));
@@ -94,17 +96,17 @@ TEST_F(Kobuki, TheDriversOwnCommandTimeoutStopsTheBase) {
 TEST_F(Kobuki, OdometryFollowsTheEncodersAcrossTheWrap) {
   wait_open();
   exchange(feedback(ts += 20, 65530, 65530));
-  ASSERT_TRUE(driver->read(0, pose, rates).is_ok());
+  ASSERT_TRUE(driver->read(MonoTime(0), pose, rates).is_ok());
   const double x0 = pose[0];
   exchange(feedback(ts += 20, 10, 10));  // +16 ticks each, over 65535
-  driver->read(0, pose, rates);
+  driver->read(MonoTime(0), pose, rates);
   const double metres = 16 * 2 * M_PI * 0.035 / 2578.33;
   EXPECT_NEAR(pose[0] - x0, metres, 1e-9);
   EXPECT_NEAR(pose[1], 2.0, 1e-12);
   EXPECT_NEAR(rates[0], 16 * 2 * M_PI / 2578.33 / 0.020, 1e-6) << "rad/s over the 20 ms between the frames";
   // One wheel only: the heading turns by Δ / wheelbase.
   exchange(feedback(ts += 20, 10, 26));
-  driver->read(0, pose, rates);
+  driver->read(MonoTime(0), pose, rates);
   EXPECT_NEAR(pose[2], metres / 0.23, 1e-9);
 }
 
@@ -114,36 +116,36 @@ TEST_F(Kobuki, BumperWheelDropAndCliffAreFaultsThatClearWhenTheConditionEnds) {
            {feedback(ts += 20, 0, 0, 0x02), "bumper"}, {feedback(ts += 20, 0, 0, 0, 0x01), "wheel drop"},
            {feedback(ts += 20, 0, 0, 0, 0, 0x04), "cliff"}}) {
     exchange(frame);
-    const duet::rt::DriverStatus st = driver->read(0, pose, rates);
+    const duet::rt::DriverStatus st = driver->read(MonoTime(0), pose, rates);
     EXPECT_TRUE(st.is_fault()) << word;
     EXPECT_NE(std::string(st.reason).find(word), std::string::npos) << st.reason;
-    EXPECT_TRUE(driver->activate(0).is_fault()) << "no activation while the condition lasts";
+    EXPECT_TRUE(driver->activate(MonoTime(0)).is_fault()) << "no activation while the condition lasts";
   }
   exchange(feedback(ts += 20, 0, 0));
-  EXPECT_TRUE(driver->activate(0).is_ok());
+  EXPECT_TRUE(driver->activate(MonoTime(0)).is_ok());
 }
 
 TEST_F(Kobuki, BadChecksumsAreRefusedCountedAndMoveNothing) {
   wait_open();
   exchange(feedback(ts += 20, 100, 100));
-  driver->read(0, pose, rates);
+  driver->read(MonoTime(0), pose, rates);
   const double x = pose[0];
   const auto bad = feedback(ts += 20, 5000, 5000, 0, 0, 0, false);
   pty->write(bad.data(), bad.size());
   exchange(feedback(ts += 20, 100, 100));  // answered: the bad one before it was skipped
-  driver->read(0, pose, rates);
+  driver->read(MonoTime(0), pose, rates);
   EXPECT_DOUBLE_EQ(pose[0], x);
   EXPECT_EQ(driver->device_rejected(), 1u);
 }
 
 TEST_F(Kobuki, SilenceAndUnpluggingAreFaults) {
   wait_open();
-  ASSERT_TRUE(driver->activate(0).is_ok());
-  ASSERT_TRUE(eventually([&] { return driver->read(0, pose, rates).is_fault(); }, 5));
-  EXPECT_NE(std::string(driver->read(0, pose, rates).reason).find("no feedback"), std::string::npos);
+  ASSERT_TRUE(driver->activate(MonoTime(0)).is_ok());
+  ASSERT_TRUE(eventually([&] { return driver->read(MonoTime(0), pose, rates).is_fault(); }, 5));
+  EXPECT_NE(std::string(driver->read(MonoTime(0), pose, rates).reason).find("no feedback"), std::string::npos);
   pty.reset();  // unplugged
   ASSERT_TRUE(eventually([&] {
-    const duet::rt::DriverStatus st = driver->read(0, pose, rates);
+    const duet::rt::DriverStatus st = driver->read(MonoTime(0), pose, rates);
     return std::string(st.reason).find("gone") != std::string::npos || std::string(st.reason).find("cannot open") != std::string::npos;
   }, 5));
 }

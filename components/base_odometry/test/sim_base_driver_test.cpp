@@ -13,6 +13,8 @@
 namespace duet::components {
 namespace {
 
+using duet::rt::MonoTime;
+
 constexpr std::int64_t kMs = 1000000;
 
 TEST(SimBaseDriver, DifferentialBaseFollowsAnArcAndNeverSlides) {
@@ -20,9 +22,9 @@ TEST(SimBaseDriver, DifferentialBaseFollowsAnArcAndNeverSlides) {
   SimBaseDriver d(config::SimBaseSettings{}, Vector3d::Zero(), &model, VectorXq(Eigen::Vector2d(10, 10)));
   Vector3d pose;
   VectorXq u;
-  d.read(1000 * kMs, pose, u);
-  d.write(1000 * kMs, VectorXq(Eigen::Vector2d(6.0, 2.0)));  // v = 0.4 m/s, φ̇ = 1 rad/s: a circle of radius 0.4
-  d.read(1000 * kMs + static_cast<std::int64_t>(M_PI * 1e9), pose, u);  // half a turn
+  d.read(MonoTime(1000 * kMs), pose, u);
+  d.write(MonoTime(1000 * kMs), VectorXq(Eigen::Vector2d(6.0, 2.0)));  // v = 0.4 m/s, φ̇ = 1 rad/s: a circle of radius 0.4
+  d.read(MonoTime(1000 * kMs + static_cast<std::int64_t>(M_PI * 1e9)), pose, u);  // half a turn
   EXPECT_NEAR(pose[0], 0.0, 1e-6);
   EXPECT_NEAR(pose[1], 0.8, 1e-6);
   EXPECT_NEAR(pose[2], M_PI, 1e-6);
@@ -37,18 +39,18 @@ TEST(SimBaseDriver, TheFaultKnobFaultsReadWriteAndActivationInItsWindowOnly) {
   SimBaseDriver d(s, Vector3d::Zero(), nullptr, VectorXq(Vector3d(1, 1, 1)));
   Vector3d pose;
   VectorXq u;
-  EXPECT_TRUE(d.activate(100 * kMs).is_ok());
-  EXPECT_TRUE(d.write(100 * kMs, VectorXq(Vector3d(0.5, 0, 0))).is_ok());
-  EXPECT_TRUE(d.read(900 * kMs, pose, u).is_ok());
-  const rt::DriverStatus f = d.read(1100 * kMs, pose, u);
+  EXPECT_TRUE(d.activate(MonoTime(100 * kMs)).is_ok());
+  EXPECT_TRUE(d.write(MonoTime(100 * kMs), VectorXq(Vector3d(0.5, 0, 0))).is_ok());
+  EXPECT_TRUE(d.read(MonoTime(900 * kMs), pose, u).is_ok());
+  const rt::DriverStatus f = d.read(MonoTime(1100 * kMs), pose, u);
   EXPECT_TRUE(f.is_fault());
   EXPECT_NE(std::string(f.reason).find("simulated fault"), std::string::npos) << f.reason;
-  EXPECT_TRUE(d.write(1100 * kMs, VectorXq(Vector3d(0.5, 0, 0))).is_fault());
-  d.deactivate(1100 * kMs);
+  EXPECT_TRUE(d.write(MonoTime(1100 * kMs), VectorXq(Vector3d(0.5, 0, 0))).is_fault());
+  d.deactivate(MonoTime(1100 * kMs));
   const double x_stopped = pose[0];
-  EXPECT_TRUE(d.activate(1400 * kMs).is_fault());
-  EXPECT_TRUE(d.activate(1600 * kMs).is_ok());
-  EXPECT_TRUE(d.read(2000 * kMs, pose, u).is_ok());
+  EXPECT_TRUE(d.activate(MonoTime(1400 * kMs)).is_fault());
+  EXPECT_TRUE(d.activate(MonoTime(1600 * kMs)).is_ok());
+  EXPECT_TRUE(d.read(MonoTime(2000 * kMs), pose, u).is_ok());
   EXPECT_NEAR(pose[0], x_stopped, 1e-9) << "at rest since the fault";
   EXPECT_EQ(u.norm(), 0.0);
   config::SimBaseSettings bad;
@@ -62,18 +64,18 @@ TEST(SimBaseDriver, LimitsLatencyAndDropsAct) {
   SimBaseDriver d(s, Vector3d::Zero(), nullptr, VectorXq(Vector3d(1, 1, 1)));
   Vector3d pose;
   VectorXq u;
-  d.read(1000 * kMs, pose, u);
-  d.write(1000 * kMs, VectorXq(Vector3d(5.0, 0, 0)));  // clamped to 1 m/s, applied after 100 ms
-  d.read(1050 * kMs, pose, u);
+  d.read(MonoTime(1000 * kMs), pose, u);
+  d.write(MonoTime(1000 * kMs), VectorXq(Vector3d(5.0, 0, 0)));  // clamped to 1 m/s, applied after 100 ms
+  d.read(MonoTime(1050 * kMs), pose, u);
   EXPECT_EQ(pose[0], 0.0);
-  d.read(1600 * kMs, pose, u);
+  d.read(MonoTime(1600 * kMs), pose, u);
   EXPECT_NEAR(pose[0], 0.5, 1e-3);
   config::SimBaseSettings lossy;
   lossy.set_drop_probability(1.0);
   SimBaseDriver l(lossy, Vector3d::Zero(), nullptr, VectorXq(Vector3d(1, 1, 1)));
-  l.read(0, pose, u);
-  l.write(0, VectorXq(Vector3d(1, 0, 0)));
-  l.read(1000 * kMs, pose, u);
+  l.read(MonoTime(0), pose, u);
+  l.write(MonoTime(0), VectorXq(Vector3d(1, 0, 0)));
+  l.read(MonoTime(1000 * kMs), pose, u);
   EXPECT_EQ(pose[0], 0.0);
   config::SimBaseSettings bad;
   bad.set_noise_std(-1);
@@ -94,8 +96,8 @@ TEST(SimBaseDriver, TheLoopAllocatesNothing) {
   VectorXq u(2), cmd(Eigen::Vector2d(1, 2));
   duet::testing::AllocationScope scope;
   for (int i = 0; i < 5000; ++i) {
-    d.write(i * kMs, cmd);
-    d.read(i * kMs, pose, u);
+    d.write(MonoTime(i * kMs), cmd);
+    d.read(MonoTime(i * kMs), pose, u);
   }
   EXPECT_EQ(scope.allocations(), 0u);
 }

@@ -103,6 +103,7 @@ int run(const std::string& path) {
   nn::Frame frame;
   std::uint8_t buf[nn::kMaxPacket];
   const std::int64_t t0 = rt::mono_ns();
+  script.activate(rt::MonoTime(t0));
   std::uint64_t sent = 0, requests = 0;
   bool dropped_was = false;
   while (!stop) {
@@ -121,7 +122,7 @@ int run(const std::string& path) {
         client = to;
       }
     }
-    script.step(t, rt::wall_ns());
+    script.step(rt::MonoTime(wake), rt::wall_now());
     const mw::HumanState& s = script.state();
     const bool dropout = within(t, c.dropout_at_s(), c.dropout_for_s());
     if (dropout != dropped_was) rt::log_warn(c.instance(), dropout ? "dropout: no frames" : "frames again");

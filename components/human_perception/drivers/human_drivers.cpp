@@ -27,7 +27,36 @@ DualQuaternion frame_or(const google::protobuf::RepeatedField<double>& v, const 
   return v.empty() ? fallback : kin::frame_from_config(v, origin, field);
 }
 
-class SimHuman final : public HumanDriver {
+// A person modelled or replayed on its own time line: seconds since the driver's first activation (a
+// re-activation does not restart the script). The subclasses say what happens at time t.
+class ScriptedHuman : public HumanDriver {
+ public:
+  rt::DriverStatus activate(rt::MonoTime now) noexcept override {
+    if (!started_) t0_ = now, started_ = true;
+    return rt::DriverStatus::ok();
+  }
+  rt::DriverStatus read(rt::MonoTime now, mw::HumanState& out, bool& fresh) noexcept final {
+    fresh = read_at(seconds(now), out);
+    return rt::DriverStatus::ok();
+  }
+  rt::DriverStatus write(rt::MonoTime now, const VectorXq& qdot) noexcept final {
+    rates_at(seconds(now), qdot);
+    return rt::DriverStatus::ok();
+  }
+  void stimulate(rt::MonoTime now, const mw::FesCommand& c, bool valid) noexcept final { stimulate_at(seconds(now), c, valid); }
+
+ protected:
+  virtual bool read_at(double t, mw::HumanState& out) noexcept = 0;
+  virtual void rates_at(double /*t*/, const VectorXq& /*qdot*/) noexcept {}
+  virtual void stimulate_at(double /*t*/, const mw::FesCommand& /*c*/, bool /*valid*/) noexcept {}
+
+ private:
+  double seconds(rt::MonoTime now) const noexcept { return started_ ? now.seconds_since(t0_) : 0.0; }
+  rt::MonoTime t0_;
+  bool started_{false};
+};
+
+class SimHuman final : public ScriptedHuman {
  public:
   SimHuman(const config::SimHumanSettings& s, const std::string& origin) : s_(s), rng_(s.seed()) {
     DUET_THROW_UNLESS(ConfigError, s.start_size() == 0 || s.start_size() == 3, origin, ": sim.start: has ", s.start_size(),
@@ -70,7 +99,7 @@ class SimHuman final : public HumanDriver {
       spots_.push_back(sp);
     }
   }
-  bool read(double t, mw::HumanState& out) noexcept override {
+  bool read_at(double t, mw::HumanState& out) noexcept override {
     if (!spots_.empty()) return read_spots(t, out);
     // Stand for walk_after_s, walk in a straight line to the goal, then stand.
     const Eigen::Vector2d d = goal_ - start_.head<2>();
@@ -143,7 +172,7 @@ class SimHuman final : public HumanDriver {
   std::normal_distribution<double> noise_{0.0, 1.0};
 };
 
-class ReplayHuman final : public HumanDriver {
+class ReplayHuman final : public ScriptedHuman {
  public:
   ReplayHuman(const config::ReplayHumanSettings& s, const std::string& origin, const std::string& dir) : loop_(s.loop()) {
     DUET_THROW_UNLESS(ConfigError, !s.file().empty(), origin, ": replay.file: missing (a CSV tracker log)");
@@ -177,7 +206,7 @@ class ReplayHuman final : public HumanDriver {
     }
     DUET_THROW_UNLESS(ConfigError, !samples_.empty(), path, ": no samples");
   }
-  bool read(double t, mw::HumanState& out) noexcept override {
+  bool read_at(double t, mw::HumanState& out) noexcept override {
     if (i_ >= samples_.size()) {
       if (!loop_) return false;  // the log is over: publish nothing more (the planner sees the data go stale)
       cycle_start_ = t;
@@ -201,7 +230,7 @@ class ReplayHuman final : public HumanDriver {
   double cycle_start_{0};
 };
 
-class FesArm final : public HumanDriver {
+class FesArm final : public ScriptedHuman {
  public:
   FesArm(const config::FesArmSettings& s, const std::string& origin, const std::string& dir)
       : s_(s),
@@ -227,7 +256,7 @@ class FesArm final : public HumanDriver {
                           umax_ <= 1e3 && gain_ <= 1e3 && relax_ <= 1e3, origin,
                       ": fes_arm: gains, max_stimulation and flexion_gain must be positive and at most 1000");
   }
-  void command(double t, const mw::FesCommand& c, bool valid) noexcept override {
+  void stimulate_at(double t, const mw::FesCommand& c, bool valid) noexcept override {
     if (last_rate_ >= 0 && t - last_rate_ < 1e-9) return;  // this cycle's rate command owns the set-point
     active_ = valid;
     target_ = std::clamp(c.elbow_flexion_angle, lo_, hi_);
@@ -235,7 +264,7 @@ class FesArm final : public HumanDriver {
   // (5.5): the planner's θ̇_H moves the PI's set-point; the set-point stays within the joint range and at most
   // kLead ahead of (or behind) the measured angle — anti-windup of the integration, as a muscle slower than the
   // command must not accumulate a debt it would pay back later as a jump.
-  void command_rates(double t, const VectorXq& qdot) noexcept override {
+  void rates_at(double t, const VectorXq& qdot) noexcept override {
     const bool fresh = last_rate_ < 0 || t - last_rate_ > 0.1;  // not continuing the last cycles' commands
     const double dt = fresh ? 0.0 : t - last_rate_;
     last_rate_ = t;
@@ -251,7 +280,7 @@ class FesArm final : public HumanDriver {
     // The fastest the elbow can move: flexion at full stimulation, or passive extension from full flexion.
     velocity = VectorXq::Constant(1, std::max(gain_ * umax_, relax_ * (hi_ - lo_)));
   }
-  bool read(double t, mw::HumanState& out) noexcept override {
+  bool read_at(double t, mw::HumanState& out) noexcept override {
     const double dt = last_ < 0 ? 0.0 : t - last_;
     last_ = t;
     // PI on the angle error with anti-windup (the integrator holds while the output saturates); the biceps can

@@ -69,9 +69,20 @@ class NatNetHuman final : public HumanDriver {
     if (thread_.joinable()) thread_.join();
   }
 
-  bool read(double, mw::HumanState& out) noexcept override {
+  rt::DriverStatus read(rt::MonoTime now, mw::HumanState& out, bool& fresh) noexcept override {
     std::lock_guard<std::mutex> lock(m_);
-    now_ = rt::mono_ns();
+    now_ = now.ns;  // the receive thread stamps frames on the same clock (rt::mono_ns)
+    fresh = read_frame(out);
+    return status_locked();
+  }
+
+  std::uint64_t device_rejected() const noexcept override {
+    std::lock_guard<std::mutex> lock(m_);
+    return refused_ + implausible_ + source_->foreign();
+  }
+
+ private:
+  bool read_frame(mw::HumanState& out) noexcept {
     if (!have_frame_ || frame_.frame_number == published_) return false;  // nothing new
     published_ = frame_.frame_number;
     const nn::RigidBody* hand = frame_.find(s_.hand_id());
@@ -90,8 +101,7 @@ class NatNetHuman final : public HumanDriver {
     return true;
   }
 
-  rt::DriverStatus status() const noexcept override {
-    std::lock_guard<std::mutex> lock(m_);
+  rt::DriverStatus status_locked() const noexcept {
     if (!have_frame_)
       return rt::DriverStatus::fault("no NatNet frame yet (%s)", s_.multicast() ? "multicast" : connected_ ? "connected" : "connecting to Motive");
     const double silent = static_cast<double>(now_ - frame_at_) * 1e-9;
@@ -111,12 +121,6 @@ class NatNetHuman final : public HumanDriver {
     return rt::DriverStatus::ok();
   }
 
-  std::uint64_t device_rejected() const noexcept override {
-    std::lock_guard<std::mutex> lock(m_);
-    return refused_ + implausible_ + source_->foreign();
-  }
-
- private:
   // Motive streams unit quaternions and positions inside a capture volume of a few metres. Anything far from that
   // (a zero quaternion normalises to NaN) is not a measurement of a hand.
   static constexpr double kMaxRangeM = 100.0;

@@ -35,11 +35,15 @@ mw::JointVelocityCommand rate(double v, std::uint64_t seq, std::int64_t now) {
   return c;
 }
 
+// Instants on the driver's clock, t s after activation at 0.
+rt::MonoTime at(double t) { return rt::MonoTime(static_cast<std::int64_t>(t * 1e9)); }
+
 }  // namespace
 
 TEST(HumanSubsystem, ATrackedOnlyPersonIsASubsystemWithoutJoints) {
   components::HumanCore core(config_of("robot_name: r\ndriver: sim\n"), "test.yaml", ".");
-  ASSERT_TRUE(core.step(0.1, 5 * kS));
+  core.activate(at(0));
+  ASSERT_TRUE(core.step(at(0.1), rt::WallTime(5 * kS)));
   const mw::KinematicState& h = core.hand_state();
   EXPECT_EQ(h.subsystem, "human");
   EXPECT_TRUE(h.q.empty());
@@ -47,7 +51,7 @@ TEST(HumanSubsystem, ATrackedOnlyPersonIsASubsystemWithoutJoints) {
   EXPECT_EQ(h.pose, core.state().hand);
   EXPECT_FALSE(mw::check_sample(h, 16, "human")) << mw::check_sample(h, 16, "human").str();
   // Nothing commands a person without joints.
-  core.offer_rates(rate(0.3, 1, 5 * kS), 5 * kS, 7);
+  core.offer_rates(rate(0.3, 1, 5 * kS), rt::WallTime(5 * kS), 7);
   EXPECT_EQ(core.rejected(), 1u);
   EXPECT_NE(core.last_error().find("wrong size"), std::string::npos) << core.last_error();
 }
@@ -55,7 +59,8 @@ TEST(HumanSubsystem, ATrackedOnlyPersonIsASubsystemWithoutJoints) {
 TEST(HumanSubsystem, TheFesArmsHandJacobianIsTheDerivativeOfItsPose_Table5) {
   const std::string yaml = "robot_name: r\ndriver: fes_arm\nrate_hz: 100\nfes_arm: {initial_angle: 0.7, elbow_pose: [1, 0, 0, 0, 0, 0.25, 0.15, 0.5]}\n";
   components::HumanCore core(config_of(yaml), "test.yaml", ".");
-  ASSERT_TRUE(core.step(0.0, kS));
+  core.activate(at(0));
+  ASSERT_TRUE(core.step(at(0.0), rt::WallTime(kS)));
   const mw::KinematicState& h = core.hand_state();
   ASSERT_EQ(h.q.size(), 1u);
   ASSERT_EQ(h.jacobian.size(), 8u);
@@ -77,16 +82,17 @@ TEST(HumanSubsystem, TheFesArmsHandJacobianIsTheDerivativeOfItsPose_Table5) {
 TEST(HumanSubsystem, RateCommandsFlexTheElbowAndExtensionIsOnlyPassive) {
   const std::string yaml = "robot_name: r\ndriver: fes_arm\nrate_hz: 100\nfes_arm: {initial_angle: 0.3}\n";
   components::HumanCore core(config_of(yaml), "test.yaml", ".");
+  core.activate(at(0));
   std::int64_t now = 10 * kS;
   std::uint64_t seq = 0;
   double t = 0;
-  ASSERT_TRUE(core.step(t, now));
+  ASSERT_TRUE(core.step(at(t), rt::WallTime(now)));
   const double start = core.hand_state().q[0];
   // Flex at 0.4 rad/s for 1 s.
   for (int i = 0; i < 100; ++i) {
     t += 0.01, now += kS / 100;
-    core.offer_rates(rate(0.4, ++seq, now), now, 7);
-    ASSERT_TRUE(core.step(t, now));
+    core.offer_rates(rate(0.4, ++seq, now), rt::WallTime(now), 7);
+    ASSERT_TRUE(core.step(at(t), rt::WallTime(now)));
   }
   const double flexed = core.hand_state().q[0];
   EXPECT_GT(flexed, start + 0.25) << "the muscle follows the commanded flexion (PI + first-order response)";
@@ -95,8 +101,8 @@ TEST(HumanSubsystem, RateCommandsFlexTheElbowAndExtensionIsOnlyPassive) {
   // Command extension as fast as flexion: the biceps cannot push; the arm relaxes at 0.5 (θ − θ_min) per second.
   for (int i = 0; i < 100; ++i) {
     t += 0.01, now += kS / 100;
-    core.offer_rates(rate(-0.4, ++seq, now), now, 7);
-    ASSERT_TRUE(core.step(t, now));
+    core.offer_rates(rate(-0.4, ++seq, now), rt::WallTime(now), 7);
+    ASSERT_TRUE(core.step(at(t), rt::WallTime(now)));
   }
   const double relaxed = core.hand_state().q[0];
   EXPECT_LT(relaxed, flexed);
@@ -105,15 +111,15 @@ TEST(HumanSubsystem, RateCommandsFlexTheElbowAndExtensionIsOnlyPassive) {
   const double before = core.hand_state().q[0];
   for (int i = 0; i < 100; ++i) {
     t += 0.01, now += kS / 100;
-    ASSERT_TRUE(core.step(t, now));
+    ASSERT_TRUE(core.step(at(t), rt::WallTime(now)));
   }
   EXPECT_LT(core.hand_state().q[0], before);
   // A second commander, a stale command and a too fast one are refused by the gate (and counted).
   const std::uint64_t rejected = core.rejected();
-  core.offer_rates(rate(0.1, ++seq, now), now, 9);               // another writer while 7 owns the stream
-  core.offer_rates(rate(0.1, ++seq, now - kS), now, 7);          // past its validity
-  core.offer_rates(rate(std::nan(""), ++seq, now), now, 7);       // not finite
-  core.offer_rates(rate(50.0, ++seq, now), now, 7);               // beyond the elbow's velocity limit
+  core.offer_rates(rate(0.1, ++seq, now), rt::WallTime(now), 9);               // another writer while 7 owns the stream
+  core.offer_rates(rate(0.1, ++seq, now - kS), rt::WallTime(now), 7);          // past its validity
+  core.offer_rates(rate(std::nan(""), ++seq, now), rt::WallTime(now), 7);       // not finite
+  core.offer_rates(rate(50.0, ++seq, now), rt::WallTime(now), 7);               // beyond the elbow's velocity limit
   EXPECT_EQ(core.rejected(), rejected + 4) << core.last_error();
 }
 
@@ -133,12 +139,13 @@ TEST(HumanSubsystem, PosesInTheTrackersFrameArePublishedInTheRobotsAndADropoutIs
   const std::string yaml = "robot_name: r\ndriver: sim\nsim: {hand_spots: [{pose: " + list(hand_m) +
                            ", hold_s: 10}]}\ntracker: {x_t_m: " + list(x_t_m) + ", dropouts: [{at_s: 1.0, for_s: 0.5}]}\n";
   components::HumanCore core(config_of(yaml), "test.yaml", ".");
-  ASSERT_TRUE(core.step(0.1, kS));
+  core.activate(at(0));
+  ASSERT_TRUE(core.step(at(0.1), rt::WallTime(kS)));
   EXPECT_LT((core.hand_state().pose.to_dq().vec8() - hand_robot.vec8()).norm(), 1e-12);
   EXPECT_LT((core.state().hand.to_dq().vec8() - hand_robot.vec8()).norm(), 1e-12);
-  EXPECT_FALSE(core.step(1.2, 2 * kS));  // in the dropout
+  EXPECT_FALSE(core.step(at(1.2), rt::WallTime(2 * kS)));  // in the dropout
   EXPECT_STREQ(core.driver_health().state(), "fault");
-  EXPECT_TRUE(core.step(1.6, 3 * kS));   // after it
+  EXPECT_TRUE(core.step(at(1.6), rt::WallTime(3 * kS)));   // after it
   EXPECT_STREQ(core.driver_health().state(), "active");
   EXPECT_THROW(components::HumanCore(config_of("robot_name: r\ndriver: fes_arm\ntracker: {x_t_m: " + list(x_t_m) + "}\n"), "test.yaml", "."),
                ConfigError);

@@ -20,6 +20,19 @@ using duet::dev::Endpoint;
 using duet::dev::UdpSocket;
 using duet::testing::eventually;
 
+// One cycle's read on the process's clock: whether a new frame was published.
+bool take_frame(duet::components::HumanDriver& d, duet::mw::HumanState& st) {
+  bool fresh = false;
+  d.read(duet::rt::mono_now(), st, fresh);
+  return fresh;
+}
+// The driver's status now: a read whose sample is dropped (call it where no new frame is pending).
+duet::rt::DriverStatus status_of(duet::components::HumanDriver& d) {
+  duet::mw::HumanState scratch;
+  bool fresh = false;
+  return d.read(duet::rt::mono_now(), scratch, fresh);
+}
+
 struct Out {
   std::vector<std::uint8_t> b;
   template <typename T>
@@ -109,25 +122,25 @@ TEST(NatNetDriver, UnicastConnectsAdoptsTheServersVersionAndPublishesEachTracked
   ASSERT_TRUE(eventually([&] {
     const auto f = frame31(++number, 2.0f, 0.5f, 1.2f, true);
     motive.send(f.data(), f.size(), data);
-    return driver->read(0, st);
+    return take_frame(*driver, st);
   }, 10));
   // Frames sent by earlier tries of the loop may still be queued (seen in a clean-clone CI run): take them, then
   // one more frame must be published exactly once.
-  for (int i = 0; i < 100 && driver->read(0, st);) ++i;
+  for (int i = 0; i < 100 && take_frame(*driver, st);) ++i;
   const auto one = frame31(++number, 2.0f, 0.5f, 1.2f, true);
   motive.send(one.data(), one.size(), data);
-  ASSERT_TRUE(eventually([&] { return driver->read(0, st); }, 5));
+  ASSERT_TRUE(eventually([&] { return take_frame(*driver, st); }, 5));
   const Eigen::Vector3d p = duet::dq::translation(st.hand.to_dq()).vec3();
   EXPECT_NEAR(p.x(), 1.0, 1e-6);  // 2.0 in M is 1.0 in T
   EXPECT_NEAR(p.y(), 0.5, 1e-6);
   EXPECT_NEAR(p.z(), 1.2, 1e-6);
-  EXPECT_TRUE(driver->status().is_ok()) << driver->status().reason;
-  EXPECT_FALSE(driver->read(0, st)) << "the same frame is published once";
+  EXPECT_TRUE(status_of(*driver).is_ok()) << status_of(*driver).reason;
+  EXPECT_FALSE(take_frame(*driver, st)) << "the same frame is published once";
   // The hand untracked: nothing published, degraded.
   const auto hidden = frame31(++number, 9.0f, 9.0f, 9.0f, false);
   motive.send(hidden.data(), hidden.size(), data);
-  ASSERT_TRUE(eventually([&] { return !driver->read(0, st) && !driver->status().is_ok(); }, 5));
-  EXPECT_NE(std::string(driver->status().reason).find("not tracked"), std::string::npos) << driver->status().reason;
+  ASSERT_TRUE(eventually([&] { return !take_frame(*driver, st) && !status_of(*driver).is_ok(); }, 5));
+  EXPECT_NE(std::string(status_of(*driver).reason).find("not tracked"), std::string::npos) << status_of(*driver).reason;
   // Junk and a repeated frame number are refused and counted.
   const std::uint64_t before = driver->device_rejected();
   const std::uint8_t junk[] = {7, 0, 200, 0, 1, 2, 3};
@@ -137,10 +150,10 @@ TEST(NatNetDriver, UnicastConnectsAdoptsTheServersVersionAndPublishesEachTracked
   ASSERT_TRUE(eventually([&] { return driver->device_rejected() >= before + 2; }, 5)) << driver->device_rejected();
   // Silence: a fault once the 100 ms timeout passes.
   ASSERT_TRUE(eventually([&] {
-    driver->read(0, st);
-    return driver->status().is_fault();
+    take_frame(*driver, st);
+    return status_of(*driver).is_fault();
   }, 5));
-  EXPECT_NE(std::string(driver->status().reason).find("no NatNet frame for"), std::string::npos) << driver->status().reason;
+  EXPECT_NE(std::string(status_of(*driver).reason).find("no NatNet frame for"), std::string::npos) << status_of(*driver).reason;
 }
 
 TEST(NatNetDriver, ReceivesTheMulticastStream) {
@@ -157,7 +170,7 @@ TEST(NatNetDriver, ReceivesTheMulticastStream) {
   ASSERT_TRUE(eventually([&] {
     const auto f = frame31(++number, 0.1f, 0.2f, 0.3f, true);
     motive.send(f.data(), f.size(), group);
-    return driver->read(0, st);
+    return take_frame(*driver, st);
   }, 10));
   EXPECT_NEAR(duet::dq::translation(st.hand.to_dq()).vec3().z(), 0.3, 1e-6);
 }
@@ -188,7 +201,7 @@ struct MulticastMotive : ::testing::Test {
   bool published(std::int32_t& number, float z = 0.3f) {
     return eventually([&] {
       send(motive, frame31(++number, 0.1f, 0.2f, z, true));
-      return driver->read(0, st) && std::abs(duet::dq::translation(st.hand.to_dq()).vec3().z() - z) < 1e-6;
+      return take_frame(*driver, st) && std::abs(duet::dq::translation(st.hand.to_dq()).vec3().z() - z) < 1e-6;
     }, 10);
   }
 };
@@ -198,11 +211,11 @@ TEST_F(MulticastMotive, ZeroQuaternionsAndAbsurdPositionsAreRefusedStaleCountedA
   ASSERT_TRUE(published(number));
   const std::uint64_t before = driver->device_rejected();
   send(motive, frame31(++number, 0.1f, 0.2f, 0.3f, true, 0.0f));  // qx = qy = qz = qw = 0
-  ASSERT_TRUE(eventually([&] { return !driver->read(0, st) && driver->device_rejected() == before + 1; }, 5));
-  EXPECT_EQ(driver->status().level, duet::rt::DriverStatus::Level::kDegraded);
-  EXPECT_NE(std::string(driver->status().reason).find("quaternion norm 0"), std::string::npos) << driver->status().reason;
+  ASSERT_TRUE(eventually([&] { return !take_frame(*driver, st) && driver->device_rejected() == before + 1; }, 5));
+  EXPECT_EQ(status_of(*driver).level, duet::rt::DriverStatus::Level::kDegraded);
+  EXPECT_NE(std::string(status_of(*driver).reason).find("quaternion norm 0"), std::string::npos) << status_of(*driver).reason;
   send(motive, frame31(++number, 3e38f, 0.2f, 0.3f, true));
-  ASSERT_TRUE(eventually([&] { return !driver->read(0, st) && driver->device_rejected() == before + 2; }, 5));
+  ASSERT_TRUE(eventually([&] { return !take_frame(*driver, st) && driver->device_rejected() == before + 2; }, 5));
   // A good frame is published again, finite.
   ASSERT_TRUE(published(number, 0.4f));
   for (int i = 0; i < 8; ++i) EXPECT_TRUE(std::isfinite(st.hand.to_dq().vec8()[i]));
@@ -214,12 +227,12 @@ TEST_F(MulticastMotive, AnotherSendersFramesAreDroppedAndAFrameNumberJumpDoesNot
   ASSERT_TRUE(published(number));
   send(forger, frame31(2000000000, 9.0f, 9.0f, 9.0f, true));
   ASSERT_TRUE(eventually([&] { return driver->device_rejected() >= 1; }, 5));
-  EXPECT_NE(std::string(driver->status().reason).find("another sender"), std::string::npos) << driver->status().reason;
+  EXPECT_NE(std::string(status_of(*driver).reason).find("another sender"), std::string::npos) << status_of(*driver).reason;
   ASSERT_TRUE(published(number, 0.5f)) << "the server's next frame after the forger's";
   EXPECT_NEAR(duet::dq::translation(st.hand.to_dq()).vec3().z(), 0.5, 1e-6);
   // The server itself jumping ahead and back (a restart without a silence): its frames are still taken.
   send(motive, frame31(2000000000, 0.1f, 0.2f, 0.6f, true));
-  ASSERT_TRUE(eventually([&] { return driver->read(0, st) && std::abs(duet::dq::translation(st.hand.to_dq()).vec3().z() - 0.6) < 1e-6; }, 5));
+  ASSERT_TRUE(eventually([&] { return take_frame(*driver, st) && std::abs(duet::dq::translation(st.hand.to_dq()).vec3().z() - 0.6) < 1e-6; }, 5));
   number = 10;
   ASSERT_TRUE(published(number, 0.7f)) << "frames far behind the last were refused until the timeout";
   EXPECT_NEAR(duet::dq::translation(st.hand.to_dq()).vec3().z(), 0.7, 1e-6);

@@ -95,9 +95,9 @@ struct ArmNode final : Node {
   ArmNode(const config::ArmComponentConfig& c, const std::string& path)
       : core(c, path, std::filesystem::path(path).parent_path().string()) {}
   void cycle(std::int64_t now, std::int64_t wall) override {
-    if (!activated) core.activate(now), activated = true;
-    while (const auto* c = commands.pop_due(now)) core.offer(*c, wall, kSimWriter);
-    if (const mw::KinematicState* s = core.step(now, wall)) publish(*state, *s, now, wall, *clock);
+    if (!activated) core.activate(rt::MonoTime(now)), activated = true;
+    while (const auto* c = commands.pop_due(now)) core.offer(*c, rt::WallTime(wall), kSimWriter);
+    if (const mw::KinematicState* s = core.step(rt::MonoTime(now), rt::WallTime(wall))) publish(*state, *s, now, wall, *clock);
     health.maybe(core.health_changed(), core.driver_health(), core.gate().accepted(), core.rejected(), now, wall, *clock);
   }
 };
@@ -112,9 +112,9 @@ struct BaseNode final : Node {
   bool activated{false};
   BaseNode(const config::BaseComponentConfig& c, const std::string& path) : core(c, path) {}
   void cycle(std::int64_t now, std::int64_t wall) override {
-    if (!activated) core.activate(now), activated = true;
-    while (const auto* c = commands.pop_due(now)) core.offer(*c, wall, kSimWriter);
-    if (core.step(now, wall)) {
+    if (!activated) core.activate(rt::MonoTime(now)), activated = true;
+    while (const auto* c = commands.pop_due(now)) core.offer(*c, rt::WallTime(wall), kSimWriter);
+    if (core.step(rt::MonoTime(now), rt::WallTime(wall))) {
       publish(*state, core.state(), now, wall, *clock);
       publish(*odometry, core.odometry(), now, wall, *clock);
     }
@@ -148,12 +148,14 @@ struct HumanNode final : Node {
   Topic<mw::KinematicState>* hand_state{nullptr};  // the person as a subsystem, as the process publishes it
   const Clock* clock{nullptr};
   HealthOut health;
+  bool activated{false};
   HumanNode(const config::HumanComponentConfig& c, const std::string& path)
       : core(c, path, std::filesystem::path(path).parent_path().string()) {}
   void cycle(std::int64_t now, std::int64_t wall) override {
-    while (const auto* c = commands.pop_due(now)) core.offer_rates(*c, wall, kSimWriter);
-    while (const auto* f = fes.pop_due(now)) core.offer_fes(*f, wall, kSimWriter);
-    if (core.step(static_cast<double>(now - kMonoOrigin) * 1e-9, wall)) {
+    if (!activated) core.activate(rt::MonoTime(now)), activated = true;  // the first cycle: kMonoOrigin
+    while (const auto* c = commands.pop_due(now)) core.offer_rates(*c, rt::WallTime(wall), kSimWriter);
+    while (const auto* f = fes.pop_due(now)) core.offer_fes(*f, rt::WallTime(wall), kSimWriter);
+    if (core.step(rt::MonoTime(now), rt::WallTime(wall))) {
       publish(*state, core.state(), now, wall, *clock);
       publish(*hand_state, core.hand_state(), now, wall, *clock);
     }

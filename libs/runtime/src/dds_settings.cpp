@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "duet/cfg/file_paths.hpp"
+
 namespace duet::rt {
 
 mw::ParticipantOptions participant_options(const config::DdsSettings& d, const std::string& origin) {
@@ -18,10 +20,9 @@ mw::ParticipantOptions participant_options(const config::DdsSettings& d, const s
   o.domain = d.domain();
   o.interface = d.interface();
   for (const auto& p : d.peers()) o.peers.push_back(p);
-  if (!d.security().empty()) {
-    const std::filesystem::path p = d.security();
-    o.security_enclave = p.is_absolute() ? p.string() : (std::filesystem::absolute(origin).parent_path() / p).lexically_normal().string();
-  }
+  // The enclave by the one rule for files named in files, made absolute: the security plugins take it as a file: URI.
+  if (!d.security().empty())
+    o.security_enclave = std::filesystem::absolute(cfg::path_beside(origin, d.security())).lexically_normal().string();
   try {
     mw::fill_from_environment(o);
   } catch (const ConfigError& e) {

@@ -29,7 +29,7 @@ DriverStatus DriverStatus::fault(const char* format, ...) {
   return s;
 }
 
-bool DriverHealth::report(const DriverStatus& s, std::int64_t now) {
+bool DriverHealth::report(const DriverStatus& s, MonoTime now) {
   const bool changed = s.level != status_.level;  // a reason changing within one level is not news
   if (s.is_fault() && !status_.is_fault()) {
     ++faults_;

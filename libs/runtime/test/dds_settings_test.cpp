@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <filesystem>
 
 #include "duet/config/components.pb.h"
 #include "duet/error.hpp"
@@ -59,3 +60,16 @@ TEST(NetworkRule, ABadDomainVariableIsAnErrorNamingIt) {
 }
 
 }  // namespace
+
+// `dds.security` names an enclave folder by the rule of every file named in a file (beside the file, as written when
+// absolute), made absolute for the security plugins' file: URIs — whatever the working directory.
+TEST(NetworkRule, TheSecurityEnclaveIsBesideTheFileAndAbsolute) {
+  const std::filesystem::path cwd = std::filesystem::current_path();
+  duet::config::DdsSettings file;
+  file.set_security("../keys/./enclaves/arm");
+  EXPECT_EQ(duet::rt::participant_options(file, "deploy/components/arm.yaml").security_enclave,
+            (cwd / "deploy/keys/enclaves/arm").string());
+  EXPECT_EQ(duet::rt::participant_options(file, "/etc/duet/arm.yaml").security_enclave, "/etc/keys/enclaves/arm");
+  file.set_security("/srv/keys/arm");
+  EXPECT_EQ(duet::rt::participant_options(file, "deploy/arm.yaml").security_enclave, "/srv/keys/arm");
+}

@@ -45,25 +45,25 @@ namespace {
 TEST(DriverHealth, AFaultIsATransitionRetriedOnceASecondUntilActivationSucceeds) {
   DriverHealth h;
   EXPECT_STREQ(h.state(), "active");
-  EXPECT_FALSE(h.report(DriverStatus::ok(), 0));  // ok → ok: no news
-  EXPECT_TRUE(h.report(DriverStatus::degraded("late by %d us", 300), 1000));
+  EXPECT_FALSE(h.report(DriverStatus::ok(), MonoTime(0)));  // ok → ok: no news
+  EXPECT_TRUE(h.report(DriverStatus::degraded("late by %d us", 300), MonoTime(1000)));
   EXPECT_STREQ(h.state(), "degraded");
-  EXPECT_FALSE(h.report(DriverStatus::degraded("late by %d us", 400), 2000));  // a new reason, same level
+  EXPECT_FALSE(h.report(DriverStatus::degraded("late by %d us", 400), MonoTime(2000)));  // a new reason, same level
   EXPECT_STREQ(h.status().reason, "late by 400 us");
-  EXPECT_TRUE(h.report(DriverStatus::fault("power off"), 10 * kP));
+  EXPECT_TRUE(h.report(DriverStatus::fault("power off"), MonoTime(10 * kP)));
   EXPECT_TRUE(h.in_fault());
   EXPECT_STREQ(h.state(), "fault");
   EXPECT_EQ(h.faults(), 1u);
-  EXPECT_FALSE(h.retry_due(10 * kP + 999 * kP));  // the first attempt one second after the fault
-  EXPECT_TRUE(h.retry_due(10 * kP + 1000 * kP));
-  h.retried(1010 * kP);
-  EXPECT_FALSE(h.report(DriverStatus::fault("power off: activation refused"), 1010 * kP));  // still in fault
-  EXPECT_FALSE(h.retry_due(1010 * kP + 999 * kP));
-  EXPECT_TRUE(h.retry_due(2010 * kP));
-  h.retried(2010 * kP);
-  EXPECT_TRUE(h.report(DriverStatus::ok(), 2010 * kP));
+  EXPECT_FALSE(h.retry_due(MonoTime(10 * kP + 999 * kP)));  // the first attempt one second after the fault
+  EXPECT_TRUE(h.retry_due(MonoTime(10 * kP + 1000 * kP)));
+  h.retried(MonoTime(1010 * kP));
+  EXPECT_FALSE(h.report(DriverStatus::fault("power off: activation refused"), MonoTime(1010 * kP)));  // still in fault
+  EXPECT_FALSE(h.retry_due(MonoTime(1010 * kP + 999 * kP)));
+  EXPECT_TRUE(h.retry_due(MonoTime(2010 * kP)));
+  h.retried(MonoTime(2010 * kP));
+  EXPECT_TRUE(h.report(DriverStatus::ok(), MonoTime(2010 * kP)));
   EXPECT_STREQ(h.state(), "active");
-  EXPECT_TRUE(h.report(DriverStatus::fault("again"), 3000 * kP));
+  EXPECT_TRUE(h.report(DriverStatus::fault("again"), MonoTime(3000 * kP)));
   EXPECT_EQ(h.faults(), 2u);
 }
 

@@ -188,7 +188,7 @@ rt::DriverStatus FriArmDriver::status_locked(std::int64_t now) const noexcept {
   return rt::DriverStatus::ok();
 }
 
-rt::DriverStatus FriArmDriver::activate(std::int64_t) noexcept {
+rt::DriverStatus FriArmDriver::activate(rt::MonoTime) noexcept {
   std::lock_guard<std::mutex> lock(m_);
   const rt::DriverStatus st = status_locked(rt::mono_ns());
   if (st.is_fault()) {
@@ -205,7 +205,7 @@ rt::DriverStatus FriArmDriver::activate(std::int64_t) noexcept {
   return rt::DriverStatus::ok();
 }
 
-rt::DriverStatus FriArmDriver::read(std::int64_t, VectorXq& q, VectorXq& qdot) noexcept {
+rt::DriverStatus FriArmDriver::read(rt::MonoTime, VectorXq& q, VectorXq& qdot) noexcept {
   std::lock_guard<std::mutex> lock(m_);
   const std::int64_t now = rt::mono_ns();
   if (now - window_start_ >= 1000000000) {  // one late datagram is scheduling noise; several a second are a problem
@@ -222,14 +222,14 @@ rt::DriverStatus FriArmDriver::read(std::int64_t, VectorXq& q, VectorXq& qdot) n
   return st;
 }
 
-rt::DriverStatus FriArmDriver::write(std::int64_t, const VectorXq& qdot) noexcept {
+rt::DriverStatus FriArmDriver::write(rt::MonoTime, const VectorXq& qdot) noexcept {
   std::lock_guard<std::mutex> lock(m_);
   for (int i = 0; i < fri::kJoints; ++i) qdot_cmd_[i] = std::isfinite(qdot[i]) ? qdot[i] : 0.0;
   qdot_at_ = rt::mono_ns();
   return rt::DriverStatus::ok();  // the outcome is the measurement's: read() reports it
 }
 
-void FriArmDriver::deactivate() noexcept {
+void FriArmDriver::deactivate(rt::MonoTime) noexcept {
   std::lock_guard<std::mutex> lock(m_);
   active_ = false;  // the next answers hold the target and clear the command-mode request
   qdot_cmd_.fill(0.0);

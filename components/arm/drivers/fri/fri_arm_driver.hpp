@@ -42,10 +42,10 @@ class FriArmDriver final : public ArmDriver {
   FriArmDriver(const config::FriSettings& s, double rate_hz);
   ~FriArmDriver() override;
   void configure(const kin::SerialChain& chain, const VectorXq& q0) override;
-  rt::DriverStatus activate(std::int64_t now_ns) noexcept override;
-  rt::DriverStatus read(std::int64_t now_ns, VectorXq& q, VectorXq& qdot) noexcept override;
-  rt::DriverStatus write(std::int64_t now_ns, const VectorXq& qdot) noexcept override;
-  void deactivate() noexcept override;
+  rt::DriverStatus activate(rt::MonoTime now) noexcept override;
+  rt::DriverStatus read(rt::MonoTime now, VectorXq& q, VectorXq& qdot) noexcept override;
+  rt::DriverStatus write(rt::MonoTime now, const VectorXq& qdot) noexcept override;
+  void deactivate(rt::MonoTime now) noexcept override;
   std::uint64_t device_rejected() const noexcept override;
 
   struct Counters {

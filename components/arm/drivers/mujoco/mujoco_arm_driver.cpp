@@ -15,21 +15,21 @@ void MujocoArmDriver::configure(const kin::SerialChain& chain, const VectorXq& /
   link_ = std::make_unique<physics::WorldLink>(bus_, instance_, physics::SlotKind::kSerial, chain.dof(), timeout_ns_);
 }
 
-rt::DriverStatus MujocoArmDriver::activate(std::int64_t now_ns) noexcept { return link_->connect(now_ns); }
+rt::DriverStatus MujocoArmDriver::activate(rt::MonoTime now) noexcept { return link_->connect(now.ns); }
 
-rt::DriverStatus MujocoArmDriver::read(std::int64_t now_ns, VectorXq& q, VectorXq& qdot) noexcept {
-  const rt::DriverStatus s = link_->read(now_ns, state_);
+rt::DriverStatus MujocoArmDriver::read(rt::MonoTime now, VectorXq& q, VectorXq& qdot) noexcept {
+  const rt::DriverStatus s = link_->read(now.ns, state_);
   if (s.is_fault()) return s;
   for (Eigen::Index i = 0; i < q.size() && i < state_.dof; ++i) q[i] = state_.q[i], qdot[i] = state_.qdot[i];
   return s;
 }
 
-rt::DriverStatus MujocoArmDriver::write(std::int64_t now_ns, const VectorXq& qdot) noexcept {
-  link_->write(now_ns, qdot.data(), static_cast<int>(qdot.size()));
+rt::DriverStatus MujocoArmDriver::write(rt::MonoTime now, const VectorXq& qdot) noexcept {
+  link_->write(now.ns, qdot.data(), static_cast<int>(qdot.size()));
   return rt::DriverStatus::ok();
 }
 
-void MujocoArmDriver::deactivate() noexcept {
+void MujocoArmDriver::deactivate(rt::MonoTime) noexcept {
   if (link_) link_->hold();
 }
 

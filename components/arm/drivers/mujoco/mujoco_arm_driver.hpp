@@ -13,10 +13,10 @@ class MujocoArmDriver final : public ArmDriver {
   /// `domain`: the component's DDS domain, which scopes the world's segment. Throws ConfigError on bad settings.
   MujocoArmDriver(const config::MujocoDriverSettings& s, const std::string& instance, int domain, double rate_hz);
   void configure(const kin::SerialChain& chain, const VectorXq& q0) override;
-  rt::DriverStatus activate(std::int64_t now_ns) noexcept override;
-  rt::DriverStatus read(std::int64_t now_ns, VectorXq& q, VectorXq& qdot) noexcept override;
-  rt::DriverStatus write(std::int64_t now_ns, const VectorXq& qdot) noexcept override;
-  void deactivate() noexcept override;
+  rt::DriverStatus activate(rt::MonoTime now) noexcept override;
+  rt::DriverStatus read(rt::MonoTime now, VectorXq& q, VectorXq& qdot) noexcept override;
+  rt::DriverStatus write(rt::MonoTime now, const VectorXq& qdot) noexcept override;
+  void deactivate(rt::MonoTime now) noexcept override;
 
  private:
   std::string bus_, instance_;

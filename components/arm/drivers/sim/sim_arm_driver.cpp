@@ -18,7 +18,7 @@ SimArmDriver::SimArmDriver(const config::SimArmSettings& s) : s_(s), fault_(s.fa
                     s.drop_probability(), ", expected 0..1");
 }
 
-rt::DriverStatus SimArmDriver::activate(std::int64_t now) noexcept {
+rt::DriverStatus SimArmDriver::activate(rt::MonoTime now) noexcept {
   fault_.activated(now);
   if (fault_.active(now)) return rt::DriverStatus::fault("simulated fault (sim.fault_at_s %g s, for %g s): activation refused",
                                                    s_.fault_at_s(), s_.fault_for_s());
@@ -37,9 +37,9 @@ void SimArmDriver::configure(const kin::SerialChain& chain, const VectorXq& q0) 
   for (Pending& p : queue_) p.qdot = VectorXq::Zero(chain.dof());  // preallocate the ring (capacity is fixed anyway)
 }
 
-void SimArmDriver::integrate_to(std::int64_t now) noexcept {
+void SimArmDriver::integrate_to(rt::MonoTime now) noexcept {
   // Apply commands whose latency has elapsed, integrating piecewise.
-  while (head_ != tail_ && queue_[head_].apply_at <= now) {
+  while (head_ != tail_ && queue_[head_].apply_at <= now.ns) {
     const std::int64_t at = std::max(queue_[head_].apply_at, t_);
     if (t_ != 0) {
       q_ += qdot_ * (static_cast<double>(at - t_) * 1e-9);
@@ -48,8 +48,8 @@ void SimArmDriver::integrate_to(std::int64_t now) noexcept {
     qdot_ = queue_[head_].qdot.cwiseMax(-vmax_).cwiseMin(vmax_);
     head_ = (head_ + 1) % kQueue;
   }
-  if (t_ != 0) q_ += qdot_ * (static_cast<double>(now - t_) * 1e-9);
-  t_ = now;
+  if (t_ != 0) q_ += qdot_ * (static_cast<double>(now.ns - t_) * 1e-9);
+  t_ = now.ns;
   // Position limits: stop at the limit.
   for (Eigen::Index i = 0; i < q_.size(); ++i) {
     if (q_[i] > upper_[i]) q_[i] = upper_[i], qdot_[i] = std::min(qdot_[i], 0.0);
@@ -57,20 +57,20 @@ void SimArmDriver::integrate_to(std::int64_t now) noexcept {
   }
 }
 
-rt::DriverStatus SimArmDriver::write(std::int64_t now, const VectorXq& qdot) noexcept {
+rt::DriverStatus SimArmDriver::write(rt::MonoTime now, const VectorXq& qdot) noexcept {
   integrate_to(now);
   if (fault_.active(now)) return rt::DriverStatus::fault("simulated fault (sim.fault_at_s %g s)", s_.fault_at_s());
   if (s_.drop_probability() > 0 && uniform_(rng_) < s_.drop_probability()) return rt::DriverStatus::ok();  // lost on the way
   const std::size_t next = (tail_ + 1) % kQueue;
   if (next == head_) head_ = (head_ + 1) % kQueue;  // full: drop the oldest
-  queue_[tail_].apply_at = now + static_cast<std::int64_t>(s_.latency_s() * 1e9);
+  queue_[tail_].apply_at = now.ns + static_cast<std::int64_t>(s_.latency_s() * 1e9);
   queue_[tail_].qdot = qdot;
   tail_ = next;
   integrate_to(now);
   return rt::DriverStatus::ok();
 }
 
-rt::DriverStatus SimArmDriver::read(std::int64_t now, VectorXq& q, VectorXq& qdot) noexcept {
+rt::DriverStatus SimArmDriver::read(rt::MonoTime now, VectorXq& q, VectorXq& qdot) noexcept {
   integrate_to(now);
   q = q_;
   if (s_.noise_std() > 0)
@@ -80,7 +80,7 @@ rt::DriverStatus SimArmDriver::read(std::int64_t now, VectorXq& q, VectorXq& qdo
   return rt::DriverStatus::ok();
 }
 
-void SimArmDriver::deactivate() noexcept {
+void SimArmDriver::deactivate(rt::MonoTime) noexcept {
   qdot_.setZero();
   head_ = tail_;
 }

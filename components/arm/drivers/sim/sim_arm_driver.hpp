@@ -14,13 +14,13 @@ class SimArmDriver final : public ArmDriver {
  public:
   explicit SimArmDriver(const config::SimArmSettings& s);
   void configure(const kin::SerialChain& chain, const VectorXq& q0) override;
-  rt::DriverStatus activate(std::int64_t now_ns) noexcept override;
-  rt::DriverStatus read(std::int64_t now_ns, VectorXq& q, VectorXq& qdot) noexcept override;
-  rt::DriverStatus write(std::int64_t now_ns, const VectorXq& qdot) noexcept override;
-  void deactivate() noexcept override;
+  rt::DriverStatus activate(rt::MonoTime now) noexcept override;
+  rt::DriverStatus read(rt::MonoTime now, VectorXq& q, VectorXq& qdot) noexcept override;
+  rt::DriverStatus write(rt::MonoTime now, const VectorXq& qdot) noexcept override;
+  void deactivate(rt::MonoTime now) noexcept override;
 
  private:
-  void integrate_to(std::int64_t now_ns) noexcept;
+  void integrate_to(rt::MonoTime now) noexcept;
   config::SimArmSettings s_;
   rt::SimFault fault_;
   VectorXq q_, qdot_, lower_, upper_, vmax_;

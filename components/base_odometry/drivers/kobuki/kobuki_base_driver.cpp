@@ -142,7 +142,7 @@ rt::DriverStatus KobukiBaseDriver::status_locked(std::int64_t now) const noexcep
   return rt::DriverStatus::ok();
 }
 
-rt::DriverStatus KobukiBaseDriver::activate(std::int64_t) noexcept {
+rt::DriverStatus KobukiBaseDriver::activate(rt::MonoTime) noexcept {
   std::lock_guard<std::mutex> lock(m_);
   const rt::DriverStatus st = status_locked(rt::mono_ns());
   active_ = !st.is_fault();
@@ -150,7 +150,7 @@ rt::DriverStatus KobukiBaseDriver::activate(std::int64_t) noexcept {
   return st;
 }
 
-rt::DriverStatus KobukiBaseDriver::read(std::int64_t, Vector3d& pose, VectorXq& inputs) noexcept {
+rt::DriverStatus KobukiBaseDriver::read(rt::MonoTime, Vector3d& pose, VectorXq& inputs) noexcept {
   std::lock_guard<std::mutex> lock(m_);
   pose = pose_;
   inputs[0] = rate_r_;
@@ -158,7 +158,7 @@ rt::DriverStatus KobukiBaseDriver::read(std::int64_t, Vector3d& pose, VectorXq& 
   return status_locked(rt::mono_ns());
 }
 
-rt::DriverStatus KobukiBaseDriver::write(std::int64_t, const VectorXq& inputs) noexcept {
+rt::DriverStatus KobukiBaseDriver::write(rt::MonoTime, const VectorXq& inputs) noexcept {
   // Wheel rates [ω_r ω_l] → body rates with the Kobuki's constants.
   const double wr = std::isfinite(inputs[0]) ? inputs[0] : 0.0, wl = std::isfinite(inputs[1]) ? inputs[1] : 0.0;
   std::lock_guard<std::mutex> lock(m_);
@@ -168,7 +168,7 @@ rt::DriverStatus KobukiBaseDriver::write(std::int64_t, const VectorXq& inputs) n
   return rt::DriverStatus::ok();
 }
 
-void KobukiBaseDriver::deactivate(std::int64_t) noexcept {
+void KobukiBaseDriver::deactivate(rt::MonoTime) noexcept {
   std::lock_guard<std::mutex> lock(m_);
   active_ = false;  // the I/O thread answers the next frame with a stop
   v_cmd_ = w_cmd_ = 0;

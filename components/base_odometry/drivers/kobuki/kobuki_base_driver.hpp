@@ -25,10 +25,10 @@ class KobukiBaseDriver final : public BaseDriver {
  public:
   KobukiBaseDriver(const config::KobukiSettings& s, const Vector3d& pose0, const std::string& origin);
   ~KobukiBaseDriver() override;
-  rt::DriverStatus activate(std::int64_t now_ns) noexcept override;
-  rt::DriverStatus read(std::int64_t now_ns, Vector3d& pose, VectorXq& inputs) noexcept override;
-  rt::DriverStatus write(std::int64_t now_ns, const VectorXq& inputs) noexcept override;
-  void deactivate(std::int64_t now_ns) noexcept override;
+  rt::DriverStatus activate(rt::MonoTime now) noexcept override;
+  rt::DriverStatus read(rt::MonoTime now, Vector3d& pose, VectorXq& inputs) noexcept override;
+  rt::DriverStatus write(rt::MonoTime now, const VectorXq& inputs) noexcept override;
+  void deactivate(rt::MonoTime now) noexcept override;
   std::uint64_t device_rejected() const noexcept override;
   /// Frames taken, Base Control commands sent (for tests).
   std::uint64_t frames() const;

@@ -13,10 +13,10 @@ MujocoBaseDriver::MujocoBaseDriver(const config::MujocoDriverSettings& s, const 
             physics::link_timeout_ns(s.timeout_s(), rate_hz)),
       diff_(diff) {}
 
-rt::DriverStatus MujocoBaseDriver::activate(std::int64_t now_ns) noexcept { return link_.connect(now_ns); }
+rt::DriverStatus MujocoBaseDriver::activate(rt::MonoTime now) noexcept { return link_.connect(now.ns); }
 
-rt::DriverStatus MujocoBaseDriver::read(std::int64_t now_ns, Vector3d& pose, VectorXq& inputs) noexcept {
-  const rt::DriverStatus s = link_.read(now_ns, state_);
+rt::DriverStatus MujocoBaseDriver::read(rt::MonoTime now, Vector3d& pose, VectorXq& inputs) noexcept {
+  const rt::DriverStatus s = link_.read(now.ns, state_);
   if (s.is_fault()) return s;
   pose = Vector3d(state_.q[0], state_.q[1], state_.q[2]);
   phi_ = state_.q[2];
@@ -32,7 +32,7 @@ rt::DriverStatus MujocoBaseDriver::read(std::int64_t now_ns, Vector3d& pose, Vec
   return s;
 }
 
-rt::DriverStatus MujocoBaseDriver::write(std::int64_t now_ns, const VectorXq& inputs) noexcept {
+rt::DriverStatus MujocoBaseDriver::write(rt::MonoTime now, const VectorXq& inputs) noexcept {
   double rate[3] = {0, 0, 0};
   if (!diff_) {
     for (int i = 0; i < 3 && i < inputs.size(); ++i) rate[i] = inputs[i];
@@ -41,10 +41,10 @@ rt::DriverStatus MujocoBaseDriver::write(std::int64_t now_ns, const VectorXq& in
     const double v = 0.5 * r * (inputs[0] + inputs[1]), w = 0.5 * r * (inputs[0] - inputs[1]) / b;
     rate[0] = v * std::cos(phi_), rate[1] = v * std::sin(phi_), rate[2] = w;
   }
-  link_.write(now_ns, rate, 3);
+  link_.write(now.ns, rate, 3);
   return rt::DriverStatus::ok();
 }
 
-void MujocoBaseDriver::deactivate(std::int64_t /*now_ns*/) noexcept { link_.hold(); }
+void MujocoBaseDriver::deactivate(rt::MonoTime /*now*/) noexcept { link_.hold(); }
 
 }  // namespace duet::components

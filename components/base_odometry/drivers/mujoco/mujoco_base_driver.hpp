@@ -14,10 +14,10 @@ class MujocoBaseDriver final : public BaseDriver {
   /// `diff` null: holonomic ([ẋ ẏ φ̇] in the world).
   MujocoBaseDriver(const config::MujocoDriverSettings& s, const std::string& instance, int domain, double rate_hz,
                    const kin::DifferentialDriveBase* diff);
-  rt::DriverStatus activate(std::int64_t now_ns) noexcept override;
-  rt::DriverStatus read(std::int64_t now_ns, Vector3d& pose, VectorXq& inputs) noexcept override;
-  rt::DriverStatus write(std::int64_t now_ns, const VectorXq& inputs) noexcept override;
-  void deactivate(std::int64_t now_ns) noexcept override;
+  rt::DriverStatus activate(rt::MonoTime now) noexcept override;
+  rt::DriverStatus read(rt::MonoTime now, Vector3d& pose, VectorXq& inputs) noexcept override;
+  rt::DriverStatus write(rt::MonoTime now, const VectorXq& inputs) noexcept override;
+  void deactivate(rt::MonoTime now) noexcept override;
 
  private:
   physics::WorldLink link_;

@@ -55,7 +55,7 @@ void SimBaseDriver::integrate_to(std::int64_t now) noexcept {
   }
 }
 
-rt::DriverStatus SimBaseDriver::activate(std::int64_t now) noexcept {
+rt::DriverStatus SimBaseDriver::activate(rt::MonoTime now) noexcept {
   fault_.activated(now);
   if (fault_.active(now))
     return rt::DriverStatus::fault("simulated fault (sim.fault_at_s %g s, for %g s): activation refused", fault_.at_s(), fault_.for_s());
@@ -63,24 +63,24 @@ rt::DriverStatus SimBaseDriver::activate(std::int64_t now) noexcept {
   return rt::DriverStatus::ok();
 }
 
-void SimBaseDriver::deactivate(std::int64_t now) noexcept {
-  integrate_to(now);
+void SimBaseDriver::deactivate(rt::MonoTime now) noexcept {
+  integrate_to(now.ns);
   u_.setZero();
   pending_at_ = -1;
 }
 
-rt::DriverStatus SimBaseDriver::write(std::int64_t now, const VectorXq& inputs) noexcept {
-  integrate_to(now);
+rt::DriverStatus SimBaseDriver::write(rt::MonoTime now, const VectorXq& inputs) noexcept {
+  integrate_to(now.ns);
   if (fault_.active(now)) return rt::DriverStatus::fault("simulated fault (sim.fault_at_s %g s)", fault_.at_s());
   if (s_.drop_probability() > 0 && uniform_(rng_) < s_.drop_probability()) return rt::DriverStatus::ok();
   pending_ = inputs;
-  pending_at_ = now + static_cast<std::int64_t>(s_.latency_s() * 1e9);
-  integrate_to(now);
+  pending_at_ = now.ns + static_cast<std::int64_t>(s_.latency_s() * 1e9);
+  integrate_to(now.ns);
   return rt::DriverStatus::ok();
 }
 
-rt::DriverStatus SimBaseDriver::read(std::int64_t now, Vector3d& pose, VectorXq& inputs) noexcept {
-  integrate_to(now);
+rt::DriverStatus SimBaseDriver::read(rt::MonoTime now, Vector3d& pose, VectorXq& inputs) noexcept {
+  integrate_to(now.ns);
   pose = pose_;
   if (s_.noise_std() > 0)
     for (int i = 0; i < 3; ++i) pose[i] += s_.noise_std() * noise_(rng_);

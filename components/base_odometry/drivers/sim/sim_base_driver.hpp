@@ -13,10 +13,10 @@ class SimBaseDriver final : public BaseDriver {
  public:
   SimBaseDriver(const config::SimBaseSettings& s, const Vector3d& pose0, const kin::DifferentialDriveBase* diff,
                 VectorXq limits);
-  rt::DriverStatus activate(std::int64_t now_ns) noexcept override;
-  rt::DriverStatus read(std::int64_t now_ns, Vector3d& pose, VectorXq& inputs) noexcept override;
-  rt::DriverStatus write(std::int64_t now_ns, const VectorXq& inputs) noexcept override;
-  void deactivate(std::int64_t now_ns) noexcept override;
+  rt::DriverStatus activate(rt::MonoTime now) noexcept override;
+  rt::DriverStatus read(rt::MonoTime now, Vector3d& pose, VectorXq& inputs) noexcept override;
+  rt::DriverStatus write(rt::MonoTime now, const VectorXq& inputs) noexcept override;
+  void deactivate(rt::MonoTime now) noexcept override;
 
  private:
   void integrate_to(std::int64_t now) noexcept;

@@ -12,6 +12,8 @@
 #include <cstdint>
 #include <cstdio>
 
+#include "duet/rt/clock.hpp"
+
 namespace duet::rt {
 
 struct DriverStatus {
@@ -29,23 +31,24 @@ struct DriverStatus {
   DriverStatus worst(const DriverStatus& other) const { return other.level > level ? other : *this; }
 };
 
-/// A component's view of its driver across cycles: what to report and when to try again.
+/// A component's view of its driver across cycles, on the driver's clock (rt::MonoTime): what to report and when
+/// to try again.
 class DriverHealth {
  public:
   static constexpr std::int64_t kRetryNs = 1000000000;  ///< re-activation attempts while in fault
   /// The outcome of this cycle's read/write (or of an activate attempt). Returns true when this is a transition
   /// (into or out of fault, or between ok and degraded): the health topic should say so at once.
-  bool report(const DriverStatus& s, std::int64_t now);
+  bool report(const DriverStatus& s, MonoTime now);
   bool in_fault() const { return status_.is_fault(); }
   /// In fault, whether an activate attempt is due at `now`.
-  bool retry_due(std::int64_t now) const { return in_fault() && now - fault_since_ >= next_retry_; }
+  bool retry_due(MonoTime now) const { return in_fault() && now - fault_since_ >= next_retry_; }
   /// Records an activate attempt at `now` (its result goes to report()).
-  void retried(std::int64_t now) { next_retry_ = now - fault_since_ + kRetryNs; }
+  void retried(MonoTime now) { next_retry_ = now - fault_since_ + kRetryNs; }
   /// The start of a component's cycle: true when it may run. Out of fault, at once; in fault, only when a
   /// re-activation is due and `activate()` (returning the driver's DriverStatus) succeeds — then `recovered` is set
   /// (a transition to report, and the component drops what it held from before the fault).
   template <typename Activate>
-  bool ready(std::int64_t now, Activate&& activate, bool& recovered) {
+  bool ready(MonoTime now, Activate&& activate, bool& recovered) {
     recovered = false;
     if (!in_fault()) return true;
     if (!retry_due(now)) return false;
@@ -61,7 +64,8 @@ class DriverHealth {
 
  private:
   DriverStatus status_;
-  std::int64_t fault_since_{0}, next_retry_{0};
+  MonoTime fault_since_;
+  std::int64_t next_retry_{0};
   std::uint64_t faults_{0};
 };
 

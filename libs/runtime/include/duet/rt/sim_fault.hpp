@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "duet/error.hpp"
+#include "duet/rt/clock.hpp"
 
 namespace duet::rt {
 
@@ -16,12 +17,12 @@ class SimFault {
     DUET_THROW_UNLESS(ConfigError, for_s >= 0 && for_s <= 86400, "sim.fault_for_s: ", for_s, ", expected 0..86400 s (0 = for good)");
   }
   /// The knob's clock starts at the first activation.
-  void activated(std::int64_t now) {
-    if (start_ < 0) start_ = now;
+  void activated(MonoTime now) {
+    if (!started_) start_ = now, started_ = true;
   }
-  bool active(std::int64_t now) const {
-    if (at_s_ <= 0 || start_ < 0) return false;
-    const double t = static_cast<double>(now - start_) * 1e-9;
+  bool active(MonoTime now) const {
+    if (at_s_ <= 0 || !started_) return false;
+    const double t = now.seconds_since(start_);
     return t >= at_s_ && (for_s_ <= 0 || t < at_s_ + for_s_);
   }
   double at_s() const { return at_s_; }
@@ -29,7 +30,8 @@ class SimFault {
 
  private:
   double at_s_, for_s_;
-  std::int64_t start_{-1};
+  MonoTime start_;
+  bool started_{false};
 };
 
 }  // namespace duet::rt
