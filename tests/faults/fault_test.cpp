@@ -102,7 +102,8 @@ Recording read_recording(const std::string& path, const std::string& robot) {
 struct Fault {
   std::string name;
   std::int64_t begin{0}, end{0};  // wall clock of the test (every namespace shares the host's clock)
-  bool cut{false};  // the arm's states stop for every reader on the brain at once (P3 is judged inside it)
+  bool cut{false};   // the arm's states stop for every reader on the brain at once (P3 is judged inside it)
+  bool link{false};  // the arm goes on publishing, but nothing crosses to the brain
 };
 
 class FaultSuite : public ::testing::Test {
@@ -222,7 +223,7 @@ class FaultSuite : public ::testing::Test {
     const std::size_t p = o.find(" pid ", at);
     return p == std::string::npos ? -1 : std::atoi(o.c_str() + p + 5);
   }
-  Fault begin(const std::string& name, bool cut = false) { return {name, wall_ns(), 0, cut}; }
+  Fault begin(const std::string& name, bool cut = false, bool link = false) { return {name, wall_ns(), 0, cut, link}; }
   void end(Fault& f) { f.end = wall_ns(); faults_.push_back(f); }
 
   // Stops everything and checks P1–P4 over the run, and prints each fault's row.
@@ -314,6 +315,14 @@ class FaultSuite : public ::testing::Test {
         if (f.cut && t >= f.begin - 50'000'000 && t <= f.end) return true;
       return false;
     };
+    const auto in_link_down = [&](std::int64_t t) {
+      for (const Fault& f : faults_)
+        if (f.link && t >= f.begin - 50'000'000 && t <= f.end + 200'000'000) return true;
+      return false;
+    };
+    std::vector<std::int64_t> published;  // the arm's states by their stamps, as its own host's recorder got them
+    for (const State& st : robot.states) published.push_back(st.stamp);
+    std::sort(published.begin(), published.end());
     std::size_t late = 0;
     double worst_zeroing_ms = 0;
     std::size_t k = 0;
@@ -321,8 +330,13 @@ class FaultSuite : public ::testing::Test {
       const std::int64_t t0 = brain.states[i].received;
       if (brain.states[i + 1].received - t0 < static_cast<std::int64_t>(3 * kPlannerPeriodS * 1e9) || !in_cut(t0)) continue;
       // The gap ends, for the planner, when the next state may have reached it: no earlier than that state's own
-      // stamp (the arm's clock, shared here), however late the recorder got its copy.
-      const std::int64_t t1 = std::min(brain.states[i + 1].received, brain.states[i + 1].stamp);
+      // stamp (the arm's clock, shared here), however late the recorder got its copy — or than the first state the
+      // arm published after the last one the recorder got, unless the link was down then: the brain's recorder
+      // itself may miss states the planner received (seen under load: a 0.1 s SIGSTOP, a 566 ms gap in the
+      // recorder, the planner commanding from a state it alone had).
+      std::int64_t t1 = std::min(brain.states[i + 1].received, brain.states[i + 1].stamp);
+      const auto next = std::upper_bound(published.begin(), published.end(), brain.states[i].stamp);
+      if (next != published.end() && *next < t1 && !in_link_down(*next)) t1 = *next;
       while (k < brain.commands.size() && brain.commands[k].received <= t0) ++k;
       std::optional<std::int64_t> first_zero;
       for (std::size_t j = k; j < brain.commands.size() && brain.commands[j].received < t1; ++j) {
@@ -426,7 +440,7 @@ TEST_F(FaultSuite, NetworkLossDelayDuplicationReorderingAndLinkDown) {
     ASSERT_TRUE(progress(2, 30)) << name << ": the task did not go on\n" << brain_launch_->output();
   }
   {
-    Fault f = begin("robot link down 2 s", true);
+    Fault f = begin("robot link down 2 s", true, true);
     ASSERT_EQ(sh("ip -n " + robot_ + " link set " + veth_robot_ + " down"), 0);
     hold(2.0);
     ASSERT_EQ(sh("ip -n " + robot_ + " link set " + veth_robot_ + " up && ip -n " + robot_ + " route replace 224.0.0.0/4 dev " + veth_robot_), 0);
