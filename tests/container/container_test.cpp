@@ -90,14 +90,17 @@ TEST_F(Container, KinematicsInTheImageEqualsTheHostByteForByte) {
 }
 
 TEST_F(Container, TheRenderedComposeFileRunsMobilePouringToCompletionWithAHostRecorder) {
-  // A copy of the checkout's deployment and config on domain 228, readable by the image's user (uid 1000).
+  // A copy of the checkout's deployment and config on domain 228, on loopback, readable by the image's user (uid 1000).
+  // The containers get only the environment the rendered files give them (not the suite's DUET_INTERFACE=lo): the
+  // deployment's `dds.interface` says lo, as an operator's would name the robot's network — without it each
+  // container picks the first multicast interface and the host recorder, on lo, heard nothing (a CI failure).
   const std::string root = (std::filesystem::temp_directory_path() / ("duet_compose_" + std::to_string(getpid()))).string();
   std::filesystem::remove_all(root);
   std::filesystem::create_directories(root + "/deployments");
   std::filesystem::copy(source_path("config"), root + "/config", std::filesystem::copy_options::recursive);
   std::ifstream in(source_path("deployments/mobile_pouring.yaml"));
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::ofstream(root + "/deployments/mobile_pouring.yaml") << std::regex_replace(text, std::regex("domain: 46"), "domain: 228");
+  std::ofstream(root + "/deployments/mobile_pouring.yaml") << std::regex_replace(text, std::regex("domain: 46"), "domain: 228, interface: lo");
   ASSERT_EQ(::chmod(root.c_str(), 0755), 0);
   const auto render = run_process({binary_path("tools/duet/duet"), "deploy", "render", root + "/deployments/mobile_pouring.yaml", "--out",
                                    root + "/rendered", "--root", root, "--image", kImage});
