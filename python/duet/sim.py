@@ -47,15 +47,17 @@ def read_status_csv(path):
     return s
 
 
-def sim(deployment, duration_s=600.0, seed=None, until_task_done=True, delay_ticks=1, out_dir=None, record=""):
+def sim(deployment, duration_s=600.0, seed=None, until_task_done=True, delay_ticks=1, out_dir=None, record="", events=()):
     """Runs `deployment` as `duet sim` does and returns a dict: 'exit_code', 'simulated_s', 'wall_s', 'ticks',
     'log' (the CLI's progress lines) and 'status' (planner instance → StatusStream). The CSVs stay in `out_dir`
-    when one is given (a temporary folder otherwise); `record` names an MCAP file for every topic."""
+    when one is given (a temporary folder otherwise); `record` names an MCAP file for every topic. `events` are task
+    events as (t_s, name) pairs or "T:NAME" / "T:PLANNER/NAME" strings, as `duet sim --event`."""
+    events = [e if isinstance(e, str) else "%r:%s" % (float(e[0]), e[1]) for e in events]
     keep = out_dir is not None
     out_dir = out_dir or tempfile.mkdtemp(prefix="duet_sim_")
     os.makedirs(out_dir, exist_ok=True)
     try:
-        r = _duet._run_sim(str(deployment), out_dir, float(duration_s), seed, bool(until_task_done), int(delay_ticks), str(record))
+        r = _duet._run_sim(str(deployment), out_dir, float(duration_s), seed, bool(until_task_done), int(delay_ticks), str(record), events)
         r["status"] = {f[: -len("_status.csv")]: read_status_csv(os.path.join(out_dir, f))
                        for f in sorted(os.listdir(out_dir)) if f.endswith("_status.csv")}
         r["out_dir"] = out_dir if keep else None

@@ -20,8 +20,9 @@ namespace duet::python {
 namespace {
 
 py::dict run_sim(const std::string& deployment, const std::string& out_dir, double duration_s, std::optional<std::uint32_t> seed,
-                 bool until_task_done, int delay_ticks, const std::string& record) {
+                 bool until_task_done, int delay_ticks, const std::string& record, const std::vector<std::string>& events) {
   lockstep::SimOptions o;
+  for (const std::string& e : events) o.events.push_back(lockstep::parse_timed_event("events", e));
   o.out_dir = out_dir;
   o.duration_s = duration_s;
   o.has_seed = seed.has_value();
@@ -56,7 +57,7 @@ std::string export_lines(const std::string& path, const std::vector<std::string>
 
 void bind_runs(py::module_& m) {
   m.def("_run_sim", &run_sim, py::arg("deployment"), py::arg("out_dir"), py::arg("duration_s"), py::arg("seed"),
-        py::arg("until_task_done"), py::arg("delay_ticks"), py::arg("record"));
+        py::arg("until_task_done"), py::arg("delay_ticks"), py::arg("record"), py::arg("events"));
   m.def("_export_jsonl", &export_lines, py::arg("path"), py::arg("topics"));
 }
 

@@ -67,6 +67,18 @@ def test_read_bag_decodes_what_bag_export_decodes(tmp_path):
     assert [line["log_time"] for line in lines] == state.log_time.tolist()
 
 
+def test_events_are_raised_at_their_simulated_time_and_recorded(tmp_path):
+    rec = tmp_path / "run.mcap"
+    run = duet.sim(deployment("kuka_setpoint"), record=str(rec), events=[(0.5, "mark"), "1.25:planner/mark2"])
+    assert run["exit_code"] == 0, run["log"]
+    assert "t=    0.500 INFO planner: event 'mark'" in run["log"]
+    assert "t=    1.250 INFO planner: event 'mark2'" in run["log"]
+    events = duet.read_bag(str(rec))["duet/kuka/planner/event"]
+    assert [m["name"] for m in events.messages] == ["mark", "mark2"]
+    with pytest.raises(ValueError, match="expected T:NAME"):
+        duet.sim(deployment("kuka_setpoint"), events=["mark"])
+
+
 def test_bad_files_are_clear_errors(tmp_path):
     with pytest.raises(ValueError, match="nope.yaml"):
         duet.sim(str(tmp_path / "nope.yaml"))

@@ -103,6 +103,12 @@ TEST(Lockstep, BadOptionsAndUnsimulatableDeploymentsAreRefusedWithTheReason) {
       {{"sim", d, "--duration", "nan"}, "--duration: expected a finite number, got 'nan'"},
       {{"sim", d, "--duration", "0"}, "--duration: 0, expected 0 < S <= 86400 s"},
       {{"sim", d, "--frobnicate"}, "unknown option '--frobnicate'"},
+      {{"sim", d, "--event", "grasp"}, "--event: 'grasp': expected T:NAME or T:PLANNER/NAME"},
+      {{"sim", d, "--event", "-1:grasp"}, "--event: -1"},
+      {{"sim", d, "--event", "inf:grasp"}, "--event: expected a finite number, got 'inf'"},
+      {{"sim", d, "--event", "3:gr asp"}, "event name: 'gr asp'"},
+      {{"sim", d, "--event", "3:"}, "event name: ''"},
+      {{"sim", d, "--event", "3:nobody/grasp"}, "--event 3:nobody/grasp: no planner 'nobody' in"},
       {{"sim", source_path("deployments/assist_components.yaml"), "--until-task-done"}, "--until-task-done needs a planner"},
       {{"sim", "/nonexistent.yaml"}, "/nonexistent.yaml"},
       // Deployments of real drivers and their device emulators run only on the wall clock.
@@ -116,6 +122,41 @@ TEST(Lockstep, BadOptionsAndUnsimulatableDeploymentsAreRefusedWithTheReason) {
     EXPECT_EQ(r.exit_code, 2) << c.says << '\n' << r.err;
     EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
   }
+}
+
+// Thesis §5.5.3 with the operator's grasp: "meet at the object" waits for the task event `grasp` (as over DDS with
+// `duet task event grasp`). Without the event the phase times out; `--event 9:grasp` ends it at t = 9 s exactly,
+// freezes x_task there, the task completes, and the recording has the event on the planner's event topic.
+TEST(Lockstep, AnEventAtItsSimulatedTimeEndsThePhaseWaitingForIt_Section5_5_3) {
+  const std::string dir = (std::filesystem::temp_directory_path() / ("duet_sim_event_" + std::to_string(getpid()))).string();
+  std::filesystem::create_directories(dir);
+  std::string task = slurp(source_path("config/tasks/hrc_mirrored_handling.yaml"));
+  const std::string meet = "    tolerance: 4.0e-3\n    dwell_s: 0.3\n    on_done: [{event: grasp}]\n";
+  ASSERT_NE(task.find(meet), std::string::npos);
+  task.replace(task.find(meet), meet.size(), "    until: {event: grasp}\n");
+  std::ofstream(dir + "/task.yaml") << task;
+  std::string planner = slurp(source_path("config/planner/hrc_mirrored_handling.yaml"));
+  planner = std::regex_replace(planner, std::regex("task: \\.\\./tasks/hrc_mirrored_handling.yaml"), "task: " + dir + "/task.yaml");
+  std::ofstream(dir + "/planner.yaml") << std::regex_replace(planner, std::regex("\\.\\./"), source_path("config/"));
+  std::string dep = slurp(source_path("deployments/hrc_mirrored_handling.yaml"));
+  dep = std::regex_replace(dep, std::regex("\\.\\./config/planner/hrc_mirrored_handling.yaml"), dir + "/planner.yaml");
+  std::ofstream(dir + "/d.yaml") << std::regex_replace(dep, std::regex("\\.\\./config/"), source_path("config/"));
+  const std::string duet = binary_path("tools/duet/duet");
+  const auto without = run_process({duet, "sim", dir + "/d.yaml", "--until-task-done", "--duration", "60"}, "", 60);
+  EXPECT_EQ(without.exit_code, 1) << without.out << without.err;
+  EXPECT_NE(without.out.find("phase 'meet at the object' timed out"), std::string::npos) << without.out;
+  const auto with = run_process({duet, "sim", dir + "/d.yaml", "--until-task-done", "--duration", "60", "--event", "9:grasp",
+                                 "--record", dir + "/run.mcap"}, "", 60);
+  ASSERT_EQ(with.exit_code, 0) << with.out << with.err;
+  EXPECT_NE(with.out.find("t=    9.000 INFO planner: event 'grasp': task poses frozen at the measured relative pose"), std::string::npos) << with.out;
+  EXPECT_NE(with.out.find("t=    9.000 INFO planner: phase 'meet at the object' done"), std::string::npos) << with.out;
+  EXPECT_NE(with.out.find("done: all phases complete"), std::string::npos) << with.out;
+  const auto info = run_process({duet, "bag", "info", dir + "/run.mcap"}, "", 30);
+  EXPECT_TRUE(std::regex_search(info.out, std::regex("duet/hoap3/planner/event +duet::msg::TaskEvent +reliable +1 "))) << info.out;
+  // The same event addressed to the planner by its instance.
+  const auto named = run_process({duet, "sim", dir + "/d.yaml", "--until-task-done", "--duration", "60", "--event", "9:planner/grasp"}, "", 60);
+  EXPECT_EQ(named.exit_code, 0) << named.out << named.err;
+  if (!HasFailure()) std::filesystem::remove_all(dir);
 }
 
 TEST(Lockstep, ARealDriverIsNotSimulatedSilently) {

@@ -37,7 +37,7 @@ const Verb kVerbs[] = {
      "supervise a deployment's components in dependency order (a scenario: exit 0 when the planner completes its task)",
      "duet launch deployments/kuka_setpoint.yaml --all-hosts --until-task-done"},
     {"run", "sim", "FILE [--until-task-done] [--duration S] [--out DIR] [--record F.mcap] [--seed N] [--delay-ticks K] [--realtime] "
-                   "[--domain D] [--backend B]",
+                   "[--event T:NAME]... [--domain D] [--backend B]",
      "the same components in one process on simulated time, in lockstep (deterministic, fast)",
      "duet sim deployments/mobile_pouring.yaml --out out/sim"},
     {"run", "task event", "NAME --robot R [--planner P] [--timeout S] " "[DDS flags]",

@@ -178,6 +178,10 @@ struct PlannerNode final : Node {
   std::unique_ptr<StatusCsv> csv;
   mw::KinematicState scratch_state;
   mw::HumanState scratch_frame;
+  std::vector<std::pair<std::int64_t, std::string>> events;  // --event: (simulated instant, name), in time order
+  std::size_t next_event{0};
+  Topic<mw::TaskEvent>* event_topic{nullptr};  // recorded as `duet task event` would publish it
+  mw::TaskEvent event_msg;
   explicit PlannerNode(plan::PlannerSetup s)
       : planner(std::move(s)), in(planner.make_inputs()), out(planner.make_outputs()),
         states(planner.subsystems().size()), frames(planner.frame_sources().size()), health(planner.subsystems().size()) {}
@@ -195,9 +199,11 @@ struct PlannerNode final : Node {
         scratch_frame = *s;
         in.offer_frame(f, scratch_frame, now);
       }
+    raise_due_events(now, wall);
     in.now_ns = now;
     in.stamp_ns = wall;
     planner.step(in, out);
+    in.events.clear();
     for (std::size_t i = 0; i < commands.size(); ++i)
       if (out.commands[i].send) publish(*commands[i], out.commands[i].msg, now, wall, *clock);
     for (std::size_t f = 0; f < fes.size(); ++f)
@@ -211,6 +217,15 @@ struct PlannerNode final : Node {
       char t[32];
       std::snprintf(t, sizeof t, "t=%9.3f", static_cast<double>(now - kMonoOrigin) * 1e-9);
       *log << "[sim] " << t << ' ' << level[static_cast<int>(out.log[l].level)] << ' ' << instance << ": " << out.log[l].text << '\n';
+    }
+  }
+  void raise_due_events(std::int64_t now, std::int64_t wall) {
+    for (; next_event < events.size() && events[next_event].first <= now; ++next_event) {
+      in.events.push_back(events[next_event].second);
+      event_msg.header.stamp_ns = wall;
+      ++event_msg.header.seq;
+      event_msg.name = events[next_event].second;
+      publish(*event_topic, event_msg, now, wall, *clock);
     }
   }
 };
@@ -228,6 +243,21 @@ struct TopicTable {
     return *t;
   }
 };
+
+// Each --event to its planner (or every planner), on the simulated clock, in time order.
+void attach_events(const std::vector<TimedEvent>& events, const std::vector<PlannerNode*>& planners, const std::string& path) {
+  for (const TimedEvent& e : events) {
+    bool found = false;
+    for (PlannerNode* p : planners) {
+      if (!e.planner.empty() && p->instance != e.planner) continue;
+      found = true;
+      p->events.emplace_back(kMonoOrigin + static_cast<std::int64_t>(std::llround(e.t_s * 1e9)), e.name);
+    }
+    DUET_THROW_UNLESS(ConfigError, found, "--event ", e.t_s, ":", e.planner.empty() ? "" : e.planner + "/", e.name, ": ",
+                      e.planner.empty() ? std::string("the deployment has no planner") : "no planner '" + e.planner + "' in " + path);
+  }
+  for (PlannerNode* p : planners) std::stable_sort(p->events.begin(), p->events.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+}
 
 void sleep_until_mono(std::int64_t t) {
   timespec ts{static_cast<time_t>(t / 1000000000), static_cast<long>(t % 1000000000)};
@@ -258,6 +288,7 @@ SimResult run_simulation(const launch::ResolvedDeployment& d, const SimOptions& 
   TopicTable<mw::ComponentHealth> health_topics;
   TopicTable<mw::Wrench> wrench_topics;
   TopicTable<mw::FesCommand> fes_topics;
+  TopicTable<mw::TaskEvent> event_topics;
   std::map<std::string, Pipe<mw::FesCommand>*> fes_inputs;
   // The world's segment name in this process (one world per deployment): never a live deployment's or another sim's.
   std::string world_bus;
@@ -346,6 +377,7 @@ SimResult run_simulation(const launch::ResolvedDeployment& d, const SimOptions& 
       p->clock = &clock;
       p->log = &out;
       p->status = &status_topics.get(topic(c, "status"), &taps, status_qos);
+      p->event_topic = &event_topics.get(topic(c, "event"), &taps, status_qos);
       if (!o.out_dir.empty()) {
         std::filesystem::create_directories(o.out_dir);
         p->csv = std::make_unique<StatusCsv>((std::filesystem::path(o.out_dir) / (c.instance + "_status.csv")).string());
@@ -392,6 +424,7 @@ SimResult run_simulation(const launch::ResolvedDeployment& d, const SimOptions& 
       it->second->subscribers.push_back(&p->frames[f]);
     }
   }
+  attach_events(o.events, planners, d.path);
   DUET_THROW_UNLESS(ConfigError, !o.until_task_done || !planners.empty(), d.path,
                     ": --until-task-done needs a planner component in the deployment");
   DUET_THROW_UNLESS(ConfigError, !nodes.empty(), d.path, ": no components to simulate");

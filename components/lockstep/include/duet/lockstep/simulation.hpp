@@ -8,10 +8,20 @@
 #include <cstdint>
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 #include "duet/launch/deployment.hpp"
 
 namespace duet::lockstep {
+
+/// A task event raised at a simulated time (`duet sim --event T:NAME`), as `duet task event NAME` raises it over DDS.
+struct TimedEvent {
+  double t_s{0};        ///< simulated seconds from the start
+  std::string name;     ///< [A-Za-z0-9_]{1,64}, as a TaskEvent's
+  std::string planner;  ///< the planner instance it is for; empty: every planner of the deployment
+};
+/// Parses "T:NAME" or "T:PLANNER/NAME" (T in 0..86400 s). Throws ConfigError naming `option` and the value.
+TimedEvent parse_timed_event(const std::string& option, const std::string& value);
 
 struct SimOptions {
   bool until_task_done{false};  ///< exit 0 only when every planner completed its task
@@ -22,6 +32,7 @@ struct SimOptions {
   std::uint32_t seed{0};        ///< added to every simulated driver's seed (noise, drops)
   int delay_ticks{1};           ///< transport delay between a publish and its delivery, in ticks (0..1000)
   bool realtime{false};         ///< pace to the wall clock and also publish on DDS
+  std::vector<TimedEvent> events;  ///< raised at their times (and recorded on the planner's event topic)
 };
 
 struct SimResult {
@@ -35,7 +46,7 @@ struct SimResult {
 SimResult run_simulation(const launch::ResolvedDeployment& d, const SimOptions& o, std::ostream& out);
 
 /// `duet sim DEPLOYMENT [--until-task-done] [--duration S] [--out DIR] [--record FILE.mcap] [--seed N]
-/// [--delay-ticks K] [--realtime] [--domain D] [--backend B]`.
+/// [--delay-ticks K] [--realtime] [--event T:NAME]... [--domain D] [--backend B]`.
 int sim_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 }  // namespace duet::lockstep
