@@ -4,6 +4,7 @@
 // takes FesCommands on .../fes and joint-rate commands on .../command for the fes_arm driver.
 #include <filesystem>
 #include <iostream>
+#include <memory>
 
 #include "duet/error.hpp"
 #include "duet/mw/participant.hpp"
@@ -12,6 +13,7 @@
 #include "duet/rt/health_reporter.hpp"
 #include "duet/rt/log.hpp"
 #include "duet/rt/periodic_loop.hpp"
+#include "duet/mw/sample_check.hpp"
 #include "duet/mw/topics.hpp"
 #include "human_core.hpp"
 
@@ -32,6 +34,12 @@ int run_human(const std::string& path) {
   mw::Subscriber<mw::JointVelocityCommand> rates(*p, base + "command", mw::command_reader_qos());
   mw::JointVelocityCommand rate_in;
   rt::HealthReporter health(*p, base + "health", c.instance(), "human_perception", c.rate_hz());
+  // A person who reacts watches the planner's progress (sim.react).
+  std::unique_ptr<mw::Subscriber<mw::TaskStatus>> watched;
+  if (!core.watched_planner().empty())
+    watched = std::make_unique<mw::Subscriber<mw::TaskStatus>>(*p, mw::topic(c.robot_name(), core.watched_planner(), "status"),
+                                                               mw::command_qos());
+  mw::TaskStatus status_in;
   // A replayed log starts when its first reader has matched, so no sample of it is lost to discovery.
   mw::FesCommand incoming;
   mw::SampleInfo info;
@@ -56,6 +64,8 @@ int run_human(const std::string& path) {
       if (core.hand_changed()) rt::log_info(c.instance(), core.hand_open() ? "FES: hand open" : "FES: hand closed");
     }
     while (rates.take(rate_in, &info)) core.offer_rates(rate_in, now, info.writer_id);
+    while (watched && watched->take(status_in))
+      if (mw::check_sample(status_in).ok()) core.offer_status(status_in, wake);
     if (core.step(wake, now)) {
       pub.publish(core.state());
       hand_pub.publish(core.hand_state());

@@ -31,6 +31,12 @@ config::HumanComponentConfig load_human_config(const std::string& path) {
 
 HumanCore::HumanCore(const config::HumanComponentConfig& c, const std::string& origin, const std::string& dir)
     : cfg_(c), driver_(make_human_driver(c, origin, dir)), rng_(c.tracker().seed()) {
+  if (c.driver().empty() || c.driver() == "sim") {
+    watched_ = c.sim().react().planner();
+    if (!watched_.empty()) cfg::check_name(watched_, origin, "sim.react.planner");  // it becomes a topic name
+  } else {
+    DUET_THROW_UNLESS(ConfigError, !c.sim().has_react(), origin, ": sim.react: only for driver sim (this is '", c.driver(), "')");
+  }
   DUET_THROW_UNLESS(ConfigError, c.tracker().noise_std() >= 0 && c.tracker().noise_std() <= 0.1, origin, ": tracker.noise_std: ",
                     c.tracker().noise_std(), ", expected 0..0.1 m");
   DUET_THROW_UNLESS(ConfigError, c.tracker().calibration().empty() || c.tracker().x_t_m_size() == 0, origin,

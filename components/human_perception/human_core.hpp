@@ -30,6 +30,10 @@ class HumanCore {
   /// A received joint-rate command θ̇_H (the person as a subsystem of the planner, (5.5)): judged by the same gate as
   /// an arm's (one owner, validity, size, limits, order). A tracked-only person has no joint: every one is refused.
   void offer_rates(const mw::JointVelocityCommand& c, rt::WallTime received, std::uint64_t writer);
+  /// The planner whose TaskStatus a person who reacts watches (`sim.react.planner`; "" for none), and one status of
+  /// it received at `now`.
+  const std::string& watched_planner() const { return watched_; }
+  void offer_status(const mw::TaskStatus& s, rt::MonoTime now) { driver_->observe(now, s); }
   /// The hand as a subsystem, x_H and J_H (8 × 0 for a tracked-only person, 8 × 1 for fes_arm), on its own topic;
   /// valid after a step that returned true.
   const mw::KinematicState& hand_state() const { return hand_; }
@@ -53,6 +57,7 @@ class HumanCore {
  private:
   config::HumanComponentConfig cfg_;
   std::unique_ptr<HumanDriver> driver_;
+  std::string watched_;
   mw::HumanState state_;
   mw::KinematicState hand_;
   std::unique_ptr<rt::CommandGate> gate_;

@@ -26,6 +26,8 @@ class HumanDriver : public rt::Driver {
   virtual rt::DriverStatus write(rt::MonoTime /*now*/, const VectorXq& /*qdot*/) noexcept { return rt::DriverStatus::ok(); }
   /// FES stimulation target (fes_arm only); `valid` false = stimulation off.
   virtual void stimulate(rt::MonoTime /*now*/, const mw::FesCommand& /*c*/, bool /*valid*/) noexcept {}
+  /// What a modelled person sees of the robot's progress (the watched planner's TaskStatus; `sim.react`).
+  virtual void observe(rt::MonoTime /*now*/, const mw::TaskStatus& /*s*/) noexcept {}
   /// Joints the driver models (0: a tracked-only person) and their limits (rad, rad/s), for the hand's
   /// KinematicState and the rate commands' gate.
   virtual int dof() const noexcept { return 0; }

@@ -8,7 +8,8 @@
 // return, then the task resumes and completes. Each DDS run agrees with `duet sim` of the same deployment.
 // Teleoperation (x_task = 1 through algorithm C.1, the operator seen by a tracker in its own frame): the robot hand
 // moves by the operator's hand motion expressed in the robot's axes. Mirrored handling (5.7): the robot mirrors the
-// approach, x_task is frozen at the grasp, the pair moves together. Domains 30-40.
+// approach, x_task is frozen at the grasp, the pair moves together. A planner that joins late still meets every spot:
+// the person reacts, waiting for the robot at each. Domains 30-40 and 47.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -66,6 +67,54 @@ TEST_P(WaterPouring, TheRobotMeetsTheGlassAtEverySpotWithinTolerance_Table6) {
 
 INSTANTIATE_TEST_SUITE_P(Vendors, WaterPouring, ::testing::Values(std::make_pair("cyclonedds", 30), std::make_pair("fastdds", 31)),
                          [](const auto& i) { return std::string(i.param.first); });
+
+// The person who reacts (sim.react): the arm and the person start alone, the planner only once she has been seen for
+// 4 s — four times her first spot's hold. She waited there for the robot (a timed script would have carried the
+// glass through every spot by then, and the planner's first phase would wait for a glass that is gone), so the late
+// planner meets all four spots. The start-up race the holds of 6-8 s used to hide is gone by construction.
+TEST(WaterPouringLatePlanner, ThePersonWaitsForTheRobotSoALatePlannerStillMeetsEverySpot) {
+  const int domain = 47;
+  const fs::path dir = fs::temp_directory_path() / ("duet_hrc_late_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const std::string head = "dds: {domain: 60, backend: cyclonedds}\nhosts:\n  - name: robot\n    components:\n";
+  std::ofstream(dir / "people.yaml") << "name: hrc_people\n" << head << "      - {kind: arm, config: "
+                                     << source_path("config/components/hrc/arm_right.yaml") << "}\n      - {kind: human_perception, config: "
+                                     << source_path("config/components/hrc/water_pouring_person.yaml") << "}\n";
+  std::ofstream(dir / "planner.yaml") << "name: hrc_late_planner\n" << head << "      - {kind: planner, config: "
+                                      << source_path("config/planner/hrc_water_pouring.yaml") << ", restart: \"no\"}\n";
+  duet::testing::ChildProcess people({binary_path("tools/duet/duet"), "launch", (dir / "people.yaml").string(), "--all-hosts",
+                                      "--domain", std::to_string(domain)});
+  duet::mw::ParticipantOptions o;
+  o.domain = domain;
+  auto p = duet::mw::Participant::create(o);
+  duet::mw::Subscriber<duet::mw::HumanState> person(*p, "duet/hoap3/human/state", duet::mw::state_qos(100000000));
+  duet::mw::HumanState s;
+  std::int64_t first = 0, last = 0;
+  Eigen::Vector3d at_first, moved = Eigen::Vector3d::Zero();
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (last - first < 4'000'000'000 && std::chrono::steady_clock::now() < until)
+    if (person.wait_for_data(100000000))
+      while (person.take(s)) {
+        const Eigen::Vector3d x = duet::dq::translation(s.hand.to_dq()).vec3();
+        if (first == 0) first = s.header.stamp_ns, at_first = x;
+        last = s.header.stamp_ns;
+        if ((x - at_first).norm() > moved.norm()) moved = x - at_first;
+      }
+  ASSERT_GE(last - first, 4'000'000'000) << people.output();
+  EXPECT_LT(moved.norm(), 5e-3) << "she stays at her first spot while no robot meets it (0.5 mm tracker noise)";
+  const auto r = launch((dir / "planner.yaml").string(), domain, "cyclonedds");
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err << people.output();
+  int poured = 0;
+  for (const auto& ph : duet::testing::phases_done(r.out))
+    if (ph.name.rfind("pour at spot", 0) == 0) {
+      ++poured;
+      EXPECT_LT(ph.error, 5e-3) << ph.name;
+    }
+  EXPECT_EQ(poured, 4) << r.out;
+  people.send_signal(SIGINT);
+  EXPECT_EQ(people.wait(30), 0) << people.output();
+  if (!HasFailure()) fs::remove_all(dir);
+}
 
 // What the test hears of one ball-in-the-hoop trial.
 struct Trial {

@@ -16,6 +16,7 @@
 #include "duet/error.hpp"
 #include "duet/kin/robot_description.hpp"
 #include "duet/kin/serial_chain.hpp"
+#include "hand_script.hpp"
 
 namespace duet::components {
 namespace {
@@ -44,11 +45,13 @@ class ScriptedHuman : public HumanDriver {
     return rt::DriverStatus::ok();
   }
   void stimulate(rt::MonoTime now, const mw::FesCommand& c, bool valid) noexcept final { stimulate_at(seconds(now), c, valid); }
+  void observe(rt::MonoTime now, const mw::TaskStatus& s) noexcept final { observe_at(seconds(now), s); }
 
  protected:
   virtual bool read_at(double t, mw::HumanState& out) noexcept = 0;
   virtual void rates_at(double /*t*/, const VectorXq& /*qdot*/) noexcept {}
   virtual void stimulate_at(double /*t*/, const mw::FesCommand& /*c*/, bool /*valid*/) noexcept {}
+  virtual void observe_at(double /*t*/, const mw::TaskStatus& /*s*/) noexcept {}
 
  private:
   double seconds(rt::MonoTime now) const noexcept { return started_ ? now.seconds_since(t0_) : 0.0; }
@@ -58,7 +61,7 @@ class ScriptedHuman : public HumanDriver {
 
 class SimHuman final : public ScriptedHuman {
  public:
-  SimHuman(const config::SimHumanSettings& s, const std::string& origin) : s_(s), rng_(s.seed()) {
+  SimHuman(const config::SimHumanSettings& s, const std::string& origin) : s_(s), script_(s, origin), rng_(s.seed()) {
     DUET_THROW_UNLESS(ConfigError, s.start_size() == 0 || s.start_size() == 3, origin, ": sim.start: has ", s.start_size(),
                       " entries, expected 3 [x, y, phi]");
     DUET_THROW_UNLESS(ConfigError, s.goal_size() == 0 || s.goal_size() == 2, origin, ": sim.goal: has ", s.goal_size(),
@@ -79,28 +82,9 @@ class SimHuman final : public ScriptedHuman {
     speed_ = s.walk_speed() > 0 ? s.walk_speed() : 0.5;
     hand_ = frame_or(s.hand_offset(), origin, "sim.hand_offset", dq::from_translation(Vector3d(0.3, 0.0, 1.0)));
     elbow_ = frame_or(s.elbow_offset(), origin, "sim.elbow_offset", dq::from_translation(Vector3d(0.1, 0.0, 1.1)));
-    hand_speed_ = s.hand_speed() > 0 ? s.hand_speed() : 0.1;
-    DUET_THROW_UNLESS(ConfigError, s.hand_speed() >= 0 && s.hand_speed() <= 3, origin, ": sim.hand_speed: ", s.hand_speed(),
-                      ", expected 0..3 m/s");
-    // The script as segments on a time line: move to spot k (its translation at hand_speed), hold it.
-    double t = 0;
-    for (int k = 0; k < s.hand_spots_size(); ++k) {
-      const std::string f = "sim.hand_spots[" + std::to_string(k) + "]";
-      const auto& spot = s.hand_spots(k);
-      DUET_THROW_UNLESS(ConfigError, spot.pose_size() == 8, origin, ": ", f, ".pose: ", spot.pose_size(), " numbers, expected 8");
-      DUET_THROW_UNLESS(ConfigError, std::isfinite(spot.hold_s()) && spot.hold_s() >= 0 && spot.hold_s() <= 3600, origin, ": ", f,
-                        ".hold_s: ", spot.hold_s(), ", expected 0..3600 s");
-      Spot sp;
-      sp.pose = kin::frame_from_config(spot.pose(), origin, f + ".pose");
-      const double d = spots_.empty() ? 0.0 : (dq::translation(sp.pose).vec3() - dq::translation(spots_.back().pose).vec3()).norm();
-      sp.arrive = t + d / hand_speed_;
-      sp.leave = sp.arrive + spot.hold_s();
-      t = sp.leave;
-      spots_.push_back(sp);
-    }
   }
   bool read_at(double t, mw::HumanState& out) noexcept override {
-    if (!spots_.empty()) return read_spots(t, out);
+    if (!script_.empty()) return read_spots(t, out);
     // Stand for walk_after_s, walk in a straight line to the goal, then stand.
     const Eigen::Vector2d d = goal_ - start_.head<2>();
     const double len = d.norm(), travelled = std::clamp(speed_ * (t - s_.walk_after_s()), 0.0, len);
@@ -127,22 +111,11 @@ class SimHuman final : public ScriptedHuman {
   }
 
  private:
-  // The hand between spot k−1 (left at its `leave`) and spot k (reached at its `arrive`): translation linear,
-  // rotation along the shortest arc, both in the same time.
+  void observe_at(double t, const mw::TaskStatus& s) noexcept override { script_.observe(t, s); }
+
+  // The scripted hand (hand_script.hpp), with the tracker-side noise of the sim person.
   bool read_spots(double t, mw::HumanState& out) noexcept {
-    std::size_t k = 0;
-    while (k + 1 < spots_.size() && t >= spots_[k].leave) ++k;
-    DualQuaternion hand = spots_[k].pose;
-    if (k > 0 && t < spots_[k].arrive) {
-      const Spot& a = spots_[k - 1];
-      const double s = std::clamp((t - a.leave) / std::max(spots_[k].arrive - a.leave, 1e-9), 0.0, 1.0);
-      dq::Quaternion ra = a.pose.p, rb = spots_[k].pose.p;
-      if (ra.w * rb.w + ra.x * rb.x + ra.y * rb.y + ra.z * rb.z < 0) rb = -1.0 * rb;  // the same rotation, the short way
-      const Vector3d pa = dq::translation(a.pose).vec3(), pb = dq::translation(spots_[k].pose).vec3();
-      const Eigen::Quaterniond qa(ra.w, ra.x, ra.y, ra.z), qb(rb.w, rb.x, rb.y, rb.z);
-      const Eigen::Quaterniond q = qa.slerp(s, qb);
-      hand = dq::from_rotation_translation({q.w(), q.x(), q.y(), q.z()}, dq::Quaternion::pure(pa + s * (pb - pa)));
-    }
+    DualQuaternion hand = script_.pose(t);
     if (s_.noise_std() > 0) {
       const Vector3d n(noise_(rng_), noise_(rng_), noise_(rng_));
       hand = dq::from_translation(s_.noise_std() * n) * hand;
@@ -157,13 +130,8 @@ class SimHuman final : public ScriptedHuman {
     return true;
   }
 
-  struct Spot {
-    DualQuaternion pose;
-    double arrive{0}, leave{0};
-  };
   config::SimHumanSettings s_;
-  std::vector<Spot> spots_;
-  double hand_speed_{0.1};
+  HandScript script_;
   Vector3d start_;
   Eigen::Vector2d goal_;
   double speed_;

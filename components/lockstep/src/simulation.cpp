@@ -144,6 +144,7 @@ struct HumanNode final : Node {
   components::HumanCore core;
   Pipe<mw::JointVelocityCommand> commands;  // θ̇_H for an fes_arm (the person as a subsystem of a planner)
   Pipe<mw::FesCommand> fes;
+  Pipe<mw::TaskStatus> watched;  // the planner a person who reacts watches (sim.react)
   Topic<mw::HumanState>* state{nullptr};
   Topic<mw::KinematicState>* hand_state{nullptr};  // the person as a subsystem, as the process publishes it
   const Clock* clock{nullptr};
@@ -155,6 +156,7 @@ struct HumanNode final : Node {
     if (!activated) core.activate(rt::MonoTime(now)), activated = true;  // the first cycle: kMonoOrigin
     while (const auto* c = commands.pop_due(now)) core.offer_rates(*c, rt::WallTime(wall), kSimWriter);
     while (const auto* f = fes.pop_due(now)) core.offer_fes(*f, rt::WallTime(wall), kSimWriter);
+    while (const auto* s = watched.pop_due(now)) core.offer_status(*s, rt::MonoTime(now));
     if (core.step(rt::MonoTime(now), rt::WallTime(wall))) {
       publish(*state, core.state(), now, wall, *clock);
       publish(*hand_state, core.hand_state(), now, wall, *clock);
@@ -304,6 +306,7 @@ SimResult run_simulation(const launch::ResolvedDeployment& d, const SimOptions& 
   std::vector<std::unique_ptr<Node>> nodes;
   std::map<std::string, Pipe<mw::JointVelocityCommand>*> command_inputs;  // topic → the subsystem's pipe
   std::vector<PlannerNode*> planners;
+  std::vector<std::pair<std::string, HumanNode*>> watchers;  // (the status topic watched, the person)
   const auto reseed = [&](auto& sim) {
     if (o.has_seed) sim.set_seed(sim.seed() + o.seed);
   };
@@ -370,6 +373,7 @@ SimResult run_simulation(const launch::ResolvedDeployment& d, const SimOptions& 
       h->clock = &clock;
       command_inputs[topic(c, "command")] = &h->commands;
       fes_inputs[topic(c, "fes")] = &h->fes;
+      if (!h->core.watched_planner().empty()) watchers.emplace_back(mw::topic(c.robot_name, h->core.watched_planner(), "status"), h.get());
       n = std::move(h);
     } else if (c.kind == "planner") {
       auto p = std::make_unique<PlannerNode>(plan::load_planner(c.config_path));
@@ -423,6 +427,12 @@ SimResult run_simulation(const launch::ResolvedDeployment& d, const SimOptions& 
                         "', which is not a human_perception component of ", d.path);
       it->second->subscribers.push_back(&p->frames[f]);
     }
+  }
+  for (const auto& [status, person] : watchers) {
+    auto it = status_topics.topics.find(status);
+    DUET_THROW_UNLESS(ConfigError, it != status_topics.topics.end(), d.path, ": component '", person->instance, "' watches ", status,
+                      " (sim.react.planner), which no planner of the deployment publishes");
+    it->second->subscribers.push_back(&person->watched);
   }
   attach_events(o.events, planners, d.path);
   DUET_THROW_UNLESS(ConfigError, !o.until_task_done || !planners.empty(), d.path,

@@ -469,7 +469,9 @@ TEST(Planner, ASnapshotOfItsStateRestoresTheRunExactly) {
     ASSERT_EQ(a.out.commands[0].msg.header.seq, b.out.commands[0].msg.header.seq);
     ASSERT_EQ(a.out.commands[0].msg.cycle, b.out.commands[0].msg.cycle);
     ASSERT_EQ(a.out.status_due, b.out.status_due);
-    if (a.out.status_due) ASSERT_EQ(mw::dump(a.out.status), mw::dump(b.out.status));
+    if (a.out.status_due) {
+      ASSERT_EQ(mw::dump(a.out.status), mw::dump(b.out.status));
+    }
     changed_phase = changed_phase || a.planner.phase() > 0;
     ++compared;
   }
