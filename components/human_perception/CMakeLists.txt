@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-add_library(duet_human_component STATIC human_core.cpp drivers/hand_script.cpp drivers/human_drivers.cpp drivers/natnet_human_driver.cpp)
+add_library(duet_human_component STATIC human_core.cpp drivers/fes_forearm.cpp drivers/hand_script.cpp drivers/human_drivers.cpp drivers/natnet_human_driver.cpp)
 target_include_directories(duet_human_component PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(duet_human_component PUBLIC duet::rt duet::kinematics duet::config duet::proto duet::devices)
 duet_target_defaults(duet_human_component)
@@ -12,6 +12,6 @@ if(TARGET human_component_test)
   set_tests_properties(human_component_test PROPERTIES LABELS "dds;components")
 endif()
 duet_add_test(NAME human_natnet_driver_test SRCS test/natnet_driver_test.cpp DEPS duet_human_component)
-duet_add_test(NAME human_core_test SRCS test/human_core_test.cpp test/hand_script_test.cpp DEPS duet_human_component duet::mw)
+duet_add_test(NAME human_core_test SRCS test/human_core_test.cpp test/hand_script_test.cpp test/fes_forearm_test.cpp DEPS duet_human_component duet::mw)
 # Linked into the Python module too (a shared object): position-independent.
 set_target_properties(duet_human_component PROPERTIES POSITION_INDEPENDENT_CODE ON)

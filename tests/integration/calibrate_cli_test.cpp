@@ -166,6 +166,19 @@ TEST(DemoBallInHoop, ABatchOfSubjectsWritesTheTableSummaryAndFigures) {
     EXPECT_EQ(tail[4] == '1', tail[0] == '1' && tail[2] == '1') << line;
   }
   EXPECT_EQ(rows, 6);
+  // The thesis's three findings beside this batch's, and the same bytes for the same seed.
+  for (const char* fig : {"fig. 53:", "fig. 54:", "fig. 55:"}) EXPECT_NE(r.out.find(fig), std::string::npos) << r.out;
+  const std::string again = dir + "_again";
+  const auto r2 = run_process({binary_path("tools/duet/duet"), "demo", "ball_in_hoop", "--subjects", "2", "--trials", "3", "--out", again,
+                               "--seed", "5"}, "", 120);
+  ASSERT_EQ(r2.exit_code, 0) << r2.out << r2.err;
+  const auto slurp = [](const std::string& f) {
+    std::ifstream in(f);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  EXPECT_EQ(slurp(dir + "/trials.csv"), slurp(again + "/trials.csv"));
+  EXPECT_EQ(slurp(dir + "/subjects.csv"), slurp(again + "/subjects.csv"));
+  std::filesystem::remove_all(again);
   const auto bad = run_process({binary_path("tools/duet/duet"), "demo", "ball_in_hoop", "--subjects", "0"});
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("--subjects"), std::string::npos) << bad.err;

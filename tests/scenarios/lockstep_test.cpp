@@ -159,6 +159,34 @@ TEST(Lockstep, AnEventAtItsSimulatedTimeEndsThePhaseWaitingForIt_Section5_5_3) {
   if (!HasFailure()) std::filesystem::remove_all(dir);
 }
 
+// Thesis §5.5.4: "whenever the human arm left the cooperation zone, it was impossible to return". The ball-in-the-hoop
+// subject starts flexed past the zone (1.35 rad; the zone is about 0.84 ± 0.17 rad); the planner asks for extension,
+// which only relaxation gives. With the forearm's friction on the surface putting its return limit at 1.2 rad, it
+// never gets there and the trial times out; the same subject without that friction relaxes into the zone and the
+// ball is dropped.
+TEST(Lockstep, AForearmFlexedPastItsReturnLimitNeverReachesTheZone_Section5_5_4) {
+  const std::string dir = (std::filesystem::temp_directory_path() / ("duet_sim_fes_" + std::to_string(getpid()))).string();
+  std::filesystem::create_directories(dir);
+  std::string person = slurp(source_path("config/components/hrc/ball_in_hoop_person.yaml"));
+  person = std::regex_replace(person, std::regex("\\.\\./\\.\\./calibration/"), source_path("config/calibration/"));
+  person = std::regex_replace(person, std::regex("initial_angle: 0.2"), "initial_angle: 1.35");
+  ASSERT_NE(person.find("relaxation_rate: 0.3"), std::string::npos);
+  std::string dep = slurp(source_path("deployments/hrc_ball_in_hoop.yaml"));
+  dep = std::regex_replace(dep, std::regex("\\.\\./config/components/hrc/ball_in_hoop_person.yaml"), dir + "/person.yaml");
+  std::ofstream(dir + "/d.yaml") << std::regex_replace(dep, std::regex("\\.\\./config/"), source_path("config/"));
+  const std::string duet = binary_path("tools/duet/duet");
+  std::ofstream(dir + "/person.yaml") << std::regex_replace(person, std::regex("relaxation_rate: 0.3\n"),
+                                                            "relaxation_rate: 0.3\n  extension_friction: 0.36\n");
+  const auto stuck = run_process({duet, "sim", dir + "/d.yaml", "--until-task-done", "--duration", "40"}, "", 60);
+  EXPECT_EQ(stuck.exit_code, 1) << stuck.out << stuck.err;
+  EXPECT_NE(stuck.out.find("phase 'reaching' timed out"), std::string::npos) << stuck.out;
+  std::ofstream(dir + "/person.yaml") << person;
+  const auto free = run_process({duet, "sim", dir + "/d.yaml", "--until-task-done", "--duration", "40"}, "", 60);
+  EXPECT_EQ(free.exit_code, 0) << free.out << free.err;
+  EXPECT_NE(free.out.find("phase 'reaching' done"), std::string::npos) << free.out;
+  if (!HasFailure()) std::filesystem::remove_all(dir);
+}
+
 TEST(Lockstep, ARealDriverIsNotSimulatedSilently) {
   const std::string dir = (std::filesystem::temp_directory_path() / ("duet_sim_driver_" + std::to_string(getpid()))).string();
   std::filesystem::create_directories(dir);

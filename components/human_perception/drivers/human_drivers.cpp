@@ -15,7 +15,9 @@
 #include "duet/config/calibration.pb.h"
 #include "duet/error.hpp"
 #include "duet/kin/robot_description.hpp"
+#include "duet/dq/hamilton.hpp"
 #include "duet/kin/serial_chain.hpp"
+#include "fes_forearm.hpp"
 #include "hand_script.hpp"
 
 namespace duet::components {
@@ -201,28 +203,14 @@ class ReplayHuman final : public ScriptedHuman {
 class FesArm final : public ScriptedHuman {
  public:
   FesArm(const config::FesArmSettings& s, const std::string& origin, const std::string& dir)
-      : s_(s),
-        forearm_(kin::SerialChain::from_dh("fes_forearm", {kin::DhRow{0.0, 0.0, 0.3, 0.0, kin::JointType::kRevolute}},
-                                           kin::DhConvention::kStandard, elbow_of(s, origin, dir))) {
-    DUET_THROW_UNLESS(ConfigError, std::isfinite(s.dead_time_s()) && s.dead_time_s() >= 0 && s.dead_time_s() <= 0.5, origin,
-                      ": fes_arm.dead_time_s: ", s.dead_time_s(), ", expected 0..0.5 s");
-    DUET_THROW_UNLESS(ConfigError, std::isfinite(s.fatigue_per_s()) && s.fatigue_per_s() >= 0 && s.fatigue_per_s() <= 0.1, origin,
-                      ": fes_arm.fatigue_per_s: ", s.fatigue_per_s(), ", expected 0..0.1 per s");
-    DUET_THROW_UNLESS(ConfigError, std::isfinite(s.involuntary_std()) && s.involuntary_std() >= 0 && s.involuntary_std() <= 2, origin,
-                      ": fes_arm.involuntary_std: ", s.involuntary_std(), ", expected 0..2 rad/s");
-    lo_ = s.min_angle();
-    hi_ = s.max_angle() != 0 ? s.max_angle() : 2.4;
-    DUET_THROW_UNLESS(ConfigError, lo_ < hi_, origin, ": fes_arm.max_angle: ", hi_, " must exceed min_angle ", lo_);
-    theta_ = std::clamp(s.initial_angle(), lo_, hi_);
+      : forearm_(kin::SerialChain::from_dh("fes_forearm", {kin::DhRow{0.0, 0.0, 0.3, 0.0, kin::JointType::kRevolute}},
+                                           kin::DhConvention::kStandard, elbow_of(s, origin, dir))),
+        model_(params_of(s, origin), s.initial_angle()) {
     kp_ = s.kp() != 0 ? s.kp() : 4.0;
     ki_ = s.ki() != 0 ? s.ki() : 2.0;
-    umax_ = s.max_stimulation() != 0 ? s.max_stimulation() : 1.0;
-    gain_ = s.flexion_gain() != 0 ? s.flexion_gain() : 2.0;
-    gain_now_ = gain_;
-    relax_ = s.relaxation_rate() != 0 ? s.relaxation_rate() : 0.5;
-    DUET_THROW_UNLESS(ConfigError, kp_ > 0 && ki_ >= 0 && umax_ > 0 && gain_ > 0 && relax_ >= 0 && kp_ <= 1e3 && ki_ <= 1e3 &&
-                          umax_ <= 1e3 && gain_ <= 1e3 && relax_ <= 1e3, origin,
-                      ": fes_arm: gains, max_stimulation and flexion_gain must be positive and at most 1000");
+    DUET_THROW_UNLESS(ConfigError, kp_ > 0 && ki_ >= 0 && kp_ <= 1e3 && ki_ <= 1e3, origin, ": fes_arm: kp and ki must be positive and at most 1000");
+    lo_ = model_.params().min_angle;
+    hi_ = model_.params().max_angle;
   }
   void stimulate_at(double t, const mw::FesCommand& c, bool valid) noexcept override {
     if (last_rate_ >= 0 && t - last_rate_ < 1e-9) return;  // this cycle's rate command owns the set-point
@@ -236,72 +224,85 @@ class FesArm final : public ScriptedHuman {
     const bool fresh = last_rate_ < 0 || t - last_rate_ > 0.1;  // not continuing the last cycles' commands
     const double dt = fresh ? 0.0 : t - last_rate_;
     last_rate_ = t;
-    if (fresh) target_ = theta_;  // from where the arm is
+    if (fresh) target_ = model_.theta();  // from where the arm is
     active_ = true;
     constexpr double kLead = 0.2;
-    target_ = std::clamp(target_ + qdot[0] * dt, std::max(lo_, theta_ - kLead), std::min(hi_, theta_ + kLead));
+    target_ = std::clamp(target_ + qdot[0] * dt, std::max(lo_, model_.theta() - kLead), std::min(hi_, model_.theta() + kLead));
   }
   int dof() const noexcept override { return 1; }
   void limits(VectorXq& lower, VectorXq& upper, VectorXq& velocity) const noexcept override {
     lower = VectorXq::Constant(1, lo_);
     upper = VectorXq::Constant(1, hi_);
     // The fastest the elbow can move: flexion at full stimulation, or passive extension from full flexion.
-    velocity = VectorXq::Constant(1, std::max(gain_ * umax_, relax_ * (hi_ - lo_)));
+    const FesForearmParams& p = model_.params();
+    velocity = VectorXq::Constant(1, std::max(p.flexion_gain * p.max_stimulation, p.relaxation_rate * (hi_ - lo_)));
   }
   bool read_at(double t, mw::HumanState& out) noexcept override {
     const double dt = last_ < 0 ? 0.0 : t - last_;
     last_ = t;
     // PI on the angle error with anti-windup (the integrator holds while the output saturates); the biceps can
-    // only flex: u ∈ [0, umax]. Extension is passive: relaxation towards min_angle.
+    // only flex: u ∈ [0, umax]. Extension is passive (the model).
     double u = 0.0;
     if (active_) {
-      const double e = target_ - theta_;
+      const double e = target_ - model_.theta();
       const double unsat = kp_ * e + ki_ * integral_;
-      u = std::clamp(unsat, 0.0, umax_);
-      if (u == unsat || (unsat > umax_ && e < 0) || (unsat < 0 && e > 0)) integral_ += e * dt;
+      u = std::clamp(unsat, 0.0, model_.params().max_stimulation);
+      if (u == unsat || (unsat > model_.params().max_stimulation && e < 0) || (unsat < 0 && e > 0)) integral_ += e * dt;
     } else {
       integral_ = 0.0;
     }
-    stimulation_ = u;
-    // The muscle answers the stimulation of dead_time_s ago (a short FIFO of (time, u)), with a gain that fatigues.
-    double applied = u;
-    if (s_.dead_time_s() > 0) {
-      history_.push_back({t, u});
-      applied = 0.0;
-      while (!history_.empty() && history_.front().first <= t - s_.dead_time_s()) {
-        applied = history_.front().second;
-        delayed_ = applied;
-        history_.pop_front();
-      }
-      applied = delayed_;
-    }
-    if (applied > 0) gain_now_ *= std::max(0.0, 1.0 - s_.fatigue_per_s() * dt);
-    // Involuntary motion: a random rate the person adds (other muscles, a twitch), seeded.
-    const double involuntary = s_.involuntary_std() > 0 ? s_.involuntary_std() * noise_(rng_) : 0.0;
-    theta_ = std::clamp(theta_ + dt * (gain_now_ * applied - relax_ * (theta_ - lo_) + involuntary), lo_, hi_);
-    const Eigen::Matrix<double, 1, 1> q(theta_);
+    model_.step(t, u);
+    const Eigen::Matrix<double, 1, 1> q(model_.theta());
     dq::DualQuaternion x;
     Jacobian8 J;
     forearm_.fkm_and_jacobian(q, x, J);
+    if (model_.tilt() != 0) {  // the forearm out of the elbow's plane: turned about the elbow frame's x axis
+      const DualQuaternion& e = forearm_.base();
+      const DualQuaternion turn = e * dq::DualQuaternion(dq::rotation(model_.tilt(), Vector3d::UnitX())) * dq::conj(e);
+      x = turn * x;
+      J = dq::hplus8(turn) * J;
+    }
     out.hand = mw::DualQuaternion::from(x);
     out.wrist = out.hand;
     out.elbow = mw::DualQuaternion::from(forearm_.base());
     out.has_wrist = out.has_elbow = true;
-    out.arm_q.assign(1, theta_);
+    out.arm_q.assign(1, model_.theta());
     out.arm_jacobian.resize(8);
     for (int r = 0; r < 8; ++r) out.arm_jacobian[static_cast<std::size_t>(r)] = J(r, 0);
     return true;
   }
 
  private:
-  config::FesArmSettings s_;
   kin::SerialChain forearm_;
-  double lo_, hi_, theta_, kp_, ki_, umax_, gain_, relax_;
-  double target_{0}, integral_{0}, stimulation_{0}, last_{-1}, last_rate_{-1}, delayed_{0}, gain_now_{0};
-  std::deque<std::pair<double, double>> history_;
+  FesForearm model_;
+  double lo_, hi_, kp_, ki_;
+  double target_{0}, integral_{0}, last_{-1}, last_rate_{-1};
   bool active_{false};
-  std::mt19937_64 rng_{s_.seed()};
-  std::normal_distribution<double> noise_{0.0, 1.0};
+
+  // The model's parameters from the file, each checked (NaN fails every range).
+  static FesForearmParams params_of(const config::FesArmSettings& s, const std::string& origin) {
+    const auto in = [&](double v, double lo, double hi, const char* field, const char* unit) {
+      DUET_THROW_UNLESS(ConfigError, v >= lo && v <= hi, origin, ": fes_arm.", field, ": ", v, ", expected ", lo, "..", hi, unit);
+      return v;
+    };
+    FesForearmParams p;
+    p.dead_time_s = in(s.dead_time_s(), 0, 0.5, "dead_time_s", " s");
+    p.fatigue_per_s = in(s.fatigue_per_s(), 0, 0.1, "fatigue_per_s", " per s");
+    p.involuntary_std = in(s.involuntary_std(), 0, 2, "involuntary_std", " rad/s");
+    p.recruitment_threshold = in(s.recruitment_threshold(), 0, 0.9, "recruitment_threshold", "");
+    p.extension_friction = in(s.extension_friction(), 0, 2, "extension_friction", " rad/s");
+    p.out_of_plane_std = in(s.out_of_plane_std(), 0, 1, "out_of_plane_std", " rad/sqrt(s)");
+    p.out_of_plane_return = s.out_of_plane_return() != 0 ? in(s.out_of_plane_return(), 0, 100, "out_of_plane_return", " 1/s") : 1.0;
+    p.min_angle = in(s.min_angle(), -3.2, 3.2, "min_angle", " rad");
+    p.max_angle = s.max_angle() != 0 ? in(s.max_angle(), -3.2, 3.2, "max_angle", " rad") : 2.4;
+    DUET_THROW_UNLESS(ConfigError, p.min_angle < p.max_angle, origin, ": fes_arm.max_angle: ", p.max_angle, " must exceed min_angle ", p.min_angle);
+    p.max_stimulation = s.max_stimulation() != 0 ? in(s.max_stimulation(), 1e-6, 1000, "max_stimulation", "") : 1.0;
+    p.flexion_gain = s.flexion_gain() != 0 ? in(s.flexion_gain(), 1e-6, 1000, "flexion_gain", " rad/s") : 2.0;
+    p.relaxation_rate = s.relaxation_rate() != 0 ? in(s.relaxation_rate(), 0, 1000, "relaxation_rate", " 1/s") : 0.5;
+    DUET_THROW_UNLESS(ConfigError, std::isfinite(s.initial_angle()), origin, ": fes_arm.initial_angle: ", s.initial_angle(), ", expected a finite angle");
+    p.seed = s.seed();
+    return p;
+  }
 
   static DualQuaternion elbow_of(const config::FesArmSettings& s, const std::string& origin, const std::string& dir) {
     if (s.calibration().empty())

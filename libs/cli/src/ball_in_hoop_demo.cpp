@@ -28,17 +28,23 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// One simulated subject's FES response (§5.5.4: five healthy volunteers, each responding differently). The
-// distributions, uniform on these ranges, seeded by --seed:
+// One simulated subject's FES response (§5.5.4: five healthy volunteers, each responding differently), one
+// parameter per mechanism of drivers/fes_forearm.hpp. Uniform on these ranges, seeded by --seed. Sources (docs/hrc.md,
+// "The simulated FES subject"): the thesis for what exists (flexion only, coarse joint control, the zone left for
+// good, the tracker); the ranges are assumed — none was fitted to a figure.
 struct Subject {
-  double flexion_gain;      // rad/s per unit stimulation  U[0.8, 3.5]   (muscle strength)
-  double relaxation_rate;   // 1/s                          U[0.1, 0.8]   (passive extension: the time constant)
-  double dead_time_s;       // s                            U[0.05, 0.35]
-  double max_stimulation;   // the tolerable stimulation    U[0.4, 1.0]   (saturation)
-  double fatigue_per_s;     // within a trial               U[0, 0.03] per s of stimulation
-  double fatigue_per_trial; // across trials                U[0, 0.03] of the gain per trial
-  double involuntary_std;   // rad/s                        U[0, 0.6]    (involuntary motion)
-  double tracker_noise;     // m                            U[0.0003, 0.0015]
+  double flexion_gain;       // rad/s per unit activation   U[0.8, 3.5]    (muscle strength)
+  double relaxation_rate;    // 1/s                          U[0.1, 0.8]    (passive extension)
+  double extension_friction; // rad/s                        U[0.05, 0.4]   (the forearm on the surface)
+  double dead_time_s;        // s                            U[0.05, 0.35]
+  double max_stimulation;    // the tolerable stimulation    U[0.4, 1.0]    (saturation)
+  double recruitment;        // threshold of the stimulation U[0.05, 0.25]  (dead zone)
+  double fatigue_per_s;      // within a trial               U[0, 0.03] per s of activation
+  double fatigue_per_trial;  // across trials                U[0, 0.03] of the gain per trial
+  double involuntary_std;    // rad/s, in the plane          U[0, 0.6]
+  double out_of_plane_std;   // rad/sqrt(s), off the plane   U[0, 0.08]
+  double tracker_noise;      // m                            U[0.0003, 0.0015]
+  double dropout_chance;     // per trial                    U[0, 0.3]      (a marker lost for 0.2-1 s)
 };
 
 Subject draw_subject(std::mt19937_64& rng) {
@@ -52,6 +58,10 @@ Subject draw_subject(std::mt19937_64& rng) {
   s.fatigue_per_trial = u(0.0, 0.03);
   s.involuntary_std = u(0.0, 0.6);
   s.tracker_noise = u(0.0003, 0.0015);
+  s.extension_friction = u(0.05, 0.4);
+  s.recruitment = u(0.05, 0.25);
+  s.out_of_plane_std = u(0.0, 0.08);
+  s.dropout_chance = u(0.0, 0.3);
   return s;
 }
 
@@ -154,7 +164,8 @@ int ball_in_hoop_demo(const BallInHoopBatchOptions& o, std::ostream& out) {
   hoop.hoop_radius = 0.045;  // a miniature basketball hoop, 9 cm across
   std::mt19937_64 rng(o.seed);
   std::ofstream trials_csv(dir / "trials.csv");
-  trials_csv << "subject,trial,flexion_gain,relaxation_rate,dead_time_s,max_stimulation,initial_angle,opened,t_open_s,t_enter_s,"
+  trials_csv << "subject,trial,flexion_gain,relaxation_rate,dead_time_s,max_stimulation,extension_friction,return_limit_rad,"
+                "recruitment_threshold,dropout,initial_angle,opened,t_open_s,t_enter_s,"
                 "robot_error,miss_m,accomplished,robot_role,human_good,effective\n";
   struct Counts {
     int n_r{0}, n_h{0}, effective{0}, accomplished{0}, accomplished_effective{0};
@@ -176,14 +187,20 @@ int ball_in_hoop_demo(const BallInHoopBatchOptions& o, std::ostream& out) {
       const double initial = std::uniform_real_distribution<double>(0.05, 0.4)(rng);
       const double gain = sub.flexion_gain * std::max(0.2, 1.0 - sub.fatigue_per_trial * k);
       const auto seed = static_cast<std::uint32_t>(rng() % 1000000);
+      // The tracker losing the ball's marker for a while (the thesis's tracker lost it for good after the drop).
+      std::string dropout;
+      if (std::uniform_real_distribution<double>(0, 1)(rng) < sub.dropout_chance)
+        dropout = ", dropouts: [{at_s: " + fmt(std::uniform_real_distribution<double>(1, 10)(rng)) +
+                  ", for_s: " + fmt(std::uniform_real_distribution<double>(0.2, 1.0)(rng)) + "}]";
       std::ofstream(td / "person.yaml")
           << "# Subject " << s + 1 << ", trial " << k + 1 << " (written by duet demo ball_in_hoop)\n"
           << "instance: human\nrobot_name: hoap3\nframe_id: world\nrate_hz: 10\ndriver: fes_arm\nfes_arm:\n"
           << "  calibration: " << calibration << "\n  initial_angle: " << fmt(initial) << "\n  kp: 4\n  ki: 2\n"
           << "  flexion_gain: " << fmt(gain) << "\n  relaxation_rate: " << fmt(sub.relaxation_rate) << "\n  max_stimulation: "
           << fmt(sub.max_stimulation) << "\n  dead_time_s: " << fmt(sub.dead_time_s) << "\n  fatigue_per_s: " << fmt(sub.fatigue_per_s)
-          << "\n  involuntary_std: " << fmt(sub.involuntary_std) << "\n  seed: " << seed << "\ntracker: {noise_std: "
-          << fmt(sub.tracker_noise) << ", seed: " << seed + 1 << "}\n";
+          << "\n  involuntary_std: " << fmt(sub.involuntary_std) << "\n  extension_friction: " << fmt(sub.extension_friction)
+          << "\n  recruitment_threshold: " << fmt(sub.recruitment) << "\n  out_of_plane_std: " << fmt(sub.out_of_plane_std)
+          << "\n  seed: " << seed << "\ntracker: {noise_std: " << fmt(sub.tracker_noise) << ", seed: " << seed + 1 << dropout << "}\n";
       std::ofstream(td / "deployment.yaml")
           << "name: ball_in_hoop_" << name << "\ndds: {domain: 61, backend: cyclonedds}\nhosts:\n  - name: robot\n    components:\n"
           << "      - {kind: arm, config: " << (src / "config/components/hrc/arm_right_hoop.yaml").string() << "}\n"
@@ -206,7 +223,8 @@ int ball_in_hoop_demo(const BallInHoopBatchOptions& o, std::ostream& out) {
       c.accomplished += sc.accomplished;
       c.accomplished_effective += sc.accomplished && sc.effective;
       trials_csv << s + 1 << ',' << k + 1 << ',' << fmt(gain) << ',' << fmt(sub.relaxation_rate) << ',' << fmt(sub.dead_time_s) << ','
-                 << fmt(sub.max_stimulation) << ',' << fmt(initial) << ',' << sc.opened << ',' << fmt(sc.t_open) << ','
+                 << fmt(sub.max_stimulation) << ',' << fmt(sub.extension_friction) << ',' << fmt(sub.extension_friction / sub.relaxation_rate)
+                 << ',' << fmt(sub.recruitment) << ',' << (dropout.empty() ? 0 : 1) << ',' << fmt(initial) << ',' << sc.opened << ',' << fmt(sc.t_open) << ','
                  << fmt(sc.t_enter) << ',' << fmt(sc.robot_error) << ',' << fmt(sc.miss) << ',' << sc.accomplished << ','
                  << sc.robot_role << ',' << sc.human_good << ',' << sc.effective << '\n';
       (void)res;
@@ -240,10 +258,14 @@ int ball_in_hoop_demo(const BallInHoopBatchOptions& o, std::ostream& out) {
        << ",\n  \"per_subject\": [\n";
   char line[256];
   out << "\nsubject   N_r   N_H   effective   accomplished   acc|effective   acc/max(N_r,N_H)\n";
-  int higher = 0, compared = 0;
+  int higher = 0, lower = 0, compared = 0, robot_better = 0, robot_not_worse = 0, all_effective = 0, all_acc_effective = 0;
   double sum_eff = 0, sum_best = 0;
   for (int s = 0; s < o.subjects; ++s) {
     const Counts& c = counts[static_cast<std::size_t>(s)];
+    robot_better += c.n_r > c.n_h;
+    robot_not_worse += c.n_r >= c.n_h;
+    all_effective += c.effective;
+    all_acc_effective += c.accomplished_effective;
     const int best = std::max(c.n_r, c.n_h);
     // Fig. 55's first rate: the trials accomplished among those with effective cooperation; its second: all the
     // accomplished ones over the better agent's count.
@@ -260,17 +282,26 @@ int ball_in_hoop_demo(const BallInHoopBatchOptions& o, std::ostream& out) {
     if (std::isfinite(re) && std::isfinite(rb)) {
       ++compared;
       higher += re > rb;
+      lower += re < rb;
       sum_eff += re;
       sum_best += rb;
     }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  json << "  ],\n  \"subjects_with_higher_rate_under_effective_cooperation\": " << higher << ",\n  \"subjects_compared\": " << compared
+  json << "  ],\n  \"subjects_robot_better\": " << robot_better << ",\n  \"effective_cooperations\": " << all_effective
+       << ",\n  \"accomplished_among_effective\": " << all_acc_effective
+       << ",\n  \"subjects_with_higher_rate_under_effective_cooperation\": " << higher << ",\n  \"subjects_compared\": " << compared
        << ",\n  \"mean_rate_effective\": " << (compared ? fmt(sum_eff / compared) : "null") << ",\n  \"mean_rate_best_agent\": "
        << (compared ? fmt(sum_best / compared) : "null") << ",\n  \"wall_s\": " << fmt(wall) << "\n}\n";
-  out << "\nThe thesis found the success rate higher with effective cooperation than with the best agent alone (fig. 55). Here: "
-      << higher << " of " << compared << " subjects"
-      << (compared ? ", mean " + fmt(sum_eff / compared) + " against " + fmt(sum_best / compared) : std::string()) << ". "
+  // The thesis's three findings, as its text states them (§5.5.4.1), beside what these subjects gave.
+  out << "\nThe thesis (§5.5.4.1), and here:\n"
+      << "  fig. 53: the robot performed better than the FES arm for every subject but one (subject 2). Here: N_r > N_H for "
+      << robot_better << " of " << o.subjects << " subjects (N_r >= N_H for " << robot_not_worse << ").\n"
+      << "  fig. 54: with effective cooperation the accomplished trials come close to the effective ones. Here: "
+      << all_acc_effective << " of " << all_effective << " effective cooperations accomplished.\n"
+      << "  fig. 55: the success rate is higher with effective cooperation than against the best agent alone. Here: higher for "
+      << higher << " of " << compared << " subjects, lower for " << lower
+      << (compared ? ", mean " + fmt(sum_eff / compared) + " against " + fmt(sum_best / compared) : std::string()) << ".\n"
       << o.subjects * o.trials << " trials in " << fmt(wall) << " s.\n";
   trials_csv.close();
   subjects_csv.close();
