@@ -79,6 +79,28 @@ TEST(HumanSubsystem, TheFesArmsHandJacobianIsTheDerivativeOfItsPose_Table5) {
   EXPECT_TRUE(duet::testing::compare_matrices(J, J_fd.col(0), 1e-7));
 }
 
+// A forearm tilted out of the elbow's plane (fes_arm.out_of_plane_std): the published hand leaves the plane, and its
+// Jacobian is still the derivative of the published pose with respect to the elbow, the tilt held.
+TEST(HumanSubsystem, ATiltedForearmsJacobianIsStillTheDerivativeOfItsPose) {
+  const std::string yaml = "robot_name: r\ndriver: fes_arm\nrate_hz: 100\nfes_arm: {initial_angle: 0.7, out_of_plane_std: 0.5, seed: 3, "
+                           "elbow_pose: [1, 0, 0, 0, 0, 0.25, 0.15, 0.5]}\n";
+  components::HumanCore core(config_of(yaml), "test.yaml", ".");
+  core.activate(at(0));
+  for (int i = 0; i <= 100; ++i) ASSERT_TRUE(core.step(at(0.01 * i), rt::WallTime(kS + i * kS / 100)));
+  const mw::KinematicState& h = core.hand_state();
+  const kin::SerialChain forearm = kin::SerialChain::from_dh(
+      "table5", {kin::DhRow{0, 0, 0.3, 0, kin::JointType::kRevolute}}, kin::DhConvention::kStandard,
+      dq::normalize(dq::DualQuaternion::from_vec8((Vector8d() << 1, 0, 0, 0, 0, 0.25, 0.15, 0.5).finished())));
+  Eigen::VectorXd q(1);
+  q << h.q[0];
+  const dq::DualQuaternion turn = h.pose.to_dq() * dq::conj(forearm.fkm(q));  // x_H = turn · fkm(θ)
+  EXPECT_GT((turn.vec8() - dq::DualQuaternion::identity().vec8()).norm(), 1e-3) << "out of the plane";
+  const auto J_fd = duet::testing::numerical_jacobian<8>([&](const Eigen::VectorXd& x) { return (turn * forearm.fkm(x)).vec8(); }, q);
+  Eigen::Matrix<double, 8, 1> J;
+  for (int r = 0; r < 8; ++r) J(r) = h.jacobian[static_cast<std::size_t>(r)];
+  EXPECT_TRUE(duet::testing::compare_matrices(J, J_fd.col(0), 1e-7));
+}
+
 TEST(HumanSubsystem, RateCommandsFlexTheElbowAndExtensionIsOnlyPassive) {
   const std::string yaml = "robot_name: r\ndriver: fes_arm\nrate_hz: 100\nfes_arm: {initial_angle: 0.3}\n";
   components::HumanCore core(config_of(yaml), "test.yaml", ".");
