@@ -31,12 +31,16 @@ install(TARGETS duet_python LIBRARY DESTINATION ${DUET_PYTHON_SITE}/duet)
 install(FILES duet/__init__.py duet/sim.py duet/bag.py duet/wire.py DESTINATION ${DUET_PYTHON_SITE}/duet)
 if(DUET_BUILD_TESTS)
   add_test(NAME python_test COMMAND ${DUET_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(python_test PROPERTIES LABELS unit
+  set_tests_properties(python_test PROPERTIES LABELS "unit;dds"
                        ENVIRONMENT "${DUET_TEST_NETWORK_ENV};PYTHONPATH=${DUET_PYTHON_DIR};DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR};DUET_BINARY=$<TARGET_FILE:duet>;PYTHONDONTWRITEBYTECODE=1")
-  add_dependencies(duet_python duet)
+  add_dependencies(duet_python duet duet_arm)  # the tests run the CLI and command the real arm component
   add_test(NAME python_install_test COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_install.sh ${CMAKE_BINARY_DIR} ${DUET_PYTHON}
            ${PROJECT_SOURCE_DIR})
   set_tests_properties(python_install_test PROPERTIES LABELS unit ENVIRONMENT "${DUET_TEST_NETWORK_ENV}")
+  # The benchmark beside C++ (bench/python/kinematics_bench.py), run small: it runs and prints its table.
+  add_test(NAME bench_python_smoke COMMAND ${DUET_PYTHON} ${PROJECT_SOURCE_DIR}/bench/python/kinematics_bench.py 2000)
+  set_tests_properties(bench_python_smoke PROPERTIES LABELS bench PASS_REGULAR_EXPRESSION "fkm_and_jacobian_batch"
+                       ENVIRONMENT "PYTHONPATH=${DUET_PYTHON_DIR};DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
   # examples/duet_tour.ipynb executed with Debian's nbclient and ipykernel (matplotlib figures into build/examples).
   add_test(NAME python_notebook_test COMMAND ${DUET_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_notebook.py
            ${PROJECT_SOURCE_DIR}/examples/duet_tour.ipynb ${CMAKE_BINARY_DIR}/examples)

@@ -2,6 +2,9 @@
 // duet.Robot and the task Jacobians: any robot or body file Duet loads (D-H, MDH, URDF), its forward kinematics
 // and pose Jacobian — one configuration, or a batch of N as an (N × n) array looped in C++ without the GIL —
 // and the cooperative dual task-space of two arms (x_r, x_a, J_r and the exact J_a).
+#include <chrono>
+#include <cmath>
+
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -18,6 +21,13 @@ namespace py = pybind11;
 
 namespace duet::python {
 namespace {
+
+// An axis as given, checked: finite, non-zero, normalised (a line needs a unit direction).
+Vector3d unit_axis(const Vector3d& a) {
+  DUET_THROW_UNLESS(ArgumentError, a.allFinite() && a.norm() > 1e-9, "axis: [", a.x(), ", ", a.y(), ", ", a.z(), "], expected a finite non-zero vector");
+  return a.normalized();
+}
+
 
 using dq::DualQuaternion;
 using Matrix8X = Eigen::Matrix<double, 8, Eigen::Dynamic>;
@@ -59,14 +69,43 @@ py::tuple fkm_and_jacobian_batch(const kin::SerialChain& c, const RowsQ& Q) {
     py::gil_scoped_release unlocked;
     DualQuaternion xi;
     Jacobian8 Ji;
+    VectorXq q(c.dof());  // fixed capacity: no allocation per row
     for (Eigen::Index i = 0; i < rows.rows(); ++i) {
-      const Eigen::VectorXd q = rows.row(i).transpose();
+      q = rows.row(i).transpose();
       c.fkm_and_jacobian(q, xi, Ji);
       Eigen::Map<Eigen::Matrix<double, 8, 1>>(x + 8 * i) = xi.vec8();
       Eigen::Map<Eigen::Matrix<double, 8, Eigen::Dynamic, Eigen::RowMajor>>(j + 8 * n * i, 8, n) = Ji;
     }
   }
   return py::make_tuple(X, J);
+}
+
+// One configuration's pose and Jacobian in one call (half the crossings of fkm + pose_jacobian).
+py::tuple fkm_and_jacobian(const kin::SerialChain& c, const Eigen::VectorXd& q) {
+  DUET_THROW_UNLESS(ArgumentError, q.size() == c.dof(), "q: ", q.size(), " values, expected ", c.dof());
+  DualQuaternion x;
+  Jacobian8 J;
+  c.fkm_and_jacobian(q, x, J);
+  return py::make_tuple(x, dense(J));
+}
+
+// The same computation looped in C++ (for the benchmark beside the Python calls): ns per configuration.
+double native_fkm_and_jacobian_ns(const kin::SerialChain& c, const Eigen::VectorXd& q, int n) {
+  DUET_THROW_UNLESS(ArgumentError, q.size() == c.dof() && n > 0, "q: ", q.size(), " values (expected ", c.dof(), "), n: ", n);
+  py::gil_scoped_release unlocked;
+  VectorXq v = q;
+  DualQuaternion x;
+  Jacobian8 J;
+  double sink = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < n; ++i) {
+    v[0] = q[0] + 1e-9 * (i & 1);  // not hoisted out of the loop
+    c.fkm_and_jacobian(v, x, J);
+    sink += x.p.w + J(0, 0);
+  }
+  const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / n;
+  asm volatile("" : : "g"(sink) : "memory");  // the results are used: the loop is not optimised away
+  return ns;
 }
 
 py::dict cdts(const DualQuaternion& x1, const Matrix8X& J1, const DualQuaternion& x2, const Matrix8X& J2) {
@@ -123,6 +162,9 @@ void bind_kinematics(py::module_& m) {
       .def("pose_jacobian", [](const kin::SerialChain& c, const Eigen::VectorXd& q) { return dense(c.pose_jacobian(q)); }, py::arg("q"))
       .def("pose_jacobian", [](const kin::SerialChain& c, const Eigen::VectorXd& q, int to_link) { return dense(c.pose_jacobian(q, to_link)); },
            py::arg("q"), py::arg("to_link"))
+      .def("fkm_and_jacobian", &fkm_and_jacobian, py::arg("q"), "(fkm(q), pose_jacobian(q)) in one call.")
+      .def("_native_fkm_and_jacobian_ns", &native_fkm_and_jacobian_ns, py::arg("q"), py::arg("n"),
+           "Benchmark helper: ns per fkm_and_jacobian looped n times in C++.")
       .def("fkm_batch", &fkm_batch, py::arg("Q"), "Poses of an (N × n) array of configurations: an (N × 8) array.")
       .def("fkm_and_jacobian_batch", &fkm_and_jacobian_batch, py::arg("Q"),
            "Poses (N × 8) and pose Jacobians (N × 8 × n) of an (N × n) array of configurations.")
@@ -145,6 +187,12 @@ void bind_kinematics(py::module_& m) {
   m.def("rotation_jacobian", [](const Matrix8X& J) { return Eigen::MatrixXd(kin::rotation_jacobian(Jacobian8(J))); }, py::arg("J"));
   m.def("distance_jacobian", [](const Matrix8X& J, const DualQuaternion& x) { return Eigen::MatrixXd(kin::distance_jacobian(Jacobian8(J), x)); },
         py::arg("J"), py::arg("x"), "Jacobian (1 × n) of the squared distance of x's origin (thesis 3.59).");
+  m.def("frame_line", [](const DualQuaternion& x, const Vector3d& axis) { return kin::frame_line(x, unit_axis(axis)); }, py::arg("x"),
+        py::arg("axis") = Vector3d::UnitZ(), "The Plücker line l + ε (p × l) through x's origin along its axis (default z).");
+  m.def("line_jacobian", [](const Matrix8X& J, const DualQuaternion& x, const Vector3d& axis) {
+          return Eigen::MatrixXd(kin::line_jacobian(Jacobian8(J), x, unit_axis(axis)));
+        }, py::arg("J"), py::arg("x"), py::arg("axis") = Vector3d::UnitZ(),
+        "Jacobian (8 × n) of frame_line(x, axis): vec8 of the line's rate = J_line q̇ (DQ Robotics' line_jacobian).");
   m.def("relative_pose", [](const DualQuaternion& x1, const DualQuaternion& x2) { return kin::relative_pose(x1, x2); });
   m.def("absolute_pose", [](const DualQuaternion& x1, const DualQuaternion& x2) { return kin::absolute_pose(x1, x2); });
   m.def("cdts", &cdts, py::arg("x1"), py::arg("J1"), py::arg("x2"), py::arg("J2"),

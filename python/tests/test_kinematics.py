@@ -52,6 +52,30 @@ def test_task_jacobians_match_finite_differences(lwr4):
     assert np.allclose(Jd, numerical_jacobian(dist2, q), atol=1e-8)
 
 
+def test_the_line_jacobian_matches_finite_differences(lwr4):
+    q = np.array([0.1, 0.5, -0.3, 1.1, 0.2, -0.7, 0.4])
+    x, J = lwr4.fkm(q), lwr4.pose_jacobian(q)
+    for axis in ([0, 0, 1], [1, 0, 0], [0.3, -0.2, 0.9]):
+        line = duet.frame_line(x, axis)
+        assert abs(np.linalg.norm(line.vec8()[:4]) - 1) < 1e-12
+        Jl = duet.line_jacobian(J, x, axis)
+        assert Jl.shape == (8, 7)
+        assert np.allclose(Jl, numerical_jacobian(lambda v: duet.frame_line(lwr4.fkm(v), axis).vec8(), q), atol=1e-8)
+    assert duet.frame_line(x) == duet.frame_line(x, [0, 0, 2])  # z by default, any length
+    with pytest.raises(ValueError, match="axis"):
+        duet.line_jacobian(J, x, [0, 0, 0])
+    with pytest.raises(ValueError, match="axis"):
+        duet.frame_line(x, [np.nan, 0, 1])
+
+
+def test_fkm_and_jacobian_in_one_call_equals_the_two_calls(lwr4):
+    q = np.array([0.1, 0.5, -0.3, 1.1, 0.2, -0.7, 0.4])
+    x, J = lwr4.fkm_and_jacobian(q)
+    assert x == lwr4.fkm(q) and np.array_equal(J, lwr4.pose_jacobian(q))
+    with pytest.raises(ValueError, match="expected 7"):
+        lwr4.fkm_and_jacobian(q[:3])
+
+
 def test_batches_equal_one_configuration_at_a_time(lwr4):
     rng = np.random.default_rng(5)
     Q = rng.uniform(-2, 2, size=(200, 7))

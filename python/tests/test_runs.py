@@ -86,3 +86,18 @@ def test_bad_files_are_clear_errors(tmp_path):
     bad.write_bytes(b"not an mcap file at all")
     with pytest.raises(Exception, match="bad.mcap"):
         duet.read_bag(str(bad))
+
+
+def test_the_readme_snippet_runs(capsys):
+    """The README's Python snippet, as written, from the checkout's root."""
+    with open(os.path.join(SOURCE, "README.md")) as f:
+        text = f.read()
+    snippet = text.split("```python\n", 1)[1].split("```", 1)[0]
+    cwd = os.getcwd()
+    os.chdir(SOURCE)
+    try:
+        exec(compile(snippet, "README.md", "exec"), {})
+    finally:
+        os.chdir(cwd)
+    code, t_end, _ = capsys.readouterr().out.split()
+    assert code == "0" and float(t_end) > 3.0

@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 """duet.Participant on the wire, with other processes: Python → `duet topic echo` (the CLI in its own process),
+Python commanding the real duet_arm (both vendors; and secured, with the identities `duet keys issue` makes),
 a canonical publisher process (duet_mw_peer) → Python, and Python → Python across the two vendors.
 Domains 226 (Cyclone DDS) and 229 (Fast DDS); loopback only (ctest sets DUET_INTERFACE=lo)."""
 import json
@@ -104,3 +105,79 @@ def test_bad_samples_and_names_are_clear_errors():
         p.reader("duet/pytest/bad/x", "Kinematic")
     with pytest.raises(ValueError, match="qos"):
         p.writer("duet/pytest/bad/y", "TaskEvent", qos="fast")
+
+
+ARM = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(DUET))), "components", "arm", "duet_arm")
+
+
+def start_arm(tmp_path, backend, domain, enclave=None):
+    """The real arm component (the LWR 4 on its sim driver, 1 kHz) in its own process."""
+    env = dict(os.environ, DUET_DOMAIN=str(domain), DUET_DDS=backend, DUET_INTERFACE="lo")
+    if enclave:
+        env["DUET_SECURITY"] = enclave
+    return subprocess.Popen([ARM, os.path.join(SOURCE, "config", "components", "kuka_arm.yaml")], env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+
+
+def drive_arm(p):
+    """Reads the arm's state, commands joint 1 at 0.2 rad/s for 1 s (valid 100 ms each, as a planner would), and
+    returns joint 1 before and after."""
+    states = p.reader("duet/kuka/arm/state", "KinematicState")
+    commands = p.writer("duet/kuka/arm/command", "JointVelocityCommand", qos="reliable")
+    first = next(duet.samples(states, timeout_s=30), None)
+    assert first is not None, "no state from the arm"
+    assert duet.wait_matched(commands, 20), "the arm never read the commands"
+    q0 = first["q"][0]
+    for seq in range(1, 101):
+        now = time.time_ns()
+        assert commands.publish({"header": {"stamp_ns": now, "frame_id": "", "seq": seq}, "target": "arm",
+                                 "qdot": np.array([0.2, 0, 0, 0, 0, 0, 0]), "valid_until_ns": now + 100_000_000, "cycle": seq})
+        time.sleep(0.01)  # the command rate, not a synchronisation
+    last = None
+    for s in duet.samples(states, timeout_s=1):  # drain to the newest state
+        last = s
+        if s["header"]["stamp_ns"] > now + 50_000_000:
+            break
+    return q0, last["q"][0]
+
+
+@pytest.mark.parametrize("backend,domain", CASES)
+def test_a_python_commander_moves_a_cpp_arm(tmp_path, backend, domain):
+    arm = start_arm(tmp_path, backend, domain)
+    try:
+        p = duet.Participant(domain, backend, interface="lo")
+        q0, q1 = drive_arm(p)
+        assert q1 - q0 == pytest.approx(0.2, abs=0.03), (q0, q1)
+    finally:
+        arm.terminate()
+        out, _ = arm.communicate(timeout=20)
+    assert arm.returncode == 0, out
+
+
+def test_a_security_identity_works_as_for_the_cli(tmp_path):
+    """A secured arm (its enclave from `duet keys issue`): Python with the planner's identity reads and commands it;
+    a participant without one hears nothing of it."""
+    ks = tmp_path / "keystore"
+    dep = tmp_path / "pysec.yaml"
+    dep.write_text("name: pysec\ndds: {domain: 226, backend: cyclonedds}\nsecurity: {keystore: keystore}\nhosts:\n  - name: h\n"
+                   "    components:\n"
+                   f"      - {{kind: arm, config: {os.path.join(SOURCE, 'config', 'components', 'kuka_arm.yaml')}}}\n"
+                   f"      - {{kind: planner, config: {os.path.join(SOURCE, 'config', 'planner', 'kuka_setpoint.yaml')}}}\n")
+    for args in (["keys", "init", str(ks), "--days", "2"], ["keys", "issue", str(ks), str(dep)]):
+        r = subprocess.run([DUET] + args, capture_output=True, text=True, timeout=120)
+        assert r.returncode == 0, r.stderr
+    arm = start_arm(tmp_path, "cyclonedds", 226, enclave=str(ks / "enclaves" / "pysec" / "arm"))
+    try:
+        secure = duet.Participant(226, "cyclonedds", interface="lo", identity=str(ks / "enclaves" / "pysec" / "planner"))
+        q0, q1 = drive_arm(secure)
+        assert q1 - q0 == pytest.approx(0.2, abs=0.03), (q0, q1)
+        with pytest.raises(ValueError, match="missing"):
+            duet.Participant(226, "cyclonedds", interface="lo", identity=str(tmp_path / "no_such_enclave"))
+        # Without an identity (in a process of its own: Cyclone DDS fixes a domain's security per process).
+        plain = subprocess.run([DUET, "topic", "echo", "duet/kuka/arm/state", "--count", "1", "--wait", "3", "--domain", "226",
+                                "--backend", "cyclonedds"], capture_output=True, text=True, timeout=60)
+        assert plain.returncode == 1 and "no writer of 'duet/kuka/arm/state' found" in plain.stderr, plain.stdout + plain.stderr
+    finally:
+        arm.terminate()
+        out, _ = arm.communicate(timeout=20)
+    assert arm.returncode == 0, out

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include "duet/testing/compare.hpp"
 #include "duet/testing/finite_difference.hpp"
 #include "duet/testing/random.hpp"
@@ -19,6 +21,24 @@ class TaskJacobians : public ::testing::TestWithParam<int> {
  protected:
   SerialChain chain = GetParam() == 0 ? test::lwr4() : test::mixed_chain(DhConvention::kModified);
 };
+
+// The line of each axis of the end effector's frame: its line (unit direction, moment p × l) and its Jacobian
+// against central differences of the line itself.
+TEST_P(TaskJacobians, LineJacobianMatchesFiniteDifferences) {
+  duet::testing::Rng rng;
+  SCOPED_TRACE(rng.describe());
+  for (int s = 0; s < 30; ++s) {
+    const Eigen::VectorXd q = rng.vector(chain.dof(), -3, 3);
+    for (const Vector3d& axis : std::array<Vector3d, 3>{Vector3d::UnitX(), Vector3d::UnitZ(), Vector3d(1, 2, -2) / 3.0}) {
+      const dq::DualQuaternion x = chain.fkm(q), line = frame_line(x, axis);
+      EXPECT_NEAR(line.p.vec4().norm(), 1.0, 1e-12);
+      EXPECT_NEAR(line.p.w, 0.0, 1e-12);
+      EXPECT_NEAR(line.p.vec3().dot(line.d.vec3()), 0.0, 1e-12) << "a Plücker line's moment is normal to it";
+      const auto f = [&](const Eigen::VectorXd& v) { return frame_line(chain.fkm(v), axis).vec8(); };
+      EXPECT_TRUE(compare_matrices(line_jacobian(chain.pose_jacobian(q), x, axis), numerical_jacobian<8>(f, q), kFdTolerance));
+    }
+  }
+}
 
 TEST_P(TaskJacobians, TranslationJacobianMatchesFiniteDifferences_Eq3_14) {
   duet::testing::Rng rng;
