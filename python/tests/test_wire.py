@@ -181,3 +181,16 @@ def test_a_security_identity_works_as_for_the_cli(tmp_path):
         arm.terminate()
         out, _ = arm.communicate(timeout=20)
     assert arm.returncode == 0, out
+
+
+def test_the_example_supervisor_echoes_and_commands_a_real_arm(tmp_path):
+    arm = start_arm(tmp_path, "fastdds", 229)
+    try:
+        r = subprocess.run(["/usr/bin/python3", os.path.join(SOURCE, "examples", "command_arm.py"), "--robot", "kuka", "--joint", "2",
+                            "--rate", "-0.3", "--seconds", "1", "--domain", "229", "--backend", "fastdds", "--interface", "lo"],
+                           capture_output=True, text=True, timeout=90, env=dict(os.environ))
+        assert r.returncode == 0, r.stdout + r.stderr
+        assert "q[2] =" in r.stdout and "joint 2 moved -0.3" in r.stdout, r.stdout
+    finally:
+        arm.terminate()
+        arm.communicate(timeout=20)
