@@ -134,7 +134,11 @@ TEST(TwoCommanders, ASecondPlannerRefusesAndTheArmRefusesAnyOtherWriter) {
       return arm->output().find("from a second commander") != std::string::npos &&
              first.output().find("a second commander appeared on duet/kuka/arm/command") != std::string::npos;
     };
-    for (int i = 0; i < 3000 && !both_saw(); ++i) {
+    // At most 20 s: the first planner's task (120 s) must still be running for the second planner's part below (a
+    // clean-clone run in which the first planner never reported the rogue ran 3000 rounds, 150 s under load, and the
+    // second planner then found no commander at all).
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    for (int i = 0; i < 3000 && !both_saw() && std::chrono::steady_clock::now() < until; ++i) {
       c.header.seq = static_cast<std::uint64_t>(i + 1);
       c.valid_until_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                              std::chrono::system_clock::now().time_since_epoch()).count() + 50000000;

@@ -173,3 +173,32 @@ TEST(CdrSize, MatchesAHandComputedXcdr1Layout) {
 }
 }  // namespace
 }  // namespace duet::mw
+
+namespace duet::mw {
+namespace {
+
+// What the one-writer guards (rt::SoleWriterGuard) count on: a reader requesting a long liveliness lease counts a
+// writer with a 1 s automatic lease as alive the whole time it publishes, for every vendor pair.
+TEST_P(InProcess, AWriterWithALeaseStaysAliveWhileItPublishes) {
+  auto pp = make(GetParam().pub), sp = make(GetParam().sub);
+  Qos wq = command_qos();
+  wq.liveliness_lease_ns = 1000000000;
+  Publisher<JointVelocityCommand> pub(*pp, "duet/test/alive", wq);
+  Subscriber<JointVelocityCommand> watch(*sp, "duet/test/alive", Qos{Reliability::kBestEffort, Durability::kVolatile, 1, 0, 3600LL * 1000000000LL});
+  ASSERT_TRUE(eventually([&] { return pub.status().matched_readers == 1 && watch.status().matched_writers == 1; }));
+  JointVelocityCommand c;
+  c.target = "arm";
+  c.qdot.assign(7, 0.0);
+  int alive = 0, dead = 0;
+  for (int i = 0; i < 80; ++i) {  // 4 s at 20 Hz
+    c.header.seq = static_cast<std::uint64_t>(i + 1);
+    pub.publish(c);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the publishing rate, not a synchronisation
+    (watch.status().alive_writers == 1 ? alive : dead)++;
+  }
+  std::printf("[ measured ] %s -> %s: alive in %d of %d samples\n", backend_name(GetParam().pub), backend_name(GetParam().sub), alive, alive + dead);
+  EXPECT_EQ(dead, 0);
+}
+
+}  // namespace
+}  // namespace duet::mw
