@@ -91,7 +91,6 @@ void HumanCore::offer_rates(const mw::JointVelocityCommand& c, rt::WallTime rece
 
 std::string HumanCore::offer_fes(const mw::FesCommand& c, rt::WallTime received, std::uint64_t writer) {
   const std::int64_t now = received.ns;
-  now_ = now;
   if (owned_ && writer != owner_ && now - owner_last_ > rt::CommandGate::kOwnerReleaseNs) owned_ = false;
   if (owned_ && writer != owner_) {
     ++rejected_;

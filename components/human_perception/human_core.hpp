@@ -66,7 +66,7 @@ class HumanCore {
   mw::FesCommand cmd_;
   std::uint64_t owner_{0};
   bool owned_{false};
-  std::int64_t owner_last_{0}, cmd_until_{0}, now_{0};
+  std::int64_t owner_last_{0}, cmd_until_{0};
   std::uint64_t accepted_{0}, rejected_{0};
   std::string last_error_;
   rt::DriverHealth health_;
