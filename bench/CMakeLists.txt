@@ -31,7 +31,7 @@ endif()
 
 # duet bench components: loop rate and jitter of real component processes.
 add_executable(duet_bench_components components/main.cpp)
-target_link_libraries(duet_bench_components PRIVATE duet::mw)
+target_link_libraries(duet_bench_components PRIVATE duet::mw duet::launch)
 target_compile_definitions(duet_bench_components PRIVATE DUET_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}"
                            DUET_BINARY_DIR_FALLBACK="${PROJECT_BINARY_DIR}")
 duet_target_defaults(duet_bench_components)

@@ -39,7 +39,7 @@ FROM debian:12
 # image small: the demo then writes its CSV and gnuplot script without the PNGs.
 RUN apt-get update && apt-get install -y --no-install-recommends \
       libprotobuf32 libyaml-cpp0.7 liburdfdom-model3.0 libconsole-bridge1.0 libtinyxml2-9 \
-      libfastrtps2.9 libfastcdr1 libddsc0debian libzstd1 liblz4-1 libmujoco2.2.2 \
+      libfastrtps2.9 libfastcdr1 libddsc0debian iceoryx libzstd1 liblz4-1 libmujoco2.2.2 \
  && rm -rf /var/lib/apt/lists/* /var/cache/apt/* /var/log/* \
  && useradd --create-home --uid 1000 --shell /usr/sbin/nologin duet
 COPY --from=build /out/ /usr/local/bin/

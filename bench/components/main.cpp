@@ -3,8 +3,14 @@
 // rate and period jitter they achieve on this machine.
 //   duet_bench_components [--set arm|assist] [--seconds S] [--domain D] [--backend fastdds|cyclonedds]
 //                         [--planner CONFIG [--triggers states,timer]]
+//                         [--transport udp|shm] [--realtime off|on] [--hog N] [--matrix 1]
 // With --triggers, the same set runs once per planner trigger (issue #12: the event-driven cycle beside the
 // timer-driven one in one run), each on its own domain, and a table compares them.
+// --transport shm: shared memory between the processes (DUET_SHARED_MEMORY=1; RouDi started for Cyclone DDS if none
+// runs). --realtime on: every component and the planner under SCHED_FIFO (arms, torso, base 50, planner 49) with
+// memory locked (docs/realtime.md). --hog N: N busy loops at the components' niceness during the run.
+// --matrix 1 (with --planner): every combination of vendor, transport, trigger, real-time settings and load, one
+// child run each, then one table — and the floor beside it: each vendor's raw round trip (duet bench latency).
 // arm: one LWR 4 arm at 1 kHz. assist: the ASSIST-like robot's base, torso and two arms, all at 1 kHz together.
 #include <signal.h>
 #include <sys/wait.h>
@@ -16,6 +22,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <stdexcept>
 #include <map>
@@ -24,6 +31,8 @@
 #include <thread>
 #include <vector>
 
+#include "duet/launch/deployment.hpp"
+#include "duet/launch/roudi_service.hpp"
 #include "duet/mw/participant.hpp"
 
 namespace {
@@ -43,20 +52,96 @@ pid_t spawn(const std::vector<std::string>& argv, const std::vector<std::string>
   return pid;
 }
 
-// The planner file with `trigger: T` and its task path made absolute, in a temporary file.
-std::string planner_with_trigger(const std::string& path, const std::string& trigger) {
+// A copy of the component or planner file at `path` in a temporary file: its relative `robot:` and `task:` paths made
+// absolute, the top-level keys of `replace` dropped and given again with their new values.
+std::string rewritten(const std::string& path, const std::vector<std::pair<std::string, std::string>>& replace,
+                      const std::string& tag) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read " + path);
   const std::string dir = std::filesystem::absolute(std::filesystem::path(path)).parent_path().string();
-  const std::string out = (std::filesystem::temp_directory_path() / ("duet_bench_planner_" + trigger + "_" + std::to_string(getpid()) + ".yaml")).string();
+  const std::string out = (std::filesystem::temp_directory_path() /
+                           ("duet_bench_" + tag + "_" + std::filesystem::path(path).stem().string() + "_" + std::to_string(getpid()) + ".yaml"))
+                              .string();
   std::ofstream o(out);
   for (std::string line; std::getline(in, line);) {
-    if (line.rfind("trigger:", 0) == 0) continue;
-    if (line.rfind("task: ", 0) == 0 && line[6] != '/') line = "task: " + dir + "/" + line.substr(6);
+    bool dropped = false;
+    for (const auto& [k, v] : replace) dropped = dropped || line.rfind(k + ":", 0) == 0;
+    if (dropped) continue;
+    for (const char* key : {"task: ", "robot: "}) {
+      const std::string k = key;
+      if (line.rfind(k, 0) == 0 && line.size() > k.size() && line[k.size()] != '/') line = k + dir + "/" + line.substr(k.size());
+    }
     o << line << '\n';
   }
-  o << "trigger: " << trigger << '\n';
+  for (const auto& [k, v] : replace) o << k << ": " << v << '\n';
   return out;
+}
+
+std::string planner_with_trigger(const std::string& path, const std::string& trigger) {
+  return rewritten(path, {{"trigger", trigger}}, "planner_" + trigger);
+}
+
+// The real-time settings of docs/realtime.md: the 1 kHz loops at priority 50, the planner a step below.
+constexpr const char* kRealtimeComponent = "{policy: fifo, priority: 50, lock_memory: true, prefault_stack_kb: 256}";
+constexpr const char* kRealtimePlanner = "{policy: fifo, priority: 49, lock_memory: true}";
+
+// One line of the matrix: what the child run printed for the end-to-end latency and the planner's compute time.
+struct MatrixRow {
+  std::string vendor, transport, trigger, realtime, load, e2e, compute;
+};
+
+// A run of this binary as a child; returns its stdout.
+std::string run_child(const std::string& cmd) {
+  FILE* f = popen(cmd.c_str(), "r");
+  std::string all;
+  char buf[4096];
+  while (f && std::fgets(buf, sizeof buf, f)) all += buf;
+  if (f) pclose(f);
+  return all;
+}
+
+std::string after_p50(const std::string& all, const std::string& prefix) {
+  std::istringstream in(all);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(prefix, 0) == 0 && line.find(": p50") != std::string::npos) return line.substr(line.find(": p50") + 2);
+  return "n/a";
+}
+
+// Every combination, one child run each (its own domain), then the floor: the vendors' raw round trips.
+int matrix(const char* self, const std::string& planner, int seconds, int domain) {
+  std::vector<MatrixRow> rows;
+  int k = 0;
+  for (const char* vendor : {"cyclonedds", "fastdds"})
+    for (const char* transport : {"udp", "shm"})
+      for (const char* trigger : {"states", "timer"})
+        for (const char* rt : {"off", "on"})
+          for (const char* load : {"quiet", "hog"}) {
+            const std::string pl = planner_with_trigger(planner, trigger);
+            const std::string cmd = std::string(self) + " --backend " + vendor + " --transport " + transport + " --realtime " + rt +
+                                    " --hog " + (std::string(load) == "hog" ? "2" : "0") + " --seconds " + std::to_string(seconds) +
+                                    " --planner " + pl + " --domain " + std::to_string(domain + k++ % 8);
+            std::fprintf(stderr, "[bench] %s %s %s realtime %s %s\n", vendor, transport, trigger, rt, load);
+            const std::string out = run_child(cmd);
+            std::filesystem::remove(pl);
+            rows.push_back({vendor, transport, trigger, rt, load, after_p50(out, "end to end"), after_p50(out, "planner compute")});
+          }
+  std::printf("\nState -> command, arm_left state stamp -> its command received beside the arm (ASSIST set, 1 kHz, %d s each):\n", seconds);
+  std::printf("%-11s %-5s %-7s %-9s %-6s %s", "vendor", "link", "trigger", "realtime", "load", "end to end\n");
+  for (const MatrixRow& r : rows)
+    std::printf("%-11s %-5s %-7s %-9s %-6s %s   (planner compute %s)\n", r.vendor.c_str(), r.transport.c_str(), r.trigger.c_str(),
+                r.realtime.c_str(), r.load.c_str(), r.e2e.substr(0, r.e2e.find('\n')).c_str(),
+                r.compute.substr(0, r.compute.find(',') == std::string::npos ? r.compute.size() : r.compute.find(',')).c_str());
+  // The floor: the vendors' raw round trip (no Duet), UDP and shared memory, measured now on this machine.
+  const std::string latency = (std::filesystem::path(self).parent_path() / "duet_bench_latency").string();
+  for (const char* t : {"", " --shared-memory"}) {
+    const std::string out = run_child(latency + " --seconds 4 --rounds 2 --skip-ddsperf --only raw --domain-base " +
+                                      std::to_string(domain + 8) + t + " 2>/dev/null");
+    std::printf("\nFloor (%s):\n", *t ? "shared memory" : "UDP");
+    std::istringstream in(out);
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind("raw ", 0) == 0 || line.rfind("case", 0) == 0) std::printf("  %s\n", line.c_str());
+  }
+  return 0;
 }
 
 // Runs this benchmark once per trigger (a child process each, so every run starts clean) and tabulates the
@@ -94,9 +179,10 @@ int compare_triggers(const char* self, const std::vector<std::string>& base_args
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  std::string set = "assist", backend = "cyclonedds", planner, triggers;
-  int seconds = 10, domain = 230;
+int run(int argc, char** argv) {
+  std::string set = "assist", backend = "cyclonedds", planner, triggers, transport = "udp", realtime = "off";
+  int seconds = 10, domain = 230, hogs = 0;
+  bool want_matrix = false;
   std::vector<std::string> base_args;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
@@ -106,8 +192,16 @@ int main(int argc, char** argv) {
     else if (k == "--backend") backend = v;
     else if (k == "--planner") planner = v;
     else if (k == "--triggers") triggers = v;
+    else if (k == "--transport") transport = v;
+    else if (k == "--realtime") realtime = v;
+    else if (k == "--hog") hogs = std::atoi(v.c_str());
+    else if (k == "--matrix") want_matrix = v == "1";
     if (k != "--planner" && k != "--triggers" && k != "--domain") base_args.insert(base_args.end(), {k, v});
   }
+  if (transport != "udp" && transport != "shm") throw std::runtime_error("--transport: '" + transport + "', expected udp or shm");
+  if (realtime != "off" && realtime != "on") throw std::runtime_error("--realtime: '" + realtime + "', expected off or on");
+  if (hogs < 0 || hogs > 16) throw std::runtime_error("--hog: expected 0..16 busy loops");
+  if (want_matrix && !planner.empty()) return matrix(argv[0], planner, seconds, domain - 12);
   if (!triggers.empty() && !planner.empty()) return compare_triggers(argv[0], base_args, planner, triggers, domain - 8);
   const std::string src = DUET_SOURCE_DIR_FALLBACK, bin = DUET_BINARY_DIR_FALLBACK;
   struct Proc {
@@ -119,10 +213,21 @@ int main(int argc, char** argv) {
     procs.push_back({"torso", bin + "/components/arm/duet_arm", src + "/config/components/assist/torso.yaml"});
     procs.push_back({"base", bin + "/components/base_odometry/duet_base_odometry", src + "/config/components/assist/base.yaml"});
   }
-  const std::vector<std::string> env = {"DUET_DOMAIN=" + std::to_string(domain), "DUET_DDS=" + backend};
+  std::vector<std::string> env = {"DUET_DOMAIN=" + std::to_string(domain), "DUET_DDS=" + backend};
+  const bool shm = transport == "shm";
+  if (shm) env.push_back("DUET_SHARED_MEMORY=1");
+  duet::launch::RoudiService roudi;
+  if (shm && backend == "cyclonedds") {
+    const std::string why = roudi.start(duet::launch::kRoudiService, 20, std::cerr);
+    if (!why.empty()) throw std::runtime_error(why);
+  }
+  std::vector<std::string> temporary;
+  if (realtime == "on")
+    for (Proc& pr : procs) temporary.push_back(pr.config = rewritten(pr.config, {{"realtime", kRealtimeComponent}}, "rt"));
   duet::mw::ParticipantOptions o;
   o.domain = domain;
   o.backend = duet::mw::parse_backend(backend);
+  o.shared_memory = shm;  // the reader beside the arm hears it as the planner does
   auto p = duet::mw::Participant::create(o);
   std::vector<std::unique_ptr<duet::mw::Subscriber<duet::mw::ComponentHealth>>> health;
   std::vector<std::unique_ptr<duet::mw::Subscriber<duet::mw::KinematicState>>> states;
@@ -134,7 +239,9 @@ int main(int argc, char** argv) {
   }
   std::unique_ptr<duet::mw::Subscriber<duet::mw::TaskStatus>> status;
   if (!planner.empty()) {
-    procs.push_back({"planner", bin + "/components/planner/duet_planner", planner});
+    const std::string pl = realtime == "on" ? rewritten(planner, {{"realtime", kRealtimePlanner}}, "rt") : planner;
+    if (realtime == "on") temporary.push_back(pl);
+    procs.push_back({"planner", bin + "/components/planner/duet_planner", pl});
     status = std::make_unique<duet::mw::Subscriber<duet::mw::TaskStatus>>(*p, "duet/assist/planner/status",
         duet::mw::Qos{duet::mw::Reliability::kReliable, duet::mw::Durability::kVolatile, 1000, 0, 0});
     health.push_back(std::make_unique<duet::mw::Subscriber<duet::mw::ComponentHealth>>(*p, "duet/assist/planner/health",
@@ -158,8 +265,9 @@ int main(int argc, char** argv) {
     });
   }
   duet::mw::TaskStatus ts;
-  std::vector<pid_t> pids;
+  std::vector<pid_t> pids, hog_pids;
   for (const Proc& pr : procs) pids.push_back(spawn({pr.exe, pr.config}, env));
+  for (int h = 0; h < hogs; ++h) hog_pids.push_back(spawn({"/bin/sh", "-c", "while :; do :; done"}, {}));
   std::fprintf(stderr, "[bench] %zu component(s) at 1 kHz on %s domain %d for %d s ...\n", procs.size(), backend.c_str(), domain, seconds);
   std::vector<std::size_t> received(procs.size(), 0);
   std::vector<duet::mw::ComponentHealth> last(procs.size());
@@ -180,9 +288,13 @@ int main(int argc, char** argv) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   arm_cmd.reset();
+  for (pid_t pid : hog_pids) kill(pid, SIGKILL);
   for (pid_t pid : pids) kill(pid, SIGTERM);
+  for (pid_t pid : hog_pids) waitpid(pid, nullptr, 0);
   for (pid_t pid : pids) waitpid(pid, nullptr, 0);
-  std::printf("\nComponents at 1 kHz (%s, %s), loop statistics over each component's last 4096 periods; µs\n", set.c_str(), backend.c_str());
+  for (const std::string& t : temporary) std::filesystem::remove(t);
+  std::printf("\nComponents at 1 kHz (%s, %s, %s, realtime %s, %d busy loops), loop statistics over each component's last 4096 periods; µs\n", set.c_str(), backend.c_str(),
+              transport.c_str(), realtime.c_str(), hogs);
   std::printf("%-10s %10s %10s %10s %10s %10s %10s %14s\n", "instance", "rate Hz", "p50", "p99", "max", "overruns", "cycles",
               "states rx/s");
   for (std::size_t i = 0; i < procs.size(); ++i) {
@@ -205,4 +317,13 @@ int main(int argc, char** argv) {
                 pct(0.5), pct(0.99), e2e_us.back(), e2e_us.size());
   }
   return 0;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "duet bench components: %s\n", e.what());
+    return 2;
+  }
 }

@@ -28,6 +28,7 @@ std::unique_ptr<mw::Participant> participant(const std::string& backend, int dom
   o.domain = domain;
   o.backend = mw::parse_backend(backend);
   o.interface = "lo";
+  o.shared_memory = use_shared_memory();
   return mw::Participant::create(o);
 }
 

@@ -122,16 +122,22 @@ Row run_ddsperf(int domain, int seconds, int rate) {
 int main(int argc, char** argv) {
   int seconds = 10, rate = 1000, domain_base = 200, rounds = 5;
   bool ddsperf = true;
+  std::string only;  // run only the cases whose name contains this
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--pong" && i + 3 < argc + 1) return run_pong(argv[i + 1], std::atoi(argv[i + 3]));
+    if (a == "--pong" && i + 3 < argc + 1) {
+      duet::bench::use_shared_memory() = i + 4 < argc && std::string(argv[i + 4]) == "--shared-memory";
+      return run_pong(argv[i + 1], std::atoi(argv[i + 3]));
+    }
     if (a == "--seconds" && i + 1 < argc) seconds = std::atoi(argv[++i]);
     else if (a == "--rate" && i + 1 < argc) rate = std::atoi(argv[++i]);
     else if (a == "--domain-base" && i + 1 < argc) domain_base = std::atoi(argv[++i]);
     else if (a == "--rounds" && i + 1 < argc) rounds = std::max(1, std::atoi(argv[++i]));
     else if (a == "--skip-ddsperf") ddsperf = false;
+    else if (a == "--shared-memory") duet::bench::use_shared_memory() = true;
+    else if (a == "--only" && i + 1 < argc) only = argv[++i];
     else {
-      std::fprintf(stderr, "usage: duet bench latency [--seconds S] [--rate HZ] [--domain-base D] [--rounds R] [--skip-ddsperf]\n");
+      std::fprintf(stderr, "usage: duet bench latency [--seconds S] [--rate HZ] [--domain-base D] [--rounds R] [--skip-ddsperf] [--shared-memory] [--only TEXT]\n");
       return 2;
     }
   }
@@ -139,7 +145,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "duet bench latency: --seconds > 0 and --rate in (0, 10000] expected\n");
     return 2;
   }
-  const std::vector<Case> cases = {
+  std::vector<Case> cases = {
       {"raw Fast<->Fast", "raw:fastdds", "raw:fastdds", ""},
       {"raw Cyclone<->Cyclone", "raw:cyclonedds", "raw:cyclonedds", ""},
       {"Duet Fast<->Fast", "duet:fastdds", "duet:fastdds", "raw Fast<->Fast"},
@@ -147,6 +153,10 @@ int main(int argc, char** argv) {
       {"Duet Fast ping / Cyclone pong", "duet:fastdds", "duet:cyclonedds", ""},
       {"Duet Cyclone ping / Fast pong", "duet:cyclonedds", "duet:fastdds", ""},
   };
+  if (!only.empty()) {
+    std::erase_if(cases, [&](const Case& c) { return c.name.find(only) == std::string::npos; });
+    ddsperf = ddsperf && std::string("ddsperf").find(only) != std::string::npos;
+  }
   char self[4096];
   const ssize_t len = readlink("/proc/self/exe", self, sizeof self - 1);
   self[len > 0 ? len : 0] = '\0';
@@ -163,7 +173,9 @@ int main(int argc, char** argv) {
       const int domain = domain_base + static_cast<int>(k);
       std::fprintf(stderr, "[bench] round %d/%d %s: %d pings at %d Hz on domain %d\n", round + 1, rounds, c.name.c_str(),
                    o.count, rate, domain);
-      const pid_t pong = spawn({self, "--pong", c.pong, "--domain", std::to_string(domain)});
+      std::vector<std::string> pong_argv = {self, "--pong", c.pong, "--domain", std::to_string(domain)};
+      if (duet::bench::use_shared_memory()) pong_argv.push_back("--shared-memory");
+      const pid_t pong = spawn(pong_argv);
       o.domain = domain;
       duet::bench::PingResult res;
       const std::string backend = c.ping.substr(c.ping.find(':') + 1);
@@ -194,8 +206,9 @@ int main(int argc, char** argv) {
   }
   const int domain = domain_base + static_cast<int>(cases.size());
   if (ddsperf && std::system("command -v ddsperf >/dev/null 2>&1") == 0) rows.push_back(run_ddsperf(domain, seconds, rate));
-  std::printf("\nRound trip of a 7-joint KinematicState (reliable, keep-last 1, loopback), %d Hz, %d s per case in %d "
-              "interleaved rounds; µs\n", rate, seconds, rounds);
+  std::printf("\nRound trip of a 7-joint KinematicState (reliable, keep-last 1, %s), %d Hz, %d s per case in %d "
+              "interleaved rounds; µs\n",
+              duet::bench::use_shared_memory() ? "shared memory" : "UDP on loopback", rate, seconds, rounds);
   std::printf("%-36s %7s %8s %9s %9s %9s %12s %12s\n", "case", "pings", "timeouts", "p50", "p99", "max", "p50 vs raw",
               "allocs/ping");
   for (const Row& r : rows) {

@@ -23,6 +23,13 @@ struct PingOptions {
   int period_us{1000};  ///< 1 kHz
 };
 
+/// The transport of every ping and pong in this process: UDP on loopback (false) or, beside it, each vendor's shared
+/// memory between processes (Cyclone DDS: iceoryx, RouDi running; Fast DDS: its SHM transport).
+inline bool& use_shared_memory() {
+  static bool v = false;
+  return v;
+}
+
 // Duet's layer (duet::mw) with a given backend on each side.
 PingResult duet_ping(const std::string& backend, const PingOptions& o);
 void duet_pong(const std::string& backend, int domain, const std::atomic<bool>& stop);

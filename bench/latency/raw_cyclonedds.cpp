@@ -20,12 +20,13 @@ struct Raw {
   std::string name_storage[kJoints];
 
   explicit Raw(int domain) {
-    const char* xml =
-        "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\" multicast=\"true\"/>"
+    const std::string xml =
+        std::string("<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\" multicast=\"true\"/>"
         "</Interfaces><AllowMulticast>true</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
-        "<MaxAutoParticipantIndex>100</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>"
+        "<MaxAutoParticipantIndex>100</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>") +
+        (use_shared_memory() ? "<SharedMemory><Enable>true</Enable><LogLevel>warn</LogLevel></SharedMemory>" : "") +
         "</Domain></CycloneDDS>";
-    dds_create_domain(static_cast<dds_domainid_t>(domain), xml);
+    dds_create_domain(static_cast<dds_domainid_t>(domain), xml.c_str());
     participant = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
     ping_topic = dds_create_topic(participant, &duet_msg_KinematicState_desc, "duet/bench/ping", nullptr, nullptr);
     pong_topic = dds_create_topic(participant, &duet_msg_KinematicState_desc, "duet/bench/pong", nullptr, nullptr);

@@ -9,6 +9,7 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
 #include <thread>
 
@@ -34,6 +35,8 @@ struct Raw {
     pq.transport().use_builtin_transports = false;
     auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
     udp->interfaceWhiteList.push_back("127.0.0.1");
+    if (use_shared_memory())
+      pq.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
     pq.transport().user_transports.push_back(udp);
     participant = f::DomainParticipantFactory::get_instance()->create_participant(static_cast<f::DomainId_t>(domain), pq);
     f::TypeSupport ts(new duet::msg::KinematicStatePubSubType());

@@ -17,7 +17,7 @@ target_link_libraries(duet_mw_cyclonedds PRIVATE duet::idl_cyclonedds duet::dq)
 duet_target_defaults(duet_mw_cyclonedds)
 set_target_properties(duet_mw_cyclonedds PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-duet_add_library(NAME middleware SRCS src/participant.cpp $<TARGET_OBJECTS:duet_mw_fastdds> $<TARGET_OBJECTS:duet_mw_cyclonedds>
+duet_add_library(NAME middleware SRCS src/participant.cpp src/shared_memory.cpp $<TARGET_OBJECTS:duet_mw_fastdds> $<TARGET_OBJECTS:duet_mw_cyclonedds>
   DEPS duet::msg duet::dq duet::core PRIVATE_DEPS duet::idl_fastdds duet::idl_cyclonedds)
 add_library(duet::mw ALIAS duet_middleware)
 
@@ -34,6 +34,18 @@ if(DUET_BUILD_TESTS)
   add_dependencies(mw_conformance_test duet_mw_peer)
   # Domains 100-139: one block of 10 per vendor pair.
   duet_for_each_backend_pair(NAME mw_conformance TARGET mw_conformance_test DOMAIN_BASE 100)
+  # The same cases with shared memory on (Cyclone: iceoryx beside its RouDi; Fast DDS: its SHM transport), each vendor
+  # with itself (across vendors it is UDP). Domains 145-150 and 151-156; one RouDi per host: resource lock.
+  add_executable(duet_with_roudi test/with_roudi.cpp)
+  target_link_libraries(duet_with_roudi PRIVATE duet::mw)
+  duet_target_defaults(duet_with_roudi)
+  foreach(vendor_base "fastdds;145" "cyclonedds;151")
+    list(GET vendor_base 0 vendor)
+    list(GET vendor_base 1 base)
+    add_test(NAME mw_conformance_shm_${vendor} COMMAND duet_with_roudi $<TARGET_FILE:mw_conformance_test> --gtest_color=no)
+    set_tests_properties(mw_conformance_shm_${vendor} PROPERTIES TIMEOUT 600 LABELS "dds;shm" RESOURCE_LOCK iceoryx
+      ENVIRONMENT "DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR};DUET_BINARY_DIR=${PROJECT_BINARY_DIR};DUET_PUB_BACKEND=${vendor};DUET_SUB_BACKEND=${vendor};DUET_DOMAIN_BASE=${base};DUET_SHARED_MEMORY=1;${DUET_TEST_NETWORK_ENV}")
+  endforeach()
 endif()
 if(DUET_BUILD_TESTS)
   # Domains 140-143.

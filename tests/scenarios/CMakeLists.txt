@@ -41,3 +41,8 @@ set_tests_properties(hrc_scenarios_test PROPERTIES LABELS "dds;scenarios;hrc")
 duet_add_test(NAME planner_rewire_test SRCS planner_rewire_test.cpp DEPS duet::testing TIMEOUT 600)
 add_dependencies(planner_rewire_test duet_arm duet_planner)
 set_tests_properties(planner_rewire_test PROPERTIES LABELS "dds;scenarios")
+# Shared memory on one host (dds.shared_memory, issue #24): each vendor in a network namespace of its own, RouDi's
+# death, refusals. Domains 174-175; one RouDi per host (resource lock iceoryx, shared with mw_conformance_shm_*).
+duet_add_test(NAME shared_memory_test SRCS shared_memory_test.cpp DEPS duet::mw duet::bag duet::testing TIMEOUT 900)
+add_dependencies(shared_memory_test duet duet_arm duet_base_odometry duet_planner duet_mw_peer)
+set_tests_properties(shared_memory_test PROPERTIES LABELS "dds;scenarios;shm;netns" RESOURCE_LOCK iceoryx)

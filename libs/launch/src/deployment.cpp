@@ -2,6 +2,7 @@
 #include "duet/cfg/file_paths.hpp"
 #include "duet/launch/deployment.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <set>
 
@@ -103,6 +104,7 @@ void check_not_a_tool_identity(const std::string& instance, const std::string& o
 
 void use_keystore(ResolvedDeployment& d, const std::string& keystore) {
   secure_components(d.components, std::filesystem::absolute(keystore).lexically_normal().string(), d, d.path);
+  check_shared_memory(d);
 }
 
 ResolvedDeployment load_deployment(const std::string& path) {
@@ -112,6 +114,7 @@ ResolvedDeployment load_deployment(const std::string& path) {
   ResolvedDeployment r;
   r.path = std::filesystem::absolute(path).string();
   r.name = d.name().empty() ? std::filesystem::path(path).stem().string() : d.name();
+  r.shared_memory = d.dds().shared_memory();
   const std::string default_backend = d.dds().backend().empty() ? "cyclonedds" : d.dds().backend();
   DUET_THROW_UNLESS(ConfigError, default_backend == "fastdds" || default_backend == "cyclonedds", path, ": dds.backend: '",
                     default_backend, "', expected fastdds or cyclonedds");
@@ -170,6 +173,7 @@ ResolvedDeployment load_deployment(const std::string& path) {
       rc.env = {{"DUET_DDS", rc.backend}, {"DUET_DOMAIN", std::to_string(rc.domain)}};
       if (!d.dds().interface().empty()) rc.env.emplace_back("DUET_INTERFACE", d.dds().interface());
       if (!peers.empty()) rc.env.emplace_back("DUET_PEERS", peers);
+      if (d.dds().shared_memory()) rc.env.emplace_back("DUET_SHARED_MEMORY", "1");
       for (const auto& e : s.env()) rc.env.emplace_back(e.name(), e.value());
       rc.health_topic = mw::topic(robot, rc.instance, "health");
       all.push_back(std::move(rc));
@@ -219,7 +223,23 @@ ResolvedDeployment load_deployment(const std::string& path) {
     r.components.push_back(all[i]);
   };
   for (std::size_t i = 0; i < all.size(); ++i) visit(i);
+  check_shared_memory(r);
   return r;
+}
+
+bool needs_roudi(const ResolvedDeployment& d, const std::string& host) {
+  return d.shared_memory && std::any_of(d.components.begin(), d.components.end(), [&](const ResolvedComponent& c) {
+           return (host.empty() || c.host == host) && c.backend == "cyclonedds";
+         });
+}
+
+void check_shared_memory(const ResolvedDeployment& d) {
+  if (!d.shared_memory || d.keystore.empty()) return;
+  for (const ResolvedComponent& c : d.components)
+    DUET_THROW_UNLESS(ConfigError, c.backend != "cyclonedds", d.path, ": dds.shared_memory with security: ", c.instance,
+                      " runs on Cyclone DDS, whose shared memory (iceoryx) hands samples from process to process outside the "
+                      "DDS-Security plugins — no access control, no encryption; use Fast DDS for a secure deployment with "
+                      "shared memory, or turn shared_memory off");
 }
 
 void override_dds(ResolvedDeployment& d, int domain, const std::string& backend) {
@@ -233,6 +253,7 @@ void override_dds(ResolvedDeployment& d, int domain, const std::string& backend)
       if (k == "DUET_DDS") v = c.backend;
     }
   }
+  check_shared_memory(d);
 }
 
 mw::Participant& ParticipantPool::get(const ResolvedComponent& c) {

@@ -1,11 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "duet/launch/supervisor.hpp"
 
-#include <fcntl.h>
-#include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
-#include <sys/prctl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -16,6 +13,8 @@
 #include <ostream>
 #include <thread>
 
+#include "child_process.hpp"
+#include "duet/launch/roudi_service.hpp"
 #include "duet/error.hpp"
 #include "duet/mw/participant.hpp"
 #include "duet/mw/sample_check.hpp"
@@ -61,54 +60,10 @@ std::string never_up(const std::vector<Child>& children, double up_timeout_s) {
 }
 
 pid_t start(const ResolvedComponent& c, const std::string& exe, int& fd) {
-  int p[2];
-  if (pipe(p) != 0) throw Error("pipe failed");
-  const pid_t parent = getpid();
-  const pid_t pid = fork();
-  if (pid < 0) throw Error("fork failed");
-  if (pid == 0) {
-    setpgid(0, 0);
-    // A component must not outlive its supervisor: its own process group keeps it out of the terminal's SIGINT,
-    // so without this a SIGKILLed `duet launch` would leave its components running (and commanding) forever.
-    prctl(PR_SET_PDEATHSIG, SIGTERM);
-    if (getppid() != parent) _exit(1);  // the supervisor died before prctl took effect
-    dup2(p[1], 1);
-    dup2(p[1], 2);
-    close(p[0]);
-    close(p[1]);
-    for (const auto& [k, v] : c.env) setenv(k.c_str(), v.c_str(), 1);
-    execl(exe.c_str(), exe.c_str(), c.config_path.c_str(), static_cast<char*>(nullptr));
-    execlp(exe.c_str(), exe.c_str(), c.config_path.c_str(), static_cast<char*>(nullptr));
-    std::fprintf(stderr, "cannot run %s\n", exe.c_str());
-    _exit(127);
-  }
-  close(p[1]);
-  fcntl(p[0], F_SETFL, O_NONBLOCK);
-  fd = p[0];
-  return pid;
+  return detail::spawn_child({exe, c.config_path}, c.env, fd);
 }
 
-void pump(Child& c, std::ostream& out) {
-  if (c.fd < 0) return;
-  char buf[8192];
-  for (;;) {
-    const ssize_t n = read(c.fd, buf, sizeof buf);
-    if (n <= 0) {
-      if (n == 0) {
-        close(c.fd);
-        c.fd = -1;
-      }
-      break;
-    }
-    c.partial.append(buf, static_cast<std::size_t>(n));
-    std::size_t nl;
-    while ((nl = c.partial.find('\n')) != std::string::npos) {
-      out << '[' << c.spec->instance << "] " << c.partial.substr(0, nl) << '\n';
-      c.partial.erase(0, nl + 1);
-    }
-  }
-  out.flush();
-}
+void pump(Child& c, std::ostream& out) { detail::pump_lines(c.fd, c.partial, c.spec->instance, out); }
 
 }  // namespace
 
@@ -185,6 +140,9 @@ int supervise(const ResolvedDeployment& d, const SupervisorOptions& o, const std
   };
   std::string failure;
   int task_verdict = -1;
+  check_shared_memory(d);
+  RoudiService roudi;  // declared before the children are started, destroyed after they are stopped
+  if (needs_roudi(d, o.all_hosts ? "" : o.host)) failure = roudi.start(kRoudiService, o.up_timeout_s, out);
   if (o.until_task_done)
     DUET_THROW_UNLESS(ConfigError,
                       std::any_of(specs.begin(), specs.end(), [](const auto& c) { return c.kind == "planner"; }),
@@ -192,6 +150,7 @@ int supervise(const ResolvedDeployment& d, const SupervisorOptions& o, const std
   // Start in dependency order: each waits for the components it comes after to be up — on this host, or on
   // another host of the deployment (seen through its health topic over the network).
   for (Child& c : children) {
+    if (!failure.empty()) break;
     for (const std::string& dep : c.spec->after) {
       Child* local = nullptr;
       for (Child& other : children)
@@ -235,6 +194,10 @@ int supervise(const ResolvedDeployment& d, const SupervisorOptions& o, const std
   // Supervise.
   while (failure.empty() && !stop && task_verdict < 0) {
     if (o.duration_s >= 0 && std::chrono::duration<double>(Clock::now() - t_start).count() >= o.duration_s) break;
+    if (std::string why = roudi.poll(out); !why.empty()) {
+      failure = std::move(why);
+      break;
+    }
     for (Child& c : children) {
       pump(c, out);
       mw::ComponentHealth h;
@@ -284,6 +247,7 @@ int supervise(const ResolvedDeployment& d, const SupervisorOptions& o, const std
   }
   if (failure.empty() && !stop) failure = never_up(children, o.up_timeout_s);
   stop_all();
+  roudi.stop(out);
   if (!failure.empty()) {
     log("FAILED: " + failure);
     return 1;

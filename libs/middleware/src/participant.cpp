@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "duet/mw/participant.hpp"
 
+#include "duet/mw/shared_memory.hpp"
+
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
@@ -56,6 +58,15 @@ void fill_from_environment(ParticipantOptions& o, bool backend_too) {
   if (o.interface.empty()) o.interface = env("DUET_INTERFACE");
   if (o.peers.empty()) o.peers = split_peers(env("DUET_PEERS"));
   if (o.security_enclave.empty()) o.security_enclave = env("DUET_SECURITY");
+  if (!o.shared_memory) o.shared_memory = shared_memory_from_env();
+}
+
+bool shared_memory_from_env() {
+  const char* v = std::getenv("DUET_SHARED_MEMORY");
+  const std::string s = v ? v : "";
+  if (s.empty() || s == "0" || s == "false") return false;
+  if (s == "1" || s == "true") return true;
+  throw ConfigError("DUET_SHARED_MEMORY: '" + s + "', expected 1, 0, true or false");
 }
 
 const char* type_name(TypeId id) {
@@ -123,6 +134,8 @@ std::unique_ptr<Participant> Participant::create(const ParticipantOptions& given
     const char* v = std::getenv("DUET_PEERS");
     o.peers = split_peers(v ? v : "");
   }
+  if (!o.shared_memory) o.shared_memory = shared_memory_from_env();
+  if (const std::string why = shared_memory_problem(o); !why.empty()) throw ConfigError(why);
   return o.backend == Backend::kFastDds ? backends::create_fastdds(o) : backends::create_cyclonedds(o);
 }
 

@@ -76,6 +76,9 @@ TEST(ConformanceQos, BestEffortDeliversBitExactSamples) {
 }
 
 TEST(ConformanceEvents, DeadlineMissedFiresWhenThePublisherStops) {
+  if (env("DUET_SHARED_MEMORY", "0") == "1" && (kPub == "cyclonedds" || kSub == "cyclonedds"))
+    GTEST_SKIP() << "Cyclone DDS with shared memory runs without a DDS deadline: iceoryx takes only endpoints without "
+                    "one (docs/dds.md, \"Shared memory\")";
   std::string out;
   EXPECT_EQ(exchange(kDomainBase + 4, {"--count", "5", "--qos", "state", "--period-us", "10000", "--expect", "deadline"},
                      {"--count", "5", "--qos", "state", "--period-us", "10000"}, &out),

@@ -325,7 +325,14 @@ std::string config_xml(const ParticipantOptions& o) {
   std::vector<std::string> peers = o.peers;
   if (o.interface == "lo" && peers.empty()) peers.push_back("127.0.0.1");
   for (const std::string& p : peers) x += "<Peer address=\"" + p + "\"/>";
-  x += "</Peers></Discovery></Domain></CycloneDDS>";
+  x += "</Peers></Discovery>";
+  if (o.shared_memory) {
+    // iceoryx between this host's processes (RouDi checked by Participant::create). Its service names carry no
+    // domain, so the prefix does: two deployments on one host never share a queue.
+    x += "<SharedMemory><Enable>true</Enable><LogLevel>warn</LogLevel><Prefix>duet_d" + std::to_string(o.domain) +
+         "</Prefix></SharedMemory>";
+  }
+  x += "</Domain></CycloneDDS>";
   return x;
 }
 
@@ -344,7 +351,7 @@ std::map<int, DomainUse>& domains() {
 
 class CycloneParticipant final : public Participant {
  public:
-  explicit CycloneParticipant(const ParticipantOptions& o) : domain_(o.domain) {
+  explicit CycloneParticipant(const ParticipantOptions& o) : domain_(o.domain), shared_memory_(o.shared_memory) {
     // One domain object per process and id: created by the first participant, shared by the others, deleted with
     // the last (below).
     std::lock_guard<std::mutex> lock(domains_mutex());
@@ -441,20 +448,28 @@ class CycloneParticipant final : public Participant {
   Backend backend() const override { return Backend::kCycloneDds; }
   int domain() const override { return domain_; }
   std::unique_ptr<detail::WriterImpl> create_writer(TypeId t, const std::string& topic, const Qos& q) override {
-    return std::make_unique<CycloneWriter>(participant_, t, topic, q, false);
+    return std::make_unique<CycloneWriter>(participant_, t, topic, on_transport(q), false);
   }
   std::unique_ptr<detail::ReaderImpl> create_reader(TypeId t, const std::string& topic, const Qos& q) override {
-    return std::make_unique<CycloneReader>(participant_, t, topic, q, false);
+    return std::make_unique<CycloneReader>(participant_, t, topic, on_transport(q), false);
   }
   std::unique_ptr<detail::WriterImpl> create_serialized_writer(TypeId t, const std::string& topic, const Qos& q) override {
-    return std::make_unique<CycloneWriter>(participant_, t, topic, q, true);
+    return std::make_unique<CycloneWriter>(participant_, t, topic, on_transport(q), true);
   }
   std::unique_ptr<detail::ReaderImpl> create_serialized_reader(TypeId t, const std::string& topic, const Qos& q) override {
-    return std::make_unique<CycloneReader>(participant_, t, topic, q, true);
+    return std::make_unique<CycloneReader>(participant_, t, topic, on_transport(q), true);
   }
 
  private:
+  // Cyclone 0.10 uses iceoryx only for endpoints without a DDS deadline (dds_writer_support_shm): with shared
+  // memory on, Duet's state topics go without one — nothing in Duet acts on the deadline event; freshness is
+  // judged from the stamps (docs/dds.md, "Shared memory").
+  Qos on_transport(Qos q) const {
+    if (shared_memory_) q.deadline_ns = 0;
+    return q;
+  }
   int domain_;
+  bool shared_memory_;
   dds_entity_t participant_{0}, publications_{0}, subscriptions_{0};
 };
 

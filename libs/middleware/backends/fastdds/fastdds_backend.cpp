@@ -10,6 +10,7 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
@@ -401,13 +402,13 @@ class FastParticipant final : public Participant {
   explicit FastParticipant(const ParticipantOptions& o) : domain_(o.domain) {
     fdds::DomainParticipantQos pq = fdds::PARTICIPANT_QOS_DEFAULT;
     pq.name("duet");
-    if (!o.interface.empty()) {
-      // UDP only, restricted to the interface (SHM gives no gain at these sizes, docs/dds-vendors.md §3).
-      pq.transport().use_builtin_transports = false;
-      auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-      udp->interfaceWhiteList.push_back(o.interface == "lo" ? "127.0.0.1" : o.interface);
-      pq.transport().user_transports.push_back(udp);
-    }
+    // UDP, restricted to the interface when one is named; shared memory beside it only when asked for (the
+    // builtin set would add it silently: docs/dds-vendors.md §3).
+    pq.transport().use_builtin_transports = false;
+    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+    if (!o.interface.empty()) udp->interfaceWhiteList.push_back(o.interface == "lo" ? "127.0.0.1" : o.interface);
+    if (o.shared_memory) pq.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+    pq.transport().user_transports.push_back(udp);
     if (!o.peers.empty()) {
       // Unicast peers, and keep the multicast locator: unicast-only SPDP slows Cyclone discovery (docs/dds-vendors.md §2).
       for (const std::string& ip : o.peers) {
@@ -423,9 +424,7 @@ class FastParticipant final : public Participant {
     if (o.socket_buffer_bytes > 0) {
       pq.transport().listen_socket_buffer_size = static_cast<uint32_t>(o.socket_buffer_bytes);
       pq.transport().send_socket_buffer_size = static_cast<uint32_t>(o.socket_buffer_bytes);
-      for (auto& t : pq.transport().user_transports)
-        if (auto* udp = dynamic_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(t.get()))
-          udp->receiveBufferSize = udp->sendBufferSize = static_cast<uint32_t>(o.socket_buffer_bytes);
+      udp->receiveBufferSize = udp->sendBufferSize = static_cast<uint32_t>(o.socket_buffer_bytes);
     }
     if (!o.security_enclave.empty()) {
       // DDS-Security builtin plugins (the Debian build has them: docs/dds-vendors.md §4), files as file:// URIs.

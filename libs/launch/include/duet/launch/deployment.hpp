@@ -36,7 +36,20 @@ struct ResolvedDeployment {
   }
   std::vector<std::string> hosts;
   std::vector<ResolvedComponent> components;  ///< in a valid start order (dependencies first)
+  /// dds.shared_memory: components get DUET_SHARED_MEMORY=1; a host with a Cyclone DDS component needs RouDi.
+  bool shared_memory{false};
 };
+
+/// The RouDi that `duet launch` (or the rendered units) run on a host of a shared-memory deployment.
+inline constexpr const char* kRoudiService = "iox-roudi";
+
+/// True when `host` (every host with an empty name) runs a Cyclone DDS component of a shared-memory deployment,
+/// i.e. needs iceoryx's RouDi.
+bool needs_roudi(const ResolvedDeployment& d, const std::string& host);
+
+/// ConfigError (naming the deployment file and a component) when shared memory meets what it cannot combine with:
+/// DDS-Security on a Cyclone DDS component (iceoryx bypasses the security plugins).
+void check_shared_memory(const ResolvedDeployment& d);
 
 /// The keystore identities of Duet's own tools (launch's watcher, the recorder, the view, `duet task event`'s
 /// operator, replay): no component instance may carry one of these names, or it would be given the tool's identity.

@@ -47,11 +47,15 @@ struct ParticipantOptions {
   /// authenticates (PKI-DH), is access-controlled by its permissions and encrypts (AES-GCM-GMAC) as the governance
   /// says; a participant of another vendor cannot join reliably (docs/dds-vendors.md §5).
   std::string security_enclave;
+  /// Shared memory between the processes of one host, UDP between hosts (docs/dds.md, "Shared memory"): Cyclone DDS
+  /// through iceoryx (its daemon RouDi must run on the host — `duet launch` starts it — and not with DDS-Security:
+  /// refused), Fast DDS through its shared-memory transport beside UDP. Off = UDP only for both vendors.
+  bool shared_memory{false};
 };
 
 /// The environment's part of the one rule every participant Duet makes follows (docs/dds-vendors.md, "Which network
 /// interface"): a component's own file first, then the environment — DUET_DDS, DUET_DOMAIN, DUET_INTERFACE,
-/// DUET_PEERS (comma-separated addresses), DUET_SECURITY — then a tool's flags. Fills in what `o` leaves unset
+/// DUET_PEERS (comma-separated addresses), DUET_SECURITY, DUET_SHARED_MEMORY (1|0|true|false) — then a tool's flags. Fills in what `o` leaves unset
 /// (domain 0, an empty interface, no peers, no enclave); the backend is DUET_DDS's only when `backend_too`.
 /// Throws ConfigError naming the variable for a bad value.
 void fill_from_environment(ParticipantOptions& o, bool backend_too = false);
