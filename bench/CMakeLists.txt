@@ -21,7 +21,7 @@ add_library(duet_bench_raw_cyclonedds OBJECT latency/raw_cyclonedds.cpp)
 target_link_libraries(duet_bench_raw_cyclonedds PRIVATE duet::idl_cyclonedds duet::testing)
 add_executable(duet_bench_latency latency/main.cpp latency/duet_pingpong.cpp
                $<TARGET_OBJECTS:duet_bench_raw_fastdds> $<TARGET_OBJECTS:duet_bench_raw_cyclonedds>)
-target_link_libraries(duet_bench_latency PRIVATE duet::mw duet::idl_fastdds duet::idl_cyclonedds duet::alloc_counter duet::testing)
+target_link_libraries(duet_bench_latency PRIVATE duet::mw duet::launch duet::idl_fastdds duet::idl_cyclonedds duet::alloc_counter duet::testing)
 duet_target_defaults(duet_bench_latency)
 if(DUET_BUILD_TESTS)
   add_test(NAME bench_latency_smoke COMMAND duet_bench_latency --seconds 1 --rate 200 --rounds 1 --domain-base 150 --skip-ddsperf)

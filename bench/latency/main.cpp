@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "duet/launch/deployment.hpp"
+#include "duet/launch/roudi_service.hpp"
 #include "pingpong.hpp"
 
 namespace {
@@ -153,6 +155,15 @@ int main(int argc, char** argv) {
       {"Duet Fast ping / Cyclone pong", "duet:fastdds", "duet:cyclonedds", ""},
       {"Duet Cyclone ping / Fast pong", "duet:cyclonedds", "duet:fastdds", ""},
   };
+  // Cyclone DDS's shared memory needs RouDi: started here unless one runs (and stopped at the end).
+  duet::launch::RoudiService roudi;
+  if (duet::bench::use_shared_memory()) {
+    const std::string why = roudi.start(duet::launch::kRoudiService, 20, std::cerr);
+    if (!why.empty()) {
+      std::fprintf(stderr, "duet bench latency: --shared-memory: %s\n", why.c_str());
+      return 1;
+    }
+  }
   if (!only.empty()) {
     std::erase_if(cases, [&](const Case& c) { return c.name.find(only) == std::string::npos; });
     ddsperf = ddsperf && std::string("ddsperf").find(only) != std::string::npos;

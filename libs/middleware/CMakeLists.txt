@@ -35,15 +35,16 @@ if(DUET_BUILD_TESTS)
   # Domains 100-139: one block of 10 per vendor pair.
   duet_for_each_backend_pair(NAME mw_conformance TARGET mw_conformance_test DOMAIN_BASE 100)
   # The same cases with shared memory on (Cyclone: iceoryx beside its RouDi; Fast DDS: its SHM transport), each vendor
-  # with itself (across vendors it is UDP). Domains 145-150 and 151-156; one RouDi per host: resource lock.
+  # with itself (across vendors it is UDP). Alone (RUN_SERIAL, ~10 s each): domains 145-150 for both, no other test
+  # beside them, one RouDi per host (and the resource lock iceoryx for the scenario test's).
   add_executable(duet_with_roudi test/with_roudi.cpp)
   target_link_libraries(duet_with_roudi PRIVATE duet::mw)
   duet_target_defaults(duet_with_roudi)
-  foreach(vendor_base "fastdds;145" "cyclonedds;151")
+  foreach(vendor_base "fastdds;145" "cyclonedds;145")
     list(GET vendor_base 0 vendor)
     list(GET vendor_base 1 base)
     add_test(NAME mw_conformance_shm_${vendor} COMMAND duet_with_roudi $<TARGET_FILE:mw_conformance_test> --gtest_color=no)
-    set_tests_properties(mw_conformance_shm_${vendor} PROPERTIES TIMEOUT 600 LABELS "dds;shm" RESOURCE_LOCK iceoryx
+    set_tests_properties(mw_conformance_shm_${vendor} PROPERTIES TIMEOUT 600 LABELS "dds;shm" RESOURCE_LOCK iceoryx RUN_SERIAL TRUE
       ENVIRONMENT "DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR};DUET_BINARY_DIR=${PROJECT_BINARY_DIR};DUET_PUB_BACKEND=${vendor};DUET_SUB_BACKEND=${vendor};DUET_DOMAIN_BASE=${base};DUET_SHARED_MEMORY=1;${DUET_TEST_NETWORK_ENV}")
   endforeach()
 endif()

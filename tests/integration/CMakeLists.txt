@@ -31,7 +31,13 @@ add_executable(duet_secure_probe secure_probe.cpp)
 target_link_libraries(duet_secure_probe PRIVATE duet::mw)
 duet_target_defaults(duet_secure_probe)
 add_dependencies(secure_test duet duet_secure_probe duet_arm duet_base_odometry duet_planner)
-set_tests_properties(secure_test PROPERTIES LABELS "dds;security;netns")
+set_tests_properties(secure_test PROPERTIES LABELS "dds;security;netns" RESOURCE_LOCK secure_domains)
+# The Fast DDS half again with shared memory on (Fast DDS's SHM transport runs below the security plugins; Cyclone DDS
+# refuses the combination, shared_memory_test). Fast DDS's shared memory crosses network namespaces, so it shares
+# secure_test's domains only one at a time (resource lock).
+add_test(NAME secure_shm_test COMMAND secure_test --gtest_color=no --gtest_filter=Vendors/Secure.*/fastdds)
+set_tests_properties(secure_shm_test PROPERTIES TIMEOUT 900 LABELS "dds;security;netns;shm" RESOURCE_LOCK secure_domains
+  ENVIRONMENT "DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR};DUET_BINARY_DIR=${PROJECT_BINARY_DIR};DUET_SHARED_MEMORY=1;${DUET_TEST_NETWORK_ENV}")
 # Appendix C calibration (issue #15): `duet calibrate ball_in_hoop` on synthetic tracker measures.
 duet_add_test(NAME calibrate_cli_test SRCS calibrate_cli_test.cpp DEPS duet::kinematics)
 add_dependencies(calibrate_cli_test duet)

@@ -239,6 +239,45 @@ TEST(Deploy, RealtimeSettingsReachTheUnitsAndComposeFiles) {
   }
 }
 
+// dds.shared_memory: a host with Cyclone DDS components gets a RouDi unit its components are bound to, a compose
+// service they depend on with /tmp shared, and DUET_SHARED_MEMORY=1 in their environment; the units verify.
+TEST(Deploy, SharedMemoryGivesTheHostARoudiUnitItsCycloneComponentsAreBoundTo) {
+  TempDir t("render_shm");
+  const std::string bin = t.path + "/bin";
+  std::filesystem::create_directories(bin);
+  for (const auto& [exe, dir] : std::vector<std::pair<std::string, std::string>>{
+           {"duet_arm", "components/arm"}, {"duet_base_odometry", "components/base_odometry"}, {"duet_planner", "components/planner"}})
+    std::filesystem::create_symlink(binary_path(dir + "/" + exe), bin + "/" + exe);
+  std::ifstream in(duet::testing::source_path("deployments/assist_reach.yaml"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text.replace(text.find("backend: cyclonedds}"), 20, "backend: cyclonedds, shared_memory: true}");
+  const std::string file = t.write("deployments/assist_reach.yaml", text);
+  std::filesystem::create_directory_symlink(duet::testing::source_path("config"), t.path + "/config");
+  const std::string out = t.path + "/rendered";
+  const auto r = run_process({duet(), "deploy", "render", file, "--out", out, "--bin-dir", bin});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto read = [](const std::string& f) {
+    std::ifstream i(f);
+    return std::string((std::istreambuf_iterator<char>(i)), std::istreambuf_iterator<char>());
+  };
+  const std::string roudi = read(out + "/robot/duet-assist_reach-iox-roudi.service");
+  EXPECT_NE(roudi.find("ExecStart=/usr/bin/iox-roudi --log-level warning"), std::string::npos) << roudi;
+  const std::string arm = read(out + "/robot/duet-assist_reach-arm_left.service");
+  EXPECT_NE(arm.find("BindsTo=duet-assist_reach-iox-roudi.service"), std::string::npos) << arm;
+  EXPECT_NE(arm.find("duet-assist_reach-iox-roudi.service\nWants"), std::string::npos) << "After= names it: " << arm;
+  // The planner of this deployment runs on Fast DDS: no RouDi for it.
+  EXPECT_EQ(read(out + "/robot/duet-assist_reach-planner.service").find("iox-roudi"), std::string::npos);
+  EXPECT_NE(read(out + "/robot/env/arm_left.env").find("DUET_SHARED_MEMORY=1"), std::string::npos);
+  const std::string compose = read(out + "/robot/compose.yaml");
+  EXPECT_NE(compose.find("  iox-roudi:\n"), std::string::npos) << compose;
+  EXPECT_NE(compose.find("depends_on: [iox-roudi, torso]"), std::string::npos) << compose;
+  EXPECT_NE(compose.find("\"/tmp:/tmp\""), std::string::npos) << compose;
+  if (std::system("command -v systemd-analyze >/dev/null 2>&1") == 0 && std::filesystem::exists("/usr/bin/iox-roudi")) {
+    const auto v = run_process({"sh", "-c", "systemd-analyze verify " + out + "/robot/*.service " + out + "/robot/*.target 2>&1"});
+    EXPECT_EQ(v.exit_code, 0) << v.out;
+  }
+}
+
 TEST(Deploy, RenderedSystemdUnitsVerifyAndComposeFilesUseHostNetworking) {
   if (std::system("command -v systemd-analyze >/dev/null 2>&1") != 0) GTEST_SKIP() << "systemd-analyze not installed";
   TempDir t("render");

@@ -159,14 +159,16 @@ TEST_P(Secure, TheDeploymentCompletesAndTheWireHoldsNoNameInClearText) {
   // Types, joint names and the task's phase are in no permissions document: not one byte of them.
   for (const char* never : {"duet::msg", "KinematicState", "JointVelocityCommand", "ComponentHealth", "waist_yaw", "carry forward"})
     EXPECT_EQ(bytes.find(never), std::string::npos) << never << " in clear text";
-  // The scan itself works: two plain participants (processes of their own) on the same loopback show the names.
+  // The scan itself works: two plain participants (processes of their own) on the same loopback show the names —
+  // over UDP also when the suite runs this test with shared memory (secure_shm_test), which no capture would see.
   const fs::path plain = root_ / ("plain_" + GetParam() + ".pcap");
   ChildProcess capture2({"tcpdump", "-i", "lo", "-U", "-w", plain.string()});
   ASSERT_TRUE(capture2.wait_for_output("listening on", 20));
   std::vector<std::unique_ptr<ChildProcess>> plain_probes;
   for (int i = 0; i < 2; ++i)
     plain_probes.push_back(std::make_unique<ChildProcess>(
-        std::vector<std::string>{binary_path("tests/integration/duet_secure_probe"), GetParam(), std::to_string(domain()), "-"}));
+        std::vector<std::string>{"/usr/bin/env", "DUET_SHARED_MEMORY=0", binary_path("tests/integration/duet_secure_probe"),
+                                 GetParam(), std::to_string(domain()), "-"}));
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   while (found_in(slurp(plain)).empty() && std::chrono::steady_clock::now() < until)
     plain_probes[0]->wait_for_output("never printed", 0.1);  // waits on the probe's output: a bounded poll of the capture
