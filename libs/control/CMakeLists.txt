@@ -1,9 +1,9 @@
 # SPDX-License-Identifier: Apache-2.0
-duet_add_library(NAME control SRCS src/pseudo_inverse.cpp src/primitives.cpp src/task_solver.cpp src/qp_solver.cpp
+duet_add_library(NAME control SRCS src/pseudo_inverse.cpp src/primitives.cpp src/task_solver.cpp src/qp_solver.cpp src/qp_law.cpp
   DEPS duet::kinematics)
 add_library(duet::ctrl ALIAS duet_control)
 duet_add_test(NAME control_test
-  SRCS test/pseudo_inverse_test.cpp test/primitives_test.cpp test/task_solver_test.cpp
+  SRCS test/pseudo_inverse_test.cpp test/primitives_test.cpp test/task_solver_test.cpp test/qp_law_test.cpp
   DEPS duet::control)
 duet_add_test(NAME control_allocation_test SRCS test/allocation_test.cpp DEPS duet::control duet::alloc_counter)
 # The dense QP solver against Ipopt (Debian's coinor-libipopt-dev), the reference only the tests link.

@@ -48,9 +48,8 @@ const char* to_string(QpStatus s) {
 }
 
 void QpSolver::resize(int n, int m_eq, int m_in) {
-  if (n != n_ || m_eq != me_ || m_in != mi_) {
-    was_active_.assign(static_cast<std::size_t>(m_in), 0);
-  }
+  if (n == n_ && m_eq == me_ && m_in == mi_ && J_.rows() == n) return;  // sized already: nothing to allocate
+  was_active_.assign(static_cast<std::size_t>(m_in), 0);
   n_ = n, me_ = m_eq, mi_ = m_in;
   llt_ = Eigen::LLT<Eigen::MatrixXd>(n);
   llt_.compute(Eigen::MatrixXd::Identity(n, n));  // sizes its storage; every later compute() reuses it

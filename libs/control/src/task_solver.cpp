@@ -4,28 +4,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "problem_check.hpp"
+
 namespace duet::ctrl {
 
 namespace {
 
-constexpr std::size_t kMaxLevels = 8;
 using Mask = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxBodyDof, 1>;
-
-bool valid(std::span<const Task> levels, const StepLimits& lim, int& n) {
-  if (levels.empty() || levels.size() > kMaxLevels) return false;
-  n = static_cast<int>(levels[0].J.cols());
-  if (n == 0) return false;
-  for (const Task& t : levels) {
-    if (t.J.cols() != n || t.error.size() != t.J.rows()) return false;
-    if (t.feedforward.size() != 0 && t.feedforward.size() != t.error.size()) return false;
-    if (!t.J.allFinite() || !t.error.allFinite() || !std::isfinite(t.gain)) return false;
-    if (t.feedforward.size() != 0 && !t.feedforward.allFinite()) return false;
-  }
-  const bool pos = lim.lower.size() != 0 || lim.upper.size() != 0;
-  if (pos && (lim.q.size() != n || lim.lower.size() != n || lim.upper.size() != n || !lim.q.allFinite())) return false;
-  if (lim.max_step.size() != 0 && lim.max_step.size() != n) return false;
-  return true;
-}
 
 // One pass of the priority law with columns masked (0 = locked joint).
 VectorXq solve_masked(std::span<const Task> levels, const SolverOptions& o, const Mask& mask, int n) {
@@ -62,7 +47,7 @@ VectorXq solve_masked(std::span<const Task> levels, const SolverOptions& o, cons
 SolveResult solve(std::span<const Task> levels, const SolverOptions& o, const StepLimits& lim) {
   SolveResult res;
   int n = 0;
-  if (!valid(levels, lim, n)) {
+  if (!detail::valid_problem(levels, lim, n)) {
     res.dq = VectorXq::Zero(std::max(n, 0));
     res.status = SolveStatus::kInvalid;
     return res;
@@ -100,6 +85,22 @@ SolveResult solve(std::span<const Task> levels, const SolverOptions& o, const St
   }
   if (res.locked_joints > 0 || res.scale < 1.0) res.status = SolveStatus::kLimited;
   return res;
+}
+
+bool detail::valid_problem(std::span<const Task> levels, const StepLimits& lim, int& n) {
+  if (levels.empty() || levels.size() > detail::kMaxLevels) return false;
+  n = static_cast<int>(levels[0].J.cols());
+  if (n == 0) return false;
+  for (const Task& t : levels) {
+    if (t.J.cols() != n || t.error.size() != t.J.rows()) return false;
+    if (t.feedforward.size() != 0 && t.feedforward.size() != t.error.size()) return false;
+    if (!t.J.allFinite() || !t.error.allFinite() || !std::isfinite(t.gain)) return false;
+    if (t.feedforward.size() != 0 && !t.feedforward.allFinite()) return false;
+  }
+  const bool pos = lim.lower.size() != 0 || lim.upper.size() != 0;
+  if (pos && (lim.q.size() != n || lim.lower.size() != n || lim.upper.size() != n || !lim.q.allFinite())) return false;
+  if (lim.max_step.size() != 0 && lim.max_step.size() != n) return false;
+  return true;
 }
 
 }  // namespace duet::ctrl

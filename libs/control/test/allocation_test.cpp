@@ -3,6 +3,7 @@
 // nothing; neither do the SVD pseudo-inverse, the Siciliano–Slotine recursion or the limit handling.
 #include <gtest/gtest.h>
 
+#include "duet/ctrl/qp_law.hpp"
 #include "duet/ctrl/task_solver.hpp"
 #include "duet/kin/whole_body.hpp"
 #include "duet/testing/alloc_counter.hpp"
@@ -49,6 +50,23 @@ TEST(Allocation, WholeBodyStepAllocatesNothing) {
     }
   }
   EXPECT_EQ(total, 0u);
+  // The same 17-DOF step with `law: qp` (68 bound rows over two levels): allocation-free once its workspace is sized.
+  QpLawWorkspace ws;
+  SolverOptions o;
+  o.inverse.kind = InverseKind::kDampedLeastSquares;
+  o.inverse.damping = 0.01;
+  body.evaluate(c, k);
+  const Task warm[] = {make_task(PrimitiveKind::kDualPosition, k.x_r, k.J_r, xr_d, 0.5),
+                       make_task(PrimitiveKind::kDualPosition, k.x_a, k.J_a, xa_d, 0.5)};
+  ASSERT_NE(solve_qp(warm, o, lim, ws).status, SolveStatus::kInvalid);
+  duet::testing::AllocationScope scope;
+  for (int i = 0; i < 20; ++i) {
+    body.evaluate(c, k);
+    const Task levels[] = {make_task(PrimitiveKind::kDualPosition, k.x_r, k.J_r, xr_d, 0.5),
+                           make_task(PrimitiveKind::kDualPosition, k.x_a, k.J_a, xa_d, 0.5)};
+    ASSERT_NE(solve_qp(levels, o, lim, ws).status, SolveStatus::kInvalid);
+  }
+  EXPECT_EQ(scope.allocations(), 0u) << "law: qp";
 }
 
 }  // namespace

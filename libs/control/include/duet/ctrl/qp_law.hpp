@@ -1,0 +1,37 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+// `law: qp` — the prioritized law of task_solver.hpp with hard inequality constraints, one QP per level:
+//
+//   level k:  w_k = argmin ½‖J_k w − v_k‖² + ½λ²‖w‖²   s.t.  lb ≤ Δq_{k−1} + N_k w ≤ ub,  and the rows held at a bound
+//             by a higher level stay there (e_iᵀ N_k w = 0): a strict hierarchy;        Δq_k = Δq_{k−1} + N_k w_k
+//
+// with v_k = gain·e + feed-forward, λ the DLS damping, N_1 = I and N_k = I − J_A# J_A over the levels above (the
+// thesis's scheme, (3.57)) — so that with no bound active each level's QP has the damped least-squares solution
+// w = J_k# v_k and the law gives exactly the prioritized law's step. This is DQ Robotics' classic QP controller
+// (H = JᵀJ + λI, f = −Jᵀv) per level. The bounds are the joint limits in vector-field form — Δq_i ≥ (q_min − q)/h
+// and Δq_i ≤ (q_max − q)/h, the joint approaching its limit at most exponentially with time constant h (Marinho &
+// Adorno's joint-limit VFI with η = 1/h) — intersected with the velocity limits |Δq_i| ≤ max_step_i; a joint beyond a
+// limit is brought back as fast as its velocity limit allows.
+#include <span>
+
+#include "duet/ctrl/qp_solver.hpp"
+#include "duet/ctrl/task_solver.hpp"
+
+namespace duet::ctrl {
+
+/// What one `solve_qp` needs between calls, sized once for n joints (no allocation afterwards).
+struct QpLawWorkspace {
+  QpSolver qp;
+  Eigen::MatrixXd H, A_in, A_eq, N, stacked;
+  Eigen::VectorXd f, b_in, b_eq, w, dq, lb, ub;
+  std::vector<char> held;  ///< per joint: at a bound with a positive multiplier in a higher level
+  int n{-1};
+  void size_for(int joints);
+};
+
+/// The law above. `limits` as for solve(): q, lower, upper (already divided by the horizon h, as the planner gives
+/// them) and max_step; empty vectors = unbounded. Status kLimited when a bound is active (locked_joints counts the
+/// joints at one), kInvalid (zero step) for bad input or a QP the solver could not finish.
+SolveResult solve_qp(std::span<const Task> levels, const SolverOptions& options, const StepLimits& limits, QpLawWorkspace& ws);
+
+}  // namespace duet::ctrl

@@ -1,0 +1,121 @@
+// SPDX-License-Identifier: Apache-2.0
+// `law: qp`: with no bound active it is the prioritized law (the same step within 1e-6: to rounding, in fact); with
+// bounds it keeps every joint inside its limit field and its velocity limit, exactly, at every level, and a joint
+// a higher level holds at a bound stays there for the levels below.
+#include "duet/ctrl/qp_law.hpp"
+
+#include <gtest/gtest.h>
+
+#include "duet/testing/random.hpp"
+
+namespace duet::ctrl {
+namespace {
+
+Task random_task(duet::testing::Rng& rng, int rows, int n, double gain) {
+  Task t;
+  t.J = MatrixXt::Zero(rows, n);
+  for (int r = 0; r < rows; ++r) t.J.row(r) = rng.vector(n, -1, 1).transpose();
+  t.error = VectorXt::Zero(rows);
+  const VectorXq e = rng.vector(rows, -0.2, 0.2);
+  for (int r = 0; r < rows; ++r) t.error[r] = e[r];
+  t.gain = gain;
+  return t;
+}
+
+SolverOptions dls(double damping) {
+  SolverOptions o;
+  o.inverse.kind = InverseKind::kDampedLeastSquares;
+  o.inverse.damping = damping;
+  return o;
+}
+
+TEST(QpLaw, WithNoBoundActiveItIsThePrioritizedLaw) {
+  duet::testing::Rng rng(7);
+  QpLawWorkspace ws;
+  double worst = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 7 + trial % 11;  // 7..17 joints
+    const Task levels[] = {random_task(rng, 4 + trial % 5, n, 1.0), random_task(rng, 8, n, 0.5), random_task(rng, 3, n, 2.0)};
+    const std::size_t count = 1 + static_cast<std::size_t>(trial % 3);
+    StepLimits lim;
+    lim.q = VectorXq::Zero(n);
+    lim.lower = VectorXq::Constant(n, -100);
+    lim.upper = VectorXq::Constant(n, 100);
+    lim.max_step = VectorXq::Constant(n, 100);
+    const SolverOptions o = dls(0.01);
+    const SolveResult p = solve(std::span<const Task>(levels, count), o, lim);
+    const SolveResult q = solve_qp(std::span<const Task>(levels, count), o, lim, ws);
+    ASSERT_EQ(p.status, SolveStatus::kOk);
+    ASSERT_EQ(q.status, SolveStatus::kOk) << "trial " << trial;
+    worst = std::max(worst, (p.dq - q.dq).cwiseAbs().maxCoeff());
+    ASSERT_LT((p.dq - q.dq).cwiseAbs().maxCoeff(), 1e-6) << "trial " << trial;
+  }
+  std::printf("qp vs prioritized, 200 problems (1-3 levels, 7-17 joints, no bound active): worst |Δ| %.2e\n", worst);
+}
+
+// One joint driven towards a target beyond its limit, as the planner drives it (rates over a period): the field lets
+// it approach the limit, never cross it, and the velocity limit holds at every step.
+TEST(QpLaw, JointLimitsAsVectorFieldsAreNeverCrossed) {
+  const int n = 3;
+  const double h = 0.5, dt = 0.01, vmax = 1.0, q_max = 1.0;
+  VectorXq q = VectorXq::Zero(n);
+  QpLawWorkspace ws;
+  double peak = -1;
+  for (int k = 0; k < 1000; ++k) {
+    Task t;
+    t.J = MatrixXt::Identity(n, n);
+    t.error = VectorXt::Zero(n);
+    t.error[0] = 2.0 - q[0];  // the target is beyond q_max
+    t.gain = 5.0;
+    StepLimits lim;  // as the planner gives them: positions divided by the horizon, the step is a rate
+    lim.q = q / h;
+    lim.lower = VectorXq::Constant(n, -q_max / h);
+    lim.upper = VectorXq::Constant(n, q_max / h);
+    lim.max_step = VectorXq::Constant(n, vmax);
+    const Task levels[] = {t};
+    const SolveResult r = solve_qp(levels, dls(0.01), lim, ws);
+    ASSERT_NE(r.status, SolveStatus::kInvalid);
+    ASSERT_LE(std::abs(r.dq[0]), vmax + 1e-12);
+    q += dt * r.dq;
+    peak = std::max(peak, q[0]);
+    ASSERT_LE(q[0], q_max + 1e-12) << "step " << k;
+  }
+  EXPECT_GT(peak, q_max - 1e-3) << "it reaches the limit";
+}
+
+// Level 1 pushes joint 0 into its velocity bound; level 2 wants joint 0 back: it may not touch it.
+TEST(QpLaw, AJointHeldAtABoundByAHigherLevelStaysThereBelow) {
+  const int n = 4;
+  Task a, b;
+  a.J = MatrixXt::Zero(1, n);
+  a.J(0, 0) = 1;
+  a.error = VectorXt::Constant(1, 5.0);  // wants Δq₀ = 5, bounded at 1
+  b.J = MatrixXt::Zero(2, n);
+  b.J(0, 0) = 1, b.J(0, 1) = 1;
+  b.J(1, 2) = 1;
+  b.error = VectorXt::Zero(2);
+  b.error[0] = -3.0, b.error[1] = 0.5;
+  StepLimits lim;
+  lim.max_step = VectorXq::Constant(n, 1.0);
+  const Task levels[] = {a, b};
+  QpLawWorkspace ws;
+  const SolveResult r = solve_qp(levels, dls(0.01), lim, ws);
+  ASSERT_EQ(r.status, SolveStatus::kLimited);
+  EXPECT_NEAR(r.dq[0], 1.0, 1e-9) << "level 1's bound kept";
+  EXPECT_NEAR(r.dq[2], 0.5 / (1 + 1e-4), 1e-6) << "level 2 still acts where it may";
+  EXPECT_LE(r.dq.cwiseAbs().maxCoeff(), 1.0 + 1e-12);
+}
+
+TEST(QpLaw, BadInputGivesAZeroStep) {
+  Task t;
+  t.J = MatrixXt::Identity(2, 2);
+  t.error = VectorXt::Constant(2, std::numeric_limits<double>::quiet_NaN());
+  const Task levels[] = {t};
+  QpLawWorkspace ws;
+  const SolveResult r = solve_qp(levels, dls(0.01), {}, ws);
+  EXPECT_EQ(r.status, SolveStatus::kInvalid);
+  EXPECT_EQ(r.dq.norm(), 0.0);
+}
+
+}  // namespace
+}  // namespace duet::ctrl
