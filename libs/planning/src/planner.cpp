@@ -355,6 +355,7 @@ ctrl::StepLimits Planner::step_limits(const Inputs& in) const {
 bool Planner::solve_levels(const Inputs& in, Outputs& out) {
   ctrl::SolveResult& r = ws_.solution;
   if (ws_.levels.empty()) r = ctrl::SolveResult{VectorXq::Zero(ws_.total)};  // every level waits for its condition: hold still
+  else if (plan_->phases[state_.phase].qp_law) r = ctrl::solve_qp(ws_.levels, plan_->phases[state_.phase].solver, step_limits(in), ws_.qp);
   else r = ctrl::solve(ws_.levels, plan_->phases[state_.phase].solver, step_limits(in));
   // A joint that no acting level may move stays exactly still (the inverse of a masked Jacobian leaves ~1e-17 there):
   // the robot's law (5.2) and the person's (5.5) are independent, and a gated level moves nothing.

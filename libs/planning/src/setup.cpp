@@ -222,6 +222,8 @@ void TaskChecker::check_phase(int ph) const {
   DUET_THROW_UNLESS(ConfigError, phase.levels_size() > 0, pw, ".levels: expected at least one");
   DUET_THROW_UNLESS(ConfigError, phase.inverse().empty() || phase.inverse() == "pinv" || phase.inverse() == "dls", pw,
                     ".inverse: '", phase.inverse(), "', expected pinv or dls");
+  DUET_THROW_UNLESS(ConfigError, phase.law().empty() || phase.law() == "prioritized" || phase.law() == "qp", pw, ".law: '",
+                    phase.law(), "', expected prioritized or qp");
   for (const auto& m : phase.move()) DUET_THROW_UNLESS(ConfigError, index_.count(m), pw, ".move: '", m, "' is not a subsystem");
   for (const auto& h : phase.hold_joints()) detail::held_joint(h, index_, pw + ".hold_joints");
   DUET_THROW_UNLESS(ConfigError, std::isfinite(phase.duration_s()) && phase.duration_s() >= 0, pw, ".duration_s: ",

@@ -163,6 +163,7 @@ PhasePlan parse_phase(const config::Phase& ph, const TaskPlan& tp, const Names& 
   }
   plan.solver.inverse.kind = ph.inverse() == "pinv" ? ctrl::InverseKind::kPseudoInverse : ctrl::InverseKind::kDampedLeastSquares;
   plan.solver.inverse.damping = ph.damping() > 0 ? ph.damping() : 0.01;
+  plan.qp_law = ph.law() == "qp";
   plan.tolerance = ph.tolerance() > 0 ? ph.tolerance() : 1e-3;
   plan.dwell_s = ph.dwell_s() > 0 ? ph.dwell_s() : 0.2;
   plan.timeout_s = ph.timeout_s() > 0 ? ph.timeout_s() : 60;

@@ -102,6 +102,65 @@ TEST(Planner, AJointNeverCrossesItsPositionLimit) {
   EXPECT_NE(r.statuses.back().reason.find("timed out after 4"), std::string::npos) << r.statuses.back().reason;
 }
 
+// `law: qp` in a task file: where no limit binds it commands what the prioritized law commands (within 1e-6), step for
+// step, and the task completes the same way.
+TEST(Planner, LawQpCommandsWhatThePrioritizedLawDoesWhereNoLimitBinds) {
+  const std::string task = "name: t\nphases:\n  - name: reach\n    levels:\n      - primitives:\n          - {variable: arm, target: " +
+                           pose_yaml(pose_at(kQTarget)) + ", gain: 0.5}\n    tolerance: 2.0e-3\n    timeout_s: 40\n";
+  Rig prioritized(write_setup(kOneArm, task), {Arm("arm", kQ0)});
+  Rig qp(write_setup(kOneArm, task + "    law: qp\n"), {Arm("arm", kQ0)});
+  double worst = 0;
+  int steps = 0;
+  while (!prioritized.planner.finished() && steps < 20000) {
+    prioritized.step();
+    qp.step();
+    ++steps;
+    const auto& a = prioritized.out.commands[0].msg.qdot;
+    const auto& b = qp.out.commands[0].msg.qdot;
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t j = 0; j < a.size(); ++j) worst = std::max(worst, std::abs(a[j] - b[j]));
+  }
+  EXPECT_LT(worst, 1e-6) << "over " << steps << " steps";
+  EXPECT_TRUE(qp.planner.finished());
+  EXPECT_EQ(qp.statuses.back().state, "done");
+  std::printf("law: qp vs prioritized, %d steps of a set-point task: largest command difference %.2e rad/s\n", steps, worst);
+}
+
+TEST(Planner, LawQpNeverCrossesAPositionLimitAndHoldsTheVelocityLimits) {
+  Arm probe("arm", kQ0);
+  std::vector<double> beyond = kQ0;
+  beyond[3] = probe.chain.upper_limits()[3] + 0.3;
+  const std::string task = "name: t\nphases:\n  - name: reach\n    levels:\n      - primitives:\n          - {variable: arm, target: " +
+                           pose_yaml(pose_at(beyond)) + ", gain: 3}\n    timeout_s: 4\n    law: qp\n";
+  Rig r(write_setup(kOneArm, task), {Arm("arm", kQ0)});
+  const VectorXq vmax = probe.chain.velocity_limits();
+  double peak_ratio = 0, closest = 1e9;
+  while (!r.planner.finished()) {
+    r.step();
+    for (int j = 0; j < vmax.size(); ++j)
+      peak_ratio = std::max(peak_ratio, std::abs(r.out.commands[0].msg.qdot[static_cast<std::size_t>(j)]) / vmax[j]);
+    ASSERT_LE(r.arms[0].q[3], probe.chain.upper_limits()[3] + 1e-9);
+    closest = std::min(closest, probe.chain.upper_limits()[3] - r.arms[0].q[3]);
+  }
+  EXPECT_LE(peak_ratio, 1.0 + 1e-9);
+  EXPECT_EQ(r.statuses.back().state, "failed");  // the target is out of reach: the timeout says so
+  std::printf("law: qp, a target beyond joint 4's limit: closest %.3f rad to it, peak |q̇|/q̇_max %.3f\n", closest, peak_ratio);
+}
+
+TEST(PlannerSetup, ALawOtherThanPrioritizedOrQpIsRefused) {
+  const std::string task = setpoint_task("law: hqp");
+  EXPECT_THROW(
+      {
+        try {
+          write_setup(kOneArm, task);
+        } catch (const ConfigError& e) {
+          EXPECT_NE(std::string(e.what()).find(".law: 'hqp', expected prioritized or qp"), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      ConfigError);
+}
+
 TEST(Planner, AMissingStateZeroesEveryCommandAndNamesTheSubsystemThenResumes) {
   Rig r(write_setup(kOneArm, setpoint_task()), {Arm("arm", kQ0)});
   for (int i = 0; i < 50; ++i) r.step();

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "duet/ctrl/qp_law.hpp"
 #include "duet/ctrl/task_solver.hpp"
 #include "duet/kin/cdts.hpp"
 #include "duet/kin/coupled_chain.hpp"
@@ -99,6 +100,7 @@ class Planner {
     VectorXq moving;  ///< columns some enabled level may move
     double worst{0};  ///< the largest task error (NaN when one is NaN)
     ctrl::SolveResult solution;
+    ctrl::QpLawWorkspace qp;  ///< `law: qp`: sized on its first step, reused
   };
 
   // The stages of a step, in order; each returns false when the step ends there (a hold or the task's end).

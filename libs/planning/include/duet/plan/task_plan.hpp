@@ -69,6 +69,7 @@ struct PhasePlan {
   std::vector<std::string> hold_names;          ///< as written, per `hold` entry
   std::vector<bool> needs_frame;                ///< per frame source: referenced by this phase
   ctrl::SolverOptions solver;
+  bool qp_law{false};                           ///< `law: qp` (ctrl::solve_qp) instead of the prioritized law
   double tolerance{1e-3}, dwell_s{0.2}, timeout_s{60}, duration_s{0};
 };
 
