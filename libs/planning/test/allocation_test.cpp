@@ -12,8 +12,11 @@ namespace {
 using testing::Arm;
 using testing::Rig;
 
-TEST(Allocation, APlannerStepAllocatesNothingOnceWarm) {
-  Rig r(load_planner(duet::testing::source_path("config/planner/broom_prioritized.yaml")),
+class Allocation : public ::testing::TestWithParam<std::string> {};
+
+// The broom's planner with the prioritized law and with `law: qp`.
+TEST_P(Allocation, APlannerStepAllocatesNothingOnceWarm) {
+  Rig r(load_planner(duet::testing::source_path("config/planner/broom_" + GetParam() + ".yaml")),
         {Arm("arm_left", {0.46, 1.08, 0.0, -1.01, 0.26, 0.78, 0.27}), Arm("arm_right", {-0.35, 0.21, -0.43, -1.74, 0.04, 1.16, -0.20})});
   std::vector<mw::KinematicState> states;
   for (const Arm& a : r.arms) states.push_back(a.state(r.now));
@@ -52,6 +55,8 @@ TEST(Allocation, APlannerStepAllocatesNothingOnceWarm) {
   EXPECT_GT(running, 5u);  // the loops did publish statuses
   EXPECT_EQ(stale, 200u);
 }
+
+INSTANTIATE_TEST_SUITE_P(Laws, Allocation, ::testing::Values("prioritized", "qp"));
 
 }  // namespace
 }  // namespace duet::plan

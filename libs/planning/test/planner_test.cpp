@@ -416,9 +416,10 @@ TEST(Planner, PrioritizedKeepsTheGraspWhileTheAbsolutePoseTurns_Examples3_4_3_5)
     for (const auto& s : r.statuses) peak = std::max(peak, (dq::translation(s.x_r.to_dq()).vec3() - p0).norm());
     return peak;
   };
-  const double aug = run("augmented"), pri = run("prioritized");
+  const double aug = run("augmented"), pri = run("prioritized"), qp = run("qp");
   EXPECT_GT(aug, 0.005);
   EXPECT_GE(aug, 10 * pri) << "augmented " << aug << " m, prioritized " << pri << " m";
+  EXPECT_NEAR(qp, pri, 1e-6) << "law: qp is the prioritized law while no joint bound binds";
 }
 
 // Coherent execution: the broom's pair is coupled; a cycle is computed only from two states under the same cycle,
