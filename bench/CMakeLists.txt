@@ -14,6 +14,22 @@ if(DUET_BUILD_TESTS)
   duet_test_network(bench_kinematics_smoke)
 endif()
 
+# duet_bench_qp: law: qp on the ASSIST robot, Duet's QP solver beside Ipopt on the same QPs (Ipopt: the tests' package).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT IMPORTED_TARGET ipopt)
+if(IPOPT_FOUND)
+  add_executable(duet_bench_qp qp_bench.cpp ${PROJECT_SOURCE_DIR}/libs/control/test/ipopt_qp.cpp)
+  target_link_libraries(duet_bench_qp PRIVATE duet::control duet::kinematics duet::plan duet_arm_component duet_base_component
+                        benchmark::benchmark PkgConfig::IPOPT)
+  target_compile_definitions(duet_bench_qp PRIVATE DUET_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
+  duet_target_defaults(duet_bench_qp)
+  if(DUET_BUILD_TESTS)
+    add_test(NAME bench_qp_smoke COMMAND duet_bench_qp --benchmark_min_time=0.001)
+    set_tests_properties(bench_qp_smoke PROPERTIES LABELS bench ENVIRONMENT "DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    duet_test_network(bench_qp_smoke)
+  endif()
+endif()
+
 # duet bench latency: Duet vs raw vendor ping-pongs vs ddsperf.
 add_library(duet_bench_raw_fastdds OBJECT latency/raw_fastdds.cpp)
 target_link_libraries(duet_bench_raw_fastdds PRIVATE duet::idl_fastdds duet::testing)

@@ -42,7 +42,7 @@ void QpLawWorkspace::size_for(int joints) {
   H.resize(n, n), N.resize(n, n), A_in.resize(2 * n, n), A_eq.resize(n, n), stacked.resize(kMaxTaskRows, n);
   f.resize(n), b_in.resize(2 * n), b_eq.resize(n), w.resize(n), dq.resize(n), lb.resize(n), ub.resize(n);
   held.assign(static_cast<std::size_t>(n), 0);
-  qp.resize(n, n, 2 * n);
+  for (QpSolver& s : qp) s.resize(n, n, 2 * n);
 }
 
 SolveResult solve_qp(std::span<const Task> levels, const SolverOptions& o, const StepLimits& lim, QpLawWorkspace& ws) {
@@ -81,14 +81,15 @@ SolveResult solve_qp(std::span<const Task> levels, const SolverOptions& o, const
       else ws.A_eq.row(i).setZero();  // a zero row with b = 0: redundant, skipped by the solver
     }
     ws.b_eq.setZero();
-    const QpResult r = ws.qp.solve(ws.H, ws.f, ws.A_eq, ws.b_eq, ws.A_in, ws.b_in, ws.w);
+    QpSolver& solver = ws.qp[k];
+    const QpResult r = solver.solve(ws.H, ws.f, ws.A_eq, ws.b_eq, ws.A_in, ws.b_in, ws.w);
     if (r.status != QpStatus::kOptimal) {
       res.dq = VectorXq::Zero(n);
       res.status = SolveStatus::kInvalid;
       return res;
     }
     ws.dq.noalias() += ws.N * ws.w;
-    const Eigen::VectorXd& mult = ws.qp.inequality_multipliers();
+    const Eigen::VectorXd& mult = solver.inequality_multipliers();
     for (int i = 0; i < n; ++i)
       if (mult[i] > 0 || mult[n + i] > 0) ws.held[static_cast<std::size_t>(i)] = 1;
     if (k + 1 < levels.size() && stacked_rows + t.J.rows() <= kMaxTaskRows) {

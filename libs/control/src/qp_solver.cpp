@@ -56,7 +56,7 @@ void QpSolver::resize(int n, int m_eq, int m_in) {
   J_.resize(n, n);
   R_.resize(n, n);
   d_.resize(n), z_.resize(n), r_.resize(n), u_.resize(n), np_.resize(n);
-  slack_.resize(m_in), lambda_in_.resize(m_in), nu_eq_.resize(m_eq);
+  slack_.resize(m_in), row_norm_.resize(m_in), lambda_in_.resize(m_in), nu_eq_.resize(m_eq);
   active_.assign(static_cast<std::size_t>(n), -1);
   in_active_.assign(static_cast<std::size_t>(m_in), 0);
 }
@@ -143,6 +143,7 @@ QpResult QpSolver::solve(const MatrixRef& H, const VectorRef& f, const MatrixRef
   llt_.solveInPlace(x);
   q_ = 0;
   std::fill(in_active_.begin(), in_active_.end(), 0);
+  for (int j = 0; j < mi_; ++j) row_norm_(j) = A_in.row(j).norm();
   lambda_in_.setZero();
   nu_eq_.setZero();
   const int max_iterations = 10 * (n_ + me_ + mi_) + 10;
@@ -184,11 +185,12 @@ QpResult QpSolver::solve(const MatrixRef& H, const VectorRef& f, const MatrixRef
     if (mi_ > 0) {
       slack_.noalias() = A_in * x;
       slack_ = b_in - slack_;  // ≥ 0 when satisfied
+      const double xnorm = x.norm();
       double worst = 0, worst_known = 0;
       int known = -1;
       for (int j = 0; j < mi_; ++j) {
         if (in_active_[static_cast<std::size_t>(j)]) continue;
-        const double tol = kFeasTol * (1 + std::abs(b_in(j)) + A_in.row(j).norm() * x.norm());
+        const double tol = kFeasTol * (1 + std::abs(b_in(j)) + row_norm_(j) * xnorm);
         if (slack_(j) >= -tol) continue;
         if (slack_(j) < worst) worst = slack_(j), p = j;
         if (was_active_[static_cast<std::size_t>(j)] && slack_(j) < worst_known) worst_known = slack_(j), known = j;

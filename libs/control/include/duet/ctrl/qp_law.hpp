@@ -12,6 +12,7 @@
 // and Δq_i ≤ (q_max − q)/h, the joint approaching its limit at most exponentially with time constant h (Marinho &
 // Adorno's joint-limit VFI with η = 1/h) — intersected with the velocity limits |Δq_i| ≤ max_step_i; a joint beyond a
 // limit is brought back as fast as its velocity limit allows.
+#include <array>
 #include <span>
 
 #include "duet/ctrl/qp_solver.hpp"
@@ -21,7 +22,9 @@ namespace duet::ctrl {
 
 /// What one `solve_qp` needs between calls, sized once for n joints (no allocation afterwards).
 struct QpLawWorkspace {
-  QpSolver qp;
+  /// One solver per level: each starts from its own level's active set of the previous call (consecutive control
+  /// cycles differ little).
+  std::array<QpSolver, 8> qp;
   Eigen::MatrixXd H, A_in, A_eq, N, stacked;
   Eigen::VectorXd f, b_in, b_eq, w, dq, lb, ub;
   std::vector<char> held;  ///< per joint: at a bound with a positive multiplier in a higher level

@@ -72,7 +72,7 @@ class QpSolver {
   int n_{0}, me_{0}, mi_{0}, q_{0};
   Eigen::LLT<Eigen::MatrixXd> llt_;
   Eigen::MatrixXd J_, R_;
-  Eigen::VectorXd d_, z_, r_, u_, np_, slack_, lambda_in_, nu_eq_;
+  Eigen::VectorXd d_, z_, r_, u_, np_, slack_, row_norm_, lambda_in_, nu_eq_;
   double bp_{0};
   std::vector<int> active_;          // constraint index per active position
   std::vector<char> in_active_;      // per inequality: active now

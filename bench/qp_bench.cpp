@@ -1,0 +1,215 @@
+// SPDX-License-Identifier: Apache-2.0
+// duet_bench_qp — `law: qp` on the 17-DOF ASSIST robot, side by side in one run: Duet's dense QP solver and Ipopt
+// on the very same QPs (one level of the whole-body task: 17 variables, 34 bound rows), the whole two-level law
+// step (compose + CDTS + two QPs), and the planner core's whole step with `law: qp` beside the prioritized one.
+//   duet_bench_qp [--benchmark_repetitions=3]
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <random>
+
+#include "../libs/control/test/ipopt_qp.hpp"
+#include "arm_core.hpp"
+#include "base_core.hpp"
+#include "duet/ctrl/qp_law.hpp"
+#include "duet/kin/whole_body.hpp"
+#include "duet/plan/planner.hpp"
+#include "duet/plan/setup.hpp"
+
+namespace {
+
+std::string source(const std::string& rel) {
+  const char* s = std::getenv("DUET_SOURCE_DIR");
+  return std::string(s ? s : DUET_SOURCE_DIR_FALLBACK) + "/" + rel;
+}
+
+constexpr int kProblems = 64;
+
+// One level of the ASSIST task as a QP, as solve_qp builds it: the relative dual position (8 rows) with the
+// joint bounds of a random configuration near its limits — so that some of the 34 rows bind.
+struct LevelQp {
+  Eigen::MatrixXd H, A_eq, A_in;
+  Eigen::VectorXd f, b_eq, b_in;
+};
+
+struct Data {
+  duet::kin::WholeBody assist = duet::kin::load_body(source("config/robots/assist_robot.yaml"));
+  std::vector<duet::kin::BodyConfiguration> body;
+  std::vector<duet::ctrl::StepLimits> limits;
+  std::vector<LevelQp> qps;
+  duet::ctrl::SolverOptions options;
+  int active_rows{0};
+  Data() {
+    options.inverse.kind = duet::ctrl::InverseKind::kDampedLeastSquares;
+    options.inverse.damping = 0.01;
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(-1, 1);
+    duet::kin::BodyKinematics k;
+    duet::ctrl::QpLawWorkspace ws;
+    for (int p = 0; p < kProblems; ++p) {
+      duet::kin::BodyConfiguration c;
+      c.base = duet::Vector3d(u(rng), u(rng), u(rng));
+      c.torso = duet::VectorXq::Constant(1, 0.3 * u(rng));
+      c.left = duet::VectorXq::NullaryExpr(7, [&] { return 1.2 * u(rng); });
+      c.right = duet::VectorXq::NullaryExpr(7, [&] { return 1.2 * u(rng); });
+      body.push_back(c);
+      duet::ctrl::StepLimits lim;  // limits 0.05–0.5 rad away over a 0.5 s horizon, velocity 0.5 rad/s
+      lim.q = duet::VectorXq::Zero(17);
+      lim.lower = duet::VectorXq::NullaryExpr(17, [&] { return -(0.275 + 0.225 * u(rng)) / 0.5; });
+      lim.upper = duet::VectorXq::NullaryExpr(17, [&] { return (0.275 + 0.225 * u(rng)) / 0.5; });
+      lim.max_step = duet::VectorXq::Constant(17, 0.5);
+      limits.push_back(lim);
+      assist.evaluate(c, k);
+      const duet::ctrl::Task t = duet::ctrl::make_task(duet::ctrl::PrimitiveKind::kDualPosition, k.x_r, k.J_r,
+                                                       duet::dq::from_translation(duet::Vector3d(0, 0.4, 0)), 5.0);
+      LevelQp q;
+      const double l = options.inverse.damping;
+      q.H = t.J.transpose() * t.J + l * l * Eigen::MatrixXd::Identity(17, 17);
+      q.f = -(t.J.transpose() * t.input());
+      Eigen::VectorXd lb(17), ub(17);
+      for (int i = 0; i < 17; ++i) lb[i] = std::max(-0.5, lim.lower[i]), ub[i] = std::min(0.5, lim.upper[i]);
+      q.A_in.resize(34, 17);
+      q.A_in << Eigen::MatrixXd::Identity(17, 17), -Eigen::MatrixXd::Identity(17, 17);
+      q.b_in.resize(34);
+      q.b_in << ub, -lb;
+      q.A_eq.resize(0, 17);
+      q.b_eq.resize(0);
+      qps.push_back(q);
+      duet::ctrl::QpSolver s;
+      s.resize(17, 0, 34);
+      Eigen::VectorXd x(17);
+      s.solve(q.H, q.f, q.A_eq, q.b_eq, q.A_in, q.b_in, x);
+      for (int j = 0; j < 34; ++j) active_rows += s.was_active(j);
+    }
+  }
+};
+
+Data& data() {
+  static Data d;
+  return d;
+}
+
+void BM_Duet_QpLevel17(benchmark::State& s) {
+  Data& d = data();
+  duet::ctrl::QpSolver solver;
+  solver.resize(17, 0, 34);
+  Eigen::VectorXd x(17);
+  int k = 0;
+  for (auto _ : s) {
+    const LevelQp& q = d.qps[static_cast<std::size_t>(k)];
+    solver.forget_active_set();  // cold: each problem is another configuration
+    benchmark::DoNotOptimize(solver.solve(q.H, q.f, q.A_eq, q.b_eq, q.A_in, q.b_in, x));
+    k = (k + 1) % kProblems;
+  }
+}
+
+void BM_Ipopt_QpLevel17(benchmark::State& s) {
+  Data& d = data();
+  int k = 0;
+  for (auto _ : s) {
+    const LevelQp& q = d.qps[static_cast<std::size_t>(k)];
+    benchmark::DoNotOptimize(duet::ctrl::testing::solve_with_ipopt(q.H, q.f, q.A_eq, q.b_eq, q.A_in, q.b_in));
+    k = (k + 1) % kProblems;
+  }
+}
+
+// Compose + CDTS + the two-level law, prioritized and qp (68 bound rows over the two levels).
+template <bool kQp>
+void BM_Duet_WholeBodyStep17(benchmark::State& s) {
+  Data& d = data();
+  duet::kin::BodyKinematics kin;
+  duet::ctrl::QpLawWorkspace ws;
+  const duet::dq::DualQuaternion xr_d = duet::dq::from_translation(duet::Vector3d(0, 0.4, 0));
+  const duet::dq::DualQuaternion xa_d = duet::dq::from_translation(duet::Vector3d(0.5, 0, 1.0));
+  int k = 0;
+  for (auto _ : s) {
+    d.assist.evaluate(d.body[static_cast<std::size_t>(k)], kin);
+    const duet::ctrl::Task levels[] = {
+        duet::ctrl::make_task(duet::ctrl::PrimitiveKind::kDualPosition, kin.x_r, kin.J_r, xr_d, 5.0),
+        duet::ctrl::make_task(duet::ctrl::PrimitiveKind::kDualPosition, kin.x_a, kin.J_a, xa_d, 5.0)};
+    const auto& lim = d.limits[static_cast<std::size_t>(k)];
+    const duet::ctrl::SolveResult r = kQp ? duet::ctrl::solve_qp(levels, d.options, lim, ws) : duet::ctrl::solve(levels, d.options, lim);
+    benchmark::DoNotOptimize(r.dq.data());
+    k = (k + 1) % kProblems;
+  }
+}
+
+// The planner core's whole step from the four published states (as duet_bench_kinematics' PlannerStep17).
+void planner_step(benchmark::State& s, const std::string& planner_file) {
+  const duet::plan::PlannerSetup setup = duet::plan::load_planner(source(planner_file));
+  auto planner = std::make_unique<duet::plan::Planner>(setup);
+  duet::plan::Inputs in = planner->make_inputs();
+  duet::plan::Outputs out = planner->make_outputs();
+  const std::string dir = source("config/components/assist/");
+  duet::components::BaseCore base(duet::components::load_base_config(dir + "base.yaml"), dir + "base.yaml");
+  std::vector<std::unique_ptr<duet::components::ArmCore>> arms;
+  for (const char* a : {"torso", "arm_left", "arm_right"})
+    arms.push_back(std::make_unique<duet::components::ArmCore>(duet::components::load_arm_config(dir + a + ".yaml"), dir + a + ".yaml", dir));
+  std::int64_t now = 1000000000;
+  base.step(duet::rt::MonoTime(now), duet::rt::WallTime(now));
+  duet::mw::KinematicState k = base.state();
+  in.offer_state(0, k, "base", now);
+  for (std::size_t i = 0; i < arms.size(); ++i) {
+    k = *arms[i]->step(duet::rt::MonoTime(now), duet::rt::WallTime(now));
+    in.offer_state(i + 1, k, planner->subsystems()[i + 1], now);
+  }
+  std::int64_t started = now;
+  for (auto _ : s) {
+    now += 1000000;
+    if (now - started > 5000000000) {
+      s.PauseTiming();
+      planner = std::make_unique<duet::plan::Planner>(setup);
+      started = now;
+      s.ResumeTiming();
+    }
+    for (auto& st : in.states) st.received_ns = now;
+    in.now_ns = in.stamp_ns = now;
+    planner->step(in, out);
+    benchmark::DoNotOptimize(out.commands[0].msg.qdot.data());
+  }
+  if (planner->finished() || !out.commands[3].send) s.SkipWithError("the planner stopped stepping");
+}
+
+BENCHMARK(BM_Duet_QpLevel17);
+BENCHMARK(BM_Ipopt_QpLevel17);
+BENCHMARK_TEMPLATE(BM_Duet_WholeBodyStep17, false)->Name("BM_Duet_WholeBodyStep17_prioritized");
+BENCHMARK_TEMPLATE(BM_Duet_WholeBodyStep17, true)->Name("BM_Duet_WholeBodyStep17_qp");
+BENCHMARK_CAPTURE(planner_step, prioritized, std::string("config/planner/assist_bench.yaml"))->Name("BM_Duet_PlannerStep17_prioritized");
+BENCHMARK_CAPTURE(planner_step, qp, std::string("config/planner/assist_bench_qp.yaml"))->Name("BM_Duet_PlannerStep17_qp");
+
+class Collecting : public benchmark::ConsoleReporter {
+ public:
+  std::map<std::string, double> ns;
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& r : runs) {
+      std::string name = r.benchmark_name();
+      const std::string suffix = "_median";
+      if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
+        name.resize(name.size() - suffix.size());
+      else if (r.run_type == Run::RT_Aggregate)
+        continue;
+      ns[name] = r.GetAdjustedRealTime();
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  Collecting rep;
+  benchmark::RunSpecifiedBenchmarks(&rep);
+  const auto us = [&](const char* name) { return rep.ns.count(name) ? rep.ns[name] / 1e3 : 0.0; };
+  std::printf("\nlaw: qp on the 17-DOF ASSIST robot (µs per call)                   Duet     Ipopt   Ipopt/Duet  target\n");
+  std::printf("one level's QP (17 variables, 34 bound rows, %.1f active on average)  %7.2f  %8.1f  %9.0fx    <= 20\n",
+              static_cast<double>(data().active_rows) / kProblems, us("BM_Duet_QpLevel17"), us("BM_Ipopt_QpLevel17"),
+              us("BM_Ipopt_QpLevel17") / us("BM_Duet_QpLevel17"));
+  std::printf("compose + CDTS + two-level law: prioritized %.2f, qp %.2f\n", us("BM_Duet_WholeBodyStep17_prioritized"),
+              us("BM_Duet_WholeBodyStep17_qp"));
+  std::printf("planner core step (assist_bench): prioritized %.2f, qp %.2f                                      <= 40\n",
+              us("BM_Duet_PlannerStep17_prioritized"), us("BM_Duet_PlannerStep17_qp"));
+  return 0;
+}
