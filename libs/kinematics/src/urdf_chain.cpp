@@ -68,6 +68,9 @@ std::size_t first_invalid_utf8(const std::string& s) {
 
 }  // namespace
 
+// The largest joint origin offset a URDF may give (m).
+constexpr double kMaxOffsetM = 1e3;
+
 SerialChain urdf_chain_from_string(const std::string& xml, const std::string& origin, const std::string& base_link,
                                    const std::string& tip_link, const DualQuaternion& reference_frame,
                                    const DualQuaternion& effector) {
@@ -112,6 +115,11 @@ SerialChain urdf_chain_from_string(const std::string& xml, const std::string& or
     for (double v : {pose.position.x, pose.position.y, pose.position.z, pose.rotation.x, pose.rotation.y, pose.rotation.z,
                      pose.rotation.w, uj->axis.x, uj->axis.y, uj->axis.z})
       DUET_THROW_UNLESS(ModelError, std::isfinite(v), origin, ": joint '", uj->name, "': origin or axis ", v, ", expected finite numbers");
+    // A joint offset beyond a kilometre is no robot, and at ~1e38 m (found by fuzzing) the pose's dual part swamps
+    // the unit-norm check: refused with the number, like a non-finite one.
+    for (double v : {pose.position.x, pose.position.y, pose.position.z})
+      DUET_THROW_UNLESS(ModelError, std::abs(v) <= kMaxOffsetM, origin, ": joint '", uj->name, "': origin xyz component ", v,
+                        " m, expected at most ", kMaxOffsetM, " m in magnitude");
     const DualQuaternion o = to_dq(pose);
     if (uj->type == urdf::Joint::FIXED) {
       fixed = fixed * o;

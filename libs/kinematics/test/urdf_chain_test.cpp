@@ -88,6 +88,16 @@ TEST(UrdfChain, ErrorsNameTheFileAndTheLink) {
                              "floating or planar");
 }
 
+// Found by fuzz/urdf_chain_fuzz.cpp in a clean-clone run: an origin of 7.7e38 m is finite, and its pose's dual part then
+// failed the unit-norm check the fuzzer asserts. Offsets beyond 1 km are refused with the number.
+TEST(UrdfChain, AnAbsurdJointOffsetIsRefusedWithTheNumber) {
+  const std::string far = R"(<robot name="r"><link name="a"/><link name="b"/>
+    <joint name="j" type="revolute"><parent link="a"/><child link="b"/><origin xyz="5 7.7e38 0.3" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>)";
+  DUET_EXPECT_THROWS_MESSAGE(urdf_chain_from_string(far, "far.urdf", "a", "b"), ModelError, "far.urdf", "joint 'j'",
+                             "origin xyz component 7.69", "expected at most 1000 m in magnitude");
+}
+
 // Found by fuzz/urdf_chain_fuzz.cpp (issue #17): urdfdom accepts a joint whose parent is its own child when the
 // robot's root tree is elsewhere; walking up from the tip then looped for ever.
 TEST(UrdfChain, AJointThatIsItsOwnParentIsACycleNotAHang) {

@@ -173,6 +173,10 @@ int supervise(const ResolvedDeployment& d, const SupervisorOptions& o, const std
       mw::ComponentHealth h;
       while (!*up && !stop && Clock::now() < deadline) {
         for (Child& p : children) pump(p, out);
+        if (std::string why = roudi.poll(out); !why.empty()) {  // while the host's components still come up, too
+          failure = std::move(why);
+          break;
+        }
         if (local && local->pid > 0 && Clock::now() >= next_rewatch) {
           log(dep + " runs but has not been heard from in " +
               std::to_string(std::chrono::duration<double>(Clock::now() - begun).count()) + " s: joining the domain again");
@@ -186,6 +190,7 @@ int supervise(const ResolvedDeployment& d, const SupervisorOptions& o, const std
           log(dep + " is up" + where);
         }
       }
+      if (!failure.empty()) break;
       if (!*up && !stop) failure = dep + where + " did not publish its health within " + std::to_string(o.up_timeout_s) + " s";
     }
     if (!failure.empty() || stop) break;
