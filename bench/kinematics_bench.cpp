@@ -4,9 +4,8 @@
 //   whole-body step (compose + two-level prioritized DLS).
 // Every benchmark cycles through the same 1024 random configurations. A summary with ratios follows the
 // Google Benchmark table (disable with --no-summary).
-#include "arm_core.hpp"
-#include "base_core.hpp"
-#include "duet/plan/planner.hpp"
+#include "common/median_reporter.hpp"
+#include "common/planner_step.hpp"
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -186,69 +185,11 @@ BENCHMARK(BM_KDL_FkJacobian);
 BENCHMARK(BM_Duet_TwoArmCdts14);
 BENCHMARK(BM_KDL_TwoArmFkJacobian14);
 BENCHMARK(BM_Duet_WholeBodyStep17);
-// The planner core's whole step on the same 17-DOF ASSIST robot, from the four published states (base, torso,
-// two arms, produced by their component cores from config/components/assist/): freshness, blocks from the
-// messages, compose, CDTS, the assist_bench task's primitives, 2-level DLS, limits, commands and status — what
-// the planner process runs per cycle between taking its samples and publishing.
+// The planner core's whole step on the same 17-DOF ASSIST robot (bench/common/planner_step.hpp), assist_bench task.
 void BM_Duet_PlannerStep17(benchmark::State& s) {
-  const std::string src = std::getenv("DUET_SOURCE_DIR") ? std::getenv("DUET_SOURCE_DIR") : DUET_SOURCE_DIR_FALLBACK;
-  const duet::plan::PlannerSetup setup = duet::plan::load_planner(src + "/config/planner/assist_bench.yaml");
-  auto planner_ptr = std::make_unique<duet::plan::Planner>(setup);
-  duet::plan::Planner& first = *planner_ptr;
-  duet::plan::Inputs in = first.make_inputs();
-  duet::plan::Outputs out = first.make_outputs();
-  const std::string dir = src + "/config/components/assist/";
-  duet::components::BaseCore base(duet::components::load_base_config(dir + "base.yaml"), dir + "base.yaml");
-  std::vector<std::unique_ptr<duet::components::ArmCore>> arms;
-  for (const char* a : {"torso", "arm_left", "arm_right"})
-    arms.push_back(std::make_unique<duet::components::ArmCore>(duet::components::load_arm_config(dir + a + ".yaml"), dir + a + ".yaml", dir));
-  std::int64_t now = 1000000000;
-  base.step(duet::rt::MonoTime(now), duet::rt::WallTime(now));
-  {
-    duet::mw::KinematicState k = base.state();
-    in.offer_state(0, k, "base", now);
-    for (std::size_t i = 0; i < arms.size(); ++i) {
-      k = *arms[i]->step(duet::rt::MonoTime(now), duet::rt::WallTime(now));
-      in.offer_state(i + 1, k, first.subsystems()[i + 1], now);
-    }
-  }
-  // 1 ms of planner time per call (a running status every 40th, as at 1 kHz); the states stand still, so the
-  // task would time out: every 5 s of planner time a fresh planner takes over (outside the timing).
-  std::int64_t started = now;
-  for (auto _ : s) {
-    now += 1000000;
-    if (now - started > 5000000000) {
-      s.PauseTiming();
-      planner_ptr = std::make_unique<duet::plan::Planner>(setup);
-      started = now;
-      s.ResumeTiming();
-    }
-    for (auto& st : in.states) st.received_ns = now;
-    in.now_ns = in.stamp_ns = now;
-    planner_ptr->step(in, out);
-    benchmark::DoNotOptimize(out.commands[0].msg.qdot.data());
-  }
-  if (planner_ptr->finished() || !out.commands[3].send) s.SkipWithError("the planner stopped stepping");
+  duet::bench::planner_step(s, source("config/planner/assist_bench.yaml"), source("config/components/assist/"));
 }
 BENCHMARK(BM_Duet_PlannerStep17);
-
-class CollectingReporter : public benchmark::ConsoleReporter {
- public:
-  std::map<std::string, double> ns;
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs) {
-      // With --benchmark_repetitions, keep the median under the plain name.
-      std::string name = r.benchmark_name();
-      const std::string suffix = "_median";
-      if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
-        name.resize(name.size() - suffix.size());
-      else if (r.run_type == Run::RT_Aggregate)
-        continue;
-      ns[name] = r.GetAdjustedRealTime();
-    }
-    ConsoleReporter::ReportRuns(runs);
-  }
-};
 
 }  // namespace
 
@@ -261,10 +202,10 @@ int main(int argc, char** argv) {
   }
   int n = static_cast<int>(args.size());
   benchmark::Initialize(&n, args.data());
-  CollectingReporter rep;
+  duet::bench::MedianReporter rep;
   benchmark::RunSpecifiedBenchmarks(&rep);
   if (!summary) return 0;
-  const auto t = [&](const char* name) { return rep.ns.count(name) ? rep.ns[name] : 0.0; };
+  const auto t = [&](const char* name) { return rep.time(name); };
   std::printf("\nSummary (ns per call, same LWR 4 and configurations)        Duet       KDL   KDL/Duet  target\n");
   std::printf("fkm                                                      %8.1f  %8.1f  %8.2fx\n", t("BM_Duet_Fkm"),
               t("BM_KDL_Fkm"), t("BM_KDL_Fkm") / t("BM_Duet_Fkm"));

@@ -11,8 +11,8 @@
 #include <random>
 
 #include "../libs/control/test/ipopt_qp.hpp"
-#include "arm_core.hpp"
-#include "base_core.hpp"
+#include "common/median_reporter.hpp"
+#include "common/planner_step.hpp"
 #include "duet/ctrl/qp_law.hpp"
 #include "duet/kin/whole_body.hpp"
 #include "duet/plan/planner.hpp"
@@ -136,40 +136,9 @@ void BM_Duet_WholeBodyStep17(benchmark::State& s) {
   }
 }
 
-// The planner core's whole step from the four published states (as duet_bench_kinematics' PlannerStep17).
+// The planner core's whole step (bench/common/planner_step.hpp), with each law.
 void planner_step(benchmark::State& s, const std::string& planner_file) {
-  const duet::plan::PlannerSetup setup = duet::plan::load_planner(source(planner_file));
-  auto planner = std::make_unique<duet::plan::Planner>(setup);
-  duet::plan::Inputs in = planner->make_inputs();
-  duet::plan::Outputs out = planner->make_outputs();
-  const std::string dir = source("config/components/assist/");
-  duet::components::BaseCore base(duet::components::load_base_config(dir + "base.yaml"), dir + "base.yaml");
-  std::vector<std::unique_ptr<duet::components::ArmCore>> arms;
-  for (const char* a : {"torso", "arm_left", "arm_right"})
-    arms.push_back(std::make_unique<duet::components::ArmCore>(duet::components::load_arm_config(dir + a + ".yaml"), dir + a + ".yaml", dir));
-  std::int64_t now = 1000000000;
-  base.step(duet::rt::MonoTime(now), duet::rt::WallTime(now));
-  duet::mw::KinematicState k = base.state();
-  in.offer_state(0, k, "base", now);
-  for (std::size_t i = 0; i < arms.size(); ++i) {
-    k = *arms[i]->step(duet::rt::MonoTime(now), duet::rt::WallTime(now));
-    in.offer_state(i + 1, k, planner->subsystems()[i + 1], now);
-  }
-  std::int64_t started = now;
-  for (auto _ : s) {
-    now += 1000000;
-    if (now - started > 5000000000) {
-      s.PauseTiming();
-      planner = std::make_unique<duet::plan::Planner>(setup);
-      started = now;
-      s.ResumeTiming();
-    }
-    for (auto& st : in.states) st.received_ns = now;
-    in.now_ns = in.stamp_ns = now;
-    planner->step(in, out);
-    benchmark::DoNotOptimize(out.commands[0].msg.qdot.data());
-  }
-  if (planner->finished() || !out.commands[3].send) s.SkipWithError("the planner stopped stepping");
+  duet::bench::planner_step(s, source(planner_file), source("config/components/assist/"));
 }
 
 BENCHMARK(BM_Duet_QpLevel17);
@@ -179,30 +148,13 @@ BENCHMARK_TEMPLATE(BM_Duet_WholeBodyStep17, true)->Name("BM_Duet_WholeBodyStep17
 BENCHMARK_CAPTURE(planner_step, prioritized, std::string("config/planner/assist_bench.yaml"))->Name("BM_Duet_PlannerStep17_prioritized");
 BENCHMARK_CAPTURE(planner_step, qp, std::string("config/planner/assist_bench_qp.yaml"))->Name("BM_Duet_PlannerStep17_qp");
 
-class Collecting : public benchmark::ConsoleReporter {
- public:
-  std::map<std::string, double> ns;
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs) {
-      std::string name = r.benchmark_name();
-      const std::string suffix = "_median";
-      if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
-        name.resize(name.size() - suffix.size());
-      else if (r.run_type == Run::RT_Aggregate)
-        continue;
-      ns[name] = r.GetAdjustedRealTime();
-    }
-    ConsoleReporter::ReportRuns(runs);
-  }
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
-  Collecting rep;
+  duet::bench::MedianReporter rep;
   benchmark::RunSpecifiedBenchmarks(&rep);
-  const auto us = [&](const char* name) { return rep.ns.count(name) ? rep.ns[name] / 1e3 : 0.0; };
+  const auto us = [&](const char* name) { return rep.time(name) / 1e3; };
   std::printf("\nlaw: qp on the 17-DOF ASSIST robot (µs per call)                   Duet     Ipopt   Ipopt/Duet  target\n");
   std::printf("one level's QP (17 variables, 34 bound rows, %.1f active on average)  %7.2f  %8.1f  %9.0fx    <= 20\n",
               static_cast<double>(data().active_rows) / kProblems, us("BM_Duet_QpLevel17"), us("BM_Ipopt_QpLevel17"),
