@@ -36,24 +36,29 @@ void bounds(const StepLimits& lim, int n, Eigen::VectorXd& lb, Eigen::VectorXd& 
 
 }  // namespace
 
-void QpLawWorkspace::size_for(int joints) {
-  if (joints == n) return;
-  n = joints;
-  H.resize(n, n), N.resize(n, n), A_in.resize(2 * n, n), A_eq.resize(n, n), stacked.resize(kMaxTaskRows, n);
-  f.resize(n), b_in.resize(2 * n), b_eq.resize(n), w.resize(n), dq.resize(n), lb.resize(n), ub.resize(n);
+void QpLawWorkspace::size_for(int joints, int constraint_rows) {
+  if (joints == n && constraint_rows == m) return;
+  n = joints, m = constraint_rows;
+  H.resize(n, n), N.resize(n, n), A_in.resize(2 * n + m, n), A_eq.resize(n, n), stacked.resize(kMaxTaskRows, n);
+  f.resize(n), b_in.resize(2 * n + m), b_eq.resize(n), w.resize(n), dq.resize(n), lb.resize(n), ub.resize(n);
   held.assign(static_cast<std::size_t>(n), 0);
-  for (QpSolver& s : qp) s.resize(n, n, 2 * n);
+  for (QpSolver& s : qp) s.resize(n, n, 2 * n + m);
 }
 
-SolveResult solve_qp(std::span<const Task> levels, const SolverOptions& o, const StepLimits& lim, QpLawWorkspace& ws) {
+SolveResult solve_qp(std::span<const Task> levels, const SolverOptions& o, const StepLimits& lim, QpLawWorkspace& ws,
+                     std::span<const LinearConstraint> constraints) {
   SolveResult res;
   int n = 0;
-  if (!detail::valid_problem(levels, lim, n) || (lim.max_step.size() == n && !lim.max_step.allFinite())) {
+  bool rows_ok = constraints.size() <= static_cast<std::size_t>(kMaxConstraintRows);
+  if (!detail::valid_problem(levels, lim, n) || (lim.max_step.size() == n && !lim.max_step.allFinite())) rows_ok = false;
+  for (const LinearConstraint& c : constraints) rows_ok = rows_ok && c.a.size() == n && c.a.allFinite() && std::isfinite(c.b);
+  if (!rows_ok) {
     res.dq = VectorXq::Zero(std::max(n, 0));
     res.status = SolveStatus::kInvalid;
     return res;
   }
-  ws.size_for(n);
+  const int m = static_cast<int>(constraints.size());
+  ws.size_for(n, m);
   const double lambda = o.inverse.kind == InverseKind::kDampedLeastSquares ? o.inverse.damping : kPinvDamping;
   bounds(lim, n, ws.lb, ws.ub);
   ws.dq.setZero();
@@ -73,9 +78,16 @@ SolveResult solve_qp(std::span<const Task> levels, const SolverOptions& o, const
     ws.f.noalias() = -(t.J.transpose() * v);
     // lb ≤ dq + N w ≤ ub as N w ≤ ub − dq and −N w ≤ dq − lb; joints held by a level above: e_iᵀ N w = 0.
     ws.A_in.topRows(n) = ws.N;
-    ws.A_in.bottomRows(n) = -ws.N;
+    ws.A_in.middleRows(n, n) = -ws.N;
     ws.b_in.head(n) = ws.ub - ws.dq;
-    ws.b_in.tail(n) = ws.dq - ws.lb;
+    ws.b_in.segment(n, n) = ws.dq - ws.lb;
+    for (int j = 0; j < m; ++j) {  // a (dq + N w) ≤ b
+      const LinearConstraint& c = constraints[static_cast<std::size_t>(j)];
+      ws.A_in.row(2 * n + j).noalias() = c.a * ws.N;
+      double a_dq = 0;
+      for (int i = 0; i < n; ++i) a_dq += c.a[i] * ws.dq[i];
+      ws.b_in(2 * n + j) = c.b - a_dq;
+    }
     for (int i = 0; i < n; ++i) {
       if (ws.held[static_cast<std::size_t>(i)]) ws.A_eq.row(i) = ws.N.row(i);
       else ws.A_eq.row(i).setZero();  // a zero row with b = 0: redundant, skipped by the solver
@@ -86,6 +98,11 @@ SolveResult solve_qp(std::span<const Task> levels, const SolverOptions& o, const
     if (r.status != QpStatus::kOptimal) {
       res.dq = VectorXq::Zero(n);
       res.status = SolveStatus::kInvalid;
+      // Name a constraint row of the set that cannot hold together: the one that could not be added, or else one
+      // of the active ones the joint bound collided with.
+      if (r.status == QpStatus::kInfeasible && r.blocking >= 2 * n) res.infeasible_constraint = r.blocking - 2 * n;
+      for (int j = 0; j < m && res.infeasible_constraint < 0 && r.status == QpStatus::kInfeasible; ++j)
+        if (solver.is_active(2 * n + j)) res.infeasible_constraint = j;
       return res;
     }
     ws.dq.noalias() += ws.N * ws.w;

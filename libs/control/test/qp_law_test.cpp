@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "duet/kin/robot_description.hpp"
+#include "duet/testing/paths.hpp"
 #include "duet/testing/random.hpp"
 
 namespace duet::ctrl {
@@ -104,6 +106,63 @@ TEST(QpLaw, AJointHeldAtABoundByAHigherLevelStaysThereBelow) {
   EXPECT_NEAR(r.dq[0], 1.0, 1e-9) << "level 1's bound kept";
   EXPECT_NEAR(r.dq[2], 0.5 / (1 + 1e-4), 1e-6) << "level 2 still acts where it may";
   EXPECT_LE(r.dq.cwiseAbs().maxCoeff(), 1.0 + 1e-12);
+}
+
+// A tabletop (the plane z = 0.35 in the arm's frame) kept out of by the LWR 4's tool with a vector-field inequality
+// (d_safe 0.05 m, η = 2 /s) while its task drives the tool through it: the distance never drops below d_safe − 1 mm;
+// without the row the tool goes through.
+double lowest_height(bool with_table) {
+  const kin::SerialChain arm = kin::load_robot(duet::testing::source_path("config/robots/kuka_lwr4.yaml"));
+  Eigen::VectorXd q(7);
+  q << 0.1, 0.6, 0.0, -1.2, 0.0, 0.8, 0.0;
+  const double dt = 0.002, table = 0.35;
+  dq::DualQuaternion x = arm.fkm(q);
+  const Vector3d start = dq::translation(x).vec3();
+  const dq::DualQuaternion target = dq::from_translation(Vector3d(start.x(), start.y(), table - 0.2)) * dq::DualQuaternion{x.p, dq::Quaternion{0, 0, 0, 0}};
+  QpLawWorkspace ws;
+  StepLimits lim;
+  lim.max_step = VectorXq::Constant(7, 1.5);
+  double lowest = 1e9;
+  for (int k = 0; k < 2000; ++k) {
+    x = arm.fkm(q);
+    const Jacobian8 J = arm.pose_jacobian(q);
+    const Task levels[] = {make_task(PrimitiveKind::kPosition, x, J, target, 4.0)};
+    const LinearConstraint row =
+        vector_field_inequality(kin::point_plane_distance(J, x, Vector3d::UnitZ(), table), 0.05, 2.0, VfiSide::kKeepOut);
+    const SolveResult r = with_table ? solve_qp(levels, dls(0.01), lim, ws, std::span<const LinearConstraint>(&row, 1))
+                                     : solve_qp(levels, dls(0.01), lim, ws);
+    EXPECT_NE(r.status, SolveStatus::kInvalid) << "step " << k;
+    q += dt * r.dq.head(7);
+    lowest = std::min(lowest, dq::translation(arm.fkm(q)).vec3().z() - table);
+  }
+  return lowest;
+}
+
+TEST(QpLaw, ADistanceVectorFieldKeepsTheToolOffATable) {
+  const double with = lowest_height(true), without = lowest_height(false);
+  std::printf("tool above the table: lowest %.4f m with the keep-out row (d_safe 0.05), %.4f m without\n", with, without);
+  EXPECT_GE(with, 0.05 - 1e-3);
+  EXPECT_LT(with, 0.06) << "it works right up to the margin";
+  EXPECT_LT(without, 0.0) << "unconstrained, the task goes through the table";
+}
+
+// A keep-out row the bounds cannot satisfy (the tool 2 cm inside the margin, the joints frozen): no step, the row named.
+TEST(QpLaw, AnUnsatisfiableConstraintGivesAZeroStepAndNamesTheRow) {
+  const int n = 3;
+  Task t;
+  t.J = MatrixXt::Identity(n, n);
+  t.error = VectorXt::Zero(n);
+  StepLimits lim;
+  lim.max_step = VectorXq::Constant(n, 0.0);  // nothing may move
+  LinearConstraint ok{Jacobian1::Zero(1, n), 1.0}, impossible{Jacobian1::Zero(1, n), -0.04};  // 0 ≤ −0.04
+  impossible.a(0, 0) = -1;
+  const LinearConstraint rows[] = {ok, impossible};
+  const Task levels[] = {t};
+  QpLawWorkspace ws;
+  const SolveResult r = solve_qp(levels, dls(0.01), lim, ws, rows);
+  EXPECT_EQ(r.status, SolveStatus::kInvalid);
+  EXPECT_EQ(r.infeasible_constraint, 1);
+  EXPECT_EQ(r.dq.norm(), 0.0);
 }
 
 TEST(QpLaw, BadInputGivesAZeroStep) {

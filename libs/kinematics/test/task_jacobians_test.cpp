@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "duet/kin/task_jacobians.hpp"
 
+#include "duet/kin/distance_jacobians.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -37,6 +39,31 @@ TEST_P(TaskJacobians, LineJacobianMatchesFiniteDifferences) {
       const auto f = [&](const Eigen::VectorXd& v) { return frame_line(chain.fkm(v), axis).vec8(); };
       EXPECT_TRUE(compare_matrices(line_jacobian(chain.pose_jacobian(q), x, axis), numerical_jacobian<8>(f, q), kFdTolerance));
     }
+  }
+}
+
+// The distances of vector-field inequalities (point–point squared, point–plane signed, point–line squared): each value
+// against its definition, each Jacobian against central differences of the value.
+TEST_P(TaskJacobians, DistanceJacobiansOfPointPlaneAndLineMatchFiniteDifferences) {
+  duet::testing::Rng rng;
+  SCOPED_TRACE(rng.describe());
+  const Vector3d p(0.3, -0.2, 0.5), n = Vector3d(1, 2, 2) / 3.0, a(0.1, 0.4, -0.3), l = Vector3d(2, -1, 2) / 3.0;
+  for (int s = 0; s < 30; ++s) {
+    const Eigen::VectorXd q = rng.vector(chain.dof(), -3, 3);
+    const dq::DualQuaternion x = chain.fkm(q);
+    const Jacobian8 J = chain.pose_jacobian(q);
+    const Vector3d t = dq::translation(x).vec3();
+    const DistanceValue pp = point_point_distance(J, x, p), pl = point_plane_distance(J, x, n, 0.2),
+                        ln = point_line_distance(J, x, a, l);
+    EXPECT_NEAR(pp.value, (t - p).squaredNorm(), 1e-12);
+    EXPECT_NEAR(pl.value, n.dot(t) - 0.2, 1e-12);
+    EXPECT_NEAR(ln.value, ((t - a) - (t - a).dot(l) * l).squaredNorm(), 1e-12) << "squared distance to the line";
+    const auto fd = [&](auto value) {
+      return numerical_jacobian<1>([&](const Eigen::VectorXd& v) { return Eigen::Matrix<double, 1, 1>(value(v)); }, q);
+    };
+    EXPECT_TRUE(compare_matrices(pp.J, fd([&](const Eigen::VectorXd& v) { return point_point_distance(chain.pose_jacobian(v), chain.fkm(v), p).value; }), kFdTolerance));
+    EXPECT_TRUE(compare_matrices(pl.J, fd([&](const Eigen::VectorXd& v) { return point_plane_distance(chain.pose_jacobian(v), chain.fkm(v), n, 0.2).value; }), kFdTolerance));
+    EXPECT_TRUE(compare_matrices(ln.J, fd([&](const Eigen::VectorXd& v) { return point_line_distance(chain.pose_jacobian(v), chain.fkm(v), a, l).value; }), kFdTolerance));
   }
 }
 

@@ -17,10 +17,15 @@
 
 #include "duet/ctrl/qp_solver.hpp"
 #include "duet/ctrl/task_solver.hpp"
+#include "duet/ctrl/vfi.hpp"
 
 namespace duet::ctrl {
 
-/// What one `solve_qp` needs between calls, sized once for n joints (no allocation afterwards).
+/// Most general constraint rows (distance VFIs) one solve takes.
+inline constexpr int kMaxConstraintRows = 32;
+
+/// What one `solve_qp` needs between calls, sized once for n joints and m constraint rows (no allocation afterwards
+/// while n and m stay).
 struct QpLawWorkspace {
   /// One solver per level: each starts from its own level's active set of the previous call (consecutive control
   /// cycles differ little).
@@ -28,13 +33,16 @@ struct QpLawWorkspace {
   Eigen::MatrixXd H, A_in, A_eq, N, stacked;
   Eigen::VectorXd f, b_in, b_eq, w, dq, lb, ub;
   std::vector<char> held;  ///< per joint: at a bound with a positive multiplier in a higher level
-  int n{-1};
-  void size_for(int joints);
+  int n{-1}, m{-1};
+  void size_for(int joints, int constraint_rows);
 };
 
 /// The law above. `limits` as for solve(): q, lower, upper (already divided by the horizon h, as the planner gives
-/// them) and max_step; empty vectors = unbounded. Status kLimited when a bound is active (locked_joints counts the
-/// joints at one), kInvalid (zero step) for bad input or a QP the solver could not finish.
-SolveResult solve_qp(std::span<const Task> levels, const SolverOptions& options, const StepLimits& limits, QpLawWorkspace& ws);
+/// them) and max_step; empty vectors = unbounded. `constraints`: hard rows a·q̇ ≤ b at every level (at most
+/// kMaxConstraintRows; e.g. vector_field_inequality rows). Status kLimited when a bound is active (locked_joints counts
+/// the joints at one); kInvalid with a zero step for bad input, or when no step satisfies every bound and row — then
+/// `infeasible_constraint` names the row that could not be met (−1: a joint bound, or bad input).
+SolveResult solve_qp(std::span<const Task> levels, const SolverOptions& options, const StepLimits& limits, QpLawWorkspace& ws,
+                     std::span<const LinearConstraint> constraints = {});
 
 }  // namespace duet::ctrl

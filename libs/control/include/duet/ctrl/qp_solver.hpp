@@ -56,6 +56,9 @@ class QpSolver {
   /// that H x + f + A_eqᵀ ν_eq + A_inᵀ λ_in = 0 at an optimum.
   const Eigen::VectorXd& inequality_multipliers() const { return lambda_in_; }
   const Eigen::VectorXd& equality_multipliers() const { return nu_eq_; }
+  /// Whether inequality j was active when the last solve ended (with kInfeasible: the rows that, with `blocking`,
+  /// cannot hold together).
+  bool is_active(int j) const { return in_active_[static_cast<std::size_t>(j)] != 0; }
   /// Whether inequality j was active at the last optimum (the warm-start set).
   bool was_active(int j) const { return was_active_[static_cast<std::size_t>(j)] != 0; }
   /// Start the next solve cold.

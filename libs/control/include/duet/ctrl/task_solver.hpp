@@ -42,6 +42,7 @@ struct SolveResult {
   SolveStatus status{SolveStatus::kOk};
   int locked_joints{0};  ///< joints held at a position limit
   double scale{1.0};     ///< uniform scale applied for velocity limits (direction kept)
+  int infeasible_constraint{-1};  ///< solve_qp: the constraint row no step could satisfy (kInvalid), else −1
 };
 
 struct SolverOptions {
