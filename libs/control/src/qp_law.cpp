@@ -34,6 +34,15 @@ void bounds(const StepLimits& lim, int n, Eigen::VectorXd& lb, Eigen::VectorXd& 
   }
 }
 
+// The shared check, finite velocity limits, and at most kMaxConstraintRows finite rows of n columns.
+bool valid_input(std::span<const Task> levels, const StepLimits& lim, std::span<const LinearConstraint> constraints, int& n) {
+  if (!detail::valid_problem(levels, lim, n) || constraints.size() > static_cast<std::size_t>(kMaxConstraintRows)) return false;
+  if (lim.max_step.size() == n && !lim.max_step.allFinite()) return false;
+  for (const LinearConstraint& c : constraints)
+    if (c.a.size() != n || !c.a.allFinite() || !std::isfinite(c.b)) return false;
+  return true;
+}
+
 }  // namespace
 
 void QpLawWorkspace::size_for(int joints, int constraint_rows) {
@@ -49,10 +58,7 @@ SolveResult solve_qp(std::span<const Task> levels, const SolverOptions& o, const
                      std::span<const LinearConstraint> constraints) {
   SolveResult res;
   int n = 0;
-  bool rows_ok = constraints.size() <= static_cast<std::size_t>(kMaxConstraintRows);
-  if (!detail::valid_problem(levels, lim, n) || (lim.max_step.size() == n && !lim.max_step.allFinite())) rows_ok = false;
-  for (const LinearConstraint& c : constraints) rows_ok = rows_ok && c.a.size() == n && c.a.allFinite() && std::isfinite(c.b);
-  if (!rows_ok) {
+  if (!valid_input(levels, lim, constraints, n)) {
     res.dq = VectorXq::Zero(std::max(n, 0));
     res.status = SolveStatus::kInvalid;
     return res;

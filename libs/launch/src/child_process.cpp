@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -41,6 +42,11 @@ pid_t spawn_child(const std::vector<std::string>& argv, const std::vector<std::p
   fcntl(p[0], F_SETFL, O_NONBLOCK);
   fd = p[0];
   return pid;
+}
+
+std::string how_it_ended(int wait_status) {
+  return WIFEXITED(wait_status) ? "exited with status " + std::to_string(WEXITSTATUS(wait_status))
+                                : "was killed by signal " + std::to_string(WTERMSIG(wait_status));
 }
 
 void pump_lines(int& fd, std::string& partial, const std::string& name, std::ostream& out) {

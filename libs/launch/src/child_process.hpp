@@ -15,6 +15,9 @@ namespace duet::launch::detail {
 /// the read end of its output. Throws duet::Error when the process cannot be made.
 pid_t spawn_child(const std::vector<std::string>& argv, const std::vector<std::pair<std::string, std::string>>& env, int& fd);
 
+/// How a child ended, from its wait status: "exited with status N" or "was killed by signal N".
+std::string how_it_ended(int wait_status);
+
 /// Moves what the child wrote since the last call to `out`, each complete line prefixed "[name] "; closes `fd`
 /// (sets it to -1) at end of file. `partial` keeps an unfinished line between calls.
 void pump_lines(int& fd, std::string& partial, const std::string& name, std::ostream& out);

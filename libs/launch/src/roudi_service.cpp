@@ -12,15 +12,6 @@
 #include "duet/mw/shared_memory.hpp"
 
 namespace duet::launch {
-namespace {
-
-std::string how_it_ended(int status) {
-  return WIFEXITED(status) ? "exited with status " + std::to_string(WEXITSTATUS(status))
-                           : "was killed by signal " + std::to_string(WTERMSIG(status));
-}
-
-}  // namespace
-
 RoudiService::~RoudiService() {
   if (pid_ > 0) {
     kill(pid_, SIGKILL);
@@ -45,7 +36,7 @@ std::string RoudiService::start(const std::string& executable, double timeout_s,
     if (waitpid(pid_, &st, WNOHANG) == pid_) {
       pid_ = -1;
       detail::pump_lines(fd_, partial_, kRoudiService, out);
-      return std::string(kRoudiService) + " " + how_it_ended(st) + " before it answered at " + mw::kRoudiSocket;
+      return std::string(kRoudiService) + " " + detail::how_it_ended(st) + " before it answered at " + mw::kRoudiSocket;
     }
     if (std::chrono::steady_clock::now() > deadline)
       return std::string(kRoudiService) + " did not answer at " + mw::kRoudiSocket + " within " + std::to_string(timeout_s) + " s";
@@ -62,7 +53,7 @@ std::string RoudiService::poll(std::ostream& out) {
   if (waitpid(pid_, &st, WNOHANG) != pid_) return "";
   pid_ = -1;
   detail::pump_lines(fd_, partial_, kRoudiService, out);
-  return std::string(kRoudiService) + " " + how_it_ended(st) + ": this host's Cyclone DDS components lost their shared memory";
+  return std::string(kRoudiService) + " " + detail::how_it_ended(st) + ": this host's Cyclone DDS components lost their shared memory";
 }
 
 void RoudiService::stop(std::ostream& out) {

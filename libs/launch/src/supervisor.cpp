@@ -216,8 +216,7 @@ int supervise(const ResolvedDeployment& d, const SupervisorOptions& o, const std
         if (waitpid(c.pid, &st, WNOHANG) == c.pid) {
           pump(c, out);
           const bool clean = WIFEXITED(st) && WEXITSTATUS(st) == 0;
-          const std::string how = WIFEXITED(st) ? "exited with status " + std::to_string(WEXITSTATUS(st))
-                                                : "was killed by signal " + std::to_string(WTERMSIG(st));
+          const std::string how = detail::how_it_ended(st);
           c.pid = -1;
           if (o.until_task_done && c.spec->kind == "planner") {
             task_verdict = clean ? 0 : 1;
