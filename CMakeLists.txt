@@ -41,3 +41,6 @@ endif()
 if(DUET_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+if(DUET_BUILD_TESTS)
+  duet_check_test_domains()  # after every add_test, benchmarks' smoke tests included
+endif()

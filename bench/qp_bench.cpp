@@ -2,16 +2,23 @@
 // duet_bench_qp — `law: qp` on the 17-DOF ASSIST robot, side by side in one run: Duet's dense QP solver and Ipopt
 // on the very same QPs (one level of the whole-body task: 17 variables, 34 bound rows), the whole two-level law
 // step (compose + CDTS + two QPs), and the planner core's whole step with `law: qp` beside the prioritized one.
-//   duet_bench_qp [--benchmark_repetitions=3]
+//   duet_bench_qp [--benchmark_repetitions=3] [--calls N]
+// After Google Benchmark's medians, each call timed alone (N calls of Duet's QP and of the planner step, N/50 of
+// Ipopt's; default 20000): p50 / p99 / max, since a control cycle has to fit its slowest call, not its average.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <random>
 
 #include "../libs/control/test/ipopt_qp.hpp"
 #include "common/median_reporter.hpp"
+#include "common/stats.hpp"
 #include "common/planner_step.hpp"
 #include "duet/ctrl/qp_law.hpp"
 #include "duet/kin/whole_body.hpp"
@@ -148,10 +155,73 @@ BENCHMARK_TEMPLATE(BM_Duet_WholeBodyStep17, true)->Name("BM_Duet_WholeBodyStep17
 BENCHMARK_CAPTURE(planner_step, prioritized, std::string("config/planner/assist_bench.yaml"))->Name("BM_Duet_PlannerStep17_prioritized");
 BENCHMARK_CAPTURE(planner_step, qp, std::string("config/planner/assist_bench_qp.yaml"))->Name("BM_Duet_PlannerStep17_qp");
 
+// Each call timed alone (steady_clock, ~20 ns a reading): the distribution the medians above do not show.
+// `before(i)` runs untimed; a tenth as many calls (at most 1000) first, untimed: caches and a planner's first steps.
+template <typename Before, typename Call>
+duet::bench::Stats per_call_us(int calls, Before&& before, Call&& call) {
+  std::vector<double> us(static_cast<std::size_t>(calls));
+  for (int i = 0, warm_up = std::min(1000, calls / 10); i < warm_up; ++i) before(i), call(i);  // caches, first steps
+  for (int i = 0; i < calls; ++i) {
+    before(i);
+    const auto t0 = std::chrono::steady_clock::now();
+    call(i);
+    us[static_cast<std::size_t>(i)] = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  }
+  return duet::bench::stats(std::move(us));
+}
+
+void print_percentiles(int calls) {
+  Data& d = data();
+  duet::ctrl::QpSolver solver;
+  solver.resize(17, 0, 34);
+  Eigen::VectorXd x(17);
+  const auto nothing = [](int) {};
+  const auto duet_qp = per_call_us(calls, nothing, [&](int i) {
+    const LevelQp& q = d.qps[static_cast<std::size_t>(i % kProblems)];
+    solver.forget_active_set();
+    benchmark::DoNotOptimize(solver.solve(q.H, q.f, q.A_eq, q.b_eq, q.A_in, q.b_in, x));
+  });
+  const auto ipopt_qp = per_call_us(std::max(1, calls / 50), nothing, [&](int i) {
+    const LevelQp& q = d.qps[static_cast<std::size_t>(i % kProblems)];
+    benchmark::DoNotOptimize(duet::ctrl::testing::solve_with_ipopt(q.H, q.f, q.A_eq, q.b_eq, q.A_in, q.b_in));
+  });
+  const auto step = [&](const char* file) {
+    duet::bench::PlannerStepRig rig(source(file), source("config/components/assist/"));
+    // A fresh planner every 5 s of planner time, as in the benchmark loop: untimed.
+    return per_call_us(calls, [&](int) { if (rig.renew_due()) rig.renew(); }, [&](int) { rig.step(); });
+  };
+  const auto prioritized = step("config/planner/assist_bench.yaml");
+  const auto qp = step("config/planner/assist_bench_qp.yaml");
+  std::printf("\nper call (µs)                                   p50      p99      max    calls\n");
+  const auto row = [](const char* what, const duet::bench::Stats& s) {
+    std::printf("%-44s %7.2f  %7.2f  %7.1f  %7zu\n", what, s.p50, s.p99, s.max, s.n);
+  };
+  row("one level's QP, Duet (cold)", duet_qp);
+  row("one level's QP, Ipopt", ipopt_qp);
+  row("planner core step, prioritized", prioritized);
+  row("planner core step, qp (warm-started)", qp);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
+  int calls = 20000;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--calls") == 0 && i + 1 < argc) {
+      char* end = nullptr;
+      const long v = std::strtol(argv[i + 1], &end, 10);
+      if (*end != 0 || v < 1 || v > 10000000) {
+        std::fprintf(stderr, "duet_bench_qp: --calls '%s': expected a count 1..10000000\n", argv[i + 1]);
+        return 2;
+      }
+      calls = static_cast<int>(v);
+      ++i;
+    } else {
+      std::fprintf(stderr, "duet_bench_qp: unknown argument '%s' (--calls N, or Google Benchmark's --benchmark_*)\n", argv[i]);
+      return 2;
+    }
+  }
   duet::bench::MedianReporter rep;
   benchmark::RunSpecifiedBenchmarks(&rep);
   const auto us = [&](const char* name) { return rep.time(name) / 1e3; };
@@ -163,5 +233,6 @@ int main(int argc, char** argv) {
               us("BM_Duet_WholeBodyStep17_qp"));
   std::printf("planner core step (assist_bench): prioritized %.2f, qp %.2f                                      <= 40\n",
               us("BM_Duet_PlannerStep17_prioritized"), us("BM_Duet_PlannerStep17_qp"));
+  print_percentiles(calls);
   return 0;
 }

@@ -46,6 +46,7 @@ set(DUET_TEST_NETWORK_ENV "DUET_INTERFACE=lo")
 function(duet_test_network)
   foreach(t ${ARGN})
     set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT "${DUET_TEST_NETWORK_ENV}")
+    duet_test_domain_log(${t})
   endforeach()
 endfunction()
 
@@ -57,6 +58,10 @@ function(duet_add_test)
   add_executable(${A_NAME} ${A_SRCS})
   target_link_libraries(${A_NAME} PRIVATE ${A_DEPS} duet::testing GTest::gtest GTest::gtest_main)
   duet_target_defaults(${A_NAME})
+  # The test's own code at -O1 (after the build type's -O3, so it wins): it compiles a quarter faster (17.5 s → 13.6 s
+  # for hrc_planner_test.cpp here) and test files are 40 % of the build's compile time; what a test measures runs in
+  # the libraries and programs it links or starts, which keep the build type's flags. Speed is for benchmarks.
+  target_compile_options(${A_NAME} PRIVATE -O1)
   add_test(NAME ${A_NAME} COMMAND ${A_NAME} --gtest_color=no)
   if(NOT A_TIMEOUT)
     set(A_TIMEOUT 300)
@@ -66,6 +71,7 @@ function(duet_add_test)
   if(A_LABELS)
     set_tests_properties(${A_NAME} PROPERTIES LABELS "${A_LABELS}")
   endif()
+  duet_test_domain_log(${A_NAME})
 endfunction()
 
 # duet_for_each_backend_pair(NAME base TARGET exe [DOMAIN_BASE n]): one ctest per (publisher, subscriber)
@@ -86,6 +92,31 @@ function(duet_for_each_backend_pair)
     add_test(NAME ${test_name} COMMAND ${A_TARGET} --gtest_color=no ${A_ARGS})
     set_tests_properties(${test_name} PROPERTIES TIMEOUT 600 LABELS dds
       ENVIRONMENT "DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR};DUET_BINARY_DIR=${PROJECT_BINARY_DIR};DUET_PUB_BACKEND=${pub};DUET_SUB_BACKEND=${sub};DUET_DOMAIN_BASE=${base};${DUET_TEST_NETWORK_ENV}")
+    duet_test_domain_log(${test_name})
     math(EXPR i "${i} + 1")
   endforeach()
+endfunction()
+
+
+# The suite's domain-collision check. Two tests that join one DDS domain see each other's participants when ctest
+# runs them side by side (network namespaces of their own do not keep Fast DDS's shared memory apart) — a flake that waits for the day the scheduler pairs them. Every
+# test added through the helpers above gets DUET_DOMAIN_LOG/DUET_TEST_NAME (each participant notes its domain there,
+# duet/mw/domain_log.hpp) and the fixture duet_domains; duet_check_test_domains() (top level, once) adds the test
+# that empties the log first and the one that reads it last (tests/domains/check_domains.py) and fails on any
+# domain two tests used, whether or not they happened to overlap in this run.
+set(DUET_DOMAIN_LOG ${CMAKE_BINARY_DIR}/Testing/duet-domains.log)
+
+function(duet_test_domain_log t)
+  set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT "DUET_DOMAIN_LOG=${DUET_DOMAIN_LOG};DUET_TEST_NAME=${t}")
+  set_property(TEST ${t} APPEND PROPERTY FIXTURES_REQUIRED duet_domains)
+endfunction()
+
+function(duet_check_test_domains)
+  add_test(NAME domains_log_reset COMMAND ${CMAKE_COMMAND} -E rm -f ${DUET_DOMAIN_LOG})
+  set_tests_properties(domains_log_reset PROPERTIES FIXTURES_SETUP duet_domains)
+  add_test(NAME domains_unique COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/domains/check_domains.py ${DUET_DOMAIN_LOG}
+           ${PROJECT_BINARY_DIR})
+  set_tests_properties(domains_unique PROPERTIES FIXTURES_CLEANUP duet_domains LABELS unit)
+  add_test(NAME domains_checker_self_test COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/domains/check_domains.py --self-test)
+  set_tests_properties(domains_checker_self_test PROPERTIES LABELS unit)
 endfunction()

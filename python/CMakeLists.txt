@@ -33,10 +33,12 @@ if(DUET_BUILD_TESTS)
   add_test(NAME python_test COMMAND ${DUET_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python_test PROPERTIES LABELS "unit;dds"
                        ENVIRONMENT "${DUET_TEST_NETWORK_ENV};PYTHONPATH=${DUET_PYTHON_DIR};DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR};DUET_BINARY=$<TARGET_FILE:duet>;PYTHONDONTWRITEBYTECODE=1")
+  duet_test_domain_log(python_test)
   add_dependencies(duet_python duet duet_arm)  # the tests run the CLI and command the real arm component
   add_test(NAME python_install_test COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_install.sh ${CMAKE_BINARY_DIR} ${DUET_PYTHON}
            ${PROJECT_SOURCE_DIR})
   set_tests_properties(python_install_test PROPERTIES LABELS unit ENVIRONMENT "${DUET_TEST_NETWORK_ENV}")
+  duet_test_domain_log(python_install_test)
   # The benchmark beside C++ (bench/python/kinematics_bench.py), run small: it runs and prints its table.
   add_test(NAME bench_python_smoke COMMAND ${DUET_PYTHON} ${PROJECT_SOURCE_DIR}/bench/python/kinematics_bench.py 2000)
   set_tests_properties(bench_python_smoke PROPERTIES LABELS bench PASS_REGULAR_EXPRESSION "fkm_and_jacobian_batch"
@@ -46,4 +48,5 @@ if(DUET_BUILD_TESTS)
            ${PROJECT_SOURCE_DIR}/examples/duet_tour.ipynb ${CMAKE_BINARY_DIR}/examples)
   set_tests_properties(python_notebook_test PROPERTIES LABELS unit
                        ENVIRONMENT "${DUET_TEST_NETWORK_ENV};PYTHONPATH=${DUET_PYTHON_DIR};DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
+  duet_test_domain_log(python_notebook_test)
 endif()

@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Baseline: the ping-pong written directly against Cyclone DDS's C API (no Duet), same settings as Duet's backend.
+#include "duet/mw/domain_log.hpp"
+
 #include <dds/dds.h>
 
 #include <string>
@@ -26,6 +28,7 @@ struct Raw {
         "<MaxAutoParticipantIndex>100</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>") +
         (use_shared_memory() ? "<SharedMemory><Enable>true</Enable><LogLevel>warn</LogLevel></SharedMemory>" : "") +
         "</Domain></CycloneDDS>";
+    duet::mw::note_domain_use(domain);
     dds_create_domain(static_cast<dds_domainid_t>(domain), xml.c_str());
     participant = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
     ping_topic = dds_create_topic(participant, &duet_msg_KinematicState_desc, "duet/bench/ping", nullptr, nullptr);

@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Baseline: the ping-pong written directly against Fast DDS's API (no Duet), same settings as Duet's backend.
+#include "duet/mw/domain_log.hpp"
+
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -38,6 +40,7 @@ struct Raw {
     if (use_shared_memory())
       pq.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
     pq.transport().user_transports.push_back(udp);
+    duet::mw::note_domain_use(domain);
     participant = f::DomainParticipantFactory::get_instance()->create_participant(static_cast<f::DomainId_t>(domain), pq);
     f::TypeSupport ts(new duet::msg::KinematicStatePubSubType());
     ts.register_type(participant);

@@ -1,14 +1,18 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "arm_core.hpp"
 
-#include <utility>
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <utility>
 
 #include "duet/cfg/file_paths.hpp"
 #include "duet/cfg/yaml_proto.hpp"
+#include "duet/dq/hamilton.hpp"
 #include "duet/error.hpp"
 #include "duet/kin/robot_description.hpp"
 #include "duet/mw/jacobian_layout.hpp"
+#include "duet/mw/sample_check.hpp"
 #include "duet/rt/rate.hpp"
 #include "duet/rt/realtime.hpp"
 
@@ -70,6 +74,51 @@ ArmCore::ArmCore(const config::ArmComponentConfig& c, const std::string& origin,
   state_.qdot.resize(static_cast<std::size_t>(n));
   q_ = q0;
   qdot_ = VectorXq::Zero(n);
+  configure_frames(origin);
+}
+
+// `frames:` of the file, checked against the robot's joints: each becomes one KinematicFrame of every state.
+void ArmCore::configure_frames(const std::string& origin) {
+  const auto& fs = cfg_.frames();
+  DUET_THROW_UNLESS(ConfigError, static_cast<std::size_t>(fs.size()) <= mw::kMaxStateFrames, origin, ": frames: ", fs.size(),
+                    " frames, expected at most ", mw::kMaxStateFrames);
+  const std::vector<std::string> joints = chain_.joint_names();
+  for (int k = 0; k < fs.size(); ++k) {
+    const config::StateFrame& f = fs[k];
+    const std::string where = origin + ": frames[" + std::to_string(k) + "]";
+    cfg::check_name(f.name(), origin, "frames[" + std::to_string(k) + "].name");
+    for (int j = 0; j < k; ++j)
+      DUET_THROW_UNLESS(ConfigError, fs[j].name() != f.name(), where, ".name: '", f.name(), "' is also frames[", j, "]'s");
+    const auto it = std::find(joints.begin(), joints.end(), f.joint());
+    std::string known;
+    for (const std::string& j : joints) known += (known.empty() ? "" : ", ") + j;
+    DUET_THROW_UNLESS(ConfigError, it != joints.end(), where, ".joint: '", f.joint(), "' is not a joint of ", cfg_.robot(),
+                      " (", known, ")");
+    DUET_THROW_UNLESS(ConfigError, f.point_size() == 0 || f.point_size() == 3, where, ".point: ", f.point_size(),
+                      " numbers, expected [x, y, z] in metres");
+    Vector3d p = Vector3d::Zero();
+    for (int i = 0; i < f.point_size(); ++i) {
+      DUET_THROW_UNLESS(ConfigError, std::isfinite(f.point(i)) && std::abs(f.point(i)) <= 10, where, ".point[", i, "]: ",
+                        f.point(i), ", expected a finite offset within 10 m");
+      p[i] = f.point(i);
+    }
+    frames_.push_back({static_cast<int>(it - joints.begin()) + 1, dq::from_translation(p)});
+    mw::KinematicFrame out;
+    out.name = f.name();
+    out.jacobian.resize(state_.jacobian.size());
+    state_.frames.push_back(std::move(out));
+  }
+}
+
+// Each frame at this cycle's q, from the same q as the tip: x_f = x_link · at, J_f = H⁻(at) J_link (no heap).
+void ArmCore::update_frames() {
+  for (std::size_t k = 0; k < frames_.size(); ++k) {
+    const FrameSpec& f = frames_[k];
+    const dq::DualQuaternion x = chain_.fkm(q_, f.link) * f.at;
+    const Jacobian8 J = dq::hminus8(f.at) * chain_.pose_jacobian(q_, f.link);
+    state_.frames[k].pose = mw::DualQuaternion::from(x);
+    mw::pack_jacobian(J, state_.frames[k].jacobian);
+  }
 }
 
 void ArmCore::activate(rt::MonoTime now) { activation_changed_ = health_.report(driver_->activate(now), now); }
@@ -112,6 +161,7 @@ const mw::KinematicState* ArmCore::step(rt::MonoTime now, rt::WallTime stamp, rt
   assign(state_.q, q_);
   assign(state_.qdot, qdot_);
   state_.applied_cycle = gate_.applied_cycle();
+  update_frames();
   return &state_;
 }
 

@@ -4,6 +4,7 @@
 // process (ArmComponent) feeds it DDS commands on the wall clock; duet sim feeds it commands on simulated time.
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "drivers/arm_driver.hpp"
 #include "duet/config/components.pb.h"
@@ -53,6 +54,14 @@ class ArmCore {
   std::unique_ptr<ArmDriver> driver_;
   rt::CommandGate gate_;
   mw::KinematicState state_;
+  // The extra frames of the file (StateFrame): the link pose fkm(q, link) times a point in it.
+  struct FrameSpec {
+    int link{0};
+    dq::DualQuaternion at{dq::DualQuaternion::identity()};
+  };
+  std::vector<FrameSpec> frames_;
+  void configure_frames(const std::string& origin);
+  void update_frames();
   VectorXq q_, qdot_;
   rt::DriverHealth health_;
   bool health_changed_{false};

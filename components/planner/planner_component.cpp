@@ -56,6 +56,7 @@ void check_writers(std::vector<Link>& links, plan::Inputs& in, plan::Planner& pl
     if (w == rt::WriterVerdict::kNewcomer)
       return planner.fail("another commander writes " + g.topic() + " (" + std::to_string(g.last_count()) +
                               " live writers): refusing to command alongside it", rt::wall_ns(), out);
+    if (const std::string odd = g.liveliness_anomaly(); !odd.empty()) rt::log_info(me, "commander watch: " + odd);
     if (w == rt::WriterVerdict::kIntruded && g.last_count() != reported) {
       rt::log_warn(me, "a second commander appeared on " + g.topic() + " (" + std::to_string(g.last_count()) +
                            " live writers); the subsystems refuse its commands");
@@ -121,7 +122,8 @@ std::unique_ptr<Wiring> wire(const plan::Planner& planner, std::int64_t period_n
     mw::Qos cq = mw::command_qos();
     cq.liveliness_lease_ns = rt::kCommandLeaseNs;
     l.command = std::make_unique<mw::Publisher<mw::JointVelocityCommand>>(participant, base + "command", cq);
-    l.commanders = std::make_unique<rt::SoleWriterGuard<mw::JointVelocityCommand>>(participant, base + "command", rt::mono_ns());
+    l.commanders = std::make_unique<rt::SoleWriterGuard<mw::JointVelocityCommand>>(participant, base + "command", rt::mono_ns(),
+                                                                                  rt::kCommandLeaseNs);
     l.health = std::make_unique<mw::Subscriber<mw::ComponentHealth>>(participant, base + "health", mw::command_qos());
   }
   // Frames named by `from` references. No deadline or lease: a tracker's rate is its own (10 Hz here), and the age

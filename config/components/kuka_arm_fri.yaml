@@ -7,3 +7,6 @@ robot: ../robots/kuka_lwr4.yaml
 rate_hz: 500
 driver: fri
 fri: {port: 49938, bind: 127.0.0.1}
+# FRI's remote side must answer within the KRC's cycle: SCHED_FIFO for the 500 Hz loop and its threads
+# (docs/realtime.md); a warning where not permitted.
+realtime: {policy: fifo, priority: 50, lock_memory: true, prefault_stack_kb: 256}

@@ -8,3 +8,6 @@ bind: 127.0.0.1
 sample_time_s: 0.002
 servo_time_constant_s: 0.004
 initial_q: [0.2, 0.5, -0.3, -1.2, 0.4, 0.8, 0.1]
+# A KRC sends on its 2 ms clock whatever else the machine does; the emulator runs SCHED_FIFO to stand in for that
+# (docs/realtime.md; a warning where not permitted).
+realtime: {policy: fifo, priority: 50, lock_memory: true}

@@ -10,6 +10,10 @@ duet_add_test(NAME control_allocation_test SRCS test/allocation_test.cpp DEPS du
 if(DUET_BUILD_TESTS)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
-  duet_add_test(NAME qp_solver_test SRCS test/qp_solver_test.cpp test/ipopt_qp.cpp
-    DEPS duet::control duet::alloc_counter PkgConfig::IPOPT)
+  # The reference as a library of its own: the scenario QPs (tests/scenarios/scenario_qps_test.cpp) use it too.
+  add_library(duet_ipopt_reference STATIC test/ipopt_qp.cpp)
+  target_include_directories(duet_ipopt_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/test)
+  target_link_libraries(duet_ipopt_reference PUBLIC Eigen3::Eigen PRIVATE PkgConfig::IPOPT)
+  duet_target_defaults(duet_ipopt_reference)
+  duet_add_test(NAME qp_solver_test SRCS test/qp_solver_test.cpp DEPS duet::control duet::alloc_counter duet_ipopt_reference)
 endif()

@@ -17,7 +17,7 @@ target_link_libraries(duet_mw_cyclonedds PRIVATE duet::idl_cyclonedds duet::dq)
 duet_target_defaults(duet_mw_cyclonedds)
 set_target_properties(duet_mw_cyclonedds PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-duet_add_library(NAME middleware SRCS src/participant.cpp src/shared_memory.cpp $<TARGET_OBJECTS:duet_mw_fastdds> $<TARGET_OBJECTS:duet_mw_cyclonedds>
+duet_add_library(NAME middleware SRCS src/participant.cpp src/shared_memory.cpp src/domain_log.cpp $<TARGET_OBJECTS:duet_mw_fastdds> $<TARGET_OBJECTS:duet_mw_cyclonedds>
   DEPS duet::msg duet::dq duet::core PRIVATE_DEPS duet::idl_fastdds duet::idl_cyclonedds)
 add_library(duet::mw ALIAS duet_middleware)
 
@@ -46,6 +46,7 @@ if(DUET_BUILD_TESTS)
     add_test(NAME mw_conformance_shm_${vendor} COMMAND duet_with_roudi $<TARGET_FILE:mw_conformance_test> --gtest_color=no)
     set_tests_properties(mw_conformance_shm_${vendor} PROPERTIES TIMEOUT 600 LABELS "dds;shm" RESOURCE_LOCK iceoryx RUN_SERIAL TRUE
       ENVIRONMENT "DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR};DUET_BINARY_DIR=${PROJECT_BINARY_DIR};DUET_PUB_BACKEND=${vendor};DUET_SUB_BACKEND=${vendor};DUET_DOMAIN_BASE=${base};DUET_SHARED_MEMORY=1;${DUET_TEST_NETWORK_ENV}")
+    duet_test_domain_log(mw_conformance_shm_${vendor})
   endforeach()
 endif()
 if(DUET_BUILD_TESTS)

@@ -38,6 +38,7 @@ set_tests_properties(secure_test PROPERTIES LABELS "dds;security;netns" RESOURCE
 add_test(NAME secure_shm_test COMMAND secure_test --gtest_color=no --gtest_filter=Vendors/Secure.*/fastdds)
 set_tests_properties(secure_shm_test PROPERTIES TIMEOUT 900 LABELS "dds;security;netns;shm" RESOURCE_LOCK secure_domains
   ENVIRONMENT "DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR};DUET_BINARY_DIR=${PROJECT_BINARY_DIR};DUET_SHARED_MEMORY=1;${DUET_TEST_NETWORK_ENV}")
+duet_test_domain_log(secure_shm_test)
 # Appendix C calibration (issue #15): `duet calibrate ball_in_hoop` on synthetic tracker measures.
 duet_add_test(NAME calibrate_cli_test SRCS calibrate_cli_test.cpp DEPS duet::kinematics)
 add_dependencies(calibrate_cli_test duet)

@@ -2,17 +2,33 @@
 // duet_secure_probe BACKEND DOMAIN ENCLAVE|- — an independent participant for secure_test: reads an arm's state and
 // commands it (full-speed, valid commands) until SIGTERM, then prints what it achieved on one line:
 //   probe samples=N matched=M endpoints=K refused=<why the vendor refused an endpoint, or nothing>
+// and on a second line every remote endpoint it ever discovered (so a test can say which one a probe missed):
+//   probe seen=<topic>/<W|R>@<participant GUID prefix>,...
 // ENCLAVE "-" = no identity at all. Exit 0 after printing.
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <iostream>
+#include <set>
+#include <string>
 #include <thread>
+
+#include <unistd.h>
 
 #include "duet/mw/participant.hpp"
 
 namespace {
 std::atomic<bool> g_stop{false};
+// One write(2) per line: a vendor's logging thread (DUET_FASTDDS_LOG) writes to the same stdout and must not split it.
+void print_line(std::string line) {
+  std::cout.flush();
+  line += '\n';
+  for (std::size_t done = 0; done < line.size();) {
+    const ssize_t n = ::write(1, line.data() + done, line.size() - done);
+    if (n <= 0) return;
+    done += static_cast<std::size_t>(n);
+  }
+}
 }
 
 int main(int argc, char** argv) {
@@ -35,7 +51,7 @@ int main(int argc, char** argv) {
   } catch (const mw::MiddlewareError& e) {  // a vendor may refuse the participant itself (permissions for another domain)
     std::cout << "probe ready" << std::endl;
     while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    std::cout << "probe samples=0 matched=0 endpoints=0 refused= participant: " << e.what() << std::endl;
+    print_line("probe samples=0 matched=0 endpoints=0 refused= participant: " + std::string(e.what()));
     return 0;
   }
   std::unique_ptr<mw::Subscriber<mw::KinematicState>> state;
@@ -55,6 +71,7 @@ int main(int argc, char** argv) {
   long samples = 0;
   int matched = 0;
   std::size_t endpoints = 0;
+  std::set<std::string> seen;
   mw::KinematicState s;
   mw::JointVelocityCommand c;
   c.target = "arm_left";
@@ -70,12 +87,18 @@ int main(int argc, char** argv) {
     }
     // The deployment's endpoints, as this participant discovered them (its own two are local and not counted).
     std::size_t n = 0;
-    for (const auto& e : p->endpoints())
-      if (e.topic.rfind("duet/", 0) == 0 && e.topic != "duet/assist/arm_left/state" && e.topic != "duet/assist/arm_left/command") ++n;
+    for (const auto& e : p->endpoints()) {
+      if (e.topic.rfind("duet/", 0) != 0) continue;
+      seen.insert(e.topic + (e.is_writer ? "/W@" : "/R@") + e.guid.substr(0, e.guid.find('|')));
+      if (e.topic != "duet/assist/arm_left/state" && e.topic != "duet/assist/arm_left/command") ++n;
+    }
     endpoints = std::max(endpoints, n);
     std::this_thread::sleep_for(std::chrono::milliseconds(10));  // a 100 Hz attacker's pace, not synchronisation
   }
-  std::cout << "probe samples=" << samples << " matched=" << matched << " endpoints=" << endpoints << " refused=" << refused
-            << std::endl;
+  print_line("probe samples=" + std::to_string(samples) + " matched=" + std::to_string(matched) +
+             " endpoints=" + std::to_string(endpoints) + " refused=" + refused);
+  std::string list;
+  for (const auto& e : seen) list += (list.empty() ? "" : ",") + e;
+  print_line("probe seen=" + list);
   return 0;
 }

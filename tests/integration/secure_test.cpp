@@ -14,6 +14,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -131,6 +132,7 @@ struct ProbeResult {
   int matched{-1};
   long endpoints{-1};
   std::string line;
+  std::set<std::string> seen;  // topic/W|R@participant of every remote endpoint it discovered
 };
 ProbeResult result_of(const std::string& output) {
   ProbeResult r;
@@ -138,7 +140,36 @@ ProbeResult result_of(const std::string& output) {
   if (at == std::string::npos) return r;
   r.line = output.substr(at, output.find('\n', at) - at);
   std::sscanf(r.line.c_str(), "probe samples=%ld matched=%d endpoints=%ld", &r.samples, &r.matched, &r.endpoints);
+  const std::size_t list = output.find("probe seen=");
+  if (list != std::string::npos) {
+    std::istringstream in(output.substr(list + 11, output.find('\n', list) - list - 11));
+    for (std::string e; std::getline(in, e, ',');) r.seen.insert(e);
+  }
   return r;
+}
+
+// The warnings and errors a vendor logged about security or RTPS (Fast DDS's "[SECURITY Warning]" lines), at most 60.
+std::string vendor_lines(const std::string& out) {
+  std::istringstream in(out);
+  std::string r;
+  int n = 0;
+  for (std::string l; std::getline(in, l) && n < 60;)
+    if ((l.find("SECURITY") != std::string::npos || l.find("RTPS_") != std::string::npos) &&
+        (l.find(" Warning]") != std::string::npos || l.find(" Error]") != std::string::npos) &&
+        l.find("No key material yet") == std::string::npos &&        // normal while keys are exchanged
+        l.find("certificate") == std::string::npos) {                // another CA's probe refused, as it must be
+      r += "\n    " + l;
+      ++n;
+    }
+  return r;
+}
+
+// What `a` holds and `b` does not.
+std::vector<std::string> missing(const std::set<std::string>& a, const std::set<std::string>& b) {
+  std::vector<std::string> v;
+  for (const auto& e : a)
+    if (!b.count(e)) v.push_back(e);
+  return v;
 }
 
 }  // namespace
@@ -202,10 +233,13 @@ TEST_P(Secure, IntrudersNeitherSeeNorCommandWhileTheTaskRuns) {
   std::vector<std::unique_ptr<ChildProcess>> probes;
   for (const auto& [name, e] : who) {
     probes.push_back(std::make_unique<ChildProcess>(
-        std::vector<std::string>{binary_path("tests/integration/duet_secure_probe"), GetParam(), std::to_string(domain()), e}));
+        std::vector<std::string>{"/usr/bin/env", "DUET_FASTDDS_LOG=warning", binary_path("tests/integration/duet_secure_probe"),
+                                 GetParam(), std::to_string(domain()), e}));
     ASSERT_TRUE(probes.back()->wait_for_output("probe ready", 30)) << name << ": " << probes.back()->output();
   }
-  ChildProcess launch(launch_args());
+  std::vector<std::string> argv = launch_args();
+  argv.insert(argv.begin(), {"/usr/bin/env", "DUET_FASTDDS_LOG=warning"});  // the vendor's warnings, for a failure's report
+  ChildProcess launch(argv);
   const int rc = launch.wait(240);
   ASSERT_EQ(rc, 0) << launch.output().substr(launch.output().size() > 4000 ? launch.output().size() - 4000 : 0);
   std::vector<ProbeResult> r;
@@ -234,7 +268,12 @@ TEST_P(Secure, IntrudersNeitherSeeNorCommandWhileTheTaskRuns) {
   EXPECT_NE(own.line.find("writer:"), std::string::npos) << "the arm's identity may not publish its command: " << own.line;
   std::cout << "[secure] arm_left's own identity: " << own.line << '\n';
   const ProbeResult& view = r.back();
-  EXPECT_GT(view.samples, 100) << "the deployment's own read-only identity must see the arm: " << view.line;
+  EXPECT_GT(view.samples, 100) << "the deployment's own read-only identity must see the arm: " << view.line
+                               << "\n  what the arm's own permissions' probe discovered and this one did not: "
+                               << ::testing::PrintToString(missing(own.seen, view.seen))
+                               << "\n  and the other way round: " << ::testing::PrintToString(missing(view.seen, own.seen))
+                               << "\n  what it logged: " << vendor_lines(probes.back()->output())
+                               << "\n  the vendor's messages in the deployment's output: " << vendor_lines(launch.output());
   EXPECT_LE(view.matched, 0) << "the view identity commanded the arm: " << view.line;
   std::cout << "[secure] view identity: " << view.line << '\n';
 }

@@ -42,7 +42,14 @@ duet_add_test(NAME planner_rewire_test SRCS planner_rewire_test.cpp DEPS duet::t
 add_dependencies(planner_rewire_test duet_arm duet_planner)
 set_tests_properties(planner_rewire_test PROPERTIES LABELS "dds;scenarios")
 # Shared memory on one host (dds.shared_memory, issue #24): each vendor in a network namespace of its own, RouDi's
-# death, refusals. Domains 174-175; one RouDi per host (resource lock iceoryx, shared with mw_conformance_shm_*).
+# death, refusals. Domains 174 and 176; one RouDi per host (resource lock iceoryx, shared with mw_conformance_shm_*).
 duet_add_test(NAME shared_memory_test SRCS shared_memory_test.cpp DEPS duet::mw duet::bag duet::testing TIMEOUT 900)
 add_dependencies(shared_memory_test duet duet_arm duet_base_odometry duet_planner duet_mw_peer)
 set_tests_properties(shared_memory_test PROPERTIES LABELS "dds;scenarios;shm;netns" RESOURCE_LOCK iceoryx)
+# Constrained control (the qp law's constraints): its scenarios under duet sim and over DDS, one with the MuJoCo world. Domains 80-83, 151-152, 154-156.
+duet_add_test(NAME constraints_scenarios_test SRCS constraints_scenarios_test.cpp DEPS duet::bag duet::dq duet::testing nlohmann_json::nlohmann_json TIMEOUT 600)
+add_dependencies(constraints_scenarios_test duet duet_arm duet_human_perception duet_planner duet_mujoco_world)
+set_tests_properties(constraints_scenarios_test PROPERTIES LABELS "dds;scenarios;constraints")
+# The QP solver against Ipopt on the QPs the constrained scenarios pose (duet sim in process; no DDS).
+duet_add_test(NAME scenario_qps_test SRCS scenario_qps_test.cpp DEPS duet::lockstep duet::launch duet::ctrl duet_ipopt_reference duet::testing TIMEOUT 600)
+set_tests_properties(scenario_qps_test PROPERTIES LABELS "scenarios;constraints")

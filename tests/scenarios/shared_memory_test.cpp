@@ -4,7 +4,7 @@
 // ordinary recorder (UDP, no shared memory) records it. Each run is in a network namespace of the test's own, and a
 // capture there shows what crosses UDP: with shared memory hardly any user-data datagram (discovery and liveliness
 // stay on UDP), without it tens of thousands. RouDi's death fails the launch like a component's; what does not combine is
-// refused with the reason. Domains 174 (Cyclone DDS) and 175 (Fast DDS); one RouDi per host: resource lock iceoryx.
+// refused with the reason. Domains 174 (Cyclone DDS) and 176 (Fast DDS); one RouDi per host: resource lock iceoryx.
 #include <gtest/gtest.h>
 #include <sched.h>
 #include <signal.h>
@@ -26,7 +26,7 @@ using duet::testing::ChildProcess;
 using duet::testing::run_process;
 using duet::testing::source_path;
 
-int domain_of(const std::string& vendor) { return vendor == "cyclonedds" ? 174 : 175; }
+int domain_of(const std::string& vendor) { return vendor == "cyclonedds" ? 174 : 176; }
 
 // A fresh network namespace for this process and its children, with loopback up: nothing of the suite's other
 // tests is counted, nothing of ours leaves.
@@ -180,7 +180,7 @@ TEST(SharedMemoryRefusals, WhatCannotCombineIsRefusedWithTheReason) {
   EXPECT_NE((peer.out + peer.err).find("needs iceoryx's RouDi on this host, and none is running"), std::string::npos)
       << peer.out << peer.err;
   const auto bad = run_process({"/usr/bin/env", "DUET_SHARED_MEMORY=yes", binary_path("libs/middleware/duet_mw_peer"), "sub",
-                                "--backend", "fastdds", "--domain", "175", "--count", "1", "--timeout-s", "5"},
+                                "--backend", "fastdds", "--domain", "176", "--count", "1", "--timeout-s", "5"},
                                "", 30);
   EXPECT_NE((bad.out + bad.err).find("DUET_SHARED_MEMORY: 'yes', expected 1, 0, true or false"), std::string::npos)
       << bad.out << bad.err;

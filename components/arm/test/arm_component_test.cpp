@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // The `duet_arm` executable as deployed: real process, real DDS, both vendors. The test plays the planner:
 // it subscribes to the state, checks x_i / J_i against libs/kinematics for the reported q, commands the arm,
-// and exercises the edge-safety cases. Domains 190-199.
+// and exercises the edge-safety cases. Domains 190-194, 199, 144 and 153 (the frames).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,7 +12,10 @@
 #include <iterator>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
+#include "duet/dq/decompositional.hpp"
+#include "duet/dq/hamilton.hpp"
 #include "duet/kin/robot_description.hpp"
 #include "duet/mw/participant.hpp"
 #include "duet/testing/compare.hpp"
@@ -338,6 +341,33 @@ TEST(ArmRealtime, ARefusedSettingIsOneWarningNamingItAndTheArmRuns) {
   std::filesystem::remove_all(dir);
 }
 
+// The frames a component file names travel in every state, computed from the state's own q: the elbow (the link of
+// joint a3) and a point 5 cm along y in the link of a4, against the library's forward kinematics. Domain 153.
+TEST(ArmFrames, TheFramesOfTheFileArriveInEveryStateWithTheLibrarysValues) {
+  ArmUnderTest arm("frames", "kuka_lwr4.yaml", "cyclonedds", "fastdds", 153,
+                   "frames: [{name: elbow, joint: a3}, {name: forearm_side, joint: a4, point: [0, 0.05, 0]}]\n");
+  const kin::SerialChain chain = kin::load_robot(duet::testing::source_path("config/robots/kuka_lwr4.yaml"));
+  const mw::KinematicState s = arm.latest();
+  ASSERT_EQ(s.frames.size(), 2u) << arm.proc->output();
+  const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(s.q.data(), 7);
+  const dq::DualQuaternion at = dq::from_translation(Vector3d(0, 0.05, 0));
+  const std::vector<std::tuple<std::string, dq::DualQuaternion, Jacobian8>> expected = {
+      {"elbow", chain.fkm(q, 4), chain.pose_jacobian(q, 4)},
+      {"forearm_side", chain.fkm(q, 5) * at, dq::hminus8(at) * chain.pose_jacobian(q, 5)}};
+  for (std::size_t k = 0; k < 2; ++k) {
+    const auto& [name, x, J] = expected[k];
+    EXPECT_EQ(s.frames[k].name, name);
+    EXPECT_TRUE(duet::testing::compare_dq(s.frames[k].pose.to_dq(), x, 1e-15)) << name;
+    ASSERT_EQ(s.frames[k].jacobian.size(), 56u) << name;
+    Eigen::Matrix<double, 8, Eigen::Dynamic> Jw(8, 7);
+    for (int r = 0; r < 8; ++r)
+      for (int c = 0; c < 7; ++c) Jw(r, c) = s.frames[k].jacobian[static_cast<std::size_t>(r * 7 + c)];
+    EXPECT_TRUE(compare_matrices(Jw, J, 1e-15)) << name;
+  }
+  // The elbow of the LWR lies 0.31 + 0.4 m from the base along the arm: its distance from the base's first joint.
+  EXPECT_NEAR((dq::translation(s.frames[0].pose.to_dq()).vec3() - Vector3d(0, 0, 0.31)).norm(), 0.4, 1e-12);
+}
+
 TEST(ArmConfig, BadConfigurationNamesTheFieldPath) {
   const std::string dir = (std::filesystem::temp_directory_path() / ("duet_arm_cfg_" + std::to_string(getpid()))).string();
   std::filesystem::create_directories(dir);
@@ -367,6 +397,15 @@ TEST(ArmConfig, BadConfigurationNamesTheFieldPath) {
       {"instance: a\nrobot_name: r\nrobot: " + lwr + "\nrealtime: {policy: turbo}\n", "realtime.policy: 'turbo', expected other, fifo or rr"},
       {"instance: a\nrobot_name: r\nrobot: " + lwr + "\nrealtime: {policy: fifo, priority: 120}\n", "realtime.priority: 120, expected 1..99"},
       {"instance: a\nrobot_name: r\nrobot: " + lwr + "\nrealtime: {cpus: [-1]}\n", "realtime.cpus[0]: -1"},
+      // Extra frames (KinematicState.frames) name a joint of the robot, once each, with a 3-vector point.
+      {"instance: a\nrobot_name: r\nrobot: " + lwr + "\nframes: [{name: elbow, joint: zz}]\n",
+       "frames[0].joint: 'zz' is not a joint of " + lwr + " (a1, a2, e1, a3, a4, a5, a6)"},
+      {"instance: a\nrobot_name: r\nrobot: " + lwr + "\nframes: [{name: e, joint: a3}, {name: e, joint: a4}]\n",
+       "frames[1].name: 'e' is also frames[0]'s"},
+      {"instance: a\nrobot_name: r\nrobot: " + lwr + "\nframes: [{name: e, joint: a3, point: [0, 1]}]\n",
+       "frames[0].point: 2 numbers, expected [x, y, z] in metres"},
+      {"instance: a\nrobot_name: r\nrobot: " + lwr + "\nframes: [{name: e, joint: a3, point: [0, 1e9, 0]}]\n",
+       "frames[0].point[1]: 1000000000, expected a finite offset within 10 m"},
       // A refused setting that the file requires: the process does not start.
       {"instance: a\nrobot_name: r\nrobot: " + lwr + "\nrealtime: {cpus: [1000], required: true}\n",
        "realtime.cpus: [1000] refused"},

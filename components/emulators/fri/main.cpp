@@ -20,6 +20,7 @@
 #include "duet/rt/health_reporter.hpp"
 #include "duet/rt/log.hpp"
 #include "duet/rt/periodic_loop.hpp"
+#include "duet/rt/realtime.hpp"
 #include "duet/mw/topics.hpp"
 #include "fri_krc.hpp"
 
@@ -49,6 +50,7 @@ config::FriEmulatorConfig load(const std::string& path) {
   DUET_THROW_UNLESS(ConfigError, std::isfinite(c.power_off_at_s()) && std::isfinite(c.power_off_for_s()) &&
                                      c.power_off_at_s() >= 0 && c.power_off_for_s() >= 0,
                     path, ": power_off_at_s/power_off_for_s: expected >= 0 s");
+  rt::check_realtime(c.realtime(), path);
   if (c.handshake_cycles() == 0) c.set_handshake_cycles(10);
   DUET_THROW_UNLESS(ConfigError, c.handshake_cycles() > 0 && c.handshake_cycles() <= 10000, path, ": handshake_cycles: ",
                     c.handshake_cycles(), ", expected 1..10000");
@@ -70,6 +72,8 @@ int run(const std::string& path) {
   dev::UdpSocket socket(dev::Endpoint::parse(c.bind(), static_cast<std::uint16_t>(c.port()), path + ": bind"));
   FriKrc krc(chain, q0, c.sample_time_s(), c.servo_time_constant_s(), c.handshake_cycles());
 
+  // Before the participant, so that the vendor's threads inherit it (as the components do).
+  rt::apply_realtime_logged(c.realtime(), path, c.instance());
   auto participant = mw::Participant::create(rt::participant_options(c.dds(), path));
   rt::PeriodicLoop loop(1.0 / c.sample_time_s(), &stop);
   rt::HealthReporter health(*participant, mw::topic(c.robot_name(), c.instance(), "health"), c.instance(),

@@ -6,3 +6,5 @@ mount_frame: torso
 rate_hz: 1000
 initial_q: [0.5, 0.1, 0.0, -1.2]
 driver: sim
+# The elbow frame (the link of its elbow joint), for the constraints of mobile_pouring_constrained.
+frames: [{name: elbow, joint: elbow}]

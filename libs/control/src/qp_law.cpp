@@ -2,6 +2,7 @@
 #include "duet/ctrl/qp_law.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include "problem_check.hpp"
@@ -39,20 +40,78 @@ bool valid_input(std::span<const Task> levels, const StepLimits& lim, std::span<
   if (!detail::valid_problem(levels, lim, n) || constraints.size() > static_cast<std::size_t>(kMaxConstraintRows)) return false;
   if (lim.max_step.size() == n && !lim.max_step.allFinite()) return false;
   for (const LinearConstraint& c : constraints)
-    if (c.a.size() != n || !c.a.allFinite() || !std::isfinite(c.b)) return false;
+    if (c.a.size() != n || !c.a.allFinite() || !std::isfinite(c.b) || !(c.soft_weight >= 0) || !std::isfinite(c.soft_weight)) return false;
   return true;
 }
 
+struct Observer {
+  QpObserver call;
+  void* user;
+};
+std::atomic<const Observer*> g_observer{nullptr};
+
 }  // namespace
 
-void QpLawWorkspace::size_for(int joints, int constraint_rows) {
-  if (joints == n && constraint_rows == m) return;
-  n = joints, m = constraint_rows;
-  H.resize(n, n), N.resize(n, n), A_in.resize(2 * n + m, n), A_eq.resize(n, n), stacked.resize(kMaxTaskRows, n);
-  f.resize(n), b_in.resize(2 * n + m), b_eq.resize(n), w.resize(n), dq.resize(n), lb.resize(n), ub.resize(n);
-  held.assign(static_cast<std::size_t>(n), 0);
-  for (QpSolver& s : qp) s.resize(n, n, 2 * n + m);
+void set_qp_observer(QpObserver observer, void* user) noexcept {
+  // Set once by a test before the solves it watches; the previous one is kept alive (never freed) so that a solve
+  // already holding it cannot read freed memory.
+  g_observer.store(observer ? new Observer{observer, user} : nullptr, std::memory_order_release);
 }
+
+void QpLawWorkspace::size_for(int joints, int constraint_rows, int soft_rows) {
+  if (joints == n && constraint_rows == m && soft_rows == ms) return;
+  n = joints, m = constraint_rows, ms = soft_rows;
+  const int nz = n + ms, rows = 2 * n + m + ms;
+  H.resize(nz, nz), N.resize(n, n), A_in.resize(rows, nz), A_eq.resize(n, nz), stacked.resize(kMaxTaskRows, n);
+  f.resize(nz), b_in.resize(rows), b_eq.resize(n), z.resize(nz), w.resize(n), dq.resize(n), lb.resize(n), ub.resize(n);
+  allowed.resize(m);
+  held.assign(static_cast<std::size_t>(n), 0);
+  soft.reserve(static_cast<std::size_t>(kMaxConstraintRows));
+  qp[0].resize(nz, n, rows);
+  for (std::size_t k = 1; k < qp.size(); ++k) qp[k].resize(n, n, 2 * n + m);
+}
+
+namespace {
+
+// Level k's QP into ws: variables w (n) — and, in the first level, the soft rows' slacks s (ms) — with
+//   min ½‖J w − v‖² + ½λ²‖w‖² (+ Σ ½ρ_j s_j²)  s.t.  lb ≤ dq + N w ≤ ub,  a_j (dq + N w) ≤ b_j + allowed_j (+ s_j),
+//   s ≥ 0,  e_iᵀ N w = 0 for the joints held above.
+void pose_level(const Task& t, const VectorXt& v, double lambda, bool first, std::span<const LinearConstraint> constraints,
+                QpLawWorkspace& ws) {
+  const int n = ws.n, m = ws.m, ms = first ? ws.ms : 0, nz = n + ms;
+  auto H = ws.H.topLeftCorner(nz, nz);
+  auto A_in = ws.A_in.topLeftCorner(2 * n + m + ms, nz);
+  H.setZero(), A_in.setZero();
+  H.topLeftCorner(n, n).noalias() = t.J.transpose() * t.J;
+  H.topLeftCorner(n, n).diagonal().array() += lambda * lambda;
+  ws.f.head(nz).setZero();
+  ws.f.head(n).noalias() = -(t.J.transpose() * v);
+  A_in.topLeftCorner(n, n) = ws.N;
+  A_in.block(n, 0, n, n) = -ws.N;
+  ws.b_in.head(n) = ws.ub - ws.dq;
+  ws.b_in.segment(n, n) = ws.dq - ws.lb;
+  for (int j = 0; j < m; ++j) {
+    const LinearConstraint& c = constraints[static_cast<std::size_t>(j)];
+    A_in.block(2 * n + j, 0, 1, n).noalias() = c.a * ws.N;
+    double a_dq = 0;
+    for (int i = 0; i < n; ++i) a_dq += c.a[i] * ws.dq[i];
+    ws.b_in(2 * n + j) = c.b + ws.allowed[j] - a_dq;
+  }
+  for (int k = 0; k < ms; ++k) {  // a_j (dq + N w) − s_k ≤ b_j, −s_k ≤ 0, cost ½ρ s_k²
+    const int j = ws.soft[static_cast<std::size_t>(k)];
+    A_in(2 * n + j, n + k) = -1;
+    A_in(2 * n + m + k, n + k) = -1;
+    ws.b_in(2 * n + m + k) = 0;
+    H(n + k, n + k) = constraints[static_cast<std::size_t>(j)].soft_weight;
+  }
+  auto A_eq = ws.A_eq.topLeftCorner(n, nz);
+  A_eq.setZero();
+  for (int i = 0; i < n; ++i)  // a zero row with b = 0 (not held): redundant, skipped by the solver
+    if (ws.held[static_cast<std::size_t>(i)]) A_eq.block(i, 0, 1, n) = ws.N.row(i);
+  ws.b_eq.setZero();
+}
+
+}  // namespace
 
 SolveResult solve_qp(std::span<const Task> levels, const SolverOptions& o, const StepLimits& lim, QpLawWorkspace& ws,
                      std::span<const LinearConstraint> constraints) {
@@ -64,7 +123,13 @@ SolveResult solve_qp(std::span<const Task> levels, const SolverOptions& o, const
     return res;
   }
   const int m = static_cast<int>(constraints.size());
-  ws.size_for(n, m);
+  int ms = 0;
+  for (const LinearConstraint& c : constraints) ms += c.soft_weight > 0;
+  ws.size_for(n, m, ms);
+  ws.soft.clear();
+  for (int j = 0; j < m; ++j)
+    if (constraints[static_cast<std::size_t>(j)].soft_weight > 0) ws.soft.push_back(j);
+  ws.allowed.setZero();
   const double lambda = o.inverse.kind == InverseKind::kDampedLeastSquares ? o.inverse.damping : kPinvDamping;
   bounds(lim, n, ws.lb, ws.ub);
   ws.dq.setZero();
@@ -79,39 +144,36 @@ SolveResult solve_qp(std::span<const Task> levels, const SolverOptions& o, const
       const MatrixXt JA = ws.stacked.topRows(stacked_rows);
       ws.N.noalias() -= inverse_matrix(JA, o.inverse) * JA;
     }
-    ws.H.noalias() = t.J.transpose() * t.J;
-    ws.H.diagonal().array() += lambda * lambda;
-    ws.f.noalias() = -(t.J.transpose() * v);
-    // lb ≤ dq + N w ≤ ub as N w ≤ ub − dq and −N w ≤ dq − lb; joints held by a level above: e_iᵀ N w = 0.
-    ws.A_in.topRows(n) = ws.N;
-    ws.A_in.middleRows(n, n) = -ws.N;
-    ws.b_in.head(n) = ws.ub - ws.dq;
-    ws.b_in.segment(n, n) = ws.dq - ws.lb;
-    for (int j = 0; j < m; ++j) {  // a (dq + N w) ≤ b
-      const LinearConstraint& c = constraints[static_cast<std::size_t>(j)];
-      ws.A_in.row(2 * n + j).noalias() = c.a * ws.N;
-      double a_dq = 0;
-      for (int i = 0; i < n; ++i) a_dq += c.a[i] * ws.dq[i];
-      ws.b_in(2 * n + j) = c.b - a_dq;
-    }
-    for (int i = 0; i < n; ++i) {
-      if (ws.held[static_cast<std::size_t>(i)]) ws.A_eq.row(i) = ws.N.row(i);
-      else ws.A_eq.row(i).setZero();  // a zero row with b = 0: redundant, skipped by the solver
-    }
-    ws.b_eq.setZero();
+    const bool first = k == 0;
+    pose_level(t, v, lambda, first, constraints, ws);
+    const int nz = n + (first ? ms : 0), rows = 2 * n + m + (first ? ms : 0);
+    Eigen::VectorXd& x = first ? ws.z : ws.w;
     QpSolver& solver = ws.qp[k];
-    const QpResult r = solver.solve(ws.H, ws.f, ws.A_eq, ws.b_eq, ws.A_in, ws.b_in, ws.w);
+    const auto H = ws.H.topLeftCorner(nz, nz);
+    const auto A_eq = ws.A_eq.topLeftCorner(n, nz);
+    const auto A_in = ws.A_in.topLeftCorner(rows, nz);
+    const auto f = ws.f.head(nz);
+    const auto b_in = ws.b_in.head(rows);
+    const QpResult r = solver.solve(H, f, A_eq, ws.b_eq, A_in, b_in, x);
+    if (const Observer* obs = g_observer.load(std::memory_order_acquire))
+      obs->call({static_cast<int>(k), H, A_eq, A_in, f, ws.b_eq, b_in, x, r}, obs->user);
     if (r.status != QpStatus::kOptimal) {
       res.dq = VectorXq::Zero(n);
       res.status = SolveStatus::kInvalid;
       // Name a constraint row of the set that cannot hold together: the one that could not be added, or else one
       // of the active ones the joint bound collided with.
-      if (r.status == QpStatus::kInfeasible && r.blocking >= 2 * n) res.infeasible_constraint = r.blocking - 2 * n;
+      if (r.status == QpStatus::kInfeasible && r.blocking >= 2 * n && r.blocking < 2 * n + m) res.infeasible_constraint = r.blocking - 2 * n;
       for (int j = 0; j < m && res.infeasible_constraint < 0 && r.status == QpStatus::kInfeasible; ++j)
         if (solver.is_active(2 * n + j)) res.infeasible_constraint = j;
       return res;
     }
-    ws.dq.noalias() += ws.N * ws.w;
+    ws.dq.noalias() += ws.N * x.head(n);
+    // What the first level relaxed, the levels below keep as the row's bound (they cannot relax it further).
+    for (int s = 0; first && s < ms; ++s) {
+      const int j = ws.soft[static_cast<std::size_t>(s)];
+      ws.allowed[j] = std::max(0.0, x[n + s]);
+      if (ws.allowed[j] > res.relaxed_by) res.relaxed_by = ws.allowed[j], res.relaxed_constraint = j;
+    }
     const Eigen::VectorXd& mult = solver.inequality_multipliers();
     for (int i = 0; i < n; ++i)
       if (mult[i] > 0 || mult[n + i] > 0) ws.held[static_cast<std::size_t>(i)] = 1;
@@ -120,6 +182,8 @@ SolveResult solve_qp(std::span<const Task> levels, const SolverOptions& o, const
       stacked_rows += static_cast<int>(t.J.rows());
     }
   }
+  // A relaxation below the solver's tolerance is none.
+  if (res.relaxed_by <= 1e-12) res.relaxed_by = 0, res.relaxed_constraint = -1;
   res.dq = ws.dq.cwiseMax(ws.lb).cwiseMin(ws.ub);  // rounding only: the QP kept them
   for (int i = 0; i < n; ++i) {
     const double tol = 1e-12 * (1 + std::abs(res.dq[i]));

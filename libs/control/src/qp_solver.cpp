@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "duet/ctrl/qp_solver.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -15,9 +16,12 @@ constexpr double kDepTol = 1e-11;
 
 bool all_finite(const Eigen::Ref<const Eigen::MatrixXd>& m) { return m.allFinite(); }
 
-// The rotation (c, s) with [c s; −s c]·[a; b] = [h; 0].
+// The rotation (c, s) with [c s; −s c]·[a; b] = [h; 0]. √(a² + b²) directly: std::hypot's care for over- and
+// underflow costs tens of ns per call, and a solve makes hundreds of these; magnitudes outside [1e-150, 1e150]
+// (never in a kinematic QP, whose rows are Jacobians and gains) still take hypot.
 void givens(double a, double b, double& c, double& s, double& h) {
-  h = std::hypot(a, b);
+  const double m = std::max(std::abs(a), std::abs(b));
+  h = (m < 1e150 && m > 1e-150) ? std::sqrt(a * a + b * b) : std::hypot(a, b);
   if (h == 0) {
     c = 1, s = 0;
     return;
@@ -165,6 +169,11 @@ QpResult QpSolver::solve(const MatrixRef& H, const VectorRef& f, const MatrixRef
   // Equalities first: each is added with a full step (no inequality is active yet, so none can block).
   for (int i = 0; i < me_; ++i) {
     load_row(A_eq, b_eq, A_in, b_in, i);
+    // A zero row (the qp law's placeholder for a joint no level above holds) says 0 = b: nothing to factor.
+    if (np_.isZero(0.0)) {
+      if (std::abs(bp_) <= 1e3 * kFeasTol * (1 + std::abs(bp_))) continue;  // as a dependent row, below
+      return finish(QpStatus::kInfeasible, -1 - i);
+    }
     step_directions();
     const double s = np_.dot(x) - bp_;
     const double tol = kFeasTol * (1 + std::abs(bp_) + np_.norm() * x.norm());

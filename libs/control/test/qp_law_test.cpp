@@ -165,6 +165,83 @@ TEST(QpLaw, AnUnsatisfiableConstraintGivesAZeroStepAndNamesTheRow) {
   EXPECT_EQ(r.dq.norm(), 0.0);
 }
 
+// A soft row that a hard one contradicts: the hard row holds exactly, the soft one is relaxed by the least slack
+// (w₀ ≤ 0.1 hard, w₀ ≥ 0.3 soft: w₀ = 0.1, relaxed by 0.2) and named; one the step meets anyway is not relaxed.
+TEST(QpLaw, ASoftRowIsRelaxedByTheLeastSlackAndHardRowsHold) {
+  const int n = 3;
+  Task t;
+  t.J = MatrixXt::Identity(n, n);
+  t.error = VectorXt::Zero(n);
+  t.error[0] = 0.5;
+  t.gain = 1;
+  StepLimits lim;
+  LinearConstraint hard{Jacobian1::Zero(1, n), 0.1}, soft{Jacobian1::Zero(1, n), -0.3, 1e4};
+  hard.a(0, 0) = 1, soft.a(0, 0) = -1;
+  const LinearConstraint rows[] = {hard, soft};
+  const Task levels[] = {t};
+  QpLawWorkspace ws;
+  const SolveResult r = solve_qp(levels, dls(0.01), lim, ws, rows);
+  ASSERT_NE(r.status, SolveStatus::kInvalid);
+  EXPECT_NEAR(r.dq[0], 0.1, 1e-9) << "the hard row holds, the task pulls up to it";
+  EXPECT_EQ(r.relaxed_constraint, 1);
+  EXPECT_NEAR(r.relaxed_by, 0.2, 1e-9);
+  // Made hard, the pair has no solution: the same rows without slack are refused and named.
+  const LinearConstraint both_hard[] = {hard, {soft.a, soft.b}};
+  const SolveResult refused = solve_qp(levels, dls(0.01), lim, ws, both_hard);
+  EXPECT_EQ(refused.status, SolveStatus::kInvalid);
+  EXPECT_GE(refused.infeasible_constraint, 0);
+  // A soft row the step meets anyway: nothing relaxed, the same step as without it.
+  LinearConstraint loose{Jacobian1::Zero(1, n), 0.6, 1e4};
+  loose.a(0, 0) = 1;
+  const LinearConstraint met[] = {loose};
+  const SolveResult free = solve_qp(levels, dls(0.01), lim, ws, met);
+  const SolveResult none = solve_qp(levels, dls(0.01), lim, ws);
+  EXPECT_EQ(free.relaxed_constraint, -1);
+  EXPECT_LT((free.dq - none.dq).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+// Against the task alone, a soft row trades its slack at its weight ρ: min ½(w−0.5)² + ½λ²w² + ½ρ(w−0.2)² gives
+// w = (0.5 + 0.2ρ)/(1 + λ² + ρ).
+TEST(QpLaw, ASoftRowTradesItsSlackAgainstTheTaskAtItsWeight) {
+  Task t;
+  t.J = MatrixXt::Identity(1, 1);
+  t.error = VectorXt::Constant(1, 0.5);
+  t.gain = 1;
+  const Task levels[] = {t};
+  QpLawWorkspace ws;
+  for (const double rho : {0.5, 10.0, 1000.0}) {
+    LinearConstraint soft{Jacobian1::Constant(1, 1, 1.0), 0.2, rho};  // w ≤ 0.2
+    const LinearConstraint rows[] = {soft};
+    const SolveResult r = solve_qp(levels, dls(0.01), {}, ws, rows);
+    const double expected = (0.5 + 0.2 * rho) / (1 + 1e-4 + rho);
+    EXPECT_NEAR(r.dq[0], expected, 1e-9) << "rho " << rho;
+    EXPECT_NEAR(r.relaxed_by, expected - 0.2, 1e-9) << "rho " << rho;
+  }
+}
+
+// What the first level relaxed, a lower level does not relax further, however hard its own task pulls.
+TEST(QpLaw, ALowerLevelKeepsTheFirstLevelsRelaxation) {
+  duet::testing::Rng rng(11);
+  QpLawWorkspace ws;
+  for (int trial = 0; trial < 50; ++trial) {
+    const int n = 7;
+    const Task levels[] = {random_task(rng, 3, n, 1.0), random_task(rng, 3, n, 5.0)};
+    LinearConstraint hard{Jacobian1::Zero(1, n), 0.0}, soft{Jacobian1::Zero(1, n), 0.0, 100.0};
+    const VectorXq a = rng.vector(n, -1, 1);
+    for (int i = 0; i < n; ++i) hard.a(0, i) = a[i], soft.a(0, i) = -a[i];
+    hard.b = 0.05, soft.b = -0.15;  // a·w ≤ 0.05 hard, a·w ≥ 0.15 soft: at least 0.1 of slack
+    const LinearConstraint rows[] = {hard, soft};
+    const SolveResult r = solve_qp(levels, dls(0.01), {}, ws, rows);
+    ASSERT_NE(r.status, SolveStatus::kInvalid) << trial;
+    double a_dq = 0;
+    for (int i = 0; i < n; ++i) a_dq += a[i] * r.dq[i];
+    EXPECT_LE(a_dq, 0.05 + 1e-9) << "the hard row, trial " << trial;
+    EXPECT_EQ(r.relaxed_constraint, 1) << trial;
+    EXPECT_GE(r.relaxed_by, 0.1 - 1e-9) << trial;
+    EXPECT_LE(-a_dq - (-0.15), r.relaxed_by + 1e-9) << "no more than the first level's relaxation, trial " << trial;
+  }
+}
+
 TEST(QpLaw, BadInputGivesAZeroStep) {
   Task t;
   t.J = MatrixXt::Identity(2, 2);

@@ -7,6 +7,7 @@
 
 #include "duet/cfg/yaml_proto.hpp"
 #include "duet/config/components.pb.h"
+#include "duet/config/emulators.pb.h"
 #include "duet/config/planner.pb.h"
 #include "duet/error.hpp"
 
@@ -31,7 +32,7 @@ std::string sh_quote(const std::string& s) {
   return q + "'";
 }
 
-// The `realtime:` section of a component's file (arms, torsos, bases and planners have one). The process applies it
+// The `realtime:` section of a component's file (arms, torsos, bases, planners and the FRI emulator have one). The process applies it
 // itself; a unit only has to allow it (and sets the same policy, so that a process started by systemd is under it
 // from its first instruction).
 config::RealtimeSettings realtime_of(const ResolvedComponent& c) {
@@ -49,6 +50,11 @@ config::RealtimeSettings realtime_of(const ResolvedComponent& c) {
     config::PlannerConfig p;
     cfg::load_yaml_file(c.config_path, p);
     return p.realtime();
+  }
+  if (c.kind == "fri_emulator") {  // stands in for a real-time controller (the KRC)
+    config::FriEmulatorConfig e;
+    cfg::load_yaml_file(c.config_path, e);
+    return e.realtime();
   }
   return {};
 }

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "duet/mw/participant.hpp"
 
+#include "duet/mw/domain_log.hpp"
 #include "duet/mw/shared_memory.hpp"
 
 #include <algorithm>
@@ -136,6 +137,7 @@ std::unique_ptr<Participant> Participant::create(const ParticipantOptions& given
   }
   if (!o.shared_memory) o.shared_memory = shared_memory_from_env();
   if (const std::string why = shared_memory_problem(o); !why.empty()) throw ConfigError(why);
+  note_domain_use(o.domain);
   return o.backend == Backend::kFastDds ? backends::create_fastdds(o) : backends::create_cyclonedds(o);
 }
 

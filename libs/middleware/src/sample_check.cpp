@@ -80,6 +80,29 @@ bool one_of(SampleProblem& p, const char* field, const std::string& v, std::init
   return true;
 }
 
+// The extra frames of a state: few, named, each a unit pose with an 8 × n finite Jacobian over the same joints.
+bool check_frames(SampleProblem& p, const std::vector<KinematicFrame>& frames, std::size_t n) {
+  if (frames.size() > kMaxStateFrames) {
+    p.set("frames: %zu, expected at most %zu", frames.size(), kMaxStateFrames);
+    return true;
+  }
+  char field[48];
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const KinematicFrame& f = frames[k];
+    std::snprintf(field, sizeof field, "frames[%zu].name", k);
+    if (string_ok(p, field, f.name)) return true;
+    if (f.name.empty()) {
+      p.set("%s: empty, expected the frame's name", field);
+      return true;
+    }
+    std::snprintf(field, sizeof field, "frames[%zu].jacobian", k);
+    if (size_is(p, field, f.jacobian.size(), 8 * n, "8 x joints, row-major") || finite_all(p, field, f.jacobian)) return true;
+    std::snprintf(field, sizeof field, "frames[%zu].pose", k);
+    if (unit_pose(p, field, f.pose)) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 SampleProblem check_sample(const KinematicState& s, std::size_t max_joints, const char* expected_subsystem) {
@@ -137,6 +160,7 @@ SampleProblem check_sample(const KinematicState& s, std::size_t max_joints, cons
       return p;
     }
   }
+  check_frames(p, s.frames, n);
   return p;
 }
 

@@ -61,6 +61,10 @@ inline KinematicState kinematic_state(std::uint64_t seq) {
   s.lower_limits = doubles(seq + 3, n, -2.9);
   s.upper_limits = doubles(seq + 4, n, 2.9);
   s.velocity_limits = doubles(seq + 5, n, 1.9);
+  s.applied_cycle = seq * 3;
+  // 0, 1 or 2 extra frames (an elbow, a point on a forearm), so that empty and filled sequences of structs both travel.
+  for (std::size_t k = 0; k < seq % 3; ++k)
+    s.frames.push_back({k == 0 ? "elbow" : "forearm_ß", dq(seq + 7 + k), doubles(seq + 8 + k, 8 * n, 0.7)});
   return s;
 }
 

@@ -91,8 +91,13 @@ TEST(ConformanceEvents, LivelinessLostFiresWhenThePublisherIsKilled) {
   const int domain = kDomainBase + 5;
   ChildProcess sub(args("sub", kSub, domain,
                         {"--count", "5", "--qos", "state", "--period-us", "10000", "--expect", "liveliness"}));
-  ChildProcess pub(args("pub", kPub, domain, {"--count", "100000", "--qos", "state", "--period-us", "10000"}));
+  ChildProcess pub(args("pub", kPub, domain, {"--count", "50", "--qos", "state", "--period-us", "10000"}));
   ASSERT_TRUE(sub.wait_for_output("READY", 60)) << sub.output();
+  // Killed once it has sent its samples and idles (alive, asserting its liveliness): not inside a write. With shared
+  // memory, iceoryx 2.0.3 guards a publisher's port with an inter-process lock that does not survive its holder's
+  // death — a kill inside a write left RouDi and the subscriber waiting on it for good in one clean-clone run
+  // (docs/dds.md, "Shared memory on one host"). Dying mid-write is not what this case is about.
+  ASSERT_TRUE(pub.wait_for_output("SENT 50", 60)) << pub.output();
   pub.send_signal(SIGKILL);  // no goodbye: only the lease can tell
   EXPECT_EQ(sub.wait(30), 0) << sub.output();
   EXPECT_NE(sub.output().find("LIVELINESS-LOST"), std::string::npos) << sub.output();

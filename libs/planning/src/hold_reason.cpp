@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "hold_reason.hpp"
 
+#include "constraints.hpp"
+
 namespace duet::plan {
 
 const char* run_state_name(RunState s) {
@@ -44,6 +46,21 @@ std::string hold_reason(HoldCause cause, int which, const TaskPlan& plan, std::s
       return "frame '" + plan.phases[phase].primitives[w].part_name + "' is not provided by its tracker: all commands zero";
     case HoldCause::kNotFinite:
       return std::string("the ") + (which ? "solution" : "task error") + " is not finite this cycle: all commands zero";
+    case HoldCause::kConstraint: {
+      const auto& cs = plan.phases[phase].constraints;
+      if (which < 0) {
+        const ConstraintPlan& c = cs[static_cast<std::size_t>(-1 - which)];
+        const auto& side = c.robot.where == ConstraintPlan::Where::kPerson ? c.robot : c.other;
+        static const char* const parts[] = {"hand", "wrist", "elbow"};
+        return "constraint '" + c.name + "' needs the " + parts[static_cast<int>(side.part)] + " of '" +
+               plan.frame_names[static_cast<std::size_t>(side.index)] + "', which its tracker does not provide: all commands zero";
+      }
+      return "constraint '" + cs[w].name + "' cannot be met by any step within the joint and velocity limits: all commands zero";
+    }
+    case HoldCause::kMissingStateFrame: {
+      const ConstraintPlan& c = plan.phases[phase].constraints[w];
+      return "constraint '" + c.name + "': " + missing_state_frame(c, in.states, plan.subsystem_names) + ": all commands zero";
+    }
     case HoldCause::kNone: break;
   }
   return "";

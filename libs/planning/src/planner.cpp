@@ -9,6 +9,7 @@
 #include "duet/dq/decompositional.hpp"
 #include "duet/error.hpp"
 #include "duet/mw/jacobian_layout.hpp"
+#include "constraints.hpp"
 #include "hold_reason.hpp"
 
 namespace duet::plan {
@@ -38,6 +39,7 @@ PlannerState initial_state(const TaskPlan& p) {
   s.status.errors.reserve(p.most_primitives);
   s.reason.reserve(512);
   s.last_reason.reserve(512);
+  s.relaxed.reserve(128);
   s.status.reason.reserve(512);
   return s;
 }
@@ -334,11 +336,15 @@ ctrl::StepLimits Planner::step_limits(const Inputs& in) const {
   lim.q.resize(ws_.total);
   lim.lower.resize(ws_.total);
   lim.upper.resize(ws_.total);
-  const double h = plan_->limit_horizon_s;
+  const PhasePlan& phase = plan_->phases[state_.phase];
+  const double h = phase.limit_horizon_s;
   for (std::size_t i = 0; i < plan_->slots.size(); ++i) {
     const int column = ws_.slots[i].column, dof = state_.dof[i];
     const mw::KinematicState& m = in.states[i].msg;
     lim.max_step.segment(column, dof) = ws_.slots[i].vmax;
+    for (const ConstraintPlan& c : phase.constraints)
+      if (c.kind == ConstraintPlan::Kind::kVelocityLimit && c.subsystem == static_cast<int>(i))
+        lim.max_step.segment(column, dof) = lim.max_step.segment(column, dof).cwiseMin(c.max_velocity);
     const bool limited = static_cast<int>(m.lower_limits.size()) == dof && static_cast<int>(m.upper_limits.size()) == dof &&
                          static_cast<int>(m.q.size()) == dof;
     for (int j = 0; j < dof; ++j) {
@@ -355,8 +361,15 @@ ctrl::StepLimits Planner::step_limits(const Inputs& in) const {
 bool Planner::solve_levels(const Inputs& in, Outputs& out) {
   ctrl::SolveResult& r = ws_.solution;
   if (ws_.levels.empty()) r = ctrl::SolveResult{VectorXq::Zero(ws_.total)};  // every level waits for its condition: hold still
-  else if (plan_->phases[state_.phase].qp_law) r = ctrl::solve_qp(ws_.levels, plan_->phases[state_.phase].solver, step_limits(in), ws_.qp);
-  else r = ctrl::solve(ws_.levels, plan_->phases[state_.phase].solver, step_limits(in));
+  else if (plan_->phases[state_.phase].qp_law) {
+    if (!constraint_rows(in, out)) return false;
+    r = ctrl::solve_qp(ws_.levels, plan_->phases[state_.phase].solver, step_limits(in), ws_.qp, ws_.rows);
+    // No step keeps every hard row: nothing moves, and the status says which constraint could not be met.
+    if (r.status == ctrl::SolveStatus::kInvalid && r.infeasible_constraint >= 0)
+      return hold(HoldCause::kConstraint, plan_->phases[state_.phase].distance_rows[static_cast<std::size_t>(r.infeasible_constraint)], in, out);
+  } else {
+    r = ctrl::solve(ws_.levels, plan_->phases[state_.phase].solver, step_limits(in));
+  }
   // A joint that no acting level may move stays exactly still (the inverse of a masked Jacobian leaves ~1e-17 there):
   // the robot's law (5.2) and the person's (5.5) are independent, and a gated level moves nothing.
   r.dq.head(ws_.total) = r.dq.head(ws_.total).cwiseProduct(ws_.moving);
@@ -364,6 +377,134 @@ bool Planner::solve_levels(const Inputs& in, Outputs& out) {
   // publish one, never count it as progress.
   if (!std::isfinite(ws_.worst)) return hold(HoldCause::kNotFinite, 0, in, out);
   if (!r.dq.head(ws_.total).allFinite()) return hold(HoldCause::kNotFinite, 1, in, out);
+  return true;
+}
+
+// Each distance constraint's two sides this cycle — a point on a subsystem (its whole-body tip ⊗ the point), a
+// tracked person's part (its velocity from the last two samples, the residual of the paper) or the world — and
+// the row between them.
+bool Planner::constraint_rows(const Inputs& in, Outputs& out) {
+  const PhasePlan& phase = plan_->phases[state_.phase];
+  ws_.rows.clear();
+  for (std::size_t i = 0; i < phase.distance_rows.size(); ++i) {
+    const int k = phase.distance_rows[i];
+    // A person's constraint is listed twice (its two rows, pushed together below): once is its turn.
+    if (i > 0 && phase.distance_rows[i - 1] == k) continue;
+    const ConstraintPlan& c = phase.constraints[static_cast<std::size_t>(k)];
+    detail::PointNow robot, other;
+    dq::Quaternion robot_r, other_r;
+    if (!constraint_point(c.robot, in, robot, robot_r) || !constraint_point(c.other, in, other, other_r)) {
+      if (!detail::missing_state_frame(c, in.states, plan_->subsystem_names).empty()) return hold(HoldCause::kMissingStateFrame, k, in, out);
+      return hold(HoldCause::kConstraint, -1 - k, in, out);
+    }
+    double d = 0;
+    if (c.shape == ConstraintPlan::Shape::kSegment) {
+      detail::PointNow robot_to, other_to;
+      if (!subsystem_point(c.robot.index, c.robot.to_frame, c.robot.to_point, in, robot_to, robot_r))
+        return hold(HoldCause::kMissingStateFrame, k, in, out);
+      if (c.other.where == ConstraintPlan::Where::kPerson) {
+        if (!person_point(c.other.index, c.other.to_part, c.other.to_point, in, other_to, other_r)) return hold(HoldCause::kConstraint, -1 - k, in, out);
+        person_segment_rows(c, robot, robot_to, other, other_to, in);
+        continue;
+      }
+      if (!subsystem_point(c.other.index, c.other.to_frame, c.other.to_point, in, other_to, other_r))
+        return hold(HoldCause::kMissingStateFrame, k, in, out);
+      ws_.rows.push_back(detail::segment_row(c, robot, robot_to, other, other_to, d));
+      continue;
+    }
+    if (c.other.where != ConstraintPlan::Where::kPerson) {
+      ws_.rows.push_back(detail::distance_row(c, robot, other, other_r, d, robot_r));
+      continue;
+    }
+    // A person is seen in samples (a tracker at 10-100 Hz) and moves between them: kept off both the last sample
+    // (which holds until the next, no residual) and where that sample's velocity puts her now — or reaction_s
+    // later, the time the robot takes to answer — (with it as the residual): the first bounds what anyone reading
+    // the samples measures, the second makes the robot yield ahead of the next sample instead of after it.
+    detail::PointNow held = other;
+    held.velocity.setZero();
+    ws_.rows.push_back(detail::distance_row(c, robot, held, other_r, d));
+    const FrameInput& f = in.frames[static_cast<std::size_t>(c.other.index)];
+    const double age = std::clamp(static_cast<double>(in.stamp_ns - f.msg.header.stamp_ns) * 1e-9, 0.0, plan_->frame_stale_s);
+    other.t += other.velocity * (age + c.reaction_s);
+    ws_.rows.push_back(detail::distance_row(c, robot, other, other_r, d));
+  }
+  // Only the joints some acting level may move can keep a row (the rest are zeroed after the solve): without this,
+  // a row could lean on a held joint and then not hold.
+  for (ctrl::LinearConstraint& row : ws_.rows) row.a = row.a.cwiseProduct(ws_.moving.transpose());
+  for (std::size_t j = 0; j < ws_.rows.size(); ++j)
+    ws_.rows[j].soft_weight = phase.constraints[static_cast<std::size_t>(phase.distance_rows[j])].soft_weight;
+  return true;
+}
+
+bool Planner::constraint_point(const ConstraintPlan::Side& s, const Inputs& in, detail::PointNow& p, dq::Quaternion& r) {
+  p.Jt.setZero(4, ws_.total);
+  p.Jr.resize(4, 0);
+  p.velocity.setZero();
+  switch (s.where) {
+    case ConstraintPlan::Where::kWorld:
+      p.t = s.point, r = dq::Quaternion::identity();
+      return true;
+    case ConstraintPlan::Where::kSubsystem: return subsystem_point(s.index, s.frame, s.point, in, p, r);
+    case ConstraintPlan::Where::kPerson: return person_point(s.index, s.part, s.point, in, p, r);
+  }
+  return false;
+}
+
+// A point in a tracked person's part: her last sample, and its velocity from the two last samples. False when the
+// sample lacks the part.
+bool Planner::person_point(int source, Part part, const Vector3d& point, const Inputs& in, detail::PointNow& p, dq::Quaternion& r) {
+  p.Jt.setZero(4, ws_.total);
+  p.Jr.resize(4, 0);
+  p.velocity.setZero();
+  const dq::DualQuaternion at = dq::from_translation(point);
+  const FrameInput& f = in.frames[static_cast<std::size_t>(source)];
+  dq::DualQuaternion x, before;
+  if (!frame_part(f.msg, part, x)) return false;
+  p.t = dq::translation(x * at).vec3(), r = x.p;
+  const double dt = static_cast<double>(f.msg.header.stamp_ns - f.prev.header.stamp_ns) * 1e-9;
+  if (f.have_prev && dt > 0 && dt <= 1.0 && frame_part(f.prev, part, before))
+    p.velocity = (p.t - dq::translation(before * at).vec3()) / dt;
+  return true;
+}
+
+// A segment on a tracked person (her forearm, elbow to wrist): two rows, as for her point — the segment of her last
+// sample (held until the next: no residual) and where its ends' velocities put it now, or reaction_s later.
+void Planner::person_segment_rows(const ConstraintPlan& c, const detail::PointNow& robot, const detail::PointNow& robot_to,
+                                  const detail::PointNow& other, const detail::PointNow& other_to, const Inputs& in) {
+  double d = 0;
+  detail::PointNow b0 = other, b1 = other_to;
+  b0.velocity.setZero(), b1.velocity.setZero();
+  ws_.rows.push_back(detail::segment_row(c, robot, robot_to, b0, b1, d));
+  const FrameInput& f = in.frames[static_cast<std::size_t>(c.other.index)];
+  const double ahead = std::clamp(static_cast<double>(in.stamp_ns - f.msg.header.stamp_ns) * 1e-9, 0.0, plan_->frame_stale_s) + c.reaction_s;
+  b0 = other, b1 = other_to;
+  b0.t += b0.velocity * ahead, b1.t += b1.velocity * ahead;
+  ws_.rows.push_back(detail::segment_row(c, robot, robot_to, b0, b1, d));
+}
+
+// A point on a subsystem: in its whole-body tip frame, or in one of the frames its state carries (composed through
+// the same chain of mounts as the tip). False when the state carries no frame of that name.
+bool Planner::subsystem_point(int slot, const std::string& frame, const Vector3d& point, const Inputs& in, detail::PointNow& p,
+                              dq::Quaternion& r) {
+  p.Jt.setZero(4, ws_.total);
+  p.velocity.setZero();
+  dq::DualQuaternion x;
+  Jacobian8 J;
+  if (frame.empty()) {
+    pose_of(slot, x, J);
+  } else {
+    const mw::KinematicFrame* f = detail::state_frame(in.states[static_cast<std::size_t>(slot)].msg, frame);
+    if (!f) return false;
+    Jacobian8 Ji;
+    mw::unpack_jacobian(f->jacobian, state_.dof[static_cast<std::size_t>(slot)], Ji);
+    pose_of(slot, f->pose.to_dq(), Ji, x, J);
+  }
+  const dq::DualQuaternion at = dq::from_translation(point);
+  const dq::DualQuaternion xp = x * at;
+  const Jacobian8 Jp = dq::hminus8(at) * J;
+  p.t = dq::translation(xp).vec3(), r = xp.p;
+  p.Jt = kin::translation_jacobian(Jp, xp);
+  p.Jr = Jp.topRows<4>();  // a line or plane on this side turns with the frame
   return true;
 }
 
@@ -410,8 +551,21 @@ void Planner::complete_or_go_on(const Inputs& in, Outputs& out) {
   if (!state_.have_running_status || now - state_.last_running_status_ns >= kRunningStatusPeriodNs) {
     state_.have_running_status = true;
     state_.last_running_status_ns = now;
-    publish_status(RunState::kRunning, "", in.stamp_ns, out);
+    publish_status(RunState::kRunning, relaxed_note(), in.stamp_ns, out, state_.relaxed_detail);
   }
+}
+
+// While a soft constraint is relaxed, the running status says which (a log line when that begins) and by how much.
+const std::string& Planner::relaxed_note() {
+  const ctrl::SolveResult& r = ws_.solution;
+  state_.relaxed_detail[0] = '\0';
+  state_.relaxed.clear();
+  if (!plan_->phases[state_.phase].qp_law || r.relaxed_constraint < 0) return state_.relaxed;
+  const PhasePlan& phase = plan_->phases[state_.phase];
+  const ConstraintPlan& c = phase.constraints[static_cast<std::size_t>(phase.distance_rows[static_cast<std::size_t>(r.relaxed_constraint)])];
+  state_.relaxed.append("soft constraint '").append(c.name).append("' relaxed");
+  std::snprintf(state_.relaxed_detail, sizeof state_.relaxed_detail, " by %.3g (its row's units)", r.relaxed_by);
+  return state_.relaxed;
 }
 
 // The phase's actions (FES, events), then the next phase or, after the last, the stop and "done".
@@ -452,10 +606,16 @@ bool Planner::condition_holds(const ConditionPlan& c, double& e) {
 }
 
 void Planner::pose_of(int i, dq::DualQuaternion& x, Jacobian8& J) {
+  const Workspace::SlotView& s = ws_.slots[static_cast<std::size_t>(i)];
+  pose_of(i, s.x, s.J, x, J);
+}
+
+void Planner::pose_of(int i, const dq::DualQuaternion& xi, const Jacobian8& Ji, dq::DualQuaternion& x, Jacobian8& J) {
   ws_.blocks.clear();
   for (int k : plan_->slots[static_cast<std::size_t>(i)].path) {
     const Workspace::SlotView& s = ws_.slots[static_cast<std::size_t>(k)];
-    ws_.blocks.push_back({plan_->slots[static_cast<std::size_t>(k)].mount, s.x, &s.J, s.column});
+    if (k == i) ws_.blocks.push_back({plan_->slots[static_cast<std::size_t>(k)].mount, xi, &Ji, s.column});
+    else ws_.blocks.push_back({plan_->slots[static_cast<std::size_t>(k)].mount, s.x, &s.J, s.column});
   }
   kin::compose_chain(ws_.blocks, ws_.total, x, J);
 }

@@ -9,10 +9,12 @@
 
 #include "duet/cfg/yaml_proto.hpp"
 #include "duet/config/calibration.pb.h"
+#include "duet/ctrl/qp_law.hpp"
 #include "duet/error.hpp"
 #include "duet/kin/robot_description.hpp"
 #include "duet/rt/rate.hpp"
 #include "duet/rt/realtime.hpp"
+#include "constraints.hpp"
 #include "task_names.hpp"
 
 namespace duet::plan {
@@ -104,6 +106,7 @@ class TaskChecker {
   void check() {
     DUET_THROW_UNLESS(ConfigError, task_.phases_size() > 0, task_path_, ": phases: expected at least one");
     for (int i = 0; i < task_.poses_size(); ++i) check_pose(i);
+    detail::check_constraints(task_.constraints(), task_path_ + ": constraints", index_);
     for (int ph = 0; ph < task_.phases_size(); ++ph) check_phase(ph);
   }
 
@@ -116,6 +119,7 @@ class TaskChecker {
   void check_condition(const config::Condition& c, const std::string& w) const;
   void check_phase(int ph) const;
   void check_actions(const config::Phase& phase, const std::string& pw) const;
+  void check_phase_constraints(const config::Phase& phase, const std::string& pw) const;
 
   config::Task& task_;
   const std::string task_path_;
@@ -248,6 +252,26 @@ void TaskChecker::check_phase(int ph) const {
   }
   if (phase.has_until()) check_condition(phase.until(), pw + ".until");
   check_actions(phase, pw);
+  check_phase_constraints(phase, pw);
+}
+
+// A phase's constraints with the task's: only the qp law has hard rows; the solver takes at most
+// ctrl::kMaxConstraintRows distances; one joint_limits.
+void TaskChecker::check_phase_constraints(const config::Phase& phase, const std::string& pw) const {
+  detail::check_constraints(phase.constraints(), pw + ".constraints", index_);
+  const int all = task_.constraints_size() + phase.constraints_size();
+  DUET_THROW_UNLESS(ConfigError, all == 0 || phase.law() == "qp", pw, ".law: '", phase.law().empty() ? "prioritized" : phase.law(),
+                    "' with ", all, " constraint(s) (the task's and the phase's): constraints need law: qp");
+  int distances = 0, joint_limits = 0;
+  for (const auto* cs : {&task_.constraints(), &phase.constraints()})
+    for (const auto& c : *cs) {
+      // A tracked person's point is two rows (planner.cpp, constraint_rows).
+      distances += (c.kind().empty() || c.kind() == "distance") ? (c.other().person().empty() ? 1 : 2) : 0;
+      joint_limits += c.kind() == "joint_limits";
+    }
+  DUET_THROW_UNLESS(ConfigError, distances <= ctrl::kMaxConstraintRows, pw, ".constraints: ", distances,
+                    " distance rows with the task's (a person's point counts twice), expected at most ", ctrl::kMaxConstraintRows);
+  DUET_THROW_UNLESS(ConfigError, joint_limits <= 1, pw, ".constraints: ", joint_limits, " joint_limits with the task's, expected at most one");
 }
 
 void TaskChecker::check_actions(const config::Phase& phase, const std::string& pw) const {

@@ -7,6 +7,7 @@
 
 #include "duet/dq/decompositional.hpp"
 #include "duet/kin/robot_description.hpp"
+#include "constraints.hpp"
 #include "task_names.hpp"
 
 namespace duet::plan {
@@ -78,6 +79,18 @@ void add_sources(TaskPlan& tp, Names& n) {
     }
     n.pose[c.name()] = static_cast<int>(tp.poses.size()) - 1;
   }
+  // Tracked people a distance constraint refers to are frame sources too.
+  const auto constraint_sources = [&](const auto& cs) {
+    for (const auto& c : cs) {
+      for (const auto* f : {&c.robot(), &c.other()})
+        if (!f->person().empty() && !n.frame.count(f->person())) {
+          n.frame[f->person()] = static_cast<int>(tp.frame_names.size());
+          tp.frame_names.push_back(f->person());
+        }
+    }
+  };
+  constraint_sources(tp.setup.task.constraints());
+  for (const auto& ph : tp.setup.task.phases()) constraint_sources(ph.constraints());
   for (const auto& ph : tp.setup.task.phases())
     for (const auto& a : ph.on_done())
       if (!a.fes().empty() && !n.fes.count(a.fes())) {
@@ -142,6 +155,23 @@ ConditionPlan parse_condition(const config::Condition& c, const std::string& ori
   return cp;
 }
 
+// The task's constraints and the phase's, the frames they read marked as needed by the phase.
+void add_constraints(const TaskPlan& tp, const Names& n, const config::Phase& ph, PhasePlan& plan) {
+  for (const auto* cs : {&tp.setup.task.constraints(), &ph.constraints()})
+    for (const auto& c : *cs) plan.constraints.push_back(detail::parse_constraint(c, n.slot, n.frame));  // sources: add_sources
+  plan.limit_horizon_s = tp.limit_horizon_s;
+  for (std::size_t i = 0; i < plan.constraints.size(); ++i) {
+    const ConstraintPlan& c = plan.constraints[i];
+    if (c.kind == ConstraintPlan::Kind::kJointLimits) plan.limit_horizon_s = 1.0 / c.eta;
+    if (c.kind != ConstraintPlan::Kind::kDistance) continue;
+    plan.distance_rows.push_back(static_cast<int>(i));
+    if (c.other.where == ConstraintPlan::Where::kPerson) {  // two rows: her last sample and her position now
+      plan.distance_rows.push_back(static_cast<int>(i));
+      plan.needs_frame[static_cast<std::size_t>(c.other.index)] = true;
+    }
+  }
+}
+
 PhasePlan parse_phase(const config::Phase& ph, const TaskPlan& tp, const Names& n) {
   const std::string& origin = tp.setup.origin;
   PhasePlan plan;
@@ -164,6 +194,7 @@ PhasePlan parse_phase(const config::Phase& ph, const TaskPlan& tp, const Names& 
   plan.solver.inverse.kind = ph.inverse() == "pinv" ? ctrl::InverseKind::kPseudoInverse : ctrl::InverseKind::kDampedLeastSquares;
   plan.solver.inverse.damping = ph.damping() > 0 ? ph.damping() : 0.01;
   plan.qp_law = ph.law() == "qp";
+  add_constraints(tp, n, ph, plan);
   plan.tolerance = ph.tolerance() > 0 ? ph.tolerance() : 1e-3;
   plan.dwell_s = ph.dwell_s() > 0 ? ph.dwell_s() : 0.2;
   plan.timeout_s = ph.timeout_s() > 0 ? ph.timeout_s() : 60;

@@ -25,6 +25,7 @@ struct Arm {
   std::uint64_t applied{0};       ///< the cycle of the command in force (KinematicState::applied_cycle)
   std::int64_t stamp_offset{0};   ///< measured this much after the step's instant (a late process)
   bool frozen{false};             ///< receives no commands (a lost or late command stream)
+  std::vector<std::pair<std::string, int>> frames;  ///< (name, link) published as KinematicState::frames
   Arm(std::string n, const std::vector<double>& q0)
       : name(std::move(n)), chain(kin::load_robot(duet::testing::source_path("config/robots/kuka_lwr4.yaml"))) {
     q = VectorXq::Map(q0.data(), static_cast<int>(q0.size()));
@@ -48,6 +49,15 @@ struct Arm {
     s.lower_limits.assign(lo.data(), lo.data() + n);
     s.upper_limits.assign(hi.data(), hi.data() + n);
     s.velocity_limits.assign(v.data(), v.data() + n);
+    for (const auto& [frame, link] : frames) {
+      mw::KinematicFrame f;
+      f.name = frame;
+      f.pose = mw::DualQuaternion::from(chain.fkm(q, link));
+      const Jacobian8 Jf = chain.pose_jacobian(q, link);
+      for (int r = 0; r < 8; ++r)
+        for (int c = 0; c < n; ++c) f.jacobian.push_back(Jf(r, c));
+      s.frames.push_back(std::move(f));
+    }
     return s;
   }
   void apply(const CommandOutput& c, double dt) {

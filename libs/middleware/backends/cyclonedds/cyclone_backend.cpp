@@ -29,6 +29,7 @@ dds_entity_t check(dds_entity_t e, const std::string& call) {
 struct Scratch {
   std::vector<char*> strings;
   std::vector<duet_msg_PrimitiveError> errors;
+  std::vector<duet_msg_KinematicFrame> frames;
 };
 
 inline void to_c(double v, double& c, Scratch&) { c = v; }
@@ -74,17 +75,30 @@ DUET_CONVERT(DualQuaternion)
 DUET_CONVERT(Header)
 DUET_CONVERT(PrimitiveError)
 
-inline void to_c(const std::vector<PrimitiveError>& v, dds_sequence_duet_msg_PrimitiveError& c, Scratch& s) {
-  if (s.errors.size() < v.size()) s.errors.resize(v.size());
-  for (std::size_t i = 0; i < v.size(); ++i) to_c(v[i], s.errors[i], s);
-  c._buffer = s.errors.data();
+DUET_CONVERT(KinematicFrame)
+
+// Sequences of structs: the elements converted into scratch (grows once per size increase), the sequence borrows it.
+template <typename V, typename CSeq, typename CElem>
+inline void struct_seq_to_c(const std::vector<V>& v, CSeq& c, std::vector<CElem>& elems, Scratch& s) {
+  if (elems.size() < v.size()) elems.resize(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) to_c(v[i], elems[i], s);
+  c._buffer = elems.data();
   c._length = c._maximum = static_cast<uint32_t>(v.size());
   c._release = false;
 }
-inline void from_c(const dds_sequence_duet_msg_PrimitiveError& c, std::vector<PrimitiveError>& v) {
+template <typename CSeq, typename V>
+inline void struct_seq_from_c(const CSeq& c, std::vector<V>& v) {
   v.resize(c._length);
   for (uint32_t i = 0; i < c._length; ++i) from_c(c._buffer[i], v[i]);
 }
+inline void to_c(const std::vector<PrimitiveError>& v, dds_sequence_duet_msg_PrimitiveError& c, Scratch& s) {
+  struct_seq_to_c(v, c, s.errors, s);
+}
+inline void from_c(const dds_sequence_duet_msg_PrimitiveError& c, std::vector<PrimitiveError>& v) { struct_seq_from_c(c, v); }
+inline void to_c(const std::vector<KinematicFrame>& v, dds_sequence_duet_msg_KinematicFrame& c, Scratch& s) {
+  struct_seq_to_c(v, c, s.frames, s);
+}
+inline void from_c(const dds_sequence_duet_msg_KinematicFrame& c, std::vector<KinematicFrame>& v) { struct_seq_from_c(c, v); }
 
 DUET_CONVERT(KinematicState)
 DUET_CONVERT(JointVelocityCommand)

@@ -14,6 +14,8 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <memory>
@@ -63,14 +65,22 @@ DUET_CONVERT(DualQuaternion)
 DUET_CONVERT(Header)
 DUET_CONVERT(PrimitiveError)
 
-inline void to_f(const std::vector<PrimitiveError>& v, std::vector<duet::msg::PrimitiveError>& f) {
+DUET_CONVERT(KinematicFrame)
+
+template <typename V, typename G>
+inline void struct_seq_to_f(const std::vector<V>& v, std::vector<G>& f) {
   f.resize(v.size());
   for (std::size_t i = 0; i < v.size(); ++i) to_f(v[i], f[i]);
 }
-inline void from_f(const std::vector<duet::msg::PrimitiveError>& f, std::vector<PrimitiveError>& v) {
+template <typename G, typename V>
+inline void struct_seq_from_f(const std::vector<G>& f, std::vector<V>& v) {
   v.resize(f.size());
   for (std::size_t i = 0; i < f.size(); ++i) from_f(f[i], v[i]);
 }
+inline void to_f(const std::vector<PrimitiveError>& v, std::vector<duet::msg::PrimitiveError>& f) { struct_seq_to_f(v, f); }
+inline void from_f(const std::vector<duet::msg::PrimitiveError>& f, std::vector<PrimitiveError>& v) { struct_seq_from_f(f, v); }
+inline void to_f(const std::vector<KinematicFrame>& v, std::vector<duet::msg::KinematicFrame>& f) { struct_seq_to_f(v, f); }
+inline void from_f(const std::vector<duet::msg::KinematicFrame>& f, std::vector<KinematicFrame>& v) { struct_seq_from_f(f, v); }
 
 DUET_CONVERT(KinematicState)
 DUET_CONVERT(JointVelocityCommand)
@@ -397,9 +407,23 @@ class DiscoveryListener final : public fdds::DomainParticipantListener {
   std::map<std::string, EndpointInfo> endpoints_;
 };
 
+// DUET_FASTDDS_LOG=warning: Fast DDS's own warnings on standard output beside its errors (the default shows errors
+// only), e.g. to see why a secure participant never matched another. Read once per process.
+void apply_vendor_log_setting() {
+  static const bool applied = [] {
+    const char* v = std::getenv("DUET_FASTDDS_LOG");
+    if (v && std::string(v) == "warning") fdds::Log::SetVerbosity(fdds::Log::Kind::Warning);
+    return true;
+  }();
+  (void)applied;
+}
+
+constexpr std::uint32_t kShmHealthCheckMs = 10'000;  // shared-memory port watchdog period (FastParticipant)
+
 class FastParticipant final : public Participant {
  public:
   explicit FastParticipant(const ParticipantOptions& o) : domain_(o.domain) {
+    apply_vendor_log_setting();
     fdds::DomainParticipantQos pq = fdds::PARTICIPANT_QOS_DEFAULT;
     pq.name("duet");
     // UDP, restricted to the interface when one is named; shared memory beside it only when asked for (the
@@ -407,7 +431,16 @@ class FastParticipant final : public Participant {
     pq.transport().use_builtin_transports = false;
     auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
     if (!o.interface.empty()) udp->interfaceWhiteList.push_back(o.interface == "lo" ? "127.0.0.1" : o.interface);
-    if (o.shared_memory) pq.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+    if (o.shared_memory) {
+      // Fast DDS 2.9.1's port watchdog calls a listener blocked when its waiting thread has not woken within one
+      // health-check period (default 1 s; it wakes every third of it) and then marks the port not ok; the port is
+      // regenerated, but a writer can keep pushing into the old one (fixed upstream in 2.9.2, #3700 and #3712), so a
+      // pair of participants on one host may never hear each other again. A starved thread on a loaded host is not
+      // a dead process: 10 s (a real crash is still found, 10–20 s later). See docs/dds.md.
+      auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+      shm->healthy_check_timeout_ms(kShmHealthCheckMs);
+      pq.transport().user_transports.push_back(shm);
+    }
     pq.transport().user_transports.push_back(udp);
     if (!o.peers.empty()) {
       // Unicast peers, and keep the multicast locator: unicast-only SPDP slows Cyclone discovery (docs/dds-vendors.md §2).

@@ -43,6 +43,8 @@ struct SolveResult {
   int locked_joints{0};  ///< joints held at a position limit
   double scale{1.0};     ///< uniform scale applied for velocity limits (direction kept)
   int infeasible_constraint{-1};  ///< solve_qp: the constraint row no step could satisfy (kInvalid), else −1
+  int relaxed_constraint{-1};     ///< solve_qp: the soft row relaxed the most (its slack > 0), else −1
+  double relaxed_by{0};           ///< ... by this much (the row's b units)
 };
 
 struct SolverOptions {

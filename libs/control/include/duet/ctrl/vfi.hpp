@@ -10,10 +10,13 @@
 
 namespace duet::ctrl {
 
-/// a · q̇ ≤ b.
+/// a · q̇ ≤ b. Hard unless `soft_weight` > 0: then solve_qp may relax it, a · q̇ ≤ b + s with s ≥ 0, at the cost
+/// ½ soft_weight s² in the first level's objective (the slack minimised where the hard rows and bounds leave no
+/// room), and the levels below keep that relaxation as their bound.
 struct LinearConstraint {
   Jacobian1 a;
   double b{0};
+  double soft_weight{0};
 };
 
 enum class VfiSide { kKeepOut, kKeepIn };

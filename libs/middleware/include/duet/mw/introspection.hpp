@@ -22,6 +22,7 @@ namespace duet::mw {
 DUET_DEFINE_VISIT(DualQuaternion)
 DUET_DEFINE_VISIT(Header)
 DUET_DEFINE_VISIT(PrimitiveError)
+DUET_DEFINE_VISIT(KinematicFrame)
 DUET_DEFINE_VISIT(KinematicState)
 DUET_DEFINE_VISIT(JointVelocityCommand)
 DUET_DEFINE_VISIT(BaseOdometry)

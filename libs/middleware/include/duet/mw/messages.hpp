@@ -27,6 +27,14 @@ struct Header {
   bool operator==(const Header&) const = default;
 };
 
+/// A frame of a subsystem other than its tip (an elbow), in the same sample as the tip.
+struct KinematicFrame {
+  std::string name;
+  DualQuaternion pose;           ///< w.r.t. the mount frame
+  std::vector<double> jacobian;  ///< 8×n row-major over the subsystem's joints
+  bool operator==(const KinematicFrame&) const = default;
+};
+
 struct KinematicState {
   Header header;
   std::string subsystem;
@@ -36,6 +44,7 @@ struct KinematicState {
   std::vector<std::string> joint_names;
   std::vector<double> lower_limits, upper_limits, velocity_limits;
   std::uint64_t applied_cycle{0};  ///< planner cycle of the command in force when measured (0 = none yet)
+  std::vector<KinematicFrame> frames;  ///< the frames the component file names (docs/constraints.md)
   bool operator==(const KinematicState&) const = default;
 };
 
@@ -157,7 +166,9 @@ bool type_from_name(const std::string& name, TypeId& id);
 #define DUET_FIELDS_DualQuaternion(X) X(w) X(x) X(y) X(z) X(dw) X(dx) X(dy) X(dz)
 #define DUET_FIELDS_Header(X) X(stamp_ns) X(frame_id) X(seq)
 #define DUET_FIELDS_KinematicState(X) \
-  X(header) X(subsystem) X(pose) X(jacobian) X(q) X(qdot) X(joint_names) X(lower_limits) X(upper_limits) X(velocity_limits) X(applied_cycle)
+  X(header) X(subsystem) X(pose) X(jacobian) X(q) X(qdot) X(joint_names) X(lower_limits) X(upper_limits) X(velocity_limits) \
+      X(applied_cycle) X(frames)
+#define DUET_FIELDS_KinematicFrame(X) X(name) X(pose) X(jacobian)
 #define DUET_FIELDS_JointVelocityCommand(X) X(header) X(target) X(qdot) X(valid_until_ns) X(cycle) X(apply_at_ns)
 #define DUET_FIELDS_BaseOdometry(X) X(header) X(x) X(y) X(phi) X(vx) X(vy) X(omega) X(wheel_rates)
 #define DUET_FIELDS_HumanState(X) \

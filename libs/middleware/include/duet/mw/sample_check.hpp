@@ -18,6 +18,8 @@ namespace duet::mw {
 inline constexpr double kWireUnitTolerance = 1e-6;
 /// Most entries of a TaskStatus error list and of one primitive's value/reference (8 = a dual position).
 inline constexpr std::size_t kMaxStatusErrors = 64;
+/// Most extra frames (KinematicState::frames) a state may carry: an elbow, a wrist, points along a link.
+inline constexpr std::size_t kMaxStateFrames = 8;
 /// Longest string field accepted (names, reasons): longer ones are a malformed or hostile sample.
 inline constexpr std::size_t kMaxStringLength = 4096;
 
@@ -39,7 +41,8 @@ class SampleProblem {
 /// A KinematicState from a subsystem with at most `max_joints` joints (the receiver's capacity): n =
 /// qdot.size(); velocity_limits has n entries; jacobian 8n; lower/upper limits n each or both empty; q n entries
 /// when a limit is finite, otherwise at most max_joints (a differential base's [x y phi] against two wheel rates);
-/// joint_names n or empty; every number finite; pose unit; lower ≤ upper; 0 < velocity limit < ∞.
+/// joint_names n or empty; every number finite; pose unit; lower ≤ upper; 0 < velocity limit < ∞; at most
+/// kMaxStateFrames frames, each named, with a unit pose and an 8n finite Jacobian.
 /// `expected_subsystem` (if not null) must equal `subsystem`.
 SampleProblem check_sample(const KinematicState& s, std::size_t max_joints = kMaxChainDof,
                            const char* expected_subsystem = nullptr);

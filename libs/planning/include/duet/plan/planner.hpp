@@ -28,6 +28,9 @@
 #include "duet/plan/task_plan.hpp"
 
 namespace duet::plan {
+namespace detail {
+struct PointNow;  // constraints.hpp
+}
 
 class Planner {
  public:
@@ -101,6 +104,7 @@ class Planner {
     double worst{0};  ///< the largest task error (NaN when one is NaN)
     ctrl::SolveResult solution;
     ctrl::QpLawWorkspace qp;  ///< `law: qp`: sized on its first step, reused
+    std::vector<ctrl::LinearConstraint> rows;  ///< this step's distance rows (PhasePlan::distance_rows' order)
   };
 
   // The stages of a step, in order; each returns false when the step ends there (a hold or the task's end).
@@ -121,6 +125,17 @@ class Planner {
   /// This step's task of primitive `k` of the phase; sets `missing_part` when its frame lacks the part.
   ctrl::Task primitive_task(std::size_t k, const Inputs& in, int& missing_part);
   ctrl::StepLimits step_limits(const Inputs& in) const;
+  /// The phase's distance constraints as rows a·q̇ ≤ b over the whole body (ws_.rows); false (a hold) when a
+  /// person they need lacks the part.
+  bool constraint_rows(const Inputs& in, Outputs& out);
+  /// One side of a distance this cycle; false when a person lacks the part.
+  bool constraint_point(const ConstraintPlan::Side& s, const Inputs& in, detail::PointNow& p, dq::Quaternion& r);
+  const std::string& relaxed_note();
+  bool person_point(int source, Part part, const Vector3d& point, const Inputs& in, detail::PointNow& p, dq::Quaternion& r);
+  void person_segment_rows(const ConstraintPlan& c, const detail::PointNow& robot, const detail::PointNow& robot_to,
+                           const detail::PointNow& other, const detail::PointNow& other_to, const Inputs& in);
+  bool subsystem_point(int slot, const std::string& frame, const Vector3d& point, const Inputs& in, detail::PointNow& p,
+                       dq::Quaternion& r);
   bool condition_holds(const ConditionPlan& c, double& error);
   void finish_phase(const Inputs& in, double t_phase, double error, Outputs& out);
   void end_failed(const std::string& reason, std::int64_t stamp_ns, Outputs& out);
@@ -134,6 +149,8 @@ class Planner {
   int out_of_step(const Inputs& in) const;
   void log(Outputs& out, LogLevel level, const std::string& text) const;
   void pose_of(int slot, dq::DualQuaternion& x, Jacobian8& J);
+  /// As pose_of, with slot's own tip pose and Jacobian replaced by (xi, Ji): one of the frames its state carries.
+  void pose_of(int slot, const dq::DualQuaternion& xi, const Jacobian8& Ji, dq::DualQuaternion& x, Jacobian8& J);
   void variable(int v, dq::DualQuaternion& x, Jacobian8& J);
   /// This cycle's reference of a primitive (not `from`, which needs the frame inputs).
   dq::DualQuaternion reference(const PrimitivePlan& pp, const dq::DualQuaternion& x0, const hrc::CooperationFrames* c1 = nullptr);

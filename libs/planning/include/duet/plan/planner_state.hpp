@@ -22,7 +22,7 @@ const char* run_state_name(RunState s);
 /// Why the commands are zero this step: the status reason is rebuilt only when this changes (no allocation in a
 /// long stale spell).
 enum class HoldCause { kNone, kRejectedState, kRejectedFrame, kDuplicate, kFault, kStaleState, kStaleFrame, kMissingPart,
-                       kNotFinite, kOutOfStep };
+                       kNotFinite, kOutOfStep, kConstraint, kMissingStateFrame };
 
 /// A task pose's current value (its configuration is in PosePlan).
 struct PoseValue {
@@ -67,6 +67,8 @@ struct PlannerState {
   std::vector<std::uint64_t> fes_seq;
   mw::TaskStatus status;  ///< the last status (its Header.seq counts every published one)
   std::string last_reason;
+  std::string relaxed;         ///< "soft constraint 'NAME' relaxed" while one is (the running status's reason)
+  char relaxed_detail[48]{};   ///< ... and by how much
   bool have_running_status{false};
   std::int64_t last_running_status_ns{0};
 };

@@ -56,6 +56,34 @@ struct ActionPlan {
   std::string event;
 };
 
+/// A hard constraint of the qp law (config::Constraint, docs/constraints.md).
+struct ConstraintPlan {
+  enum class Kind { kDistance, kJointLimits, kVelocityLimit } kind{Kind::kDistance};
+  enum class Shape { kPoint, kLine, kPlane, kSegment } shape{Shape::kPoint};
+  enum class Where { kWorld, kSubsystem, kPerson };
+  /// One side of a distance: a point (and, for a line or plane, an axis) in a subsystem's tip frame or one of the
+  /// frames its state carries, a tracked person's part or the world; for a segment, also its second end.
+  struct Side {
+    Where where{Where::kWorld};
+    int index{-1};  ///< the slot, or the frame source (TaskPlan::frame_names)
+    Part part{Part::kHand};
+    Vector3d point{Vector3d::Zero()}, axis{Vector3d::UnitZ()};
+    std::string frame;      ///< a KinematicState::frames name; empty = the tip
+    std::string to_frame;   ///< a segment's second end: frame (empty = the tip) ...
+    Vector3d to_point{Vector3d::Zero()};  ///< ... and point in it
+    Part to_part{Part::kHand};  ///< a segment on a person: its second end's part
+    bool has_axis{false};       ///< `axis` given (the robot's side of a line–line distance)
+  };
+  std::string name;
+  Side robot, other;
+  bool keep_out{true};
+  double d_safe{0}, eta{5};
+  double reaction_s{0};     ///< a person's predicted position this far past the present
+  double soft_weight{0};    ///< soft: the slack's weight (0: hard)
+  int subsystem{-1};        ///< kVelocityLimit: the slot
+  double max_velocity{0};   ///< kVelocityLimit
+};
+
 struct PhasePlan {
   std::string name;
   std::vector<PrimitivePlan> primitives;        ///< in level order
@@ -70,6 +98,9 @@ struct PhasePlan {
   std::vector<bool> needs_frame;                ///< per frame source: referenced by this phase
   ctrl::SolverOptions solver;
   bool qp_law{false};                           ///< `law: qp` (ctrl::solve_qp) instead of the prioritized law
+  std::vector<ConstraintPlan> constraints;      ///< the task's, then the phase's (qp law only)
+  std::vector<int> distance_rows;               ///< indices in `constraints` of the distances, in row order
+  double limit_horizon_s{0};                    ///< a joint_limits constraint's 1/η, else the planner's
   double tolerance{1e-3}, dwell_s{0.2}, timeout_s{60}, duration_s{0};
 };
 

@@ -13,10 +13,13 @@
 // must refuse to run; one that has been running longer keeps running and reports the intruder (the newcomer, if it
 // is a Duet component, will leave; the consumers protect against the rest). Two processes started within kStartupNs
 // of each other both refuse: for a robot, no commander beats two.
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <string>
 
 #include "duet/mw/participant.hpp"
+#include "duet/rt/clock.hpp"
 #include "duet/rt/log.hpp"
 
 namespace duet::rt {
@@ -32,11 +35,18 @@ template <typename T>
 class SoleWriterGuard {
  public:
   static constexpr std::int64_t kStartupNs = 3000000000;
-  SoleWriterGuard(mw::Participant& p, const std::string& topic, std::int64_t start_mono_ns)
-      : watch_(p, topic, mw::Qos{mw::Reliability::kBestEffort, mw::Durability::kVolatile, 1, 0, kWatchLeaseNs}), start_(start_mono_ns) {}
+  /// `data_window_ns` > 0: a writer whose samples the watch received within that long counts as live too (a
+  /// commander's guard: kCommandLeaseNs). Liveliness alone missed a writer whose commands reached the subsystem at
+  /// once — a running Fast DDS planner, in three clean-clone suite runs, never saw a newcomer's writer alive within
+  /// 20–30 s (docs/faults.md); its data reaches the watch by the same path as the subsystem's. The watch then keeps
+  /// 16 samples so that the newest ones of a slower writer survive between polls.
+  SoleWriterGuard(mw::Participant& p, const std::string& topic, std::int64_t start_mono_ns, std::int64_t data_window_ns = 0)
+      : watch_(p, topic, mw::Qos{mw::Reliability::kBestEffort, mw::Durability::kVolatile, data_window_ns > 0 ? 16 : 1, 0, kWatchLeaseNs}),
+        start_(start_mono_ns), window_(data_window_ns) {}
 
-  /// Live writers of the topic, this process's own included.
-  int writers() { return watch_.status().alive_writers; }
+  /// Live writers of the topic, this process's own included: alive by liveliness, or (with a data window) heard
+  /// from within it.
+  int writers() { return std::max(watch_.status().alive_writers, heard_writers()); }
   /// kAlone with at most one live writer; otherwise kNewcomer within kStartupNs of the start, kIntruded after.
   WriterVerdict check(std::int64_t now_mono_ns) {
     last_count_ = writers();
@@ -55,6 +65,17 @@ class SoleWriterGuard {
   }
   static constexpr std::int64_t kEstablishNs = 500000000;
   int last_count() const { return last_count_; }
+  /// A matched writer that is not alive (its liveliness not asserted, or lost) is invisible to check(): said once
+  /// per change of the (matched, alive) pair, "" otherwise — the data to tell "never discovered" from "discovered,
+  /// liveliness not seen" when an intruder goes unreported.
+  std::string liveliness_anomaly() {
+    const mw::ReaderStatus s = watch_.status();
+    if (s.matched_writers == matched_seen_ && s.alive_writers == alive_seen_) return {};
+    matched_seen_ = s.matched_writers, alive_seen_ = s.alive_writers;
+    if (s.matched_writers <= s.alive_writers) return {};
+    return std::to_string(s.matched_writers) + " writers of " + topic() + " matched, " + std::to_string(s.alive_writers) +
+           " alive (liveliness lost " + std::to_string(s.liveliness_lost) + " times)";
+  }
   /// What a component does every 50th cycle about its own state topic: "" to go on (an intruder is logged once
   /// per change of the count), or the newcomer's refusal to run, naming instance `me` and `domain`.
   std::string component_poll(std::uint64_t cycle, std::int64_t now_mono_ns, const std::string& me, int domain) {
@@ -73,8 +94,30 @@ class SoleWriterGuard {
  private:
   mw::Subscriber<T> watch_;
   std::int64_t start_;
+  /// Distinct writers whose samples arrived within the window (the samples are taken and dropped: a watch).
+  int heard_writers() {
+    if (window_ <= 0) return 0;
+    const std::int64_t now = mono_ns();
+    mw::SampleInfo info;
+    while (watch_.take(scratch_, &info)) {
+      auto* slot = std::find_if(heard_.begin(), heard_.end(), [&](const Heard& h) { return h.id == info.writer_id && h.at != 0; });
+      if (slot == heard_.end())  // a new one: a free slot, or the one heard longest ago
+        slot = std::min_element(heard_.begin(), heard_.end(), [](const Heard& a, const Heard& b) { return a.at < b.at; });
+      *slot = {info.writer_id, now};
+    }
+    return static_cast<int>(std::count_if(heard_.begin(), heard_.end(), [&](const Heard& h) { return h.at != 0 && now - h.at <= window_; }));
+  }
+
+  struct Heard {
+    std::uint64_t id{0};
+    std::int64_t at{0};  ///< mono_ns of the last poll that found its sample; 0 = free
+  };
+  std::array<Heard, 8> heard_{};
+  T scratch_{};
+  std::int64_t window_{0};
   int last_count_{0};
   int reported_{1};
+  int matched_seen_{-1}, alive_seen_{-1};
 };
 
 }  // namespace duet::rt

@@ -1,0 +1,6 @@
+# One KUKA LWR 4 driven toward a joint limit (config/tasks/kuka_joint_limits.yaml; docs/constraints.md).
+robot_name: kuka
+subsystems:
+  - {instance: arm}
+rate_hz: 500
+task: ../tasks/kuka_joint_limits.yaml
