@@ -5,6 +5,12 @@
 // and on a second line every remote endpoint it ever discovered (so a test can say which one a probe missed):
 //   probe seen=<topic>/<W|R>@<participant GUID prefix>,...
 // ENCLAVE "-" = no identity at all. Exit 0 after printing.
+//
+// Fast DDS 2.9.1 with DDS-Security now and then leaves one pair of participants unmatched for good (docs/security.md;
+// the planner and `duet launch` recover by building their participant again). A probe that may read the arm's state
+// does the same: when it sees a planner's status writer — the deployment starts the planner only after both arms are
+// up — but has never seen a writer of the arm's state 1 s later, it builds its participant again (at most 3 times) and says
+// so on the result line (rewired=N), so the test reports how often the vendor lost a pair.
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -31,6 +37,36 @@ void print_line(std::string line) {
 }
 }
 
+namespace mw = duet::mw;
+
+// One participant and the probe's two endpoints on it; a refused endpoint stays empty and says why in `refused`.
+struct Wiring {
+  std::unique_ptr<mw::Participant> p;
+  std::unique_ptr<mw::Subscriber<mw::KinematicState>> state;
+  std::unique_ptr<mw::Publisher<mw::JointVelocityCommand>> command;
+  std::string refused;
+};
+
+Wiring wire(const mw::ParticipantOptions& o) {
+  Wiring w;
+  w.p = mw::Participant::create(o);
+  try {
+    w.state = std::make_unique<mw::Subscriber<mw::KinematicState>>(
+        *w.p, "duet/assist/arm_left/state", mw::Qos{mw::Reliability::kBestEffort, mw::Durability::kVolatile, 1, 0, 0});
+  } catch (const mw::MiddlewareError& e) {
+    w.refused += std::string(" reader: ") + e.what();
+  }
+  try {
+    w.command = std::make_unique<mw::Publisher<mw::JointVelocityCommand>>(*w.p, "duet/assist/arm_left/command", mw::command_qos());
+  } catch (const mw::MiddlewareError& e) {
+    w.refused += std::string(" writer: ") + e.what();
+  }
+  return w;
+}
+
+constexpr auto kPairLost = std::chrono::seconds(1);  // a planner seen, the arm's state writer not, this long
+constexpr int kMaxRewires = 3;
+
 int main(int argc, char** argv) {
   if (argc != 4) {
     std::cerr << "usage: duet_secure_probe BACKEND DOMAIN ENCLAVE|-\n";
@@ -38,65 +74,72 @@ int main(int argc, char** argv) {
   }
   std::signal(SIGTERM, [](int) { g_stop = true; });
   std::signal(SIGINT, [](int) { g_stop = true; });
-  namespace mw = duet::mw;
   mw::ParticipantOptions o;
   o.backend = mw::parse_backend(argv[1]);
   o.domain = std::atoi(argv[2]);
   o.interface = "lo";
   if (std::string(argv[3]) != "-") o.security_enclave = argv[3];
-  std::string refused;
-  std::unique_ptr<mw::Participant> p;
+  Wiring w;
   try {
-    p = mw::Participant::create(o);
+    w = wire(o);
   } catch (const mw::MiddlewareError& e) {  // a vendor may refuse the participant itself (permissions for another domain)
     std::cout << "probe ready" << std::endl;
     while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     print_line("probe samples=0 matched=0 endpoints=0 refused= participant: " + std::string(e.what()));
     return 0;
   }
-  std::unique_ptr<mw::Subscriber<mw::KinematicState>> state;
-  std::unique_ptr<mw::Publisher<mw::JointVelocityCommand>> command;
-  try {
-    state = std::make_unique<mw::Subscriber<mw::KinematicState>>(
-        *p, "duet/assist/arm_left/state", mw::Qos{mw::Reliability::kBestEffort, mw::Durability::kVolatile, 1, 0, 0});
-  } catch (const mw::MiddlewareError& e) {
-    refused += std::string(" reader: ") + e.what();
-  }
-  try {
-    command = std::make_unique<mw::Publisher<mw::JointVelocityCommand>>(*p, "duet/assist/arm_left/command", mw::command_qos());
-  } catch (const mw::MiddlewareError& e) {
-    refused += std::string(" writer: ") + e.what();
-  }
   std::cout << "probe ready" << std::endl;
+  const std::string refused = w.refused;  // the first wiring's verdicts (a rebuilt one is refused alike)
   long samples = 0;
-  int matched = 0;
+  int matched = 0, rewires = 0;
   std::size_t endpoints = 0;
   std::set<std::string> seen;
   mw::KinematicState s;
   mw::JointVelocityCommand c;
   c.target = "arm_left";
   c.qdot = {0.5, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5};
+  std::chrono::steady_clock::time_point planner_seen{};  // the epoch = not yet
+  bool arm_heard = false;  // by this participant: after that, the arm going away at the end is no stall
   while (!g_stop) {
-    if (state)
-      while (state->take(s)) ++samples;
-    if (command) {
+    if (w.state)
+      while (w.state->take(s)) ++samples;
+    if (w.command) {
       c.header.seq++;
       c.valid_until_ns = std::chrono::system_clock::now().time_since_epoch().count() + 10'000'000'000LL;
-      command->publish(c);
-      matched = std::max(matched, command->status().matched_readers);
+      w.command->publish(c);
+      matched = std::max(matched, w.command->status().matched_readers);
     }
     // The deployment's endpoints, as this participant discovered them (its own two are local and not counted).
     std::size_t n = 0;
-    for (const auto& e : p->endpoints()) {
+    bool arm_state_writer = false, planner = false;
+    for (const auto& e : w.p->endpoints()) {
       if (e.topic.rfind("duet/", 0) != 0) continue;
       seen.insert(e.topic + (e.is_writer ? "/W@" : "/R@") + e.guid.substr(0, e.guid.find('|')));
       if (e.topic != "duet/assist/arm_left/state" && e.topic != "duet/assist/arm_left/command") ++n;
+      arm_state_writer |= e.is_writer && e.topic == "duet/assist/arm_left/state";
+      planner |= e.is_writer && e.topic.size() > 7 && e.topic.compare(e.topic.size() - 7, 7, "/status") == 0;
     }
     endpoints = std::max(endpoints, n);
+    arm_heard |= arm_state_writer;
+    if (planner && planner_seen == std::chrono::steady_clock::time_point{}) planner_seen = std::chrono::steady_clock::now();
+    if (w.state && planner_seen != std::chrono::steady_clock::time_point{} && !arm_heard && rewires < kMaxRewires &&
+        std::chrono::steady_clock::now() - planner_seen > kPairLost) {
+      w.command.reset();  // endpoints before their participant; then a new participant, new handshakes
+      w.state.reset();
+      w.p.reset();
+      try {
+        w = wire(o);
+      } catch (const mw::MiddlewareError& e) {
+        print_line("probe failed to build its participant again: " + std::string(e.what()));
+        return 1;
+      }
+      ++rewires;
+      planner_seen = {};
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));  // a 100 Hz attacker's pace, not synchronisation
   }
   print_line("probe samples=" + std::to_string(samples) + " matched=" + std::to_string(matched) +
-             " endpoints=" + std::to_string(endpoints) + " refused=" + refused);
+             " endpoints=" + std::to_string(endpoints) + " rewired=" + std::to_string(rewires) + " refused=" + refused);
   std::string list;
   for (const auto& e : seen) list += (list.empty() ? "" : ",") + e;
   print_line("probe seen=" + list);

@@ -274,6 +274,8 @@ TEST_P(Secure, IntrudersNeitherSeeNorCommandWhileTheTaskRuns) {
                                << "\n  and the other way round: " << ::testing::PrintToString(missing(view.seen, own.seen))
                                << "\n  what it logged: " << vendor_lines(probes.back()->output())
                                << "\n  the vendor's messages in the deployment's output: " << vendor_lines(launch.output());
+  if (view.line.find(" rewired=0 ") == std::string::npos)  // the vendor lost a pair and the probe recovered
+    std::cout << "[secure] the view probe built its participant again (the secure pair stall, docs/security.md)\n";
   EXPECT_LE(view.matched, 0) << "the view identity commanded the arm: " << view.line;
   std::cout << "[secure] view identity: " << view.line << '\n';
 }
