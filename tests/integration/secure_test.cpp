@@ -50,6 +50,16 @@ std::vector<std::string> found_in(const std::string& bytes) {
     if (bytes.find(s) != std::string::npos) v.push_back(s);
   return v;
 }
+// Whether bytes[at] lies in the text of one `open`…`close` element (no tag between, at most 256 bytes either side).
+bool inside_element(const std::string& bytes, std::size_t at, const std::string& open, const std::string& close) {
+  const std::size_t o = bytes.rfind(open, at);
+  if (o == std::string::npos || at - o > 256) return false;
+  const std::size_t text = o + open.size();
+  if (text > at || bytes.find('<', text) < at) return false;
+  const std::size_t c = bytes.find(close, at);
+  return c != std::string::npos && c - at <= 256 && bytes.find('<', at) >= c;
+}
+
 // Occurrences outside a permissions document. DDS-Security's authentication handshake (spec 1.1 §9.3.2.5, the
 // HandshakeRequest/Reply tokens' "c.perm" property) sends each participant's signed permissions document in clear
 // text before any key exists: the topic names and the identity a participant is granted are readable there, by
@@ -63,10 +73,13 @@ std::vector<std::string> outside_permissions(const std::string& bytes) {
       const std::size_t close_after = bytes.find("</permissions>", at);
       // The identity token of discovery (spec §9.3.2.1, "dds.cert.sn") carries the certificate's subject in clear.
       if (at >= 3 && bytes.compare(at - 3, 3, "CN=") == 0) continue;
-      // A <topic> element is permissions XML, whether or not the capture holds that document's opening tag: the
-      // c.perm token is fragmented (DATA_FRAG) and a resent fragment can come without the first one (seen in a
-      // clean-clone run: "<topics><topic>duet/assist/base/state" with no "<permissions>" before it).
-      if (at >= 7 && bytes.compare(at - 7, 7, "<topic>") == 0) continue;
+      // A name inside an element of a permissions document is permissions XML, whether or not the capture holds
+      // that document's opening tag: the c.perm token is fragmented (DATA_FRAG) and a resent fragment can come
+      // without the first one (seen in clean-clone runs: "<topics><topic>duet/assist/base/state" with no
+      // "<permissions>" before it, and "arm_left" in the middle of "<topic>duet/assist/arm_left/state</topic>").
+      if (inside_element(bytes, at, "<topic>", "</topic>") || inside_element(bytes, at, "<grant name=\"", "\">") ||
+          inside_element(bytes, at, "<subject_name>", "</subject_name>"))
+        continue;
       const bool inside = open != std::string::npos && (close_before == std::string::npos || close_before < open) &&
                           close_after != std::string::npos && close_after - open < 8192;
       if (!inside) {
@@ -173,6 +186,17 @@ std::vector<std::string> missing(const std::set<std::string>& a, const std::set<
 }
 
 }  // namespace
+
+// The scan's own rule, on bytes laid out as the wire carries them: names inside a permissions fragment whose opening
+// tag is missing are the handshake's, a name anywhere else is a leak.
+TEST(SecureScan, NamesInAPermissionsFragmentAreTheHandshakesAndAnyOtherIsALeak) {
+  const std::string fragment = std::string("\x15\x05\x00\x01", 4) + "ics>\r\n            <topic>duet/assist/arm_left/state</topic>\r\n" +
+                               "    <grant name=\"arm_left\">\n      <subject_name>CN=arm_left,OU=g,O=duet</subject_name>\n";
+  EXPECT_TRUE(outside_permissions(fragment).empty()) << ::testing::PrintToString(outside_permissions(fragment));
+  EXPECT_EQ(outside_permissions(fragment + std::string("\x00\x08\x00\x00", 4) + "arm_left" + "\x00").size(), 1u);
+  EXPECT_EQ(outside_permissions("<topic>duet/assist/arm_left/state <x></topic>").size(), 2u);  // a tag inside: not a topic's text
+  EXPECT_EQ(outside_permissions("KinematicState").size(), 1u);
+}
 
 TEST_P(Secure, TheDeploymentCompletesAndTheWireHoldsNoNameInClearText) {
   issue("ks");
