@@ -177,6 +177,18 @@ std::string vendor_lines(const std::string& out) {
   return r;
 }
 
+// The last `n` characters of a process's output without Fast DDS's "No key material yet" lines (a secure run that
+// fails prints thousands of them, which hid the launcher's own account of what it waited for).
+std::string tail_without_noise(const std::string& out, std::size_t n) {
+  std::istringstream in(out);
+  std::string kept;
+  std::size_t dropped = 0;
+  for (std::string l; std::getline(in, l);)
+    if (l.find("No key material yet") == std::string::npos) kept += l + '\n';
+    else ++dropped;
+  return kept.substr(kept.size() > n ? kept.size() - n : 0) + "(" + std::to_string(dropped) + " 'No key material yet' lines left out)\n";
+}
+
 // What `a` holds and `b` does not.
 std::vector<std::string> missing(const std::set<std::string>& a, const std::set<std::string>& b) {
   std::vector<std::string> v;
@@ -254,18 +266,24 @@ TEST_P(Secure, IntrudersNeitherSeeNorCommandWhileTheTaskRuns) {
       {"permissions without these topics", enclave("ks", "nosy", "intruders")},
       {"the arm's own permissions", enclave("ks", "arm_left", "compromised")},  // may not command, even itself
       {"the deployment's view identity", enclave("ks", "view")}};  // the control: reads, must not command
-  std::vector<std::unique_ptr<ChildProcess>> probes;
-  for (const auto& [name, e] : who) {
-    probes.push_back(std::make_unique<ChildProcess>(
-        std::vector<std::string>{"/usr/bin/env", "DUET_FASTDDS_LOG=warning", binary_path("tests/integration/duet_secure_probe"),
-                                 GetParam(), std::to_string(domain()), e}));
-    ASSERT_TRUE(probes.back()->wait_for_output("probe ready", 30)) << name << ": " << probes.back()->output();
-  }
+  // The deployment first, the probes once both arms are up: they join a running robot (the planner and the task
+  // come after them). Started all together before the deployment, the probes' handshakes — the other CA's is retried
+  // forever by both sides — overlapped every component's own, and Fast DDS 2.9.1 then left a pair of components
+  // unmatched for good in 2 of ~16 runs of this test, two at a time, here (a component's handshake requests
+  // unanswered or its replies ignored for the whole 240 s; docs/security.md).
   std::vector<std::string> argv = launch_args();
   argv.insert(argv.begin(), {"/usr/bin/env", "DUET_FASTDDS_LOG=warning"});  // the vendor's warnings, for a failure's report
   ChildProcess launch(argv);
+  ASSERT_TRUE(launch.wait_for_output("arm_right is up", 120)) << tail_without_noise(launch.output(), 6000);
+  std::vector<std::unique_ptr<ChildProcess>> probes;
+  for (const auto& [name, e] : who)
+    probes.push_back(std::make_unique<ChildProcess>(
+        std::vector<std::string>{"/usr/bin/env", "DUET_FASTDDS_LOG=warning", binary_path("tests/integration/duet_secure_probe"),
+                                 GetParam(), std::to_string(domain()), e}));
+  for (std::size_t i = 0; i < probes.size(); ++i)
+    ASSERT_TRUE(probes[i]->wait_for_output("probe ready", 30)) << who[i].first << ": " << probes[i]->output();
   const int rc = launch.wait(240);
-  ASSERT_EQ(rc, 0) << launch.output().substr(launch.output().size() > 4000 ? launch.output().size() - 4000 : 0);
+  ASSERT_EQ(rc, 0) << "the launch, without the vendor's key-exchange warnings:\n" << tail_without_noise(launch.output(), 6000);
   std::vector<ProbeResult> r;
   for (auto& p : probes) {
     p->send_signal(SIGTERM);
