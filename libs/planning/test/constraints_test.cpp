@@ -461,13 +461,18 @@ TEST(Constraints, AHandComingAtTheToolIsYieldedToAheadOfItsSamples) {
   std::printf("[ measured ] hand passing the tool at 0.2 m/s, 50 Hz samples: closest %.5f m (d_safe 0.1)\n", closest);
 }
 
+// Two planes no step can satisfy together: the tool above z + 0.05 ("above") and below z − 0.05 ("below", soft or hard).
+std::string contradicting_planes(double z, bool soft_below) {
+  return "  - {name: above, robot: {subsystem: arm}, other: {point: [0, 0, " + std::to_string(z + 0.05) +
+         "]}, shape: plane, d_safe: 0, eta: 10}\n  - {name: below, robot: {subsystem: arm}, other: {point: [0, 0, " +
+         std::to_string(z - 0.05) + "], axis: [0, 0, -1]}, shape: plane, d_safe: 0, eta: 10" + (soft_below ? ", soft: true" : "") +
+         "}\n";
+}
+
 TEST(Constraints, AnUnsatisfiablePairIsNamedAndNothingMoves) {
   Arm probe("arm", kQ0);
   const double z = tool_at(probe).z();
-  // Above z + 0.05 and below z − 0.05 at once.
-  const std::string both = "  - {name: above, robot: {subsystem: arm}, other: {point: [0, 0, " + std::to_string(z + 0.05) +
-                           "]}, shape: plane, d_safe: 0, eta: 10}\n  - {name: below, robot: {subsystem: arm}, other: {point: [0, 0, " +
-                           std::to_string(z - 0.05) + "], axis: [0, 0, -1]}, shape: plane, d_safe: 0, eta: 10}\n";
+  const std::string both = contradicting_planes(z, false);
   Rig r(write_setup(kOneArm, task_with(both, pose_yaml(dq::from_translation(tool_at(probe))), 2)), {Arm("arm", kQ0)});
   for (int i = 0; i < 20; ++i) r.step();
   ASSERT_FALSE(r.statuses.empty());
@@ -484,9 +489,7 @@ TEST(Constraints, APersonsConstraintPosesTwoRowsAndAnUnsatisfiablePairAfterItIsN
   Arm probe("arm", kQ0);
   const double z = tool_at(probe).z();
   const std::string person = "  - {name: off_hand, robot: {subsystem: arm}, other: {person: human}, d_safe: 0.1, eta: 20}\n";
-  const std::string both = "  - {name: above, robot: {subsystem: arm}, other: {point: [0, 0, " + std::to_string(z + 0.05) +
-                           "]}, shape: plane, d_safe: 0, eta: 10}\n  - {name: below, robot: {subsystem: arm}, other: {point: [0, 0, " +
-                           std::to_string(z - 0.05) + "], axis: [0, 0, -1]}, shape: plane, d_safe: 0, eta: 10}\n";
+  const std::string both = contradicting_planes(z, false);
   Rig r(write_setup(kOneArm, task_with(person + both, pose_yaml(dq::from_translation(tool_at(probe))), 2)), {Arm("arm", kQ0)});
   struct Rows {
     long most{0};
@@ -515,9 +518,7 @@ TEST(Constraints, APersonsConstraintPosesTwoRowsAndAnUnsatisfiablePairAfterItIsN
 TEST(Constraints, ASoftConstraintIsRelaxedWhereAHardOneLeavesNoRoomAndTheStatusNamesIt) {
   Arm probe("arm", kQ0);
   const double z = tool_at(probe).z();
-  const std::string both = "  - {name: above, robot: {subsystem: arm}, other: {point: [0, 0, " + std::to_string(z + 0.05) +
-                           "]}, shape: plane, d_safe: 0, eta: 10}\n  - {name: below, robot: {subsystem: arm}, other: {point: [0, 0, " +
-                           std::to_string(z - 0.05) + "], axis: [0, 0, -1]}, shape: plane, d_safe: 0, eta: 10, soft: true}\n";
+  const std::string both = contradicting_planes(z, true);
   Rig r(write_setup(kOneArm, task_with(both, pose_yaml(dq::from_translation(tool_at(probe))), 2)), {Arm("arm", kQ0)});
   for (int i = 0; i < 500; ++i) r.step();
   ASSERT_FALSE(r.statuses.empty());
