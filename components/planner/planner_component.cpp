@@ -225,6 +225,11 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
         emit(out, w->links, w->fes, *w->status, me);
         w.reset();  // the old participant leaves before the new one joins: no second commander from this process
         w = wire(planner, loop.period_ns(), on_states, wakeup);
+        // What was heard belongs to the participant that heard it: a subsystem the old one heard and the new one
+        // never does is just as unmatched (CI, stop 34: arm_left heard before the rebuild, never after it, and
+        // its carried-over state kept this rule from firing again for 240 s).
+        in = planner.make_inputs();
+        trigger = rt::StateSetTrigger(planner.subsystems().size(), loop.period_ns());
         started = rt::mono_ns();
         heard_all_at = 0;
         commanding_since = 0;
