@@ -218,9 +218,12 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
         for (std::size_t i = 0; i < in.states.size(); ++i)
           if (!in.states[i].have) names += (names.empty() ? "'" : ", '") + planner.subsystems()[i] + "'";
         ++rewires;
+        std::string stalled;  // which handshakes never ended, where the vendor says (Fast DDS with security)
+        for (const std::string& h : w->participant->unfinished_handshakes(kRewireNs / 2)) stalled += "; " + h;
         rt::log_warn(me, "no state from " + names + " " + std::to_string((wake - started) / 1000000000) + " s after joining the domain, "
                          "while the others' arrive: building this planner's participant again (" + std::to_string(rewires) +
-                         "/" + std::to_string(kMaxRewires) + "; DDS discovery left a pair unmatched)");
+                         "/" + std::to_string(kMaxRewires) + "; DDS discovery left a pair unmatched" +
+                         (stalled.empty() ? std::string() : "; handshakes not finished: " + stalled.substr(2)) + ")");
         planner.zero(rt::wall_ns(), out);
         emit(out, w->links, w->fes, *w->status, me);
         w.reset();  // the old participant leaves before the new one joins: no second commander from this process

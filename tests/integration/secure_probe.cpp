@@ -124,6 +124,9 @@ int main(int argc, char** argv) {
     if (planner && planner_seen == std::chrono::steady_clock::time_point{}) planner_seen = std::chrono::steady_clock::now();
     if (w.state && planner_seen != std::chrono::steady_clock::time_point{} && !arm_heard && rewires < kMaxRewires &&
         std::chrono::steady_clock::now() - planner_seen > kPairLost) {
+      std::string stalled;
+      for (const std::string& h : w.p->unfinished_handshakes(1'000'000'000)) stalled += (stalled.empty() ? "" : "; ") + h;
+      print_line("probe rebuilds its participant; handshakes not finished: " + (stalled.empty() ? std::string("none") : stalled));
       w.command.reset();  // endpoints before their participant; then a new participant, new handshakes
       w.state.reset();
       w.p.reset();

@@ -14,6 +14,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -220,6 +221,11 @@ TEST_P(Secure, TheDeploymentCompletesAndTheWireHoldsNoNameInClearText) {
   capture.wait(20);
   ASSERT_EQ(r.exit_code, 0) << r.out.substr(r.out.size() > 4000 ? r.out.size() - 4000 : 0) << r.err;
   EXPECT_NE(r.out.find("task done"), std::string::npos);
+  // How often the planner had to rebuild its participant for a pair the handshake left unmatched (Fast DDS 2.9.1):
+  // said on every run, so that a suite's log shows how often the stall happens, not only when recovery fails.
+  for (std::size_t at = r.out.find("building this planner's participant again"); at != std::string::npos;
+       at = r.out.find("building this planner's participant again", at + 1))
+    std::cerr << "[secure] " << r.out.substr(r.out.rfind('\n', at) + 1, r.out.find('\n', at) - r.out.rfind('\n', at) - 1) << "\n";
   const std::string bytes = slurp(pcap);
   EXPECT_GT(bytes.size(), 200'000u) << "the capture holds too little to mean anything";
   EXPECT_TRUE(outside_permissions(bytes).empty()) << "in clear text: " << ::testing::PrintToString(outside_permissions(bytes));
@@ -320,6 +326,58 @@ TEST_P(Secure, IntrudersNeitherSeeNorCommandWhileTheTaskRuns) {
     std::cout << "[secure] the view probe built its participant again (the secure pair stall, docs/security.md)\n";
   EXPECT_LE(view.matched, 0) << "the view identity commanded the arm: " << view.line;
   std::cout << "[secure] view identity: " << view.line << '\n';
+}
+
+// The diagnosis the planner and the probe print when they rebuild (Participant::unfinished_handshakes): a peer
+// frozen (SIGSTOP) between being discovered and finishing its handshake is listed (by its GUID prefix: names are
+// not announced in clear text) once it has been pending long enough; a finished handshake and a participant without an identity (no handshake at all) are not.
+// The freeze races the handshake (it takes milliseconds): a peer that finished first is replaced, at most 20 times.
+// Cyclone DDS reports no handshakes: there the call says nothing (asserted too).
+TEST_P(Secure, APeerFrozenMidHandshakeIsListedAndAFinishedOneIsNot) {
+  issue("ks");
+  auto me = duet::mw::Participant::create(as(enclave("ks", "planner")));
+  const auto probe = [&](const std::string& enclave_dir) {
+    return std::make_unique<ChildProcess>(std::vector<std::string>{"/usr/bin/env", "DUET_SHARED_MEMORY=0",
+        binary_path("tests/integration/duet_secure_probe"), GetParam(), std::to_string(domain()), enclave_dir});
+  };
+  const auto pending = [&](std::int64_t older_than_ns) { return me->unfinished_handshakes(older_than_ns).size(); };
+  // A plain participant and a peer that finishes (the view identity, whose reader of the arm's state it may have).
+  auto plain = probe("-");
+  auto view = probe(enclave("ks", "view"));
+  const auto view_seen = [&] {
+    for (const auto& e : me->endpoints())
+      if (e.topic == "duet/assist/arm_left/state" && !e.is_writer) return true;
+    return false;
+  };
+  for (auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20); !view_seen() && std::chrono::steady_clock::now() < until;)
+    view->wait_for_output("never printed", 0.05);
+  ASSERT_TRUE(view_seen()) << "the finished peer's reader was never discovered";
+  EXPECT_TRUE(me->unfinished_handshakes(0).empty()) << ::testing::PrintToString(me->unfinished_handshakes(0));
+  if (GetParam() == "cyclonedds") return;
+  // A peer frozen while its handshake is pending.
+  int tries = 0;
+  bool frozen = false;
+  std::unique_ptr<ChildProcess> arm;
+  while (!frozen && tries++ < 20) {
+    arm = probe(enclave("ks", "arm_left"));
+    for (auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10); std::chrono::steady_clock::now() < until;)
+      if (pending(0) > 0) {
+        arm->send_signal(SIGSTOP);
+        frozen = pending(0) == 1;  // still pending once stopped: the handshake did not finish first
+        break;
+      }
+    if (!frozen) arm.reset();
+  }
+  ASSERT_TRUE(frozen) << "no handshake with the peer was ever seen pending in " << tries << " tries";
+  for (auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10); pending(2'000'000'000) == 0 && std::chrono::steady_clock::now() < until;)
+    plain->wait_for_output("never printed", 0.05);
+  const auto all = me->unfinished_handshakes(0);
+  EXPECT_EQ(pending(2'000'000'000), 1u) << "the frozen peer, 2 s on: " << ::testing::PrintToString(all);
+  EXPECT_EQ(all.size(), 1u) << "only the frozen peer: " << ::testing::PrintToString(all);
+  ASSERT_FALSE(all.empty());
+  EXPECT_EQ(all[0].rfind("participant ", 0), 0u) << all[0];
+  std::cerr << "[secure] frozen after " << tries << " tries: " << ::testing::PrintToString(all) << "\n";
+  arm->send_signal(SIGCONT);
 }
 
 TEST_P(Secure, LaunchRefusesMissingExpiredForeignAndMixedSetups) {

@@ -15,11 +15,13 @@
 
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/log/Log.hpp>
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <sstream>
 
 #include "duet_msgs.h"  // fastddsgen output (build/idl/fastdds)
@@ -364,6 +366,34 @@ class DiscoveryListener final : public fdds::DomainParticipantListener {
   void on_subscriber_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& i) override {
     update(i.info, false, i.status == eprosima::fastrtps::rtps::ReaderDiscoveryInfo::REMOVED_READER);
   }
+  // Handshakes: a participant discovered (before authentication, in 2.9.1's PDPListener) and not yet authorized
+  // or refused is in `pending_`, with when it was discovered.
+  void on_participant_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& i) override {
+    using S = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+    const std::string prefix = to_string(i.info.m_guid.guidPrefix);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (i.status == S::DISCOVERED_PARTICIPANT) {
+      if (i.info.identity_token_.class_id().empty()) return;  // no identity: it never handshakes (refused unheard)
+      if (!settled_.count(prefix)) pending_.emplace(prefix, mono_now());
+    } else if (i.status == S::REMOVED_PARTICIPANT || i.status == S::DROPPED_PARTICIPANT) {
+      pending_.erase(prefix);
+      settled_.erase(prefix);
+    }
+  }
+  void onParticipantAuthentication(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& i) override {
+    const std::string prefix = to_string(i.guid.guidPrefix);
+    std::lock_guard<std::mutex> lock(mutex_);
+    pending_.erase(prefix);
+    settled_.insert(prefix);  // authorized or refused: an answer either way
+  }
+  std::vector<std::string> unfinished(std::int64_t older_than_ns) {
+    const std::int64_t now = mono_now();
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<std::string> v;
+    for (const auto& [prefix, since] : pending_)
+      if (now - since >= older_than_ns) v.push_back("participant " + prefix + ", " + std::to_string((now - since) / 1000000000) + " s");
+    return v;
+  }
   std::vector<EndpointInfo> snapshot() {
     std::lock_guard<std::mutex> lock(mutex_);
     std::vector<EndpointInfo> v;
@@ -398,13 +428,19 @@ class DiscoveryListener final : public fdds::DomainParticipantListener {
     if (d == eprosima::fastrtps::c_TimeInfinite) return 0;
     return static_cast<std::int64_t>(d.seconds) * 1000000000 + d.nanosec;
   }
-  static std::string to_string(const eprosima::fastrtps::rtps::GUID_t& g) {
+  template <typename Id>
+  static std::string to_string(const Id& g) {
     std::ostringstream s;
     s << g;
     return s.str();
   }
+  static std::int64_t mono_now() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  }
   std::mutex mutex_;
   std::map<std::string, EndpointInfo> endpoints_;
+  std::map<std::string, std::int64_t> pending_;  // guid prefix → when discovered (no handshake answer yet)
+  std::set<std::string> settled_;                // guid prefixes whose handshake ended (authorized or refused)
 };
 
 // DUET_FASTDDS_LOG=warning: Fast DDS's own warnings on standard output beside its errors (the default shows errors
@@ -422,9 +458,11 @@ constexpr std::uint32_t kShmHealthCheckMs = 10'000;  // shared-memory port watch
 
 class FastParticipant final : public Participant {
  public:
-  explicit FastParticipant(const ParticipantOptions& o) : domain_(o.domain) {
+  explicit FastParticipant(const ParticipantOptions& o) : domain_(o.domain), security_(!o.security_enclave.empty()) {
     apply_vendor_log_setting();
     fdds::DomainParticipantQos pq = fdds::PARTICIPANT_QOS_DEFAULT;
+    // Not the identity's name: discovery travels in clear text even with DDS-Security, and secure_test asserts that
+    // no component's name does (a first version of unfinished_handshakes named peers so, and the test caught it).
     pq.name("duet");
     // UDP, restricted to the interface when one is named; shared memory beside it only when asked for (the
     // builtin set would add it silently: docs/dds-vendors.md §3).
@@ -488,6 +526,9 @@ class FastParticipant final : public Participant {
   Backend backend() const override { return Backend::kFastDds; }
   int domain() const override { return domain_; }
   std::vector<EndpointInfo> endpoints() override { return discovery_.snapshot(); }
+  std::vector<std::string> unfinished_handshakes(std::int64_t older_than_ns) override {
+    return security_ ? discovery_.unfinished(older_than_ns) : std::vector<std::string>{};
+  }
   std::unique_ptr<detail::WriterImpl> create_writer(TypeId t, const std::string& topic, const Qos& q) override {
     return std::make_unique<FastWriter>(dds_, topic_for(t, topic, false), t, q, false);
   }
@@ -518,6 +559,7 @@ class FastParticipant final : public Participant {
     return topic;
   }
   int domain_;
+  bool security_;
   DiscoveryListener discovery_;
   std::mutex mutex_;
   std::map<std::string, bool> serialized_types_;  // type name → registered serialized

@@ -141,6 +141,16 @@ class Participant {
   /// Endpoints discovered so far on the domain (discovery runs in the background from creation on).
   virtual std::vector<EndpointInfo> endpoints() = 0;
 
+  /// DDS-Security: the participants discovered at least `older_than_ns` ago whose authentication handshake with
+  /// this one has neither succeeded nor been refused — each as "participant <guid prefix>, N s" (no name: who a
+  /// participant is, is not announced in clear text, and its endpoints are not known before it is authenticated). The sign of a stalled
+  /// handshake (Fast DDS 2.9.1 leaves one now and then: docs/security.md); a diagnosis for a log line. Empty
+  /// without security, and on a vendor that does not report handshakes (Cyclone DDS here).
+  virtual std::vector<std::string> unfinished_handshakes(std::int64_t older_than_ns) {
+    (void)older_than_ns;
+    return {};
+  }
+
   virtual std::unique_ptr<detail::WriterImpl> create_writer(TypeId type, const std::string& topic, const Qos& qos) = 0;
   virtual std::unique_ptr<detail::ReaderImpl> create_reader(TypeId type, const std::string& topic, const Qos& qos) = 0;
   /// Endpoints that carry SerializedSample (write/take take a SerializedSample*): they match the typed endpoints
