@@ -3,7 +3,7 @@
 // rate and period jitter they achieve on this machine.
 //   duet_bench_components [--set arm|assist] [--seconds S] [--domain D] [--backend fastdds|cyclonedds]
 //                         [--planner CONFIG [--triggers states,timer]]
-//                         [--transport udp|shm] [--realtime off|on] [--hog N] [--matrix 1]
+//                         [--transport udp|shm] [--realtime off|on] [--hog N] [--matrix 1] [--timeline 1]
 // With --triggers, the same set runs once per planner trigger (issue #12: the event-driven cycle beside the
 // timer-driven one in one run), each on its own domain, and a table compares them.
 // --transport shm: shared memory between the processes (DUET_SHARED_MEMORY=1; RouDi started for Cyclone DDS if none
@@ -11,12 +11,16 @@
 // memory locked (docs/realtime.md). --hog N: N busy loops at the components' niceness during the run.
 // --matrix 1 (with --planner): every combination of vendor, transport, trigger, real-time settings and load, one
 // child run each, then one table — and the floor beside it: each vendor's raw round trip (duet bench latency).
+// --timeline 1 (with --planner): the planner records each cycle (DUET_PLANNER_TIMELINE) and the bench prints where
+// arm_left's state -> command time goes, segment by segment.
 // arm: one LWR 4 arm at 1 kHz. assist: the ASSIST-like robot's base, torso and two arms, all at 1 kHz together.
+#include <sched.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -83,7 +87,7 @@ std::string planner_with_trigger(const std::string& path, const std::string& tri
 
 // The real-time settings of docs/realtime.md: the 1 kHz loops at priority 50, the planner a step below.
 constexpr const char* kRealtimeComponent = "{policy: fifo, priority: 50, lock_memory: true, prefault_stack_kb: 256}";
-constexpr const char* kRealtimePlanner = "{policy: fifo, priority: 49, lock_memory: true}";
+constexpr const char* kRealtimePlanner = "{policy: fifo, priority: 51, lock_memory: true, cpus: [1]}";
 
 // One line of the matrix: what the child run printed for the end-to-end latency and the planner's compute time.
 struct MatrixRow {
@@ -179,10 +183,65 @@ int compare_triggers(const char* self, const std::vector<std::string>& base_args
 
 }  // namespace
 
+// --timeline 1: the planner's own account of each cycle (DUET_PLANNER_TIMELINE, components/planner/cycle_timeline.hpp),
+// split into the segments of `who`'s state → command path, p50 / p99 µs over the cycles after the first 10 %.
+void print_timeline(const std::string& csv, const std::string& who) {
+  std::ifstream in(csv);
+  std::string header;
+  if (!in || !std::getline(in, header)) {
+    std::printf("timeline: the planner wrote no %s\n", csv.c_str());
+    return;
+  }
+  std::vector<std::string> cols;
+  for (std::stringstream h(header); h.good();) {
+    std::string c;
+    std::getline(h, c, ',');
+    cols.push_back(c);
+  }
+  const auto col = [&](const std::string& name) { return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin()); };
+  const std::size_t stamp = col(who + "_stamp_ns"), arrival = col(who + "_arrival_ns"), written = col(who + "_written_ns");
+  if (written >= cols.size()) {
+    std::printf("timeline: no columns for %s in %s\n", who.c_str(), csv.c_str());
+    return;
+  }
+  std::vector<std::size_t> arrivals;
+  for (std::size_t c = 0; c < cols.size(); ++c)
+    if (cols[c].size() > 11 && cols[c].compare(cols[c].size() - 11, 11, "_arrival_ns") == 0) arrivals.push_back(c);
+  const char* names[] = {"stamp -> reached the planner", "reached -> the set's last state reached", "set complete -> loop woke",
+                         "loop woke -> step done", "step done -> its command written", "stamp -> its command written"};
+  std::vector<std::vector<double>> seg(6);
+  for (std::string line; std::getline(in, line);) {
+    std::vector<long long> v;
+    for (std::stringstream l(line); l.good();) {
+      std::string c;
+      std::getline(l, c, ',');
+      v.push_back(std::atoll(c.c_str()));
+    }
+    if (v.size() != cols.size() || v[0] == 0 || v[written] == 0 || v[stamp] == 0 || v[arrival] == 0) continue;
+    long long last = 0;
+    for (std::size_t c : arrivals) last = std::max(last, std::min(v[c], static_cast<long long>(v[0])));  // arrivals before the wake
+    const auto us = [](long long from, long long to) { return static_cast<double>(to - from) / 1e3; };
+    const double d[] = {us(v[stamp], v[arrival]), us(v[arrival], last), us(last, v[0]),
+                        us(v[0], v[1]), us(v[1], v[written]), us(v[stamp], v[written])};
+    for (int k = 0; k < 6; ++k) seg[k].push_back(d[k]);
+  }
+  if (seg[0].size() < 100) {
+    std::printf("timeline: only %zu complete cycles\n", seg[0].size());
+    return;
+  }
+  std::printf("where %s's state -> command time goes (the planner's timeline, %zu cycles, kept in %s), us:\n", who.c_str(),
+              seg[0].size(), csv.c_str());
+  for (int k = 0; k < 6; ++k) {
+    std::vector<double> x(seg[k].begin() + static_cast<std::ptrdiff_t>(seg[k].size() / 10), seg[k].end());
+    std::sort(x.begin(), x.end());
+    std::printf("  %-42s p50 %7.1f  p99 %7.1f\n", names[k], x[x.size() / 2], x[std::min(x.size() - 1, x.size() * 99 / 100)]);
+  }
+}
+
 int run(int argc, char** argv) {
   std::string set = "assist", backend = "cyclonedds", planner, triggers, transport = "udp", realtime = "off";
   int seconds = 10, domain = 230, hogs = 0;
-  bool want_matrix = false;
+  bool want_matrix = false, want_timeline = false;
   std::vector<std::string> base_args;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
@@ -196,6 +255,7 @@ int run(int argc, char** argv) {
     else if (k == "--realtime") realtime = v;
     else if (k == "--hog") hogs = std::atoi(v.c_str());
     else if (k == "--matrix") want_matrix = v == "1";
+    else if (k == "--timeline") want_timeline = v == "1";
     if (k != "--planner" && k != "--triggers" && k != "--domain") base_args.insert(base_args.end(), {k, v});
   }
   if (transport != "udp" && transport != "shm") throw std::runtime_error("--transport: '" + transport + "', expected udp or shm");
@@ -214,6 +274,8 @@ int run(int argc, char** argv) {
     procs.push_back({"base", bin + "/components/base_odometry/duet_base_odometry", src + "/config/components/assist/base.yaml"});
   }
   std::vector<std::string> env = {"DUET_DOMAIN=" + std::to_string(domain), "DUET_DDS=" + backend};
+  const std::string timeline_csv = (std::filesystem::temp_directory_path() / ("duet_bench_timeline_" + std::to_string(getpid()) + ".csv")).string();
+  if (want_timeline) env.push_back("DUET_PLANNER_TIMELINE=" + timeline_csv);
   const bool shm = transport == "shm";
   if (shm) env.push_back("DUET_SHARED_MEMORY=1");
   duet::launch::RoudiService roudi;
@@ -224,6 +286,13 @@ int run(int argc, char** argv) {
   std::vector<std::string> temporary;
   if (realtime == "on")
     for (Proc& pr : procs) temporary.push_back(pr.config = rewritten(pr.config, {{"realtime", kRealtimeComponent}}, "rt"));
+  // The reader beside the arm stands for the arm's own: under the real-time settings it runs as the arm does (its DDS
+  // threads, created with the participant below, inherit the policy), not behind it.
+  if (realtime == "on") {
+    sched_param sp{};
+    sp.sched_priority = 50;
+    if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) std::fprintf(stderr, "[bench] SCHED_FIFO for the reader refused: %s\n", std::strerror(errno));
+  }
   duet::mw::ParticipantOptions o;
   o.domain = domain;
   o.backend = duet::mw::parse_backend(backend);
@@ -316,6 +385,7 @@ int run(int argc, char** argv) {
     std::printf("end to end, arm_left state stamp -> its command received (state -> planner -> command, incl. waiting for the planner's next cycle): p50 %.0f us, p99 %.0f us, max %.0f us (%zu commands)\n",
                 pct(0.5), pct(0.99), e2e_us.back(), e2e_us.size());
   }
+  if (want_timeline) print_timeline(timeline_csv, "arm_left");
   return 0;
 }
 

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-add_executable(duet_planner main.cpp planner_component.cpp)
+add_executable(duet_planner main.cpp planner_component.cpp cycle_timeline.cpp)
 target_link_libraries(duet_planner PRIVATE duet::plan duet::rt duet::proto)
 duet_target_defaults(duet_planner)
 duet_add_test(NAME planner_config_test SRCS test/planner_config_test.cpp DEPS duet::testing)
@@ -12,3 +12,4 @@ if(TARGET planner_wire_test)
   add_dependencies(planner_wire_test duet_planner)
   set_tests_properties(planner_wire_test PROPERTIES LABELS dds)
 endif()
+duet_add_test(NAME cycle_timeline_test SRCS test/cycle_timeline_test.cpp cycle_timeline.cpp DEPS duet::rt)

@@ -14,10 +14,12 @@
 #include "duet/rt/health_reporter.hpp"
 #include "duet/rt/log.hpp"
 #include "duet/rt/periodic_loop.hpp"
+#include "duet/rt/set_arrivals.hpp"
 #include "duet/rt/sole_writer_guard.hpp"
 #include "duet/rt/state_set_trigger.hpp"
 #include "duet/rt/wakeup.hpp"
 #include "duet/mw/topics.hpp"
+#include "cycle_timeline.hpp"
 
 namespace duet::components {
 namespace {
@@ -32,9 +34,12 @@ struct Link {  // one subsystem's topics
 using FesPublishers = std::vector<std::unique_ptr<mw::Publisher<mw::FesCommand>>>;
 
 void emit(const plan::Outputs& out, std::vector<Link>& links, FesPublishers& fes, mw::Publisher<mw::TaskStatus>& status,
-          const std::string& me) {
+          const std::string& me, CycleTimeline* timeline = nullptr) {
   for (std::size_t i = 0; i < links.size(); ++i)
-    if (out.commands[i].send) links[i].command->publish(out.commands[i].msg);
+    if (out.commands[i].send) {
+      links[i].command->publish(out.commands[i].msg);
+      if (timeline) timeline->wrote(i, rt::mono_ns());
+    }
   for (std::size_t f = 0; f < fes.size(); ++f)
     if (out.fes[f].send) fes[f]->publish(out.fes[f].msg);
   if (out.status_due) status.publish(out.status);
@@ -102,7 +107,8 @@ struct Wiring {
   std::unique_ptr<mw::Subscriber<mw::TaskEvent>> events;  // duet task event NAME
 };
 
-std::unique_ptr<Wiring> wire(const plan::Planner& planner, std::int64_t period_ns, bool on_states, rt::Wakeup& wakeup) {
+std::unique_ptr<Wiring> wire(const plan::Planner& planner, std::int64_t period_ns, bool on_states, rt::Wakeup& wakeup,
+                             rt::SetArrivals& arrivals, CycleTimeline* timeline) {
   const config::PlannerConfig& pc = planner.setup().planner;
   auto w = std::make_unique<Wiring>();
   w->participant = mw::Participant::create(rt::participant_options(pc.dds(), planner.setup().origin));
@@ -117,7 +123,11 @@ std::unique_ptr<Wiring> wire(const plan::Planner& planner, std::int64_t period_n
     // its deadline and lease follow that limit, not the planner's period.
     const std::int64_t period = ref.stale_after_s() > 0 ? static_cast<std::int64_t>(ref.stale_after_s() * 1e9 / 3) : period_ns;
     l.state = std::make_unique<mw::Subscriber<mw::KinematicState>>(participant, base + topic, mw::state_qos(period));
-    if (on_states) l.state->on_data([&wakeup] { wakeup.notify(); });
+    if (on_states || timeline)
+      l.state->on_data([&wakeup, &arrivals, on_states, timeline, i] {
+        if (timeline) timeline->arrived(i);
+        if (on_states && arrivals.arrive(i)) wakeup.notify();  // the first of a cycle and the one completing the set
+      });
     // With a liveliness lease, a dead planner stops counting as a commander after kCommandLeaseNs.
     mw::Qos cq = mw::command_qos();
     cq.liveliness_lease_ns = rt::kCommandLeaseNs;
@@ -163,7 +173,9 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
   rt::Wakeup wakeup(&stop);
   const bool on_states = pc.trigger() == "states";
   rt::StateSetTrigger trigger(planner.subsystems().size(), loop.period_ns());
-  std::unique_ptr<Wiring> w = wire(planner, loop.period_ns(), on_states, wakeup);
+  const std::unique_ptr<CycleTimeline> timeline = CycleTimeline::from_environment(planner.subsystems().size());
+  rt::SetArrivals arrivals(planner.subsystems().size());
+  std::unique_ptr<Wiring> w = wire(planner, loop.period_ns(), on_states, wakeup, arrivals, timeline.get());
   plan::Inputs in = planner.make_inputs();
   plan::Outputs out = planner.make_outputs();
   mw::KinematicState state_in;
@@ -175,6 +187,8 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
       while (w->links[i].state->take(state_in)) {
         in.offer_state(i, state_in, planner.subsystems()[i], now);
         trigger.arrived(i, now);
+        arrivals.arrive(i);  // taken before a listener said so: still this cycle's
+        if (timeline && in.states[i].have) timeline->taken(i, in.states[i].msg.header.stamp_ns);  // offer_state swapped it in
       }
     for (std::size_t f = 0; f < w->frames.size(); ++f)
       while (w->frames[f]->take(frame_in)) in.offer_frame(f, frame_in, now);
@@ -203,6 +217,7 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
       for (wake = rt::mono_ns(), take_all(wake); !stop && !trigger.due(wake); wake = rt::mono_ns(), take_all(wake))
         wakeup.wait_until(trigger.deadline());
       trigger.started(wake);
+      arrivals.reset();
       loop.mark_wake(wake);
     } else {
       wake = loop.wait_next();
@@ -227,12 +242,13 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
         planner.zero(rt::wall_ns(), out);
         emit(out, w->links, w->fes, *w->status, me);
         w.reset();  // the old participant leaves before the new one joins: no second commander from this process
-        w = wire(planner, loop.period_ns(), on_states, wakeup);
+        w = wire(planner, loop.period_ns(), on_states, wakeup, arrivals, timeline.get());
         // What was heard belongs to the participant that heard it: a subsystem the old one heard and the new one
         // never does is just as unmatched (CI, stop 34: arm_left heard before the rebuild, never after it, and
         // its carried-over state kept this rule from firing again for 240 s).
         in = planner.make_inputs();
         trigger = rt::StateSetTrigger(planner.subsystems().size(), loop.period_ns());
+        arrivals.reset();
         started = rt::mono_ns();
         heard_all_at = 0;
         commanding_since = 0;
@@ -266,10 +282,13 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
     if (!planner.finished()) {
       const auto t0 = rt::mono_ns();
       planner.step(in, out);
-      out.status.compute_time_us = static_cast<double>(rt::mono_ns() - t0) / 1e3;
+      const auto t1 = rt::mono_ns();
+      out.status.compute_time_us = static_cast<double>(t1 - t0) / 1e3;
       in.events.clear();
+      if (timeline) timeline->woke(wake), timeline->stepped(t1);
     }
-    emit(out, w->links, w->fes, *w->status, me);
+    emit(out, w->links, w->fes, *w->status, me, timeline.get());
+    if (timeline) timeline->commit();
     loop.end_cycle(rt::mono_ns());
   }
   planner.zero(rt::wall_ns(), out);
@@ -281,6 +300,13 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
     take_all(rt::mono_ns());
     if (planner.applied_everywhere(in)) break;
     std::this_thread::sleep_for(std::chrono::nanoseconds(std::min<std::int64_t>(loop.period_ns(), 1000000)));  // a bounded poll
+  }
+  if (timeline) {
+    try {
+      timeline->write(planner.subsystems());
+    } catch (const std::exception& e) {
+      rt::log_warn(me, e.what());
+    }
   }
   return plan::exit_code(planner.verdict());
 }

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// `duet launch` and `duet deploy` on real component processes (domains 210-214).
+// `duet launch` and `duet deploy` on real component processes (domains 210-214, 203).
 #include <gtest/gtest.h>
 
 #include <csignal>
@@ -98,6 +98,28 @@ TEST(Launch, ARequiredComponentThatKeepsFailingStopsTheDeploymentWithTheReason) 
   EXPECT_NE(r.out.find("restart 1/1"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("has failed for good"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("FAILED: arm_bad exited with status"), std::string::npos) << r.out;
+}
+
+// A dependency that exits while the launch waits for it to come up: said at once, with how it ended (it was reported
+// as running, unheard, until --up-timeout ran out — "arm_left runs but has not been heard from" after it could not
+// even be executed). The one after it never starts.
+TEST(Launch, ADependencyThatExitsBeforeItIsUpFailsTheLaunchAtOnceSayingHow) {
+  TempDir t("dep_exits");
+  t.write("config/bad_arm.yaml", "instance: arm_bad\nrobot_name: assist\nrobot: " + source_path("config/robots/kuka_lwr4.yaml") +
+                                     "\ninitial_q: [0, 0, 0, 0, 0, 0, 0]\ndds: {backend: cyclonedds, domain: 203, interface: nolink}\n");
+  t.write("config/next_arm.yaml", "instance: arm_next\nrobot_name: assist\nrobot: " + source_path("config/robots/kuka_lwr4.yaml") +
+                                      "\ninitial_q: [0, 0, 0, 0, 0, 0, 0]\ndds: {backend: cyclonedds, domain: 203}\n");
+  const std::string file = t.write("deployments/dep.yaml",
+                                   "name: dep\ndds: {domain: 203}\nhosts:\n  - name: h\n    components:\n"
+                                   "      - {kind: arm, config: ../config/bad_arm.yaml}\n"
+                                   "      - {kind: arm, config: ../config/next_arm.yaml, after: [arm_bad]}\n");
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = run_process({duet(), "launch", file, "--all-hosts", "--up-timeout", "60"}, "", 120);
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("FAILED: arm_bad exited with status"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("before it was up"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("started arm_next"), std::string::npos) << r.out;
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(30)) << "not the 60 s up-timeout";
 }
 
 // The hostile pass: a component failing at every start under `--duration` (no --until-task-done, nothing after it)

@@ -147,12 +147,15 @@ struct ProbeResult {
   long endpoints{-1};
   std::string line;
   std::set<std::string> seen;  // topic/W|R@participant of every remote endpoint it discovered
+  std::string rebuilds;         // its "probe rebuilds its participant; handshakes not finished: …" lines
 };
 ProbeResult result_of(const std::string& output) {
   ProbeResult r;
   const std::size_t at = output.find("probe samples=");
   if (at == std::string::npos) return r;
   r.line = output.substr(at, output.find('\n', at) - at);
+  for (std::size_t b = output.find("probe rebuilds"); b != std::string::npos; b = output.find("probe rebuilds", b + 1))
+    r.rebuilds += "\n  " + output.substr(b, output.find('\n', b) - b);
   std::sscanf(r.line.c_str(), "probe samples=%ld matched=%d endpoints=%ld", &r.samples, &r.matched, &r.endpoints);
   const std::size_t list = output.find("probe seen=");
   if (list != std::string::npos) {
@@ -306,7 +309,7 @@ TEST_P(Secure, IntrudersNeitherSeeNorCommandWhileTheTaskRuns) {
     if (i < kAdmitted) {
       EXPECT_EQ(r[i].endpoints, 0) << who[i].first << " discovered the deployment's endpoints: " << r[i].line;
     }
-    std::cout << "[secure] " << who[i].first << ": " << r[i].line << '\n';
+    std::cout << "[secure] " << who[i].first << ": " << r[i].line << r[i].rebuilds << '\n';
   }
   const ProbeResult& nosy = r[kAdmitted];
   EXPECT_NE(nosy.line.find("reader:"), std::string::npos) << "reading the arm's state was not refused: " << nosy.line;
@@ -314,7 +317,7 @@ TEST_P(Secure, IntrudersNeitherSeeNorCommandWhileTheTaskRuns) {
   const ProbeResult& own = r[kAdmitted + 1];
   EXPECT_EQ(own.matched, 0) << own.line;
   EXPECT_NE(own.line.find("writer:"), std::string::npos) << "the arm's identity may not publish its command: " << own.line;
-  std::cout << "[secure] arm_left's own identity: " << own.line << '\n';
+  std::cout << "[secure] arm_left's own identity: " << own.line << own.rebuilds << '\n';
   const ProbeResult& view = r.back();
   EXPECT_GT(view.samples, 100) << "the deployment's own read-only identity must see the arm: " << view.line
                                << "\n  what the arm's own permissions' probe discovered and this one did not: "
@@ -325,7 +328,7 @@ TEST_P(Secure, IntrudersNeitherSeeNorCommandWhileTheTaskRuns) {
   if (view.line.find(" rewired=0 ") == std::string::npos)  // the vendor lost a pair and the probe recovered
     std::cout << "[secure] the view probe built its participant again (the secure pair stall, docs/security.md)\n";
   EXPECT_LE(view.matched, 0) << "the view identity commanded the arm: " << view.line;
-  std::cout << "[secure] view identity: " << view.line << '\n';
+  std::cout << "[secure] view identity: " << view.line << view.rebuilds << '\n';
 }
 
 // The diagnosis the planner and the probe print when they rebuild (Participant::unfinished_handshakes): a peer

@@ -177,6 +177,16 @@ int supervise(const ResolvedDeployment& d, const SupervisorOptions& o, const std
           failure = std::move(why);
           break;
         }
+        if (local && local->pid > 0) {  // a dependency that exited before it was up fails the launch now, saying how
+          int st = 0;
+          if (waitpid(local->pid, &st, WNOHANG) == local->pid) {
+            pump(*local, out);
+            local->pid = -1;
+            local->failed = true;
+            failure = dep + " " + detail::how_it_ended(st) + " before it was up";
+            break;
+          }
+        }
         if (local && local->pid > 0 && Clock::now() >= next_rewatch) {
           log(dep + " runs but has not been heard from in " +
               std::to_string(std::chrono::duration<double>(Clock::now() - begun).count()) + " s: joining the domain again");
