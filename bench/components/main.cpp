@@ -44,6 +44,10 @@ namespace {
 pid_t spawn(const std::vector<std::string>& argv, const std::vector<std::string>& env) {
   const pid_t pid = fork();
   if (pid == 0) {
+    // Children start under the default policy whatever the bench runs under (its reader may be SCHED_FIFO): a
+    // component applies its own `realtime:` section, and a busy loop under SCHED_FIFO would starve the machine.
+    sched_param sp{};
+    sched_setscheduler(0, SCHED_OTHER, &sp);
     for (const std::string& e : env) putenv(const_cast<char*>(e.c_str()));
     FILE* f = std::freopen("/dev/null", "w", stderr);
     (void)f;
