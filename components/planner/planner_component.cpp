@@ -244,8 +244,8 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
         w.reset();  // the old participant leaves before the new one joins: no second commander from this process
         w = wire(planner, loop.period_ns(), on_states, wakeup, arrivals, timeline.get());
         // What was heard belongs to the participant that heard it: a subsystem the old one heard and the new one
-        // never does is just as unmatched (CI, stop 34: arm_left heard before the rebuild, never after it, and
-        // its carried-over state kept this rule from firing again for 240 s).
+        // never does is just as unmatched (a CI run: arm_left heard before the rebuild, never after it, and its
+        // carried-over state kept this rule from firing again for 240 s).
         in = planner.make_inputs();
         trigger = rt::StateSetTrigger(planner.subsystems().size(), loop.period_ns());
         arrivals.reset();
@@ -285,7 +285,10 @@ int run_planner(const plan::PlannerSetup& setup, const std::atomic<bool>& stop) 
       const auto t1 = rt::mono_ns();
       out.status.compute_time_us = static_cast<double>(t1 - t0) / 1e3;
       in.events.clear();
-      if (timeline) timeline->woke(wake), timeline->stepped(t1);
+      if (timeline) {
+        timeline->woke(wake);
+        timeline->stepped(t1);
+      }
     }
     emit(out, w->links, w->fes, *w->status, me, timeline.get());
     if (timeline) timeline->commit();

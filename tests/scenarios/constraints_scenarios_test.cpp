@@ -152,6 +152,7 @@ INSTANTIATE_TEST_SUITE_P(Vendors, KeepDistanceOverDds, ::testing::Values(std::ma
 // Joint a3 (index 3) of the published states: position, velocity, lower limit.
 struct JointRun {
   std::vector<double> q, qdot;
+  std::vector<std::int64_t> seq;  // the arm's tick count: a recorder that lost samples leaves a gap here
   double lower{0};
 };
 
@@ -164,6 +165,7 @@ JointRun joint_run(const std::string& mcap) {
     const auto m = nlohmann::json::parse(line)["message"];
     r.q.push_back(m["q"][3]);
     r.qdot.push_back(m["qdot"][3]);
+    r.seq.push_back(m["header"]["seq"]);
     r.lower = m["lower_limits"][3];
   }
   return r;
@@ -178,19 +180,34 @@ void expect_vfi_against_lock(const JointRun& vfi, const JointRun& lock, const st
   EXPECT_NEAR(vfi.q.front(), -1.2, 1e-6) << where << ": recorded from before the motion";
   EXPECT_NEAR(lock.q.front(), -1.2, 1e-6) << where << ": recorded from before the motion";
   double worst_ratio = 0, vfi_jump = 0, lock_jump = 0, vfi_gap = 1e9, lock_gap = 1e9;
+  std::size_t lost = 0;  // ticks the recorder missed (best-effort states on a loaded machine)
+  // A velocity step is between two consecutive ticks of the arm: across a hole in the recording the velocity changed
+  // over several ticks (a CI run: 0.57 rad/s across a hole of ~100 ms on Fast DDS, the arm itself smooth).
+  const auto adjacent = [](const JointRun& r, std::size_t k) { return k > 0 && r.seq[k] == r.seq[k - 1] + 1; };
+  std::size_t back = 0, jump_at = 0;
   for (std::size_t k = 0; k < vfi.q.size(); ++k) {
     const double gap = vfi.q[k] - vfi.lower;
     vfi_gap = std::min(vfi_gap, gap);
+    if (k > 0 && vfi.seq[k] > vfi.seq[k - 1]) lost += static_cast<std::size_t>(vfi.seq[k] - vfi.seq[k - 1] - 1);
     // The velocity in a state was computed from an earlier state (transport both ways, the planner's period): held
-    // against the gap of 20 states (20 ms) before, the most delay this allows.
-    const double earlier = vfi.q[k >= 20 ? k - 20 : 0] - vfi.lower;
+    // against the gap of 20 ticks (20 ms) before — the newest recorded state at most 20 ticks older — the most delay
+    // this allows.
+    while (back < k && vfi.seq[back + 1] <= vfi.seq[k] - 20) ++back;
+    const double earlier = vfi.q[back] - vfi.lower;
     if (gap > 1e-3 && vfi.qdot[k] < 0) worst_ratio = std::max(worst_ratio, -vfi.qdot[k] / (5.0 * earlier));
-    if (k > 0 && gap < 0.3) vfi_jump = std::max(vfi_jump, std::abs(vfi.qdot[k] - vfi.qdot[k - 1]));  // near the limit
+    if (adjacent(vfi, k) && gap < 0.3 && std::abs(vfi.qdot[k] - vfi.qdot[k - 1]) > vfi_jump) {  // near the limit
+      vfi_jump = std::abs(vfi.qdot[k] - vfi.qdot[k - 1]);
+      jump_at = k;
+    }
   }
   for (std::size_t k = 0; k < lock.q.size(); ++k) {
     lock_gap = std::min(lock_gap, lock.q[k] - lock.lower);
-    if (k > 0 && lock.q[k] - lock.lower < 0.3) lock_jump = std::max(lock_jump, std::abs(lock.qdot[k] - lock.qdot[k - 1]));
+    if (adjacent(lock, k) && lock.q[k] - lock.lower < 0.3) lock_jump = std::max(lock_jump, std::abs(lock.qdot[k] - lock.qdot[k - 1]));
   }
+  if (lost > 0) std::printf("[ measured ] %s: the recording missed %zu of the arm's ticks (velocity steps taken between adjacent ticks only)\n", where.c_str(), lost);
+  if (jump_at > 0)
+    std::printf("[ measured ] %s: the field's largest step at tick %lld: q̇ %.4f -> %.4f rad/s, %.4f rad from the limit\n", where.c_str(),
+                static_cast<long long>(vfi.seq[jump_at]), vfi.qdot[jump_at - 1], vfi.qdot[jump_at], vfi.q[jump_at] - vfi.lower);
   std::printf("[ measured ] %s: qp + VFI closest %.5f rad to a3's limit, peak |q̇|/(η gap 20 ms before) %.3f, largest velocity step within 0.3 rad "
               "of it %.3f rad/s; prioritized lock closest %.4f rad, largest step %.3f rad/s\n", where.c_str(), vfi_gap, worst_ratio, vfi_jump, lock_gap,
               lock_jump);

@@ -42,7 +42,7 @@ TEST_P(PlannerRewire, ASubsystemNeverHeardMakesThePlannerJoinAgainAndTheTaskStil
 }
 
 // What a participant heard is its own: a subsystem the first participant heard and the rebuilt one never does is
-// unmatched just the same (CI, stop 34: the rebuilt planner never heard arm_left again and, counting the old
+// unmatched just the same (a CI run: the rebuilt planner never heard arm_left again and, counting the old
 // participant's sample, never rebuilt a second time). Here arm_left leaves while the planner rebuilds for
 // arm_right: the new participant hears arm_right only and must rebuild again, naming arm_left.
 TEST_P(PlannerRewire, ASubsystemHeardOnlyByTheOldParticipantMakesTheNewOneJoinAgain) {
