@@ -18,6 +18,7 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "duet/mw/participant.hpp"
 #include "duet/security/keystore.hpp"
@@ -140,6 +141,24 @@ class Secure : public ::testing::TestWithParam<std::string> {
   static inline fs::path root_;
 };
 
+// Every line of `text` that contains `needle`.
+std::vector<std::string> lines_with(const std::string& text, const std::string& needle) {
+  std::istringstream in(text);
+  std::vector<std::string> r;
+  for (std::string l; std::getline(in, l);)
+    if (l.find(needle) != std::string::npos) r.push_back(l);
+  return r;
+}
+
+// Polls `done` until it holds or `seconds` pass, waiting on `p`'s output between polls (a bounded wait, no sleep).
+template <typename Done>
+bool await(Done done, double seconds, ChildProcess& p) {
+  for (auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds); !done();)
+    if (std::chrono::steady_clock::now() >= until) return false;
+    else p.wait_for_output("never printed", 0.05);
+  return true;
+}
+
 // What one probe (tests/integration/secure_probe.cpp, a process of its own) achieved.
 struct ProbeResult {
   long samples{-1};
@@ -154,8 +173,7 @@ ProbeResult result_of(const std::string& output) {
   const std::size_t at = output.find("probe samples=");
   if (at == std::string::npos) return r;
   r.line = output.substr(at, output.find('\n', at) - at);
-  for (std::size_t b = output.find("probe rebuilds"); b != std::string::npos; b = output.find("probe rebuilds", b + 1))
-    r.rebuilds += "\n  " + output.substr(b, output.find('\n', b) - b);
+  for (const std::string& l : lines_with(output, "probe rebuilds")) r.rebuilds += "\n  " + l;
   std::sscanf(r.line.c_str(), "probe samples=%ld matched=%d endpoints=%ld", &r.samples, &r.matched, &r.endpoints);
   const std::size_t list = output.find("probe seen=");
   if (list != std::string::npos) {
@@ -226,9 +244,7 @@ TEST_P(Secure, TheDeploymentCompletesAndTheWireHoldsNoNameInClearText) {
   EXPECT_NE(r.out.find("task done"), std::string::npos);
   // How often the planner had to rebuild its participant for a pair the handshake left unmatched (Fast DDS 2.9.1):
   // said on every run, so that a suite's log shows how often the stall happens, not only when recovery fails.
-  for (std::size_t at = r.out.find("building this planner's participant again"); at != std::string::npos;
-       at = r.out.find("building this planner's participant again", at + 1))
-    std::cerr << "[secure] " << r.out.substr(r.out.rfind('\n', at) + 1, r.out.find('\n', at) - r.out.rfind('\n', at) - 1) << "\n";
+  for (const std::string& l : lines_with(r.out, "building this planner's participant again")) std::cerr << "[secure] " << l << "\n";
   const std::string bytes = slurp(pcap);
   EXPECT_GT(bytes.size(), 200'000u) << "the capture holds too little to mean anything";
   EXPECT_TRUE(outside_permissions(bytes).empty()) << "in clear text: " << ::testing::PrintToString(outside_permissions(bytes));
@@ -333,7 +349,8 @@ TEST_P(Secure, IntrudersNeitherSeeNorCommandWhileTheTaskRuns) {
 
 // The diagnosis the planner and the probe print when they rebuild (Participant::unfinished_handshakes): a peer
 // frozen (SIGSTOP) between being discovered and finishing its handshake is listed (by its GUID prefix: names are
-// not announced in clear text) once it has been pending long enough; a finished handshake and a participant without an identity (no handshake at all) are not.
+// not announced in clear text) once it has been pending long enough; a finished handshake and a participant without
+// an identity (no handshake at all) are not.
 // The freeze races the handshake (it takes milliseconds): a peer that finished first is replaced, at most 20 times.
 // Cyclone DDS reports no handshakes: there the call says nothing (asserted too).
 TEST_P(Secure, APeerFrozenMidHandshakeIsListedAndAFinishedOneIsNot) {
@@ -352,9 +369,7 @@ TEST_P(Secure, APeerFrozenMidHandshakeIsListedAndAFinishedOneIsNot) {
       if (e.topic == "duet/assist/arm_left/state" && !e.is_writer) return true;
     return false;
   };
-  for (auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20); !view_seen() && std::chrono::steady_clock::now() < until;)
-    view->wait_for_output("never printed", 0.05);
-  ASSERT_TRUE(view_seen()) << "the finished peer's reader was never discovered";
+  ASSERT_TRUE(await(view_seen, 20, *view)) << "the finished peer's reader was never discovered";
   EXPECT_TRUE(me->unfinished_handshakes(0).empty()) << ::testing::PrintToString(me->unfinished_handshakes(0));
   if (GetParam() == "cyclonedds") return;
   // A peer frozen while its handshake is pending.
@@ -372,8 +387,7 @@ TEST_P(Secure, APeerFrozenMidHandshakeIsListedAndAFinishedOneIsNot) {
     if (!frozen) arm.reset();
   }
   ASSERT_TRUE(frozen) << "no handshake with the peer was ever seen pending in " << tries << " tries";
-  for (auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10); pending(2'000'000'000) == 0 && std::chrono::steady_clock::now() < until;)
-    plain->wait_for_output("never printed", 0.05);
+  await([&] { return pending(2'000'000'000) > 0; }, 10, *plain);
   const auto all = me->unfinished_handshakes(0);
   EXPECT_EQ(pending(2'000'000'000), 1u) << "the frozen peer, 2 s on: " << ::testing::PrintToString(all);
   EXPECT_EQ(all.size(), 1u) << "only the frozen peer: " << ::testing::PrintToString(all);
