@@ -35,6 +35,7 @@
 #include <thread>
 #include <vector>
 
+#include "../common/loopback.hpp"
 #include "duet/launch/deployment.hpp"
 #include "duet/launch/roudi_service.hpp"
 #include "duet/mw/participant.hpp"
@@ -282,7 +283,10 @@ int run(int argc, char** argv) {
   if (want_timeline) env.push_back("DUET_PLANNER_TIMELINE=" + timeline_csv);
   const bool shm = transport == "shm";
   if (shm) env.push_back("DUET_SHARED_MEMORY=1");
-  duet::launch::RoudiService roudi;
+  // A static made before the first participant, so destroyed after the iceoryx runtime that participant creates
+  // (itself a static): the runtime says goodbye to RouDi at exit, and with RouDi already stopped it printed
+  // "Sending IpcMessageType::TERMINATION to RouDi failed" after every shared-memory run.
+  static duet::launch::RoudiService roudi;
   if (shm && backend == "cyclonedds") {
     const std::string why = roudi.start(duet::launch::kRoudiService, 20, std::cerr);
     if (!why.empty()) throw std::runtime_error(why);
@@ -394,6 +398,7 @@ int run(int argc, char** argv) {
 }
 
 int main(int argc, char** argv) {
+  duet::bench::keep_dds_on_loopback();
   try {
     return run(argc, argv);
   } catch (const std::exception& e) {

@@ -29,6 +29,7 @@
 #include <thread>
 #include <vector>
 
+#include "../common/loopback.hpp"
 #include "../common/stats.hpp"
 #include "duet/mw/participant.hpp"
 
@@ -266,6 +267,7 @@ Result run(const std::string& backend, int n, double seconds, int domain) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  duet::bench::keep_dds_on_loopback();
   std::vector<int> robots = {1, 2, 4, 8};
   std::vector<std::string> backends = {"cyclonedds", "fastdds"};
   double seconds = 10;

@@ -22,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "../common/loopback.hpp"
 #include "duet/launch/deployment.hpp"
 #include "duet/mw/participant.hpp"
 #include "duet/physics/world.hpp"
@@ -127,6 +128,7 @@ std::vector<double> dds_rounds(duet::mw::Backend backend, int domain, int rounds
 }  // namespace
 
 int main(int argc, char** argv) {
+  duet::bench::keep_dds_on_loopback();
   double seconds = 10;
   int rounds = 5000, domain = 98;
   bool skip_deployment = false;

@@ -47,4 +47,7 @@ add_dependencies(calibrate_cli_test duet)
 # loopback too, but then a failure would not say whose it was.
 duet_add_test(NAME loopback_only_test SRCS loopback_only_test.cpp DEPS duet::mw duet::testing TIMEOUT 600)
 add_dependencies(loopback_only_test duet duet_arm duet_planner)
+if(DUET_BUILD_BENCH)  # the benchmarks run by hand
+  add_dependencies(loopback_only_test duet_bench_components duet_bench_load duet_bench_mujoco)
+endif()
 set_tests_properties(loopback_only_test PROPERTIES LABELS dds RUN_SERIAL TRUE)

@@ -3,7 +3,9 @@
 // a `duet topic list` and this test's own participants, a packet socket captures every frame on every interface.
 // No RTPS datagram may appear on any interface but loopback; some must appear on loopback (the capture works).
 // The suite's rule (ctest's DUET_INTERFACE=lo, see cmake/DuetHelpers.cmake) is what this checks: a participant
-// that autodetected its interface would announce itself on the machine's external one. Domains 224-225.
+// that autodetected its interface would announce itself on the machine's external one. Domains 224-225. Benchmarks
+// are run by hand, outside that environment: run so here (DUET_INTERFACE unset), they must keep to loopback by
+// themselves. Domains 204-206.
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <linux/if_packet.h>
@@ -17,6 +19,7 @@
 
 #include <atomic>
 #include <cstring>
+#include <filesystem>
 #include <map>
 #include <mutex>
 #include <thread>
@@ -87,7 +90,7 @@ class Capture {
     inet_ntop(AF_INET, &ip.daddr, dst, sizeof dst);
     std::lock_guard<std::mutex> l(m_);
     ++rtps_[name];
-    if (std::string(name) != "lo" && example_.empty())
+    if (std::string(name) != "lo" && example_.empty())  // the first one off loopback, for the failure message
       example_ = std::string(name) + ": RTPS to " + dst + ":" + std::to_string(ntohs(udp.uh_dport));
   }
   int fd_{-1};
@@ -97,6 +100,16 @@ class Capture {
   std::map<std::string, long> rtps_;
   std::string example_;
 };
+
+// Every interface's RTPS count in one line; the datagrams seen off loopback.
+long off_loopback(const std::map<std::string, long>& seen, std::string& summary) {
+  long off = 0;
+  for (const auto& [iface, count] : seen) {
+    summary += iface + " " + std::to_string(count) + "; ";
+    if (iface != "lo") off += count;
+  }
+  return off;
+}
 
 TEST(LoopbackOnly, AScenarioOnEachVendorSendsNoDdsPacketOffTheMachine) {
   Capture cap;
@@ -117,13 +130,31 @@ TEST(LoopbackOnly, AScenarioOnEachVendorSendsNoDdsPacketOffTheMachine) {
     EXPECT_EQ(list.exit_code, 0) << list.err;
   }
   const auto seen = cap.rtps();
-  long off = 0;
   std::string summary;
-  for (const auto& [iface, count] : seen) {
-    summary += iface + " " + std::to_string(count) + "; ";
-    if (iface != "lo") off += count;
+  EXPECT_EQ(off_loopback(seen, summary), 0) << "RTPS left the machine (" << summary << "first: " << cap.example() << ")";
+  EXPECT_GT(seen.count("lo") ? seen.at("lo") : 0, 100) << "the capture saw no DDS traffic at all: " << summary;
+}
+
+// The benchmarks that start participants (their own and their children's), as a user runs them: from a shell
+// without the suite's DUET_INTERFACE.
+TEST(LoopbackOnly, BenchmarksRunByHandSendNoDdsPacketOffTheMachine) {
+  Capture cap;
+  if (!cap.ok()) GTEST_SKIP() << "a packet socket needs root (CAP_NET_RAW): " << std::strerror(errno);
+  if (!std::filesystem::exists(binary_path("bench/duet_bench_components"))) GTEST_SKIP() << "built without the benchmarks";
+  const std::string suite_interface = std::getenv("DUET_INTERFACE") ? std::getenv("DUET_INTERFACE") : "";
+  ::unsetenv("DUET_INTERFACE");
+  const std::vector<std::vector<std::string>> benches = {
+      {binary_path("bench/duet_bench_components"), "--set", "arm", "--seconds", "1", "--domain", "204"},
+      {binary_path("bench/duet_bench_load"), "--robots", "1", "--backend", "fastdds", "--seconds", "1", "--domain", "205"},
+      {binary_path("bench/duet_bench_mujoco"), "--seconds", "0.2", "--rounds", "200", "--domain", "206", "--skip-deployment"}};
+  for (const auto& argv : benches) {
+    const auto r = run_process(argv, "", 120);
+    EXPECT_EQ(r.exit_code, 0) << argv[0] << ": " << r.out << r.err;
   }
-  EXPECT_EQ(off, 0) << "RTPS left the machine (" << summary << "first: " << cap.example() << ")";
+  if (!suite_interface.empty()) ::setenv("DUET_INTERFACE", suite_interface.c_str(), 1);
+  const auto seen = cap.rtps();
+  std::string summary;
+  EXPECT_EQ(off_loopback(seen, summary), 0) << "a benchmark's RTPS left the machine (" << summary << "first: " << cap.example() << ")";
   EXPECT_GT(seen.count("lo") ? seen.at("lo") : 0, 100) << "the capture saw no DDS traffic at all: " << summary;
 }
 
