@@ -25,9 +25,15 @@ TrialScore score_trial(const std::vector<TrialSample>& samples, double t_open, c
     const double robot = ((m.x_H * dq::conj(x_task)).vec8() - m.x_R.vec8()).norm();
     if (robot < best) best = robot;  // NaN never improves it
     const Vector3d p_hd = dq::translation(m.x_R * x_task).vec3(), p_h = dq::translation(m.x_H).vec3();
-    const bool inside = (p_hd - p_h).norm() < g.d_coll;
-    if (inside && s.t_enter < 0) s.t_enter = m.t;
-    if (s.t_enter >= 0 && !inside) stayed = false;
+    const double gap = (p_hd - p_h).norm();
+    const bool inside = gap < g.d_coll;
+    if (inside && s.t_enter < 0) {
+      s.t_enter = m.t, s.entry_gap = gap;
+      continue;
+    }
+    if (s.t_enter < 0) continue;
+    if (!(gap <= s.farthest)) s.farthest = gap;  // NaN counts as the farthest
+    if (!inside && stayed) stayed = false, s.t_left = m.t;
   }
   s.robot_error = std::isfinite(best) ? best : -1;
   s.robot_role = std::isfinite(best) && best < g.robot_tolerance;

@@ -56,7 +56,12 @@ TEST(BallInHoopTrial, OnTheBorderCountsBelowTheHoopDoesNot) {
 TEST(BallInHoopTrial, LeavingTheZoneIsNotAGoodPerformanceAndARobotFarOffIsNotItsRole) {
   std::vector<TrialSample> v = approach(0.0);
   v[15].x_H = at(0.06, 0, 0.1);  // out of the zone once, after entering
-  EXPECT_FALSE(score_trial(v, 2.0, at(0, 0, 0.1)).human_good);
+  const TrialScore out = score_trial(v, 2.0, at(0, 0, 0.1));
+  EXPECT_FALSE(out.human_good);
+  EXPECT_DOUBLE_EQ(out.t_left, v[15].t);  // where and how far, for a failing scenario's message
+  EXPECT_NEAR(out.farthest, 0.06, 1e-12);
+  EXPECT_GT(out.entry_gap, 0);
+  EXPECT_LT(out.entry_gap, 0.04);
   // A hoop 10 cm sideways of where x_task wants it (error ½·0.1 = 0.05 > 0.02): not its role, nor effective.
   std::vector<TrialSample> w = approach(0.0);
   for (auto& m : w) m.x_R = at(0, 0.1, 0);
@@ -68,6 +73,8 @@ TEST(BallInHoopTrial, LeavingTheZoneIsNotAGoodPerformanceAndARobotFarOffIsNotIts
   EXPECT_FALSE(n.opened);
   EXPECT_FALSE(n.accomplished);
   EXPECT_TRUE(n.effective);
+  EXPECT_EQ(n.t_left, -1);  // it stayed
+  EXPECT_LT(n.farthest, 0.04);
 }
 
 TEST(BallInHoopTrial, NaNAndBadTimesNeverScore) {

@@ -31,6 +31,9 @@ struct TrialScore {
   bool opened{false}, accomplished{false}, robot_role{false}, human_good{false}, effective{false};
   double t_open{-1};       ///< s, -1 when the hand never opened
   double t_enter{-1};      ///< s, first entry into the cooperation zone
+  double t_left{-1};       ///< s, the first sample after the entry outside the zone (-1: it stayed)
+  double entry_gap{-1};    ///< m, ‖p_Hd − p_H‖ at the entry
+  double farthest{-1};     ///< m, the largest ‖p_Hd − p_H‖ after the entry sample, up to the opening (-1: none)
   double miss{-1};         ///< m, landing point to the hoop's centre (-1: no drop, or the ball below the hoop)
   double robot_error{-1};  ///< the smallest ‖vec(x_H x_task* − x_R)‖ up to the opening
 };
