@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -70,11 +71,37 @@ class PairWatch {
     return 1e3 * peak;
   }
 
+  // The paired ticks within `half` ms of `at_s` (the sweep's time, as peak_mm gives it): the deviation and what each
+  // arm ran — for a run over the bound, to tell one arm moving alone (different applied cycles, one speed 0) from both
+  // moving together off the line.
+  std::string around(double at_s, double half_ms) {
+    std::lock_guard<std::mutex> l(m_);
+    const auto start = first_moving();
+    const auto ref = start ? rest_before(*start) : std::nullopt;
+    if (!ref) return "";
+    const Eigen::Vector3d p0 = relative(left_x_.at(*ref).x, right_x_.at(*ref).x);
+    const std::int64_t mid = *start + static_cast<std::int64_t>(at_s / 250e-6), span = static_cast<std::int64_t>(half_ms * 4);
+    std::string out;
+    char line[200];
+    for (auto it = left_x_.lower_bound(mid - span); it != left_x_.end() && it->first <= mid + span; ++it) {
+      const auto r = right_x_.find(it->first);
+      if (r == right_x_.end()) continue;
+      std::snprintf(line, sizeof line, "  t %.4f s  deviation %.3f mm  left: cycle %llu |qdot| %.3f  right: cycle %llu |qdot| %.3f\n",
+                    static_cast<double>(it->first - *start) * 250e-6, 1e3 * (relative(it->second.x, r->second.x) - p0).norm(),
+                    static_cast<unsigned long long>(it->second.applied_cycle), it->second.speed,
+                    static_cast<unsigned long long>(r->second.applied_cycle), r->second.speed);
+      out += line;
+    }
+    return out;
+  }
+
  private:
   static constexpr std::uint64_t kStartCycles = 25;  // 50 ms of the planner's 500 Hz: the drift there is tiny
   struct Tick {
     DualQuaternion x;
     bool at_rest{true};
+    std::uint64_t applied_cycle{0};  // the planner cycle whose command the arm ran at this tick
+    double speed{0};                 // ‖q̇‖, rad/s
   };
   static Eigen::Vector3d relative(const DualQuaternion& xl, const DualQuaternion& xr) {
     return duet::dq::translation(duet::dq::conj(xr) * xl).vec3();
@@ -90,7 +117,9 @@ class PairWatch {
     const bool moving = std::any_of(s.qdot.begin(), s.qdot.end(), [](double v) { return v != 0; });
     std::lock_guard<std::mutex> l(m_);
     const std::int64_t tick = (s.header.stamp_ns + 125000) / 250000;
-    (left ? left_x_ : right_x_)[tick] = Tick{x, !moving && s.applied_cycle == 0};
+    double speed = 0;
+    for (double v : s.qdot) speed += v * v;
+    (left ? left_x_ : right_x_)[tick] = Tick{x, !moving && s.applied_cycle == 0, s.applied_cycle, std::sqrt(speed)};
     if (moving && (first_moving_tick_ == 0 || tick < first_moving_tick_)) first_moving_tick_ = tick, first_moving_cycle_ = s.applied_cycle;
   }
   std::optional<std::int64_t> first_moving() const {
@@ -164,7 +193,8 @@ TEST_P(BroomUnderLoad, PrioritizedKeepsTheGraspWithinOneMillimetreOnABusyMachine
       const bool seen = w.saw_start();
       std::printf("%s round %d robot %d: peak relative-translation deviation %.3f mm (at %.3f s) over %zu paired ticks%s\n", backend,
                   round + 1, r + 1, peak, at, pairs, seen ? "" : " — start not seen by this test, run replaced");
-      EXPECT_LE(peak, 1.0) << backend << " round " << round + 1 << " robot " << r + 1;
+      EXPECT_LE(peak, 1.0) << backend << " round " << round + 1 << " robot " << r + 1 << "; the ticks around the peak:\n"
+                           << w.around(at, 15) << "the launch said:\n" << robots[static_cast<std::size_t>(r)]->output();
       if (!seen) {
         ++unobserved;
         continue;
