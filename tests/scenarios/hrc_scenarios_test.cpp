@@ -211,14 +211,15 @@ TEST_P(BallInHoop, TheBallFallsIntoTheHoopAfterAnEffectiveCooperation_Algorithm5
   ASSERT_GE(t.t_open, 0) << "no FesCommand with the hand open was heard";
   duet::hrc::HoopGeometry hoop;
   hoop.d_coll = 0.05;  // config/tasks/hrc_ball_in_hoop.yaml
-  const duet::hrc::TrialScore s = duet::hrc::score_trial(t.samples, t.t_open, calibrated_x_task(), hoop);
+  const duet::dq::DualQuaternion x_task = calibrated_x_task();  // read once: the score and the exit's path use it
+  const duet::hrc::TrialScore s = duet::hrc::score_trial(t.samples, t.t_open, x_task, hoop);
   std::printf("[ measured ] %s (%s): hand opened at %.2f s, entered the zone at %.2f s (%.1f mm in a %.0f mm zone, "
               "farthest after it %.1f mm), robot error %.4f, ball lands %.1f mm from the hoop's centre\n", backend[0] ? backend : "mixed", listen,
               s.t_open, s.t_enter, s.entry_gap * 1e3, hoop.d_coll * 1e3, s.farthest * 1e3, s.robot_error, s.miss * 1e3);
   if (!s.human_good)  // the path around the exit, for the mechanism
     for (const auto& m : t.samples)
       if (m.t >= s.t_enter - 0.2 && m.t <= s.t_left + 0.5)
-        std::printf("    t %.2f s  gap %.1f mm\n", m.t, 1e3 * (duet::dq::translation(m.x_R * calibrated_x_task()).vec3() - duet::dq::translation(m.x_H).vec3()).norm());
+        std::printf("    t %.2f s  gap %.1f mm\n", m.t, 1e3 * (duet::dq::translation(m.x_R * x_task).vec3() - duet::dq::translation(m.x_H).vec3()).norm());
   EXPECT_TRUE(s.human_good) << "entered the zone at " << s.t_enter << " s, left it at " << s.t_left << " s; farthest after entering "
                             << s.farthest << " m (zone " << hoop.d_coll << " m); the launch said (a stale planner, an expired "
                                "FES command — stimulation off, the forearm relaxes — would be here):\n" << r.out;
