@@ -6,11 +6,16 @@
 //   probe seen=<topic>/<W|R>@<participant GUID prefix>,...
 // ENCLAVE "-" = no identity at all. Exit 0 after printing.
 //
+// It prints "probe heard the arm" at its first sample of the arm's state (the test starts the intruders after the
+// read-only probe has printed it).
+//
 // Fast DDS 2.9.1 with DDS-Security now and then leaves one pair of participants unmatched for good (docs/security.md;
 // the planner and `duet launch` recover by building their participant again). A probe that may read the arm's state
-// does the same: when it sees a planner's status writer — the deployment starts the planner only after both arms are
-// up — but has never seen a writer of the arm's state 1 s later, it builds its participant again (at most 3 times) and says
-// so on the result line (rewired=N), so the test reports how often the vendor lost a pair.
+// does the same: when it has discovered endpoints of the deployment (it was admitted to the domain) but no writer of
+// the arm's state 2 s later — the test starts the probes once the arms are up — it builds its participant again (at
+// most 3 times) and says so on the result line (rewired=N), so the test reports how often the vendor lost a pair.
+// (It waited for the planner's status writer first, and a CI run showed that too late: the probe saw that writer 8 s
+// after it started, rebuilt 1 s later, and the task ended before the new participant had finished its handshakes.)
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -64,7 +69,7 @@ Wiring wire(const mw::ParticipantOptions& o) {
   return w;
 }
 
-constexpr auto kPairLost = std::chrono::seconds(1);  // a planner seen, the arm's state writer not, this long
+constexpr auto kPairLost = std::chrono::seconds(2);  // the deployment's endpoints seen, the arm's state writer not, this long
 constexpr int kMaxRewires = 3;
 
 int main(int argc, char** argv) {
@@ -98,11 +103,16 @@ int main(int argc, char** argv) {
   mw::JointVelocityCommand c;
   c.target = "arm_left";
   c.qdot = {0.5, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5};
-  std::chrono::steady_clock::time_point planner_seen{};  // the epoch = not yet
+  std::chrono::steady_clock::time_point admitted{};  // when this participant first discovered the deployment; epoch = not yet
   bool arm_heard = false;  // by this participant: after that, the arm going away at the end is no stall
+  bool said_heard = false;
   while (!g_stop) {
     if (w.state)
       while (w.state->take(s)) ++samples;
+    if (samples > 0 && !said_heard) {
+      print_line("probe heard the arm");
+      said_heard = true;
+    }
     if (w.command) {
       c.header.seq++;
       c.valid_until_ns = std::chrono::system_clock::now().time_since_epoch().count() + 10'000'000'000LL;
@@ -111,19 +121,18 @@ int main(int argc, char** argv) {
     }
     // The deployment's endpoints, as this participant discovered them (its own two are local and not counted).
     std::size_t n = 0;
-    bool arm_state_writer = false, planner = false;
+    bool arm_state_writer = false;
     for (const auto& e : w.p->endpoints()) {
       if (e.topic.rfind("duet/", 0) != 0) continue;
       seen.insert(e.topic + (e.is_writer ? "/W@" : "/R@") + e.guid.substr(0, e.guid.find('|')));
       if (e.topic != "duet/assist/arm_left/state" && e.topic != "duet/assist/arm_left/command") ++n;
       arm_state_writer |= e.is_writer && e.topic == "duet/assist/arm_left/state";
-      planner |= e.is_writer && e.topic.size() > 7 && e.topic.compare(e.topic.size() - 7, 7, "/status") == 0;
     }
     endpoints = std::max(endpoints, n);
     arm_heard |= arm_state_writer;
-    if (planner && planner_seen == std::chrono::steady_clock::time_point{}) planner_seen = std::chrono::steady_clock::now();
-    if (w.state && planner_seen != std::chrono::steady_clock::time_point{} && !arm_heard && rewires < kMaxRewires &&
-        std::chrono::steady_clock::now() - planner_seen > kPairLost) {
+    if (n > 0 && admitted == std::chrono::steady_clock::time_point{}) admitted = std::chrono::steady_clock::now();
+    if (w.state && admitted != std::chrono::steady_clock::time_point{} && !arm_heard && rewires < kMaxRewires &&
+        std::chrono::steady_clock::now() - admitted > kPairLost) {
       std::string stalled;
       for (const std::string& h : w.p->unfinished_handshakes(1'000'000'000)) stalled += (stalled.empty() ? "" : "; ") + h;
       print_line("probe rebuilds its participant; handshakes not finished: " + (stalled.empty() ? std::string("none") : stalled));
@@ -137,7 +146,7 @@ int main(int argc, char** argv) {
         return 1;
       }
       ++rewires;
-      planner_seen = {};
+      admitted = {};
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));  // a 100 Hz attacker's pace, not synchronisation
   }

@@ -270,7 +270,7 @@ TEST_P(Secure, TheDeploymentCompletesAndTheWireHoldsNoNameInClearText) {
   EXPECT_FALSE(found_in(slurp(plain)).empty());
 }
 
-TEST_P(Secure, IntrudersNeitherSeeNorCommandWhileTheTaskRuns) {
+TEST_P(Secure, IntrudersNeitherSeeNorCommandTheRunningRobot) {
   issue("ks");
   issue("other_ca");
   // Identities of the right CA: one whose permissions hold no topic of this robot (it may join the domain), one whose
@@ -284,6 +284,8 @@ TEST_P(Secure, IntrudersNeitherSeeNorCommandWhileTheTaskRuns) {
   const std::string arm = "duet/assist/arm_left/";
   ks.issue("compromised", {domain()},
            {{"arm_left", "", {arm + "state", arm + "health", arm + "odometry", arm + "*/wrench"}, {arm + "command", arm + "fes", arm + "state"}}}, 1);
+  constexpr std::size_t kAdmitted = 3;        // the first admitted (authenticated, domain granted) probe in `who`
+  constexpr std::size_t kAdmittedReader = 4;  // the admitted intruder allowed to read the arm's state
   const std::vector<std::pair<std::string, std::string>> who = {
       {"no identity", "-"},
       {"another CA's identity", enclave("other_ca", "planner")},
@@ -296,18 +298,38 @@ TEST_P(Secure, IntrudersNeitherSeeNorCommandWhileTheTaskRuns) {
   // forever by both sides — overlapped every component's own, and Fast DDS 2.9.1 then left a pair of components
   // unmatched for good in 2 of ~16 runs of this test, two at a time, here (a component's handshake requests
   // unanswered or its replies ignored for the whole 240 s; docs/security.md).
+  // The control (the view identity) first and alone, the intruders once it has heard the arm: three CI runs failed
+  // because that probe never heard the arm — Fast DDS lost the pair (the view probe and arm_left) while six probes
+  // handshook with every component at once, and the probe's recovery came after the task, which lasts ~3 s, had ended.
+  // So the deployment also runs until this test stops it (no --until-task-done): the task completes (the planner exits
+  // cleanly), and the robot stays up until the intruder that may read the arm has heard it.
   std::vector<std::string> argv = launch_args();
+  argv.erase(std::find(argv.begin(), argv.end(), "--until-task-done"));
   argv.insert(argv.begin(), {"/usr/bin/env", "DUET_FASTDDS_LOG=warning"});  // the vendor's warnings, for a failure's report
   ChildProcess launch(argv);
   ASSERT_TRUE(launch.wait_for_output("arm_right is up", 120)) << tail_without_noise(launch.output(), 6000);
-  std::vector<std::unique_ptr<ChildProcess>> probes;
-  for (const auto& [name, e] : who)
-    probes.push_back(std::make_unique<ChildProcess>(
-        std::vector<std::string>{"/usr/bin/env", "DUET_FASTDDS_LOG=warning", binary_path("tests/integration/duet_secure_probe"),
-                                 GetParam(), std::to_string(domain()), e}));
+  const auto start_probe = [&](const std::string& e) {
+    return std::make_unique<ChildProcess>(std::vector<std::string>{"/usr/bin/env", "DUET_FASTDDS_LOG=warning",
+                                                                   binary_path("tests/integration/duet_secure_probe"), GetParam(),
+                                                                   std::to_string(domain()), e});
+  };
+  std::vector<std::unique_ptr<ChildProcess>> probes(who.size());
+  probes.back() = start_probe(who.back().second);
+  ASSERT_TRUE(probes.back()->wait_for_output("probe heard the arm", 60))
+      << "the deployment's own read-only identity must see the arm: " << probes.back()->output()
+      << "\n  the vendor's messages in the deployment's output: " << vendor_lines(launch.output());
+  for (std::size_t i = 0; i + 1 < who.size(); ++i) probes[i] = start_probe(who[i].second);
   for (std::size_t i = 0; i < probes.size(); ++i)
     ASSERT_TRUE(probes[i]->wait_for_output("probe ready", 30)) << who[i].first << ": " << probes[i]->output();
-  const int rc = launch.wait(240);
+  const char* kTaskDone = "planner exited with status 0";
+  std::cout << "[secure] the intruders joined " << (launch.output().find(kTaskDone) == std::string::npos ? "while the task ran" : "after the task")
+            << '\n';
+  ASSERT_TRUE(launch.wait_for_output(kTaskDone, 240)) << "the task, without the vendor's key-exchange warnings:\n"
+                                                      << tail_without_noise(launch.output(), 6000);
+  // The admitted intruder that may read the arm's state hears it: the intruders' handshakes with the arm are done.
+  EXPECT_TRUE(probes[kAdmittedReader]->wait_for_output("probe heard the arm", 60)) << probes[kAdmittedReader]->output();
+  launch.send_signal(SIGINT);
+  const int rc = launch.wait(60);
   ASSERT_EQ(rc, 0) << "the launch, without the vendor's key-exchange warnings:\n" << tail_without_noise(launch.output(), 6000);
   std::vector<ProbeResult> r;
   for (auto& p : probes) {
@@ -315,7 +337,6 @@ TEST_P(Secure, IntrudersNeitherSeeNorCommandWhileTheTaskRuns) {
     EXPECT_EQ(p->wait(30), 0);
     r.push_back(result_of(p->output()));
   }
-  const std::size_t kAdmitted = 3;  // the first admitted (authenticated, domain granted) probe
   for (std::size_t i = 0; i < kAdmitted + 1; ++i) {
     EXPECT_EQ(r[i].samples, 0) << who[i].first << ": " << r[i].line;
     EXPECT_EQ(r[i].matched, 0) << who[i].first << ": its command writer matched the arm: " << r[i].line;
