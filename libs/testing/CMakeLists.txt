@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
-# duet::testing — compare helpers, seeded RNG, finite differences (test-only).
-duet_add_library(NAME testing SRCS src/random.cpp src/process.cpp DEPS duet::dq GTest::gtest)
+# duet::testing — compare helpers, seeded RNG, finite differences, child processes, scratch directories (test-only).
+duet_add_library(NAME testing SRCS src/random.cpp src/process.cpp src/scratch.cpp DEPS duet::dq GTest::gtest)
 target_compile_definitions(duet_testing PUBLIC DUET_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}"
   DUET_BINARY_DIR_FALLBACK="${PROJECT_BINARY_DIR}")
 # The allocation counter replaces malloc/operator new process-wide: link it only into the test that

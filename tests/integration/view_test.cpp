@@ -29,6 +29,7 @@
 #include "duet/mw/participant.hpp"
 #include "duet/testing/paths.hpp"
 #include "duet/testing/process.hpp"
+#include "duet/testing/scratch.hpp"
 
 namespace {
 
@@ -87,7 +88,7 @@ TEST(View, EveryChannelDecodesToThePublishedValuesAndTheRobotDescriptionParses) 
       if (sub.wait_for_data(20000000))
         while (sub.take(k)) published[k.header.seq] = duet::mw::dump(k);
   });
-  const std::string urdf_file = ::testing::TempDir() + "/view_urdf_" + std::to_string(getpid()) + ".xml";
+  const std::string urdf_file = (duet::testing::scratch_dir("view") / "urdf.xml").string();
   const auto js = run_process({"node", source_path("tests/js/view_client.mjs"), s.url(), "3", "decode", urdf_file}, "", 60);
   done = true;
   collect.join();
@@ -162,7 +163,7 @@ duet::dq::DualQuaternion from_urdf(const urdf::Pose& p) {
 
 TEST(View, DerivedFramesAndTheGeneratedUrdfAgreeWithTheKinematics) {
   Bridge s(165, {"--deployment", source_path("deployments/kuka_setpoint.yaml"), "--tf-hz", "50"});
-  const std::string urdf_file = ::testing::TempDir() + "/view_gen_urdf_" + std::to_string(getpid()) + ".xml";
+  const std::string urdf_file = (duet::testing::scratch_dir("view") / "gen_urdf.xml").string();
   const auto js = run_process({"node", source_path("tests/js/view_client.mjs"), s.url(), "2", "decode", urdf_file}, "", 60);
   ASSERT_EQ(js.exit_code, 0) << js.err;
   // The arm holds q0 (no planner): every /tf message has the same frames.
@@ -286,7 +287,7 @@ TEST(View, TopicsThatAppearLaterAreAdvertisedAndGoneOnesUnadvertised) {
 }
 
 TEST(View, ARecordingReplayedIsShownTheSameWay) {
-  const std::string file = ::testing::TempDir() + "/view_rec_" + std::to_string(getpid()) + ".mcap";
+  const std::string file = (duet::testing::scratch_dir("view") / "rec.mcap").string();
   setenv("DUET_DOMAIN", "170", 1);
   setenv("DUET_DDS", "cyclonedds", 1);
   {

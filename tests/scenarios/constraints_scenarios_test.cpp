@@ -26,6 +26,7 @@
 #include "duet/dq/dual_quaternion.hpp"
 #include "duet/testing/paths.hpp"
 #include "duet/testing/process.hpp"
+#include "duet/testing/scratch.hpp"
 
 namespace {
 
@@ -86,9 +87,7 @@ Approach closest_approach(const std::string& mcap) {
 }
 
 std::string temp_file(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("duet_constraints_" + std::to_string(getpid()));
-  fs::create_directories(dir);
-  return (dir / name).string();
+  return (duet::testing::scratch_dir("constraints") / name).string();
 }
 
 // Runs `deployment` under `duet sim` (backend "") or over DDS with `duet launch` beside an ordinary `duet record` of
@@ -117,6 +116,47 @@ std::string run_recorded(const std::string& deployment, const std::vector<std::s
   return file;
 }
 
+// A recording over DDS holds the whole motion: the first recorded state of each topic is at rest (before the planner
+// moved anything) and at most 10 % of a topic's ticks are missing after it (best-effort states on a loaded machine).
+// Counts of samples stood for this before and depended on when discovery matched the recorder: Fast DDS matched its
+// reader of one arm 2.7 s after the others in a run here beside two busy loops (its discovery repairs on a heartbeat),
+// and that run's count of 16 758 came within 1 758 of a bound that a little more delay would have failed.
+void expect_recorded_from_rest(const std::string& mcap, const std::vector<std::string>& topics) {
+  std::ostringstream lines;
+  duet::bag::export_jsonl(mcap, topics, lines);
+  struct Seen {
+    std::int64_t first_seq{-1}, last_seq{0};
+    double first_speed{0};
+    std::size_t count{0};
+  };
+  std::map<std::string, Seen> seen;
+  std::istringstream in(lines.str());
+  for (std::string line; std::getline(in, line);) {
+    const auto j = nlohmann::json::parse(line);
+    const auto& m = j["message"];
+    Seen& t = seen[j["topic"]];
+    const std::int64_t seq = m["header"]["seq"];
+    if (t.first_seq < 0) {
+      t.first_seq = seq;
+      for (const auto& v : m["qdot"]) t.first_speed = std::max(t.first_speed, std::abs(v.get<double>()));
+    }
+    t.last_seq = std::max(t.last_seq, seq);
+    ++t.count;
+  }
+  std::string summary;
+  for (const std::string& topic : topics) {
+    const Seen& t = seen[topic];
+    ASSERT_GT(t.count, 0u) << mcap << ": nothing recorded on " << topic;
+    EXPECT_LT(t.first_speed, 1e-3) << mcap << ": " << topic << " was recorded only from seq " << t.first_seq
+                                   << ", already moving (|q̇| " << t.first_speed << "): the recorder matched it after the motion began";
+    const auto ticks = static_cast<std::size_t>(t.last_seq - t.first_seq + 1);
+    EXPECT_GE(t.count, ticks * 9 / 10) << mcap << ": " << topic << ": " << t.count << " of " << ticks << " ticks recorded";
+    summary += (summary.empty() ? "" : ", ") + topic + " from tick " + std::to_string(t.first_seq) +
+               (t.count < ticks ? " (" + std::to_string(ticks - t.count) + " missing)" : "");
+  }
+  std::printf("[ measured ] %s recorded %s\n", fs::path(mcap).filename().c_str(), summary.c_str());
+}
+
 const std::vector<std::string> kKeepDistanceTopics{"duet/kuka/arm/state", "duet/kuka/human/state"};
 
 Approach simulated(const std::string& deployment) { return closest_approach(run_recorded(deployment, kKeepDistanceTopics)); }
@@ -138,10 +178,12 @@ class KeepDistanceOverDds : public ::testing::TestWithParam<std::pair<const char
 
 TEST_P(KeepDistanceOverDds, TheToolAndElbowStayDSafeFromTheHandAtEveryPublishedSample) {
   const auto [backend, domain] = GetParam();
-  const Approach r = closest_approach(run_recorded("hrc_keep_distance", kKeepDistanceTopics, backend, domain));
+  const std::string mcap = run_recorded("hrc_keep_distance", kKeepDistanceTopics, backend, domain);
+  expect_recorded_from_rest(mcap, {"duet/kuka/arm/state"});
+  const Approach r = closest_approach(mcap);
   std::printf("[ measured ] %s: closest hand-tool / hand-elbow distance %.4f / %.4f m over %zu published arm states (d_safe %.2f)\n",
               backend, r.tool, r.elbow, r.compared, kSafe);
-  EXPECT_GT(r.compared, 18000u) << "the recording holds the run";
+  EXPECT_LT(r.tool, kSafe + 5e-3) << "the recording holds the hand's approach: the constraint bound";
   EXPECT_GE(r.tool, kSafe - 1e-3);
   EXPECT_GE(r.elbow, kSafe - 1e-3);
 }
@@ -286,10 +328,11 @@ const std::vector<std::string> kPouringTopics{"duet/chapter4/base/state", "duet/
 void expect_pouring_constrained(const PouringRun& r, const std::string& where) {
   std::printf("[ measured ] %s: lowest hand %.5f m, lowest elbow %.5f m (>= 0.80), base x at most %.5f m (<= 2.07), %zu arm states\n",
               where.c_str(), r.lowest_hand, r.lowest_elbow, r.base_x_max, r.samples);
-  EXPECT_GT(r.samples, 15000u) << where;
   EXPECT_GE(r.lowest_hand, 0.80 - 1e-3) << where;
   EXPECT_GE(r.lowest_elbow, 0.80 - 1e-3) << where;
   EXPECT_LE(r.base_x_max, 2.07 + 1e-3) << where;
+  EXPECT_LT(r.lowest_elbow, 0.80 + 5e-3) << where << ": an elbow came down to the table (the constraint bound)";
+  EXPECT_GT(r.base_x_max, 2.07 - 5e-3) << where << ": the base came up to the wall's bound";
   EXPECT_GT(r.base_x_end, 2.0) << where << ": the base followed the person up to the wall";
 }
 
@@ -318,7 +361,9 @@ class MobilePouringConstrainedOverDds : public ::testing::TestWithParam<std::pai
 
 TEST_P(MobilePouringConstrainedOverDds, TheTaskCompletesWithTheHandsAboveTheTableAndTheBaseOffTheWall) {
   const auto [backend, domain] = GetParam();
-  expect_pouring_constrained(pouring_run(run_recorded("mobile_pouring_constrained", kPouringTopics, backend, domain)), backend);
+  const std::string mcap = run_recorded("mobile_pouring_constrained", kPouringTopics, backend, domain);
+  expect_recorded_from_rest(mcap, kPouringTopics);
+  expect_pouring_constrained(pouring_run(mcap), backend);
 }
 
 INSTANTIATE_TEST_SUITE_P(Vendors, MobilePouringConstrainedOverDds,
@@ -393,19 +438,23 @@ class TwoArmCrossingOverDds : public ::testing::TestWithParam<std::pair<const ch
 
 TEST_P(TwoArmCrossingOverDds, TheForearmsStayApartAtEveryPublishedSample) {
   const auto [backend, domain] = GetParam();
-  const auto [closest, compared] = forearm_closest(run_recorded("two_arm_crossing", kCrossingTopics, backend, domain));
+  const std::string mcap = run_recorded("two_arm_crossing", kCrossingTopics, backend, domain);
+  expect_recorded_from_rest(mcap, kCrossingTopics);
+  const auto [closest, compared] = forearm_closest(mcap);
   std::printf("[ measured ] %s: closest forearm distance %.5f m (d_safe 0.05) over %zu left-arm states\n", backend, closest, compared);
-  EXPECT_GT(compared, 2000u);
+  EXPECT_LT(closest, 0.05 + 5e-3) << "the recording holds the crossing: the constraint bound";
   EXPECT_GE(closest, 0.05 - 1e-3);
 }
 
 // The same task with the arms simulated by MuJoCo (deployments/two_arm_crossing_mujoco.yaml): joint servos, masses,
 // gravity between the command and the published state. Domain 156.
 TEST(TwoArmCrossingUnderMujoco, TheForearmsStayApartAndTheTaskCompletes) {
-  const auto [closest, compared] = forearm_closest(run_recorded("two_arm_crossing_mujoco", kCrossingTopics, "cyclonedds", 156));
+  const std::string mcap = run_recorded("two_arm_crossing_mujoco", kCrossingTopics, "cyclonedds", 156);
+  expect_recorded_from_rest(mcap, kCrossingTopics);
+  const auto [closest, compared] = forearm_closest(mcap);
   std::printf("[ measured ] MuJoCo world, Cyclone DDS: closest forearm distance %.5f m (d_safe 0.05) over %zu left-arm states\n",
               closest, compared);
-  EXPECT_GT(compared, 2000u);
+  EXPECT_LT(closest, 0.05 + 5e-3) << "the recording holds the crossing: the constraint bound";
   EXPECT_GE(closest, 0.05 - 1e-3);
 }
 

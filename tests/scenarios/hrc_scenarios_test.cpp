@@ -27,6 +27,7 @@
 #include "duet/mw/participant.hpp"
 #include "duet/testing/paths.hpp"
 #include "duet/testing/process.hpp"
+#include "duet/testing/scratch.hpp"
 #include "lockstep.hpp"
 
 namespace {
@@ -189,8 +190,7 @@ std::string deployment_copy(const std::string& name, const std::string& person =
   }
   std::size_t at;
   while ((at = text.find("../config/")) != std::string::npos) text.replace(at, 10, source_path("config/"));
-  const fs::path dir = fs::temp_directory_path() / ("duet_hrc_" + std::to_string(getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = duet::testing::scratch_dir("hrc");
   const fs::path f = dir / (name + (person.empty() ? "" : "_variant") + ".yaml");
   std::ofstream(f) << text;
   return f.string();
@@ -242,8 +242,7 @@ TEST(BallInHoopDropout, NoPoseForOneSecondStopsTheRobotAndTheStimulationThenTheT
   person.replace(person.find("calibration: ../../calibration/"), 31, "calibration: " + source_path("config/calibration/"));
   person.replace(person.find("tracker: {noise_std: 0.0005, seed: 11}"), 38,
                  "tracker: {noise_std: 0.0005, seed: 11, dropouts: [{at_s: 1.5, for_s: 1.0}]}");
-  const fs::path dir = fs::temp_directory_path() / ("duet_hrc_" + std::to_string(getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = duet::testing::scratch_dir("hrc");
   std::ofstream(dir / "person_dropout.yaml") << person;
   // The person's clock starts when the first reader of its hand matches: the test listens only once the planner
   // has been started, so that the dropout (at 1.5 s of that clock) falls within the reaching.

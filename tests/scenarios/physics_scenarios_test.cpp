@@ -21,6 +21,7 @@
 #include "duet/testing/eventually.hpp"
 #include "duet/testing/paths.hpp"
 #include "duet/testing/process.hpp"
+#include "duet/testing/scratch.hpp"
 
 namespace {
 
@@ -171,8 +172,7 @@ TEST(PhysicsFaults, AStoppedWorldFaultsTheArmAndItsContinuationIsTakenBack) {
 }
 
 TEST(PhysicsFaults, ABadSceneOrWorldFileExits2NamingTheFileAndTheElement) {
-  const std::string dir = (std::filesystem::path(::testing::TempDir()) / ("duet_bad_world_" + std::to_string(::getpid()))).lexically_normal().string();
-  std::filesystem::create_directories(dir);
+  const std::string dir = duet::testing::scratch_dir("bad_world").string();
   std::ofstream(dir + "/scene.xml") << "<mujoco>\n  <include file=\"duet_robot.xml\"/>\n  <worldbody>\n    <geom type=\"sphere\" size=\"0.1\" mass=\"-1\"/>\n    <bodyy/>\n  </worldbody>\n</mujoco>\n";
   std::ofstream(dir + "/world.yaml") << "robot_name: kuka\nscene: scene.xml\nplanner: " << source_path("config/planner/kuka_setpoint.yaml")
                                      << "\nsubsystems:\n  - {component: " << source_path("config/components/kuka_mujoco/arm.yaml") << "}\n";

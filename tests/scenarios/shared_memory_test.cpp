@@ -18,6 +18,7 @@
 #include "duet/mw/shared_memory.hpp"
 #include "duet/testing/paths.hpp"
 #include "duet/testing/process.hpp"
+#include "duet/testing/scratch.hpp"
 
 namespace {
 
@@ -67,8 +68,7 @@ std::string write_deployment(int domain, bool shared_memory, const std::string& 
                "dds: {domain: " + std::to_string(domain) + ", backend: cyclonedds" + (shared_memory ? ", shared_memory: true" : "") + "}" + extra);
   std::size_t at;
   while ((at = text.find("../config/")) != std::string::npos) text.replace(at, 10, source_path("config/"));
-  const std::string dir = (std::filesystem::temp_directory_path() / ("duet_shm_" + std::to_string(getpid()))).string();
-  std::filesystem::create_directories(dir);
+  const std::string dir = duet::testing::scratch_dir("shm").string();
   const std::string path = dir + "/assist_reach_" + std::to_string(domain) + (shared_memory ? "_shm" : "_udp") + ".yaml";
   std::ofstream(path) << text;
   return path;
@@ -102,7 +102,7 @@ TEST_P(SharedMemory, AssistReachCompletesIsRecordedByAnOrdinaryRecorderAndSendsF
   const std::string vendor = GetParam();
   const int domain = domain_of(vendor);
   // 1. Shared memory, recorded by a recorder that has none.
-  const std::string file = (std::filesystem::temp_directory_path() / ("duet_shm_" + std::to_string(getpid()) + ".mcap")).string();
+  const std::string file = (duet::testing::scratch_dir("shm") / (vendor + ".mcap")).string();
   {
     ChildProcess rec({binary_path("tools/duet/duet"), "record", "-a", "-o", file, "--backend", vendor, "--domain",
                       std::to_string(domain), "--interface", "lo", "--status-period", "0.5"});
@@ -192,7 +192,7 @@ TEST(SharedMemoryRefusals, WhatCannotCombineIsRefusedWithTheReason) {
   text.insert(dds + 6, "shared_memory: true, ");
   std::size_t at;
   while ((at = text.find("../")) != std::string::npos) text.replace(at, 3, source_path(""));
-  const std::string path = (std::filesystem::temp_directory_path() / ("duet_shm_secure_" + std::to_string(getpid()) + ".yaml")).string();
+  const std::string path = (duet::testing::scratch_dir("shm") / "secure.yaml").string();
   std::ofstream(path) << text;
   const auto r = run_process({binary_path("tools/duet/duet"), "launch", path, "--all-hosts", "--backend", "cyclonedds"}, "", 30);
   std::filesystem::remove(path);

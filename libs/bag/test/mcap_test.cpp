@@ -122,7 +122,9 @@ TEST(Mcap, CorruptBytesNeverThrowAndLoseAtMostWhatTheyHit) {
   Collected part;
   const ScanResult r = collect(path, part);
   EXPECT_TRUE(!r.damaged.empty() || !r.stopped.empty());
-  if (!r.damaged.empty()) EXPECT_NE(r.damaged[0].find("at byte"), std::string::npos) << r.damaged[0];
+  if (!r.damaged.empty()) {
+    EXPECT_NE(r.damaged[0].find("at byte"), std::string::npos) << r.damaged[0];
+  }
   EXPECT_LT(part.messages.size(), full.messages.size());
   std::filesystem::remove(path);
 }
