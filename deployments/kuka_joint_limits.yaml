@@ -5,5 +5,5 @@ dds: {domain: 66, backend: cyclonedds}
 hosts:
   - name: robot
     components:
-      - {kind: arm, config: ../config/components/kuka_arm.yaml}
+      - {kind: arm, config: ../config/components/kuka_limits/arm.yaml}
       - {kind: planner, config: ../config/planner/kuka_joint_limits.yaml, after: [arm], restart: "no"}

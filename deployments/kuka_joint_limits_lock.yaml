@@ -5,5 +5,5 @@ dds: {domain: 67, backend: cyclonedds}
 hosts:
   - name: robot
     components:
-      - {kind: arm, config: ../config/components/kuka_arm.yaml}
+      - {kind: arm, config: ../config/components/kuka_limits/arm.yaml}
       - {kind: planner, config: ../config/planner/kuka_joint_limits_lock.yaml, after: [arm], restart: "no"}

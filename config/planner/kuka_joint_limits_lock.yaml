@@ -4,3 +4,5 @@ subsystems:
   - {instance: arm}
 rate_hz: 500
 task: ../tasks/kuka_joint_limits_lock.yaml
+# SCHED_FIFO, a step below the arm (docs/realtime.md); a warning where not permitted.
+realtime: {policy: fifo, priority: 49, lock_memory: true}
