@@ -119,7 +119,7 @@ std::string run_recorded(const std::string& deployment, const std::vector<std::s
 // A recording over DDS holds the whole motion: the first recorded state of each topic is at rest (before the planner
 // moved anything) and at most 10 % of a topic's ticks are missing after it (best-effort states on a loaded machine).
 // Counts of samples stood for this before and depended on when discovery matched the recorder: Fast DDS matched its
-// reader of one arm 2.7 s after the others in a run here beside two busy loops (its discovery repairs on a heartbeat),
+// reader of one arm 2.7 s after the others in a run here beside two busy loops (not traced; docs/recording.md),
 // and that run's count of 16 758 came within 1 758 of a bound that a little more delay would have failed.
 void expect_recorded_from_rest(const std::string& mcap, const std::vector<std::string>& topics) {
   std::ostringstream lines;
