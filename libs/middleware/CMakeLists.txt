@@ -51,10 +51,17 @@ if(DUET_BUILD_TESTS)
 endif()
 if(DUET_BUILD_TESTS)
   # Domains 140-143.
-  duet_add_test(NAME mw_in_process_test SRCS test/in_process_test.cpp DEPS duet::mw duet::alloc_counter)
+  duet_add_test(NAME mw_in_process_test SRCS test/in_process_test.cpp DEPS duet::mw duet::rt_base duet::alloc_counter)
   duet_add_test(NAME mw_serialized_test SRCS test/serialized_test.cpp DEPS duet::mw duet::testing)
   set_tests_properties(mw_serialized_test PROPERTIES LABELS dds)
   set_tests_properties(mw_in_process_test PROPERTIES LABELS dds)
+  # The one-writer guards' cases again with shared memory on (the path where a watch that heard its own samples woke
+  # its listener thread for each): alone, beside a RouDi, on the same domains 140-143.
+  add_test(NAME mw_in_process_shm COMMAND duet_with_roudi $<TARGET_FILE:mw_in_process_test> --gtest_color=no
+           --gtest_filter=*IgnoresItsOwnParticipant*:*OneWriterGuard*)
+  set_tests_properties(mw_in_process_shm PROPERTIES TIMEOUT 300 LABELS "dds;shm" RESOURCE_LOCK iceoryx RUN_SERIAL TRUE
+    ENVIRONMENT "DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR};DUET_BINARY_DIR=${PROJECT_BINARY_DIR};DUET_SHARED_MEMORY=1;${DUET_TEST_NETWORK_ENV}")
+  duet_test_domain_log(mw_in_process_shm)
 endif()
 if(DUET_BUILD_TESTS)
   # Domains 170-173, namespaces named after the test's pid.

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // In-process middleware checks, for each backend pair inside one process (one binary holds both vendors):
-// keep-last-1 state semantics, configuration errors, and a zero-allocation publish/take path.
+// keep-last-1 state semantics, configuration errors, a zero-allocation publish/take path, and what the one-writer
+// guards count on.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -10,6 +11,8 @@
 #include "canonical_samples.hpp"
 #include "duet/mw/introspection.hpp"
 #include "duet/mw/participant.hpp"
+#include "duet/rt/clock.hpp"
+#include "duet/rt/sole_writer_guard.hpp"
 #include "duet/testing/alloc_counter.hpp"
 #include "duet/testing/compare.hpp"
 #include "duet/testing/eventually.hpp"
@@ -198,6 +201,86 @@ TEST_P(InProcess, AWriterWithALeaseStaysAliveWhileItPublishes) {
   }
   std::printf("[ measured ] %s -> %s: alive in %d of %d samples\n", backend_name(GetParam().pub), backend_name(GetParam().sub), alive, alive + dead);
   EXPECT_EQ(dead, 0);
+}
+
+}  // namespace
+}  // namespace duet::mw
+
+namespace duet::mw {
+namespace {
+
+JointVelocityCommand tagged(const std::string& who, std::uint64_t seq) {
+  JointVelocityCommand c;
+  c.target = who;
+  c.header.seq = seq;
+  c.qdot.assign(7, 0.0);
+  return c;
+}
+
+// A watch of a topic its own participant writes (what rt::SoleWriterGuard builds) asks to ignore its own
+// participant: Cyclone DDS applies it — the process's own samples never reach the watch (with shared memory each
+// one woke the listener thread), another participant's still do; Fast DDS 2.9 has no such QoS and says so.
+TEST_P(InProcess, AWatchThatIgnoresItsOwnParticipantHearsOnlyTheOthers) {
+  auto own = make(GetParam().pub), other = make(GetParam().sub);
+  Qos wq = command_qos();
+  wq.liveliness_lease_ns = 1000000000;
+  Publisher<JointVelocityCommand> mine(*own, "duet/test/own_watch", wq);
+  Publisher<JointVelocityCommand> theirs(*other, "duet/test/own_watch", wq);
+  Qos watch_qos{Reliability::kBestEffort, Durability::kVolatile, 16, 0, 3600LL * 1000000000LL, true};
+  Subscriber<JointVelocityCommand> watch(*own, "duet/test/own_watch", watch_qos);
+  const bool ignores = GetParam().pub == Backend::kCycloneDds;
+  EXPECT_EQ(watch.ignores_own_participant(), ignores);
+  const int expected_writers = ignores ? 1 : 2;
+  ASSERT_TRUE(eventually([&] { return watch.status().matched_writers == expected_writers && watch.status().alive_writers == expected_writers; }));
+  int heard_own = 0, heard_other = 0;
+  JointVelocityCommand got;
+  std::uint64_t seq = 0;
+  ASSERT_TRUE(eventually([&] {
+    ++seq;
+    mine.publish(tagged("own", seq));
+    theirs.publish(tagged("other", seq));
+    while (watch.take(got)) (got.target == "own" ? heard_own : heard_other)++;
+    return heard_other >= 20 && (ignores || heard_own >= 20);
+  }));
+  std::printf("[ measured ] %s watch beside %s: own samples heard %d, the other participant's %d (of %llu each)\n",
+              backend_name(GetParam().pub), backend_name(GetParam().sub), heard_own, heard_other, static_cast<unsigned long long>(seq));
+  if (ignores) {
+    EXPECT_EQ(heard_own, 0);
+  }
+  EXPECT_EQ(watch.status().matched_writers, expected_writers);
+}
+
+}  // namespace
+}  // namespace duet::mw
+
+namespace duet::mw {
+namespace {
+
+// The guard counts the process's own writer once, whether its vendor ignores its own participant or not: alone it
+// says 1 while it writes; another participant's writer makes 2 (and, past the start-up window, an intrusion).
+TEST_P(InProcess, TheOneWriterGuardCountsItsOwnWriterOnceAndAnotherParticipantsToo) {
+  auto own = make(GetParam().pub), other = make(GetParam().sub);
+  Qos wq = command_qos();
+  wq.liveliness_lease_ns = 1000000000;
+  Publisher<JointVelocityCommand> mine(*own, "duet/test/guard", wq);
+  const std::int64_t start = rt::mono_ns();
+  rt::SoleWriterGuard<JointVelocityCommand> guard(*own, "duet/test/guard", start, 1000000000);
+  std::uint64_t seq = 0;
+  int samples = 0, alone = 0;
+  for (; samples < 40; ++samples) {  // 2 s at 20 Hz: the own writer is counted once throughout
+    mine.publish(tagged("own", ++seq));
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the publishing rate, not a synchronisation
+    if (guard.writers() == 1) ++alone;
+  }
+  EXPECT_EQ(alone, samples);
+  Publisher<JointVelocityCommand> theirs(*other, "duet/test/guard", wq);
+  ASSERT_TRUE(eventually([&] {
+    mine.publish(tagged("own", ++seq));
+    theirs.publish(tagged("other", seq));
+    return guard.writers() == 2;
+  }));
+  EXPECT_EQ(guard.check(start + 10 * rt::SoleWriterGuard<JointVelocityCommand>::kStartupNs), rt::WriterVerdict::kIntruded);
+  EXPECT_EQ(guard.check(start), rt::WriterVerdict::kNewcomer);
 }
 
 }  // namespace

@@ -149,6 +149,9 @@ dds_qos_t* make_qos(const Qos& q) {
   dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, q.depth);
   if (q.deadline_ns > 0) dds_qset_deadline(qos, q.deadline_ns);
   if (q.liveliness_lease_ns > 0) dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC, q.liveliness_lease_ns);
+  // Such a reader is also left out of iceoryx by Cyclone 0.10 (dds_reader_support_shm): it hears other
+  // participants over UDP, and the participant's own writes no longer wake its shared-memory listener thread.
+  if (q.ignore_own_participant) dds_qset_ignorelocal(qos, DDS_IGNORELOCAL_PARTICIPANT);
   // Pin XCDR1: what Fast DDS 2.9 speaks (docs/dds-vendors.md §1); already the default for @final types.
   dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
   dds_qset_data_representation(qos, 1, &xcdr1);
@@ -181,8 +184,9 @@ ValueHolder holder_for(TypeId id) {
 
 class CycloneWriter final : public detail::WriterImpl {
  public:
-  CycloneWriter(dds_entity_t participant, TypeId id, const std::string& topic, const Qos& q, bool serialized)
+  CycloneWriter(dds_entity_t participant, TypeId id, const std::string& topic, Qos q, bool serialized)
       : ops_(type_ops(id)), sample_(ops_.c_size, 0), serialized_(serialized) {
+    q.ignore_own_participant = false;  // a reader's setting: on a writer it would also keep it out of iceoryx
     writer_ = create_endpoint(participant, ops_, topic, q, topic_, dds_create_writer, "dds_create_writer");
     if (serialized_) decoded_ = holder_for(id);
   }
@@ -223,7 +227,7 @@ class CycloneWriter final : public detail::WriterImpl {
 class CycloneReader final : public detail::ReaderImpl {
  public:
   CycloneReader(dds_entity_t participant, TypeId id, const std::string& topic, const Qos& q, bool serialized)
-      : ops_(type_ops(id)), sample_(ops_.c_size, 0), serialized_(serialized) {
+      : ops_(type_ops(id)), sample_(ops_.c_size, 0), serialized_(serialized), ignores_own_(q.ignore_own_participant) {
     reader_ = create_endpoint(participant, ops_, topic, q, topic_, dds_create_reader, "dds_create_reader");
     condition_ = check(dds_create_readcondition(reader_, DDS_ANY_STATE), "dds_create_readcondition");
     waitset_ = check(dds_create_waitset(participant), "dds_create_waitset");
@@ -297,11 +301,13 @@ class CycloneReader final : public detail::ReaderImpl {
     dds_set_listener(reader_, l);
     dds_delete_listener(l);
   }
+  bool ignores_own_participant() const override { return ignores_own_; }
 
  private:
   TypeOps ops_;
   std::vector<unsigned char> sample_;  // reused C sample: Cyclone keeps its buffers when large enough
   bool serialized_;
+  bool ignores_own_;
   std::mutex mutex_, status_mutex_, cb_mutex_;
   std::uint64_t liveliness_lost_{0};
   std::function<void()> on_data_;

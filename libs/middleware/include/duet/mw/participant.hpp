@@ -126,6 +126,8 @@ class ReaderImpl {
   virtual ReaderStatus status() = 0;
   /// `cb` runs on a middleware thread whenever data arrives.
   virtual void set_on_data(std::function<void()> cb) = 0;
+  /// Whether Qos::ignore_own_participant was asked for and the vendor applies it.
+  virtual bool ignores_own_participant() const { return false; }
 };
 }  // namespace detail
 
@@ -205,6 +207,9 @@ class Subscriber {
   /// Waits until data is available or the timeout passes.
   bool wait_for_data(std::int64_t timeout_ns) { return impl_->wait(timeout_ns); }
   ReaderStatus status() { return impl_->status(); }
+  /// True when this reader matches no writer of its own participant (Qos::ignore_own_participant, applied by the
+  /// vendor): its counts and samples are the other participants' only.
+  bool ignores_own_participant() const { return impl_->ignores_own_participant(); }
   /// Calls `cb` for every sample, on a middleware thread (keep it short; copy out what you need).
   void on_sample(std::function<void(const T&)> cb) {
     impl_->set_on_data([this, cb = std::move(cb)] {

@@ -15,6 +15,10 @@ struct Qos {
   int depth{1};                         ///< KEEP_LAST depth
   std::int64_t deadline_ns{0};          ///< 0 = no deadline
   std::int64_t liveliness_lease_ns{0};  ///< 0 = infinite lease (AUTOMATIC liveliness otherwise)
+  /// A reader only: match no writer of its own participant, where the vendor can (Cyclone DDS: ignore-local
+  /// "participant"; Fast DDS 2.9 has no such QoS and ignores it — Subscriber::ignores_own_participant says which).
+  /// For a watch of a topic the participant itself writes (rt::SoleWriterGuard): it then costs nothing per own sample.
+  bool ignore_own_participant{false};
 };
 
 /// State topics: keep-last 1, best effort (a newer sample supersedes a lost one), deadline = 3 periods,

@@ -41,12 +41,15 @@ class SoleWriterGuard {
   /// 20–30 s (docs/faults.md); its data reaches the watch by the same path as the subsystem's. The watch then keeps
   /// 16 samples so that the newest ones of a slower writer survive between polls.
   SoleWriterGuard(mw::Participant& p, const std::string& topic, std::int64_t start_mono_ns, std::int64_t data_window_ns = 0)
-      : watch_(p, topic, mw::Qos{mw::Reliability::kBestEffort, mw::Durability::kVolatile, data_window_ns > 0 ? 16 : 1, 0, kWatchLeaseNs}),
-        start_(start_mono_ns), window_(data_window_ns) {}
+      : watch_(p, topic, mw::Qos{mw::Reliability::kBestEffort, mw::Durability::kVolatile, data_window_ns > 0 ? 16 : 1, 0, kWatchLeaseNs, true}),
+        own_(watch_.ignores_own_participant() ? 1 : 0), start_(start_mono_ns), window_(data_window_ns) {}
 
   /// Live writers of the topic, this process's own included: alive by liveliness, or (with a data window) heard
-  /// from within it.
-  int writers() { return std::max(watch_.status().alive_writers, heard_writers()); }
+  /// from within it. Where the vendor can, the watch does not match its own participant (Cyclone DDS): every state
+  /// or command the process wrote reached its own watch — through shared memory, a wake-up of the listener thread
+  /// per sample (four per planner cycle, one per component cycle: measured, docs/performance.md). The process's own
+  /// writer is then counted here, not heard.
+  int writers() { return own_ + std::max(watch_.status().alive_writers, heard_writers()); }
   /// kAlone with at most one live writer; otherwise kNewcomer within kStartupNs of the start, kIntruded after.
   WriterVerdict check(std::int64_t now_mono_ns) {
     last_count_ = writers();
@@ -73,7 +76,7 @@ class SoleWriterGuard {
     if (s.matched_writers == matched_seen_ && s.alive_writers == alive_seen_) return {};
     matched_seen_ = s.matched_writers, alive_seen_ = s.alive_writers;
     if (s.matched_writers <= s.alive_writers) return {};
-    return std::to_string(s.matched_writers) + " writers of " + topic() + " matched, " + std::to_string(s.alive_writers) +
+    return std::to_string(own_ + s.matched_writers) + " writers of " + topic() + " matched, " + std::to_string(own_ + s.alive_writers) +
            " alive (liveliness lost " + std::to_string(s.liveliness_lost) + " times)";
   }
   /// What a component does every 50th cycle about its own state topic: "" to go on (an intruder is logged once
@@ -93,6 +96,7 @@ class SoleWriterGuard {
 
  private:
   mw::Subscriber<T> watch_;
+  int own_;  ///< 1 when the watch does not see the process's own writer
   std::int64_t start_;
   /// Distinct writers whose samples arrived within the window (the samples are taken and dropped: a watch).
   int heard_writers() {
