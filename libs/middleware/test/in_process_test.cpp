@@ -180,14 +180,23 @@ TEST(CdrSize, MatchesAHandComputedXcdr1Layout) {
 namespace duet::mw {
 namespace {
 
+// A commander's writer as the planner makes it: reliable, with a 1 s liveliness lease.
+Qos leased_command_qos() {
+  Qos q = command_qos();
+  q.liveliness_lease_ns = 1000000000;
+  return q;
+}
+// A watch as rt::SoleWriterGuard makes it: best effort, requesting a long lease.
+Qos watch_qos(int depth, bool ignore_own) {
+  return Qos{Reliability::kBestEffort, Durability::kVolatile, depth, 0, 3600LL * 1000000000LL, ignore_own};
+}
+
 // What the one-writer guards (rt::SoleWriterGuard) count on: a reader requesting a long liveliness lease counts a
 // writer with a 1 s automatic lease as alive the whole time it publishes, for every vendor pair.
 TEST_P(InProcess, AWriterWithALeaseStaysAliveWhileItPublishes) {
   auto pp = make(GetParam().pub), sp = make(GetParam().sub);
-  Qos wq = command_qos();
-  wq.liveliness_lease_ns = 1000000000;
-  Publisher<JointVelocityCommand> pub(*pp, "duet/test/alive", wq);
-  Subscriber<JointVelocityCommand> watch(*sp, "duet/test/alive", Qos{Reliability::kBestEffort, Durability::kVolatile, 1, 0, 3600LL * 1000000000LL});
+  Publisher<JointVelocityCommand> pub(*pp, "duet/test/alive", leased_command_qos());
+  Subscriber<JointVelocityCommand> watch(*sp, "duet/test/alive", watch_qos(1, false));
   ASSERT_TRUE(eventually([&] { return pub.status().matched_readers == 1 && watch.status().matched_writers == 1; }));
   JointVelocityCommand c;
   c.target = "arm";
@@ -203,12 +212,6 @@ TEST_P(InProcess, AWriterWithALeaseStaysAliveWhileItPublishes) {
   EXPECT_EQ(dead, 0);
 }
 
-}  // namespace
-}  // namespace duet::mw
-
-namespace duet::mw {
-namespace {
-
 JointVelocityCommand tagged(const std::string& who, std::uint64_t seq) {
   JointVelocityCommand c;
   c.target = who;
@@ -222,12 +225,9 @@ JointVelocityCommand tagged(const std::string& who, std::uint64_t seq) {
 // one woke the listener thread), another participant's still do; Fast DDS 2.9 has no such QoS and says so.
 TEST_P(InProcess, AWatchThatIgnoresItsOwnParticipantHearsOnlyTheOthers) {
   auto own = make(GetParam().pub), other = make(GetParam().sub);
-  Qos wq = command_qos();
-  wq.liveliness_lease_ns = 1000000000;
-  Publisher<JointVelocityCommand> mine(*own, "duet/test/own_watch", wq);
-  Publisher<JointVelocityCommand> theirs(*other, "duet/test/own_watch", wq);
-  Qos watch_qos{Reliability::kBestEffort, Durability::kVolatile, 16, 0, 3600LL * 1000000000LL, true};
-  Subscriber<JointVelocityCommand> watch(*own, "duet/test/own_watch", watch_qos);
+  Publisher<JointVelocityCommand> mine(*own, "duet/test/own_watch", leased_command_qos());
+  Publisher<JointVelocityCommand> theirs(*other, "duet/test/own_watch", leased_command_qos());
+  Subscriber<JointVelocityCommand> watch(*own, "duet/test/own_watch", watch_qos(16, true));
   const bool ignores = GetParam().pub == Backend::kCycloneDds;
   EXPECT_EQ(watch.ignores_own_participant(), ignores);
   const int expected_writers = ignores ? 1 : 2;
@@ -250,19 +250,11 @@ TEST_P(InProcess, AWatchThatIgnoresItsOwnParticipantHearsOnlyTheOthers) {
   EXPECT_EQ(watch.status().matched_writers, expected_writers);
 }
 
-}  // namespace
-}  // namespace duet::mw
-
-namespace duet::mw {
-namespace {
-
 // The guard counts the process's own writer once, whether its vendor ignores its own participant or not: alone it
 // says 1 while it writes; another participant's writer makes 2 (and, past the start-up window, an intrusion).
 TEST_P(InProcess, TheOneWriterGuardCountsItsOwnWriterOnceAndAnotherParticipantsToo) {
   auto own = make(GetParam().pub), other = make(GetParam().sub);
-  Qos wq = command_qos();
-  wq.liveliness_lease_ns = 1000000000;
-  Publisher<JointVelocityCommand> mine(*own, "duet/test/guard", wq);
+  Publisher<JointVelocityCommand> mine(*own, "duet/test/guard", leased_command_qos());
   const std::int64_t start = rt::mono_ns();
   rt::SoleWriterGuard<JointVelocityCommand> guard(*own, "duet/test/guard", start, 1000000000);
   std::uint64_t seq = 0;
@@ -273,7 +265,7 @@ TEST_P(InProcess, TheOneWriterGuardCountsItsOwnWriterOnceAndAnotherParticipantsT
     if (guard.writers() == 1) ++alone;
   }
   EXPECT_EQ(alone, samples);
-  Publisher<JointVelocityCommand> theirs(*other, "duet/test/guard", wq);
+  Publisher<JointVelocityCommand> theirs(*other, "duet/test/guard", leased_command_qos());
   ASSERT_TRUE(eventually([&] {
     mine.publish(tagged("own", ++seq));
     theirs.publish(tagged("other", seq));
