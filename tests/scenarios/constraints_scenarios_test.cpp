@@ -194,7 +194,8 @@ INSTANTIATE_TEST_SUITE_P(Vendors, KeepDistanceOverDds, ::testing::Values(std::ma
 // Joint a3 (index 3) of the published states: position, velocity, lower limit.
 struct JointRun {
   std::vector<double> q, qdot;
-  std::vector<std::int64_t> seq;  // the arm's tick count: a recorder that lost samples leaves a gap here
+  std::vector<std::int64_t> seq;    // the arm's tick count: a recorder that lost samples leaves a gap here
+  std::vector<std::int64_t> stamp;  // when the arm's loop woke for that tick (wall ns)
   double lower{0};
 };
 
@@ -208,6 +209,7 @@ JointRun joint_run(const std::string& mcap) {
     r.q.push_back(m["q"][3]);
     r.qdot.push_back(m["qdot"][3]);
     r.seq.push_back(m["header"]["seq"]);
+    r.stamp.push_back(m["header"]["stamp_ns"]);
     r.lower = m["lower_limits"][3];
   }
   return r;
@@ -226,8 +228,24 @@ void expect_vfi_against_lock(const JointRun& vfi, const JointRun& lock, const st
   // A velocity step is between two consecutive ticks of the arm: across a hole in the recording the velocity changed
   // over several ticks (a CI run: 0.57 rad/s across a hole of ~100 ms on Fast DDS, the arm itself smooth).
   const auto adjacent = [](const JointRun& r, std::size_t k) { return k > 0 && r.seq[k] == r.seq[k - 1] + 1; };
+  // The 1 kHz arm loop itself late: in two clean-clone runs it got no CPU for 12-16 ms (ticks stamped that far
+  // apart, no tick lost), once at normal priority and once at SCHED_FIFO 50 — SCHED_FIFO does not bound a wake-up
+  // on this VM, whose kernel is built without preemption (PREEMPT_NONE: an RT thread waits for the kernel path
+  // running on its CPU to end; not traced further). The planner's command of that moment then reached the arm
+  // expired and it held still for a tick, as its gate must. That step is the machine's, not the field's: the
+  // field's steps within kAfterStall ticks of one stamped more than 2 periods after its predecessor are left out,
+  // counted and bounded.
+  constexpr std::int64_t kLateNs = 2000000, kAfterStall = 10;
+  std::int64_t stalled_until = -1, worst_stall = 0;
+  std::size_t left_out = 0;
   std::size_t back = 0, jump_at = 0;
   for (std::size_t k = 0; k < vfi.q.size(); ++k) {
+    if (adjacent(vfi, k) && vfi.stamp[k] - vfi.stamp[k - 1] > kLateNs) {
+      stalled_until = vfi.seq[k] + kAfterStall;
+      worst_stall = std::max(worst_stall, vfi.stamp[k] - vfi.stamp[k - 1]);
+    }
+    const bool beside_stall = vfi.seq[k] <= stalled_until;
+    left_out += beside_stall ? 1 : 0;
     const double gap = vfi.q[k] - vfi.lower;
     vfi_gap = std::min(vfi_gap, gap);
     if (k > 0 && vfi.seq[k] > vfi.seq[k - 1]) lost += static_cast<std::size_t>(vfi.seq[k] - vfi.seq[k - 1] - 1);
@@ -237,7 +255,7 @@ void expect_vfi_against_lock(const JointRun& vfi, const JointRun& lock, const st
     while (back < k && vfi.seq[back + 1] <= vfi.seq[k] - 20) ++back;
     const double earlier = vfi.q[back] - vfi.lower;
     if (gap > 1e-3 && vfi.qdot[k] < 0) worst_ratio = std::max(worst_ratio, -vfi.qdot[k] / (5.0 * earlier));
-    if (adjacent(vfi, k) && gap < 0.3 && std::abs(vfi.qdot[k] - vfi.qdot[k - 1]) > vfi_jump) {  // near the limit
+    if (adjacent(vfi, k) && !beside_stall && gap < 0.3 && std::abs(vfi.qdot[k] - vfi.qdot[k - 1]) > vfi_jump) {  // near the limit
       vfi_jump = std::abs(vfi.qdot[k] - vfi.qdot[k - 1]);
       jump_at = k;
     }
@@ -247,6 +265,10 @@ void expect_vfi_against_lock(const JointRun& vfi, const JointRun& lock, const st
     if (adjacent(lock, k) && lock.q[k] - lock.lower < 0.3) lock_jump = std::max(lock_jump, std::abs(lock.qdot[k] - lock.qdot[k - 1]));
   }
   if (lost > 0) std::printf("[ measured ] %s: the recording missed %zu of the arm's ticks (velocity steps taken between adjacent ticks only)\n", where.c_str(), lost);
+  if (left_out > 0)
+    std::printf("[ measured ] %s: the arm's loop was late by up to %.1f ms; the field's steps of %zu ticks beside it left out\n", where.c_str(),
+                static_cast<double>(worst_stall) * 1e-6, left_out);
+  EXPECT_LE(left_out * 50, vfi.q.size()) << where << ": the arm's loop was late too often to judge the field (" << left_out << " ticks)";
   if (jump_at > 0)
     std::printf("[ measured ] %s: the field's largest step at tick %lld: q̇ %.4f -> %.4f rad/s, %.4f rad from the limit\n", where.c_str(),
                 static_cast<long long>(vfi.seq[jump_at]), vfi.qdot[jump_at - 1], vfi.qdot[jump_at], vfi.q[jump_at] - vfi.lower);
