@@ -228,8 +228,8 @@ void expect_vfi_against_lock(const JointRun& vfi, const JointRun& lock, const st
   // A velocity step is between two consecutive ticks of the arm: across a hole in the recording the velocity changed
   // over several ticks (a CI run: 0.57 rad/s across a hole of ~100 ms on Fast DDS, the arm itself smooth).
   const auto adjacent = [](const JointRun& r, std::size_t k) { return k > 0 && r.seq[k] == r.seq[k - 1] + 1; };
-  // The 1 kHz arm loop itself late: in two clean-clone runs it got no CPU for 12-16 ms (ticks stamped that far
-  // apart, no tick lost), once at normal priority and once at SCHED_FIFO 50 — SCHED_FIFO does not bound a wake-up
+  // The 1 kHz arm loop itself late: in two clean-clone runs it got no CPU for 16.3 and 11.6 ms (ticks stamped
+  // that far apart, no tick lost), once at normal priority and once at SCHED_FIFO 50 — SCHED_FIFO does not bound a wake-up
   // on this VM, whose kernel is built without preemption (PREEMPT_NONE: an RT thread waits for the kernel path
   // running on its CPU to end; not traced further). The planner's command of that moment then reached the arm
   // expired and it held still for a tick, as its gate must. That step is the machine's, not the field's: the

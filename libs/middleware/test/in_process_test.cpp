@@ -183,12 +183,12 @@ namespace {
 // A commander's writer as the planner makes it: reliable, with a 1 s liveliness lease.
 Qos leased_command_qos() {
   Qos q = command_qos();
-  q.liveliness_lease_ns = 1000000000;
+  q.liveliness_lease_ns = rt::kCommandLeaseNs;
   return q;
 }
 // A watch as rt::SoleWriterGuard makes it: best effort, requesting a long lease.
 Qos watch_qos(int depth, bool ignore_own) {
-  return Qos{Reliability::kBestEffort, Durability::kVolatile, depth, 0, 3600LL * 1000000000LL, ignore_own};
+  return Qos{Reliability::kBestEffort, Durability::kVolatile, depth, 0, rt::kWatchLeaseNs, ignore_own};
 }
 
 // What the one-writer guards (rt::SoleWriterGuard) count on: a reader requesting a long liveliness lease counts a
@@ -256,7 +256,7 @@ TEST_P(InProcess, TheOneWriterGuardCountsItsOwnWriterOnceAndAnotherParticipantsT
   auto own = make(GetParam().pub), other = make(GetParam().sub);
   Publisher<JointVelocityCommand> mine(*own, "duet/test/guard", leased_command_qos());
   const std::int64_t start = rt::mono_ns();
-  rt::SoleWriterGuard<JointVelocityCommand> guard(*own, "duet/test/guard", start, 1000000000);
+  rt::SoleWriterGuard<JointVelocityCommand> guard(*own, "duet/test/guard", start, rt::kCommandLeaseNs);
   std::uint64_t seq = 0;
   int samples = 0, alone = 0;
   for (; samples < 40; ++samples) {  // 2 s at 20 Hz: the own writer is counted once throughout
