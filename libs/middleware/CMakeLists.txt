@@ -11,9 +11,12 @@ target_link_libraries(duet_mw_fastdds PRIVATE duet::idl_fastdds duet::dq)
 duet_target_defaults(duet_mw_fastdds)
 set_target_properties(duet_mw_fastdds PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_library(duet_mw_cyclonedds OBJECT backends/cyclonedds/cyclone_backend.cpp)
+# The shared-memory callback guard defines an iceoryx C call (shm_callback_guard.hpp): iceoryx's headers, which
+# Debian's cyclonedds-dev depends on.
+find_package(iceoryx_binding_c REQUIRED)
+add_library(duet_mw_cyclonedds OBJECT backends/cyclonedds/cyclone_backend.cpp backends/cyclonedds/shm_callback_guard.cpp)
 target_include_directories(duet_mw_cyclonedds PRIVATE include)
-target_link_libraries(duet_mw_cyclonedds PRIVATE duet::idl_cyclonedds duet::dq)
+target_link_libraries(duet_mw_cyclonedds PRIVATE duet::idl_cyclonedds duet::dq iceoryx_binding_c::iceoryx_binding_c)
 duet_target_defaults(duet_mw_cyclonedds)
 set_target_properties(duet_mw_cyclonedds PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -62,6 +65,17 @@ if(DUET_BUILD_TESTS)
   set_tests_properties(mw_in_process_shm PROPERTIES TIMEOUT 300 LABELS "dds;shm" RESOURCE_LOCK iceoryx RUN_SERIAL TRUE
     ENVIRONMENT "DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR};DUET_BINARY_DIR=${PROJECT_BINARY_DIR};DUET_SHARED_MEMORY=1;${DUET_TEST_NETWORK_ENV}")
   duet_test_domain_log(mw_in_process_shm)
+endif()
+if(DUET_BUILD_TESTS)
+  # The Cyclone backend's shared-memory callback guard (its header is the backend's own): beside a RouDi, alone,
+  # domain 144.
+  add_executable(mw_shm_callback_guard_test test/shm_callback_guard_test.cpp)
+  target_link_libraries(mw_shm_callback_guard_test PRIVATE duet::mw duet::idl_cyclonedds iceoryx_binding_c::iceoryx_binding_c duet::testing GTest::gtest GTest::gtest_main)
+  duet_target_defaults(mw_shm_callback_guard_test)
+  add_test(NAME mw_shm_callback_guard COMMAND duet_with_roudi $<TARGET_FILE:mw_shm_callback_guard_test> --gtest_color=no)
+  set_tests_properties(mw_shm_callback_guard PROPERTIES TIMEOUT 120 LABELS "dds;shm" RESOURCE_LOCK iceoryx RUN_SERIAL TRUE
+    ENVIRONMENT "DUET_SOURCE_DIR=${PROJECT_SOURCE_DIR};DUET_BINARY_DIR=${PROJECT_BINARY_DIR};${DUET_TEST_NETWORK_ENV}")
+  duet_test_domain_log(mw_shm_callback_guard)
 endif()
 if(DUET_BUILD_TESTS)
   # Domains 170-173, namespaces named after the test's pid.

@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
-// Cyclone DDS 0.10 backend (C API). The only file that includes Cyclone headers.
+// Cyclone DDS 0.10 backend (C API). With shm_callback_guard.cpp, the only files that include Cyclone headers.
 #include <dds/dds.h>
 #include <dds/ddsi/ddsi_serdata.h>
 
 #include <atomic>
+#include <cstdio>
 #include <cstring>
 #include <map>
 #include <mutex>
@@ -12,6 +13,7 @@
 #include "duet/mw/cdr.hpp"
 #include "duet/mw/cdr_size.hpp"
 #include "duet/mw/participant.hpp"
+#include "shm_callback_guard.hpp"
 
 namespace duet::mw::backends {
 namespace {
@@ -375,6 +377,14 @@ class CycloneParticipant final : public Participant {
     // One domain object per process and id: created by the first participant, shared by the others, deleted with
     // the last (below).
     std::lock_guard<std::mutex> lock(domains_mutex());
+    if (o.shared_memory && !shm_callback_guard_installed()) {
+      static std::once_flag warned;
+      std::call_once(warned, [] {
+        std::fprintf(stderr, "cyclonedds: the shared-memory callback guard is not in effect in this program (libddsc's iceoryx "
+                             "attach call does not reach it): a reader created while its publisher runs can crash the process "
+                             "(docs/dds.md, \"Shared memory\")\n");
+      });
+    }
     const std::string xml = config_xml(o);
     const dds_entity_t d = dds_create_domain(static_cast<dds_domainid_t>(o.domain), xml.c_str());
     if (d < 0 && d != DDS_RETCODE_PRECONDITION_NOT_MET) fail("dds_create_domain(" + std::to_string(o.domain) + ")", d);
