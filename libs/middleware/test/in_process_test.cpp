@@ -250,6 +250,40 @@ TEST_P(InProcess, AWatchThatIgnoresItsOwnParticipantHearsOnlyTheOthers) {
   EXPECT_EQ(watch.status().matched_writers, expected_writers);
 }
 
+// A newcomer that sees a running component's state writer refuses and leaves — possibly before the running one's
+// next poll (every 50 cycles). The running one still reports it, once, from the watch's cumulative match count.
+TEST_P(InProcess, AComponentsGuardReportsAWriterThatCameAndWentBetweenTwoPolls) {
+  const std::string topic = "duet/test/came_and_went";
+  auto own = make(GetParam().pub);
+  Publisher<KinematicState> mine(*own, topic, state_qos(1000000));
+  rt::SoleWriterGuard<KinematicState> guard(*own, topic, rt::mono_ns() - 2 * rt::SoleWriterGuard<KinematicState>::kStartupNs);
+  std::uint64_t seq = 0;
+  mine.publish(test::kinematic_state(++seq));
+  EXPECT_EQ(guard.component_poll(0, rt::mono_ns(), "me", GetParam().domain), "");
+  {  // the newcomer's process, participant and all (a Fast DDS watch counts a Cyclone writer deleted alone as alive)
+    auto other = make(GetParam().sub);
+    Publisher<KinematicState> newcomer(*other, topic, state_qos(1000000));
+    ASSERT_TRUE(eventually([&] {
+      mine.publish(test::kinematic_state(++seq));
+      newcomer.publish(test::kinematic_state(seq));
+      return guard.writers() == 2;
+    })) << "the newcomer's writer never counted";
+  }
+  ASSERT_TRUE(eventually([&] {
+    mine.publish(test::kinematic_state(++seq));
+    return guard.writers() == 1;
+  })) << "the newcomer's writer never went";
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(guard.component_poll(50, rt::mono_ns(), "me", GetParam().domain), "");
+  const std::string first = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(first.find("another process publishes " + topic + ": 1 writer(s) matched since the last check"), std::string::npos)
+      << first;
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(guard.component_poll(100, rt::mono_ns(), "me", GetParam().domain), "");
+  const std::string second = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(second.find("another process"), std::string::npos) << "reported twice: " << second;
+}
+
 // The guard counts the process's own writer once, whether its vendor ignores its own participant or not: alone it
 // says 1 while it writes; another participant's writer makes 2 (and, past the start-up window, an intrusion).
 TEST_P(InProcess, TheOneWriterGuardCountsItsOwnWriterOnceAndAnotherParticipantsToo) {

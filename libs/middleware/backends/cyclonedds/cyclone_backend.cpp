@@ -278,7 +278,10 @@ class CycloneReader final : public detail::ReaderImpl {
     std::lock_guard<std::mutex> lock(status_mutex_);
     ReaderStatus s;
     dds_subscription_matched_status_t m;
-    if (dds_get_subscription_matched_status(reader_, &m) == DDS_RETCODE_OK) s.matched_writers = static_cast<int>(m.current_count);
+    if (dds_get_subscription_matched_status(reader_, &m) == DDS_RETCODE_OK) {
+      s.matched_writers = static_cast<int>(m.current_count);
+      s.matched_total = m.total_count;
+    }
     dds_requested_deadline_missed_status_t d;
     if (dds_get_requested_deadline_missed_status(reader_, &d) == DDS_RETCODE_OK) s.deadline_missed = d.total_count;
     dds_liveliness_changed_status_t l;

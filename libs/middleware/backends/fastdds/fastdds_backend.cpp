@@ -327,7 +327,10 @@ class FastReader final : public detail::ReaderImpl, public fdds::DataReaderListe
     std::lock_guard<std::mutex> lock(status_mutex_);
     ReaderStatus s;
     fdds::SubscriptionMatchedStatus m;
-    if (reader_->get_subscription_matched_status(m) == RC::RETCODE_OK) s.matched_writers = m.current_count;
+    if (reader_->get_subscription_matched_status(m) == RC::RETCODE_OK) {
+      s.matched_writers = m.current_count;
+      s.matched_total = static_cast<std::uint64_t>(m.total_count);
+    }
     fdds::RequestedDeadlineMissedStatus d;
     if (reader_->get_requested_deadline_missed_status(d) == RC::RETCODE_OK) s.deadline_missed = static_cast<std::uint64_t>(d.total_count);
     fdds::LivelinessChangedStatus l;

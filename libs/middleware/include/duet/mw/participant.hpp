@@ -84,6 +84,7 @@ struct ReaderStatus {
   std::uint64_t deadline_missed{0};    ///< requested deadline missed, total
   int alive_writers{0};                ///< writers currently alive (liveliness)
   std::uint64_t liveliness_lost{0};    ///< times a matched writer went from alive to not alive
+  std::uint64_t matched_total{0};      ///< writers matched since the reader was created (one that came and went counts)
 };
 
 /// What a reader got besides the sample.

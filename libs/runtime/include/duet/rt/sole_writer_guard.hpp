@@ -87,9 +87,17 @@ class SoleWriterGuard {
     if (w == WriterVerdict::kNewcomer)
       return "instance '" + me + "' already runs: " + std::to_string(last_count_) + " live writers of " + topic() +
              " on domain " + std::to_string(domain) + "; refusing to run a second";
-    if (w == WriterVerdict::kIntruded && last_count_ != reported_)
+    const std::uint64_t matched = watch_.status().matched_total;
+    if (w == WriterVerdict::kIntruded && last_count_ != reported_) {
       log_warn(me, "another process publishes " + topic() + " (" + std::to_string(last_count_) + " live writers)");
+    } else if (w == WriterVerdict::kAlone && now_mono_ns - start_ >= kStartupNs && matched > matched_seen_total_) {
+      // A newcomer that saw this process and refused can be gone before the next poll: the cumulative match count
+      // still shows it (a clean-clone run's arm missed one so, 50 ms between polls).
+      log_warn(me, "another process publishes " + topic() + ": " + std::to_string(matched - matched_seen_total_) +
+                       " writer(s) matched since the last check and not alive now (a newcomer that refused to run?)");
+    }
     reported_ = last_count_;
+    matched_seen_total_ = matched;
     return {};
   }
   const std::string& topic() const { return watch_.topic(); }
@@ -122,6 +130,7 @@ class SoleWriterGuard {
   int last_count_{0};
   int reported_{1};
   int matched_seen_{-1}, alive_seen_{-1};
+  std::uint64_t matched_seen_total_{0};  ///< the watch's cumulative match count at the last component poll
 };
 
 }  // namespace duet::rt
